@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.22)
+project(gwflow VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 probes with a C compiler
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GWFLOW_BUILD_TESTS "Build the tests" ON)
+option(GWFLOW_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(Ceres REQUIRED)           # ceres::Jet: forward-mode AD for exact Jacobians
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+# Warnings for project code only (third-party headers are included as SYSTEM).
+add_library(gwflow_warnings INTERFACE)
+target_compile_options(gwflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+add_subdirectory(io)
+add_subdirectory(continuum)
+add_subdirectory(app)
+
+if(GWFLOW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GWFLOW_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

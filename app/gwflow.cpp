@@ -1,0 +1,20 @@
+// gwflow: one command-line front end, one subcommand per verb.
+#include <CLI/CLI.hpp>
+
+#include "../continuum/cli/solve.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"gwflow — saturated granular–water flows down inclines"};
+  app.require_subcommand(1);
+  gwflow::cli::add_solve_command(app);
+  gwflow::cli::add_keys_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  return 0;
+}

@@ -1,0 +1,14 @@
+# gwflow_continuum: the paper's two-phase model — closures (header-only, templated for AD), the
+# scene, the steady 1D problem and the nonlinear methods, case-file parsing.
+add_library(gwflow_continuum
+  src/grid.cpp
+  src/local_physics.cpp
+  src/nonlinear.cpp
+  src/steady1d.cpp
+  src/case_file.cpp
+)
+target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gwflow_continuum
+  PUBLIC Eigen3::Eigen Ceres::ceres fmt::fmt
+  PRIVATE tomlplusplus::tomlplusplus
+  PRIVATE gwflow_warnings)

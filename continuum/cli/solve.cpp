@@ -1,0 +1,253 @@
+// Thin front end: parse arguments, call the library, write the outputs, report.
+#include "solve.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/io/profiles.hpp"
+
+#ifndef GWFLOW_PLOT_SCRIPT
+#define GWFLOW_PLOT_SCRIPT "tools/plot_profiles.py"
+#endif
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct SolveArgs {
+  std::string case_path;
+  std::string out_dir;
+  int cells = 0;
+  std::vector<std::string> sets;
+  std::string continue_spec;
+  bool verbose = false;
+  bool plot = true;
+};
+
+Profiles to_profiles(const SteadyProblem& problem, const Vector& x) {
+  const auto cells = problem.cell_states(x);
+  Profiles p;
+  p.z = problem.grid().centres;
+  const size_t n = cells.size();
+  std::vector<double> a(n), us(n), uf(n), th(n), ps(n);
+  for (size_t i = 0; i < n; ++i) {
+    a[i] = cells[i].alpha;
+    us[i] = cells[i].us;
+    uf[i] = problem.terms().fluid_phase ? cells[i].uf : NAN;
+    th[i] = cells[i].theta;
+    ps[i] = cells[i].pressure;
+  }
+  p.add("alpha_s", a);
+  p.add("u_s", us);
+  p.add("u_f", uf);
+  p.add("theta", th);
+  p.add("p_s", ps);
+  for (const auto& kv : resolved_parameters(problem.scene())) p.attributes.push_back(kv);
+  return p;
+}
+
+// Extra fields for fields.h5: the closures' values at the solution.
+void add_closure_fields(Profiles& p, const SteadyProblem& problem, const Vector& x) {
+  const auto cells = problem.cell_states(x);
+  const size_t n = cells.size();
+  std::vector<double> e(n), pf(n), muc(n), kap(n), K(n);
+  for (size_t i = 0; i < n; ++i) {
+    e[i] = cells[i].restitution;
+    pf[i] = cells[i].p_f;
+    muc[i] = cells[i].mu_c;
+    kap[i] = cells[i].kappa;
+    K[i] = cells[i].drag_K;
+  }
+  p.add("restitution", e);
+  p.add("p_s_frictional", pf);
+  p.add("mu_s_collisional", muc);
+  p.add("kappa_s", kap);
+  p.add("drag_K", K);
+}
+
+nlohmann::json summary_json(const SteadyProblem& problem, const Vector& x, const SolveReport& rep) {
+  const SteadySummary s = summarize(problem, x);
+  nlohmann::json j;
+  j["case"] = problem.scene().name;
+  j["converged"] = rep.converged;
+  j["mean_solid_fraction"] = s.mean_solid_fraction;
+  j["surface_solid_velocity_m_s"] = s.surface_solid_velocity;
+  j["max_granular_temperature_m2_s2"] = s.max_granular_temperature;
+  j["granular_surface_height_m"] = s.granular_surface_height;
+  j["flowing_layer_thickness_m"] = s.flowing_layer_thickness;
+  j["solid_discharge_m2_s"] = s.solid_discharge;
+  j["fluid_discharge_m2_s"] = problem.terms().fluid_phase ? nlohmann::json(s.fluid_discharge) : nlohmann::json(nullptr);
+  j["bed_normal_stress_Pa"] = s.bed_normal_stress;
+  j["top_granular_pressure_Pa"] = s.top_granular_pressure;
+  j["restitution_clip_depth_fraction"] = s.restitution_clip_fraction;
+  j["newton_iterations"] = rep.newton_iterations;
+  j["continuation_steps"] = rep.continuation_steps;
+  j["warm_start"] = rep.warm_start;
+  j["final_residual_norm"] = rep.residual_norm;
+  j["wall_time_s"] = rep.wall_seconds;
+  j["message"] = rep.message;
+  j["cells"] = problem.grid().cells();
+  nlohmann::json params;
+  for (const auto& [k, v] : resolved_parameters(problem.scene())) params[k] = v;
+  j["parameters"] = params;
+  return j;
+}
+
+std::string python() {
+  for (const char* p : {"/usr/bin/python3", "/usr/local/bin/python3"})
+    if (fs::exists(p)) return p;
+  return "python3";
+}
+
+void plot(const fs::path& csv, const fs::path& png, const std::string& title) {
+  const std::string cmd = fmt::format("\"{}\" \"{}\" \"{}\" \"{}\" \"{}\" 2>&1", python(), GWFLOW_PLOT_SCRIPT,
+                                      csv.string(), png.string(), title);
+  if (std::system(cmd.c_str()) != 0)
+    fmt::print(stderr, "warning: could not draw {} (needs python3-matplotlib)\n", png.string());
+}
+
+int run_solve(const SolveArgs& args) {
+  std::string text;
+  {
+    std::ifstream f(args.case_path);
+    if (!f) {
+      fmt::print(stderr, "error: {}: cannot open the case file\n", args.case_path);
+      return 2;
+    }
+    std::stringstream ss;
+    ss << f.rdbuf();
+    text = ss.str();
+  }
+  std::vector<std::string> sets = args.sets;
+  if (args.cells > 0) sets.push_back(fmt::format("numerics.cells={}", args.cells));
+  std::string cont_key;
+  double cont_from = 0, cont_to = 0;
+  Scene scene;
+  try {
+    if (!args.continue_spec.empty()) {
+      const auto eq = args.continue_spec.find('='), colon = args.continue_spec.find(':');
+      if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+        throw CaseError(fmt::format("--continue '{}': expected key=a:b, e.g. scene.slope_deg=8:12", args.continue_spec));
+      cont_key = args.continue_spec.substr(0, eq);
+      try {
+        cont_from = std::stod(args.continue_spec.substr(eq + 1, colon - eq - 1));
+        cont_to = std::stod(args.continue_spec.substr(colon + 1));
+      } catch (const std::exception&) {
+        throw CaseError(fmt::format("--continue '{}': a and b must be numbers", args.continue_spec));
+      }
+      // Both ends must be valid cases.
+      auto s_to = sets;
+      s_to.push_back(fmt::format("{}={:.17g}", cont_key, cont_to));
+      parse_case(text, args.case_path, s_to);
+      sets.push_back(fmt::format("{}={:.17g}", cont_key, cont_from));
+    }
+    scene = parse_case(text, args.case_path, sets);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+
+  const fs::path out = args.out_dir.empty() ? fs::path("out") / scene.name : fs::path(args.out_dir);
+  SteadyProblem problem(scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid,
+                                          scene.numerics.bed_refinement));
+  Vector x;
+  SolveOptions options;
+  options.verbose = args.verbose;
+  SolveReport rep = solve_steady(problem, x, options);
+  fs::create_directories(out);
+  if (rep.converged && !cont_key.empty()) {
+    // Pseudo-arclength continuation in the key, writing the branch.
+    std::vector<std::string> base = sets;
+    base.pop_back();
+    auto fam_scene = [&](double v) {
+      auto s = base;
+      s.push_back(fmt::format("{}={:.17g}", cont_key, v));
+      return parse_case(text, args.case_path, s);
+    };
+    auto branch = fmt::output_file((out / "branch.csv").string());
+    branch.print("{},mean_solid_fraction,surface_solid_velocity,max_theta,granular_surface_height,"
+                 "flowing_layer_thickness,solid_discharge,corrector_iterations\n", cont_key);
+    ParameterFamily family{&problem, [&](double v) {
+                             try {
+                               problem.set_scene(fam_scene(v));
+                             } catch (const CaseError&) {
+                               // outside the valid range: keep the last valid member
+                             }
+                           }};
+    ContinuationOptions copt;
+    copt.verbose = args.verbose;
+    copt.final_tolerance = scene.numerics.tolerance;
+    const auto start = std::chrono::steady_clock::now();
+    const ContinuationReport c = arclength_continuation(family, x, cont_from, cont_to, copt, [&](const BranchPoint& b) {
+      problem.set_scene(fam_scene(b.parameter));
+      const SteadySummary s = summarize(problem, b.state);
+      branch.print("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{}\n", b.parameter, s.mean_solid_fraction,
+                   s.surface_solid_velocity, s.max_granular_temperature, s.granular_surface_height,
+                   s.flowing_layer_thickness, s.solid_discharge, b.corrector_iterations);
+    });
+    problem.set_scene(fam_scene(cont_to));
+    rep.newton_iterations += c.total_corrector_iterations;
+    rep.continuation_steps += c.steps;
+    rep.converged = c.reached;
+    rep.wall_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    rep.message = c.reached ? fmt::format("continued {} from {} to {} ({} steps, {} folds)", cont_key, cont_from,
+                                          cont_to, c.steps, c.folds)
+                            : c.message;
+    fmt::print("branch: {}\n", (out / "branch.csv").string());
+  }
+  const auto summary = summary_json(problem, x, rep);
+  {
+    std::ofstream f(out / "summary.json");
+    f << summary.dump(2) << "\n";
+  }
+  if (!rep.converged) {
+    fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name, rep.message);
+    return 1;
+  }
+  Profiles profiles = to_profiles(problem, x);
+  profiles.write_csv((out / "profiles.csv").string());
+  add_closure_fields(profiles, problem, x);
+  profiles.write_h5((out / "fields.h5").string());
+  if (args.plot) plot(out / "profiles.csv", out / "profiles.png", scene.name);
+  const SteadySummary s = summarize(problem, x);
+  fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
+             scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);
+  fmt::print("  mean αs {:.4f}, surface u_s {:.4f} m/s, max Θ {:.3e} m²/s², granular surface {:.2f} mm, "
+             "flowing layer {:.2f} mm\n", s.mean_solid_fraction, s.surface_solid_velocity, s.max_granular_temperature,
+             1e3 * s.granular_surface_height, 1e3 * s.flowing_layer_thickness);
+  fmt::print("  wrote {}/{{profiles.csv,summary.json,fields.h5{}}}\n", out.string(), args.plot ? ",profiles.png" : "");
+  return 0;
+}
+
+}  // namespace
+
+void add_solve_command(CLI::App& app) {
+  auto args = std::make_shared<SolveArgs>();
+  auto* cmd = app.add_subcommand("solve", "steady uniform flow: depth profiles of one case");
+  cmd->add_option("case", args->case_path, "case file (TOML)")->required();
+  cmd->add_option("--out", args->out_dir, "output folder (default out/<case name>/)");
+  cmd->add_option("--cells", args->cells, "number of cells (overrides numerics.cells)");
+  cmd->add_option("--set", args->sets, "override a case key: dotted.key=value (repeatable)");
+  cmd->add_option("--continue", args->continue_spec,
+                  "pseudo-arclength continuation key=a:b: solve at a, follow the branch to b, write branch.csv");
+  cmd->add_flag("--verbose,-v", args->verbose, "print Newton and continuation progress");
+  cmd->add_flag("!--no-plot", args->plot, "do not draw profiles.png");
+  cmd->callback([args]() { throw CLI::RuntimeError(run_solve(*args)); });
+}
+
+void add_keys_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("keys", "print every case-file key, its range, default and meaning");
+  cmd->callback([]() { fmt::print("{}", schema_markdown()); });
+}
+
+}  // namespace gwflow::cli

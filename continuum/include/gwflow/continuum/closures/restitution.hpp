@@ -1,0 +1,49 @@
+#pragma once
+// Restitution coefficient of collisions in a fluid, Eq. 11: e = e_d − 2.85 St^(−1/2) with the
+// Stokes number St = ρs ds √Θ / (18 μf). Eq. 11 goes negative for small Θ (NOTES.md): it is
+// clipped to [0, e_d] by a C¹ blend of width `clip_width` (in units of e).
+#include <cmath>
+#include <string_view>
+
+#include "gwflow/continuum/closures/smooth.hpp"
+
+namespace gwflow::closures {
+
+enum class RestitutionModel { stokes, constant };
+
+struct RestitutionParams {
+  double restitution_dry;  // e_d
+  double grain_density;    // ρs [kg/m³]
+  double grain_diameter;   // ds [m]
+  double fluid_viscosity;  // μf [Pa s]; 0 for a dry scene (St → ∞, e = e_d)
+  double clip_width;       // width of the C¹ clip blend, in units of e
+};
+
+template <class T>
+T stokes_number(const T& granular_temperature, const RestitutionParams& p) {
+  using std::sqrt;
+  return p.grain_density * p.grain_diameter * sqrt(granular_temperature) / (18.0 * p.fluid_viscosity);
+}
+
+// Eq. 11 as printed, before the clip (negative where the clip is active).
+template <class T>
+T restitution_stokes_unclipped(const T& granular_temperature, const RestitutionParams& p) {
+  using std::sqrt;
+  return p.restitution_dry - 2.85 / sqrt(stokes_number(granular_temperature, p));
+}
+
+template <class T>
+T restitution_coefficient(RestitutionModel model, const T& granular_temperature,
+                          const RestitutionParams& p) {
+  if (model == RestitutionModel::constant || p.fluid_viscosity <= 0.0) return T(p.restitution_dry);
+  return smooth_clip(restitution_stokes_unclipped(granular_temperature, p), 0.0, p.restitution_dry,
+                     p.clip_width);
+}
+
+// η = (1 + e)/2 of Eqs. 10, 13, 14, 16 (not the frictional constant η of Eq. 19).
+template <class T>
+T eta_collision(const T& restitution) {
+  return 0.5 * (1.0 + restitution);
+}
+
+}  // namespace gwflow::closures

@@ -1,0 +1,85 @@
+#pragma once
+// Nonlinear solvers kept apart from the problems they solve (the SUNDIALS split): a problem gives
+// its residual and sparse Jacobian; Newton's method (globalised by pseudo-transient continuation
+// and a line search) and pseudo-arclength continuation work on any such problem.
+#include <Eigen/Sparse>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace gwflow {
+
+using Vector = Eigen::VectorXd;
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+class NonlinearProblem {
+ public:
+  virtual ~NonlinearProblem() = default;
+  virtual int size() const = 0;
+  virtual void residual(const Vector& x, Vector& r) const = 0;
+  virtual void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const = 0;
+  // Shrink a Newton step so the iterate stays admissible; returns the factor applied (≤ 1).
+  virtual double step_limit(const Vector& /*x*/, const Vector& /*dx*/) const { return 1.0; }
+  // Pseudo-transient continuation solves M dx/dτ = −r toward the steady state: 1 for rows that
+  // are oriented as a time derivative (dx/dτ = −r is stable for them), 0 for algebraic rows.
+  virtual Vector pseudo_time_mass() const { return Vector::Ones(size()); }
+};
+
+struct NewtonOptions {
+  double tolerance = 1e-10;        // on max |scaled residual|
+  int max_iterations = 200;
+  double initial_pseudo_time = 1e-1;  // pseudo-transient continuation: first Δτ (0: plain Newton)
+  bool verbose = false;
+};
+
+struct NewtonReport {
+  bool converged = false;
+  int iterations = 0;
+  int factorizations = 0;
+  double residual_norm = 0.0;  // max |scaled residual|
+  std::string message;
+};
+
+NewtonReport newton_solve(const NonlinearProblem& problem, Vector& x, const NewtonOptions& options);
+
+// A one-parameter family of problems: set_parameter(λ) makes `problem` the member at λ.
+struct ParameterFamily {
+  NonlinearProblem* problem;
+  std::function<void(double)> set_parameter;
+};
+
+struct ContinuationOptions {
+  double initial_step = 0.05;   // in arclength (λ units for a flat branch)
+  double min_step = 1e-6;
+  double max_step = 0.5;
+  int max_steps = 2000;
+  int corrector_iterations = 8;
+  double tolerance = 1e-5;        // corrector, along the branch (the end point is polished)
+  double final_tolerance = 1e-10; // Newton at the end point
+  bool verbose = false;
+};
+
+struct BranchPoint {
+  double parameter;
+  Vector state;
+  int corrector_iterations;
+};
+
+struct ContinuationReport {
+  bool reached = false;
+  int steps = 0;
+  int rejected_steps = 0;
+  int total_corrector_iterations = 0;
+  int folds = 0;  // changes of direction in λ along the branch
+  std::string message;
+};
+
+// Follow the branch through (x, λ_from) to λ_to by pseudo-arclength continuation (Keller), with
+// the augmented Jacobian factorized whole so folds do not stop it. On success x holds the
+// solution at λ_to. `on_point` (optional) sees every accepted point.
+ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, double from, double to,
+                                          const ContinuationOptions& options,
+                                          const std::function<void(const BranchPoint&)>& on_point = {});
+
+}  // namespace gwflow

@@ -1,0 +1,112 @@
+#pragma once
+// A scene: the validated parameters of one case and the list of terms it needs, decided once
+// (DESIGN.md). Angles are in radians here; degrees exist only in the case file.
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "gwflow/continuum/closures/drag.hpp"
+#include "gwflow/continuum/closures/fluid_fluctuation.hpp"
+#include "gwflow/continuum/closures/frictional_stress.hpp"
+#include "gwflow/continuum/closures/restitution.hpp"
+#include "gwflow/continuum/constants.hpp"
+
+namespace gwflow {
+
+enum class BedType { erodible, rigid };
+enum class FluidType { water, none };
+enum class GridKind { uniform, bed_refined };
+
+struct GrainProperties {
+  double diameter;           // ds [m]
+  double density;            // ρs [kg/m³]
+  double restitution_dry;    // e_d
+  double friction_angle;     // φ [rad]
+  double sidewall_friction;  // μw
+};
+
+struct FluidProperties {
+  double density;    // ρf [kg/m³]
+  double viscosity;  // μf [Pa s]
+};
+
+struct WallProperties {
+  double specularity;     // ψ
+  double restitution;     // e_w
+  double friction_angle;  // φ_w [rad]
+};
+
+struct ClosureChoice {
+  closures::DragModel drag = closures::DragModel::paper;
+  closures::RestitutionModel restitution = closures::RestitutionModel::stokes;
+  closures::FrictionalStressModel frictional_stress = closures::FrictionalStressModel::paper;
+  closures::FluidFluctuationModel fluid_fluctuation = closures::FluidFluctuationModel::koch_sangani;
+};
+
+struct Numerics {
+  int cells = 200;
+  GridKind grid = GridKind::uniform;
+  double bed_refinement = 4.0;               // top-cell / bed-cell size ratio for bed_refined
+  double strain_rate_regularisation = 1e-3;  // Ŝ_r of the Coulomb yield stress [1/s]
+  double sign_velocity = 1e-4;               // width of the smooth sign(u) of wall friction [m/s]
+  double restitution_clip_width = 0.02;      // width of the C¹ clip of Eq. 11 (units of e)
+  double tolerance = 1e-10;                  // Newton: max scaled residual
+  int max_iterations = 200;                  // Newton iterations per solve
+  bool continuation = true;                  // reach the scene from an easy one (see steady1d)
+};
+
+// Weights that the continuation moves from 0 (easy scene) to 1 (the scene as given).
+struct Homotopy {
+  double restitution_weight = 1.0;  // e = (1−w) e_d + w e_model(Θ)
+  double drag_weight = 1.0;         // K = (1−w) K_blended + w K_model
+  double yield_weight = 1.0;        // the Coulomb yield stress (Eq. 18) and wall friction scaled by w
+};
+
+struct Scene {
+  std::string name;
+  BedType bed = BedType::erodible;
+  FluidType fluid = FluidType::water;
+  double slope = 0.0;                // θ [rad]
+  double depth = 0.0;                // h [m], the water depth (domain height)
+  double channel_width = INFINITY;   // W [m]; ∞ removes the sidewall term
+  double mean_solid_fraction = 0.0;  // α0: ∫₀ʰ αs dz = α0 h
+  double gravity = kStandardGravity; // g [m/s²]
+  GrainProperties grains{};
+  FluidProperties fluid_properties{};
+  closures::FrictionalParams friction{};
+  WallProperties wall{};
+  ClosureChoice closures{};
+  Numerics numerics{};
+  Homotopy homotopy{};
+
+  bool has_fluid() const { return fluid == FluidType::water; }
+  bool has_sidewall() const {
+    return std::isfinite(channel_width) && grains.sidewall_friction > 0.0;
+  }
+  // 2 μw / W of Eq. 4 [1/m]; 0 when the scene has no sidewall.
+  double sidewall_coefficient() const {
+    return has_sidewall() ? 2.0 * grains.sidewall_friction / channel_width : 0.0;
+  }
+  // Buoyant weight per unit volume of grains, normal to the bed [N/m³]: (ρs − ρf) g cos θ.
+  double normal_buoyant_weight() const {
+    return (grains.density - (has_fluid() ? fluid_properties.density : 0.0)) * gravity * std::cos(slope);
+  }
+};
+
+// The terms a scene assembles, decided once from the scene.
+struct Terms {
+  bool fluid_phase;        // fluid x-momentum (Eq. 3); false for a dry scene
+  bool drag;               // Eqs. 5–7
+  bool fluid_fluctuation;  // Γ of Eq. 12
+  bool stokes_restitution; // e(St) of Eq. 11 (else e = e_d)
+  bool sidewall;           // sidewall friction of Eq. 4
+  bool wall_conditions;    // Johnson–Jackson at a rigid bed (Eqs. 20–21)
+  static Terms of(const Scene& s) {
+    const bool wet = s.has_fluid();
+    return Terms{wet, wet, wet,
+                 wet && s.closures.restitution == closures::RestitutionModel::stokes,
+                 s.has_sidewall(), s.bed == BedType::rigid};
+  }
+};
+
+}  // namespace gwflow

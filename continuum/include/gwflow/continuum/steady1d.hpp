@@ -1,0 +1,112 @@
+#pragma once
+// Steady uniform flow down an incline as a 1D boundary-value problem (NOTES.md, "Steady uniform
+// flow"): the residual and Jacobian over a depth grid (SteadyProblem) and the method that solves
+// it (solve_steady: Newton's method from an easy scene, pseudo-arclength continuation to the
+// scene asked for).
+//
+// Unknowns, per cell i: ln P_i (granular pressure at the cell's lower face), u_s, u_f (wet only),
+// ln Θ; then ln P_N (top face), and at the bed the grains' slip velocity u_w and ln Θ_w.
+// The pressure lives on faces so that each cell's weight is balanced exactly, P_i − P_{i+1} =
+// (ρs − ρf) g cosθ αs,i Δz_i, and the inventory Σ αs,i Δz_i = α0 h reads P_0 − P_N = (ρs−ρf) g cosθ α0 h.
+// αs,i follows from inverting p_s(αs, Θ_i) = √(P_i P_{i+1}), so iterates stay in (0, α_max);
+// the geometric mean keeps P > 0 even where the grains thin out over less than a cell (the
+// granular surface of the erodible case) — there the discrete atmosphere is exact for any Δz.
+#include <Eigen/Sparse>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gwflow/continuum/grid.hpp"
+#include "gwflow/continuum/local_physics.hpp"
+#include "gwflow/continuum/nonlinear.hpp"
+#include "gwflow/continuum/scene.hpp"
+
+namespace gwflow {
+
+class SteadyProblem : public NonlinearProblem {
+ public:
+  SteadyProblem(const Scene& scene, Grid grid);
+
+  void set_scene(const Scene& scene);  // same grid; the family member a continuation moves to
+  const Scene& scene() const { return scene_; }
+  const Grid& grid() const { return grid_; }
+  const Terms& terms() const { return terms_; }
+
+  int size() const override { return n_; }
+  void residual(const Vector& x, Vector& r) const override;
+  void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override;
+  double step_limit(const Vector& x, const Vector& dx) const override;
+  Vector pseudo_time_mass() const override;
+
+  // Layout.
+  int vars_per_cell() const { return nv_; }
+  int index_log_pressure(int face) const { return face < cells_ ? face * nv_ : cells_ * nv_; }
+  int index_us(int i) const { return i * nv_ + 1; }
+  int index_uf(int i) const { return i * nv_ + 2; }
+  int index_log_theta(int i) const { return i * nv_ + nv_ - 1; }
+  int index_wall_slip() const { return cells_ * nv_ + 1; }
+  int index_wall_log_theta() const { return cells_ * nv_ + 2; }
+
+  // A cold start: the pressure of a uniform α0 column, a uniform Θ and a linear velocity.
+  Vector initial_guess() const;
+  // Carry a solution to this problem's grid (for refinement studies and warm starts).
+  Vector interpolate_from(const SteadyProblem& other, const Vector& x_other) const;
+
+  // The state of every cell (for output and diagnostics).
+  std::vector<CellState<double>> cell_states(const Vector& x) const;
+
+ private:
+  template <class T>
+  void cell_block(int i, const T* local, T* out) const;
+  void local_indices(int i, int* cols) const;
+
+  Scene scene_;
+  Grid grid_;
+  Terms terms_;
+  ClosureParams params_;
+  int cells_, nv_, n_;
+};
+
+// Diagnostics of a solution, in the paper's terms.
+struct SteadySummary {
+  double mean_solid_fraction;        // Σ αs Δz / h
+  double surface_solid_velocity;     // u_s of the top-most cell with αs ≥ 0.01 [m/s]
+  double max_granular_temperature;   // [m²/s²]
+  double granular_surface_height;    // h_s: where αs falls through 0.01 [m]
+  double flowing_layer_thickness;    // h_s − (lowest z where u_s ≥ 1% of its maximum) [m]
+  double solid_discharge;            // ∫ αs u_s dz per unit width [m²/s]
+  double fluid_discharge;            // ∫ αf u_f dz per unit width [m²/s]
+  double bed_normal_stress;          // P_0 [Pa]
+  double top_granular_pressure;      // P_N [Pa]
+  double restitution_clip_fraction;  // share of the depth where Eq. 11 is clipped at 0
+};
+
+SteadySummary summarize(const SteadyProblem& problem, const Vector& x);
+
+struct SolveOptions {
+  bool verbose = false;
+  std::optional<Vector> initial;  // warm start on the same grid
+};
+
+struct SolveReport {
+  bool converged = false;
+  int newton_iterations = 0;      // all Newton and corrector iterations
+  int continuation_steps = 0;
+  int folds = 0;
+  double residual_norm = 0.0;
+  double wall_seconds = 0.0;
+  bool warm_start = false;
+  std::string message;
+};
+
+// Solve the scene on its grid. From a cold start: Newton (globalised by pseudo-transient
+// continuation) on the easy member of the family — constant e = e_d, blended drag, no sidewall —
+// then pseudo-arclength continuation to the scene itself. From a warm start: Newton directly,
+// falling back to the cold path if that fails.
+SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options = {});
+
+// The family of scenes the cold path follows: λ = 0 easy, λ = 1 the target.
+Scene homotopy_scene(const Scene& target, double lambda);
+
+}  // namespace gwflow

@@ -1,0 +1,283 @@
+#include "gwflow/continuum/nonlinear.hpp"
+
+#include <Eigen/SparseLU>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gwflow {
+namespace {
+
+double max_abs(const Vector& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+bool all_finite(const Vector& v) { return v.allFinite(); }
+
+// Keep the sparsity analysis between factorizations: the pattern of a problem does not change.
+class LinearSolver {
+ public:
+  bool factorize(const SparseMatrix& A) {
+    if (!analyzed_ || A.nonZeros() != nonzeros_ || A.rows() != rows_) {
+      lu_.analyzePattern(A);
+      analyzed_ = true;
+      nonzeros_ = A.nonZeros();
+      rows_ = A.rows();
+    }
+    lu_.factorize(A);
+    return lu_.info() == Eigen::Success;
+  }
+  Vector solve(const Vector& b) { return lu_.solve(b); }
+
+ private:
+  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
+  bool analyzed_ = false;
+  Eigen::Index nonzeros_ = -1, rows_ = -1;
+};
+
+SparseMatrix add_to_diagonal(const SparseMatrix& J, const Vector& mass, double shift) {
+  SparseMatrix A = J;
+  for (int k = 0; k < A.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(A, k); it; ++it)
+      if (it.row() == it.col()) it.valueRef() += shift * mass[it.row()];
+  return A;
+}
+
+}  // namespace
+
+NewtonReport newton_solve(const NonlinearProblem& problem, Vector& x, const NewtonOptions& options) {
+  NewtonReport report;
+  const int n = problem.size();
+  Vector r(n), r_trial(n), x_trial(n);
+  SparseMatrix J;
+  LinearSolver linear;
+  problem.residual(x, r);
+  if (!all_finite(r)) {
+    report.message = "the residual of the initial state is not finite";
+    return report;
+  }
+  double merit = r.norm();
+  const Vector mass = problem.pseudo_time_mass();
+  double pseudo_time = options.initial_pseudo_time > 0 ? options.initial_pseudo_time : INFINITY;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    report.residual_norm = max_abs(r);
+    report.iterations = it;
+    if (report.residual_norm < options.tolerance) {
+      report.converged = true;
+      report.message = "converged";
+      return report;
+    }
+    problem.jacobian(x, r, J);
+    const bool transient = std::isfinite(pseudo_time);
+    const SparseMatrix A = transient ? add_to_diagonal(J, mass, 1.0 / pseudo_time) : J;
+    ++report.factorizations;
+    Vector dx;
+    if (linear.factorize(A)) dx = -linear.solve(r);
+    if (dx.size() != n || !all_finite(dx)) {
+      pseudo_time = std::isfinite(pseudo_time) ? pseudo_time * 0.1 : 1.0;
+      continue;
+    }
+    dx *= problem.step_limit(x, dx);
+    // A full Newton step below round-off of the state: the residual left is the round-off of
+    // the stiffest rows (a frictional plug), not an error Newton can remove.
+    if (!transient && report.residual_norm < std::sqrt(options.tolerance) &&
+        dx.cwiseAbs().maxCoeff() < 1e-13 * (1.0 + x.cwiseAbs().maxCoeff())) {
+      report.converged = true;
+      report.message = "converged (step below round-off)";
+      return report;
+    }
+    bool accepted = false;
+    double t = 1.0;
+    for (int k = 0; k < 10; ++k, t *= 0.5) {
+      x_trial = x + t * dx;
+      problem.residual(x_trial, r_trial);
+      const double m = all_finite(r_trial) ? r_trial.norm() : INFINITY;
+      // While pseudo time is finite the step follows the pseudo dynamics, which need not
+      // decrease |r| every step (a safeguard bounds the growth); as plain Newton it must.
+      if (transient ? m <= 3.0 * merit : m <= (1.0 - 1e-4 * t) * merit) {
+        accepted = true;
+        // Switched evolution relaxation: the pseudo time grows as the residual falls.
+        if (std::isfinite(pseudo_time)) {
+          pseudo_time *= std::clamp(1.5 * merit / m, 0.2, 10.0);
+          if (pseudo_time > 1e8) pseudo_time = INFINITY;
+        }
+        x.swap(x_trial);
+        r.swap(r_trial);
+        merit = m;
+        break;
+      }
+    }
+    if (options.verbose)
+    {
+      Eigen::Index worst = 0;
+      r.cwiseAbs().maxCoeff(&worst);
+      fmt::print(stderr, "newton {:3d}: |r|_max {:.3e} (row {})  |r|_2 {:.3e}  step {:.3g}  dtau {:.3g}{}\n", it,
+                 report.residual_norm, worst, merit, t, pseudo_time, accepted ? "" : "  (rejected)");
+    }
+    if (!accepted) pseudo_time = std::isfinite(pseudo_time) ? pseudo_time * 0.1 : 1.0;
+    if (pseudo_time < 1e-12) {
+      report.message = "no descent direction (pseudo time step collapsed)";
+      break;
+    }
+  }
+  report.residual_norm = max_abs(r);
+  if (report.residual_norm < options.tolerance) {
+    report.converged = true;
+    report.message = "converged";
+  } else if (report.message.empty()) {
+    report.message = fmt::format("not converged in {} iterations (max scaled residual {:.3e})",
+                                 options.max_iterations, report.residual_norm);
+  }
+  return report;
+}
+
+namespace {
+
+// dr/dλ by a central difference: the parameter enters through closure constants only.
+Vector parameter_derivative(ParameterFamily& fam, const Vector& x, double lambda, double h) {
+  const int n = fam.problem->size();
+  Vector rp(n), rm(n);
+  fam.set_parameter(lambda + h);
+  fam.problem->residual(x, rp);
+  fam.set_parameter(lambda - h);
+  fam.problem->residual(x, rm);
+  fam.set_parameter(lambda);
+  return (rp - rm) / (2.0 * h);
+}
+
+// [J r_λ; w tₓᵀ t_λ]: the bordered matrix of the pseudo-arclength corrector.
+SparseMatrix bordered(const SparseMatrix& J, const Vector& r_lambda, const Vector& tx, double tl, double w) {
+  const int n = static_cast<int>(J.rows());
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(J.nonZeros() + 2 * n + 1);
+  for (int k = 0; k < J.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(J, k); it; ++it) trip.emplace_back(it.row(), it.col(), it.value());
+  for (int i = 0; i < n; ++i) {
+    trip.emplace_back(i, n, r_lambda[i]);
+    trip.emplace_back(n, i, w * tx[i]);
+  }
+  trip.emplace_back(n, n, tl);
+  SparseMatrix A(n + 1, n + 1);
+  A.setFromTriplets(trip.begin(), trip.end());
+  return A;
+}
+
+}  // namespace
+
+ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, double from, double to,
+                                          const ContinuationOptions& options,
+                                          const std::function<void(const BranchPoint&)>& on_point) {
+  ContinuationReport report;
+  NonlinearProblem& problem = *family.problem;
+  const int n = problem.size();
+  const double direction = to > from ? 1.0 : -1.0;
+  const double span = std::abs(to - from);
+  const double w = 1.0 / n;  // weight of the state in the arclength: its RMS change counts like λ
+  const double fd = 1e-7 * std::max(1.0, span);
+  LinearSolver linear;
+  SparseMatrix J;
+  Vector r(n);
+
+  double lambda = from;
+  family.set_parameter(lambda);
+  // Initial tangent from J tₓ = −r_λ with t_λ = direction.
+  problem.jacobian(x, r, J);
+  Vector tx = Vector::Zero(n);
+  double tl = direction;
+  {
+    const Vector rl = parameter_derivative(family, x, lambda, fd);
+    if (linear.factorize(J)) tx = -linear.solve(rl) * direction;
+    if (!tx.allFinite()) tx.setZero();
+    const double norm = std::sqrt(w * tx.squaredNorm() + 1.0);
+    tx /= norm;
+    tl /= norm;
+  }
+  LinearSolver bordered_solver;
+  double ds = options.initial_step * span;
+  if (on_point) on_point({lambda, x, 0});
+  double last_dl = direction;
+  while (report.steps < options.max_steps) {
+    // Predictor along the tangent; clip the last step so it lands near λ_to.
+    double step = ds;
+    if (tl * direction > 0 && (to - lambda) * direction < step * std::abs(tl)) step = std::abs((to - lambda) / tl);
+    Vector xp = x + step * tx;
+    double lp = lambda + step * tl;
+    Vector xc = xp;
+    double lc = lp;
+    bool ok = false;
+    int iters = 0;
+    for (; iters < options.corrector_iterations; ++iters) {
+      family.set_parameter(lc);
+      problem.jacobian(xc, r, J);
+      const double arc = w * tx.dot(xc - xp) + tl * (lc - lp);
+      if (!r.allFinite()) break;
+      if (r.cwiseAbs().maxCoeff() < options.tolerance && std::abs(arc) < options.tolerance) {
+        ok = true;
+        break;
+      }
+      const Vector rl = parameter_derivative(family, xc, lc, fd);
+      const SparseMatrix A = bordered(J, rl, tx, tl, w);
+      if (!bordered_solver.factorize(A)) break;
+      Vector rhs(n + 1);
+      rhs.head(n) = -r;
+      rhs[n] = -arc;
+      Vector d = bordered_solver.solve(rhs);
+      if (!d.allFinite()) break;
+      Vector dx = d.head(n);
+      const double f = problem.step_limit(xc, dx);
+      xc += f * dx;
+      lc += f * d[n];
+    }
+    report.total_corrector_iterations += iters;
+    if (!ok) {
+      ++report.rejected_steps;
+      ds *= 0.5;
+      if (options.verbose) fmt::print(stderr, "arclength: rejected at λ={:.6g}, ds -> {:.3g}\n", lp, ds);
+      if (ds < options.min_step * span) {
+        family.set_parameter(lambda);
+        report.message = fmt::format("continuation stalled at parameter {:.6g} (step below {:.1e})", lambda,
+                                     options.min_step * span);
+        return report;
+      }
+      continue;
+    }
+    ++report.steps;
+    // Secant tangent, oriented along the branch.
+    Vector ntx = xc - x;
+    double ntl = lc - lambda;
+    const double norm = std::sqrt(w * ntx.squaredNorm() + ntl * ntl);
+    if (norm > 0) {
+      ntx /= norm;
+      ntl /= norm;
+      if (w * ntx.dot(tx) + ntl * tl < 0) {
+        ntx = -ntx;
+        ntl = -ntl;
+      }
+      tx = ntx;
+      tl = ntl;
+    }
+    if ((lc - lambda) * last_dl < 0) ++report.folds;
+    if (lc != lambda) last_dl = lc - lambda;
+    x = xc;
+    lambda = lc;
+    if (on_point) on_point({lambda, x, iters});
+    if (options.verbose) fmt::print(stderr, "arclength: λ={:.6g} ({} corrector iterations, ds {:.3g})\n", lambda, iters, ds);
+    if (std::abs(lambda - to) <= 1e-12 * std::max(1.0, span) || (lambda - to) * direction > 0) break;
+    if (iters <= 3) ds = std::min(ds * 2.0, options.max_step * span);
+    else if (iters <= 5) ds = std::min(ds * 1.3, options.max_step * span);
+    else ds *= 0.7;
+  }
+  // Land exactly on λ_to.
+  family.set_parameter(to);
+  NewtonOptions newton;
+  newton.tolerance = options.final_tolerance;
+  newton.initial_pseudo_time = 0.0;
+  newton.max_iterations = 30;
+  const NewtonReport final_newton = newton_solve(problem, x, newton);
+  report.total_corrector_iterations += final_newton.iterations;
+  report.reached = final_newton.converged;
+  report.message = final_newton.converged ? "reached" : "final Newton at the target failed: " + final_newton.message;
+  return report;
+}
+
+}  // namespace gwflow

@@ -1,0 +1,413 @@
+#include "gwflow/continuum/steady1d.hpp"
+
+#include <ceres/jet.h>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace gwflow {
+namespace {
+constexpr int kLocal = 15;  // lnP_{i-1..i+2}, us_{i-1..i+1}, uf_{i-1..i+1}, lnΘ_{i-1..i+1}, u_w, lnΘ_w
+using Jet = ceres::Jet<double, kLocal>;
+}  // namespace
+
+SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(grid)) {
+  cells_ = grid_.cells();
+  set_scene(scene);
+}
+
+void SteadyProblem::set_scene(const Scene& scene) {
+  scene_ = scene;
+  terms_ = Terms::of(scene_);
+  params_ = ClosureParams::of(scene_);
+  nv_ = terms_.fluid_phase ? 4 : 3;
+  n_ = cells_ * nv_ + 3;
+}
+
+void SteadyProblem::local_indices(int i, int* cols) const {
+  const int N = cells_;
+  for (int k = 0; k < 4; ++k) {
+    const int face = i - 1 + k;
+    cols[k] = (face >= 0 && face <= N) ? index_log_pressure(face) : -1;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const int c = i - 1 + k;
+    const bool in = c >= 0 && c < N;
+    cols[4 + k] = in ? index_us(c) : -1;
+    cols[7 + k] = (in && terms_.fluid_phase) ? index_uf(c) : -1;
+    cols[10 + k] = in ? index_log_theta(c) : -1;
+  }
+  cols[13] = index_wall_slip();
+  cols[14] = index_wall_log_theta();
+}
+
+template <class T>
+void SteadyProblem::cell_block(int i, const T* L, T* out) const {
+  using std::exp;
+  using std::sinh;
+  const Scene& s = scene_;
+  const int N = cells_;
+  const double dz = grid_.widths[i];
+  const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
+  const bool has_prev = i > 0, has_next = i < N - 1;
+
+  const CellState<T> c = cell_state(s, terms_, params_, T(0.5 * (L[1] + L[2])), L[5], L[8], L[11]);
+  FaceFlux<T> lower, upper;
+  T production_dz(0.0);
+  if (has_prev) {
+    const CellState<T> b = cell_state(s, terms_, params_, T(0.5 * (L[0] + L[1])), L[4], L[7], L[10]);
+    const double delta = grid_.face_spacing[i];
+    lower = face_flux(s, T((c.us - b.us) / delta), T(0.5 * (c.mu_c + b.mu_c)), T(0.5 * (c.p_f + b.p_f)),
+                      T(0.5 * (c.alpha_f + b.alpha_f)), T((c.uf - b.uf) / delta), T(0.5 * (c.kappa + b.kappa)),
+                      T((c.theta - b.theta) / delta));
+    production_dz += 0.5 * delta * lower.production;
+  } else {
+    // Half cell between the bed and the first centre: wall values u_w, Θ_w.
+    const double delta = grid_.face_spacing[0];
+    const T theta_w = exp(L[14]);
+    lower = face_flux(s, T((c.us - L[13]) / delta), c.mu_c, c.p_f, c.alpha_f, T(c.uf / delta), c.kappa,
+                      T((c.theta - theta_w) / delta));
+    production_dz += delta * lower.production;
+  }
+  if (has_next) {
+    const CellState<T> a = cell_state(s, terms_, params_, T(0.5 * (L[2] + L[3])), L[6], L[9], L[12]);
+    const double delta = grid_.face_spacing[i + 1];
+    upper = face_flux(s, T((a.us - c.us) / delta), T(0.5 * (c.mu_c + a.mu_c)), T(0.5 * (c.p_f + a.p_f)),
+                      T(0.5 * (c.alpha_f + a.alpha_f)), T((a.uf - c.uf) / delta), T(0.5 * (c.kappa + a.kappa)),
+                      T((a.theta - c.theta) / delta));
+    production_dz += 0.5 * delta * upper.production;
+  }  // the top face (the water surface): no shear for either phase, no flux of Θ
+
+  const double sin_t = std::sin(s.slope);
+  // Normal balance of the grains in cell i, divided by the cell pressure √(P_i P_{i+1}).
+  out[0] = 2.0 * sinh(0.5 * (L[1] - L[2])) - s.normal_buoyant_weight() * dz * c.alpha * exp(-c.log_pressure);
+  // Solid x-momentum (Eq. 4): sidewall friction opposes the motion (NOTES.md: the printed + is a typo).
+  T sidewall(0.0);
+  if (terms_.sidewall)
+    sidewall = s.sidewall_coefficient() * c.pressure * closures::smooth_sign(c.us, s.numerics.sign_velocity);
+  const T drag = c.drag_K * c.slip;  // F of Eq. 5, on the grains
+  // Balances are written as −(flux difference + sources) so that dx/dτ = −r is the physical
+  // direction of time (pseudo-transient continuation needs it).
+  out[1] = -(upper.solid_stress - lower.solid_stress + dz * (drag + c.alpha * rho_s * g * sin_t - sidewall)) /
+           (dz * rho_s * g);
+  // Fluid x-momentum (Eq. 3).
+  if (terms_.fluid_phase)
+    out[2] = -(upper.fluid_stress - lower.fluid_stress +
+              dz * (-drag + c.alpha_f * s.fluid_properties.density * g * sin_t)) /
+             (dz * rho_s * g);
+  // Fluctuation energy (Eq. 12), steady.
+  out[3] = -(upper.conduction - lower.conduction + production_dz + dz * (c.gamma - c.dissipation)) /
+           (dz * rho_s * g * std::sqrt(g * d));
+
+  if (i == 0) {
+    const double stress_scale = rho_s * g * d, flux_scale = rho_s * std::pow(g * d, 1.5);
+    if (s.bed == BedType::erodible) {
+      out[4] = L[13] / std::sqrt(g * d);  // no slip
+      out[5] = L[14] - L[11];             // zero flux of Θ
+    } else {
+      const T theta_w = exp(L[14]);
+      const T eta_w = closures::eta_collision(restitution_of(s, params_, theta_w));
+      const T alpha_w = solid_fraction(s, L[1], theta_w, eta_w);
+      const T pf_w = closures::frictional_pressure(s.closures.frictional_stress, alpha_w, s.friction, rho_s, g, d);
+      const T tau_w = closures::wall_shear_stress(alpha_w, theta_w, L[13], T(s.homotopy.yield_weight * pf_w),
+                                                  params_.wall, s.numerics.sign_velocity);
+      const T q_w = closures::wall_fluctuation_flux(alpha_w, theta_w, L[13], params_.wall);
+      out[4] = (lower.solid_stress - tau_w) / stress_scale;
+      out[5] = (lower.conduction + q_w) / flux_scale;
+    }
+  }
+}
+
+namespace {
+template <class T>
+void gather(const Vector& x, const int* cols, T* local) {
+  // Absent neighbours take the cell's own value; their derivatives are never scattered.
+  const int fallback[kLocal] = {1, 1, 2, 2, 5, 5, 5, 8, 8, 8, 11, 11, 11, 13, 14};
+  for (int m = 0; m < kLocal; ++m) {
+    int c = cols[m] >= 0 ? cols[m] : cols[fallback[m]];
+    if (c < 0) c = cols[fallback[fallback[m]]];
+    double v = c >= 0 ? x[c] : 0.0;
+    if constexpr (std::is_same_v<T, double>) local[m] = v;
+    else local[m] = T(v, m);
+  }
+}
+}  // namespace
+
+void SteadyProblem::residual(const Vector& x, Vector& r) const {
+  r.resize(n_);
+  int cols[kLocal];
+  double local[kLocal], out[6];
+  for (int i = 0; i < cells_; ++i) {
+    local_indices(i, cols);
+    // uf slots of a dry scene: there is no fluid, any value will do.
+    gather(x, cols, local);
+    cell_block(i, local, out);
+    r[i * nv_] = out[0];
+    r[index_us(i)] = out[1];
+    if (terms_.fluid_phase) r[index_uf(i)] = out[2];
+    r[index_log_theta(i)] = out[3];
+    if (i == 0) {
+      r[cells_ * nv_ + 1] = out[4];
+      r[cells_ * nv_ + 2] = out[5];
+    }
+  }
+  const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
+  r[cells_ * nv_] = (std::exp(x[index_log_pressure(0)]) - std::exp(x[index_log_pressure(cells_)])) / load - 1.0;
+}
+
+void SteadyProblem::jacobian(const Vector& x, Vector& r, SparseMatrix& J) const {
+  r.resize(n_);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(static_cast<size_t>(cells_) * nv_ * kLocal + 16);
+  int cols[kLocal];
+  Jet local[kLocal], out[6];
+  auto put = [&](int row, const Jet& v) {
+    r[row] = v.a;
+    for (int m = 0; m < kLocal; ++m)
+      if (cols[m] >= 0) trip.emplace_back(row, cols[m], v.v[m]);
+  };
+  for (int i = 0; i < cells_; ++i) {
+    local_indices(i, cols);
+    gather(x, cols, local);
+    cell_block(i, local, out);
+    put(i * nv_, out[0]);
+    put(index_us(i), out[1]);
+    if (terms_.fluid_phase) put(index_uf(i), out[2]);
+    put(index_log_theta(i), out[3]);
+    if (i == 0) {
+      put(cells_ * nv_ + 1, out[4]);
+      put(cells_ * nv_ + 2, out[5]);
+    }
+  }
+  const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
+  const double p0 = std::exp(x[index_log_pressure(0)]), pN = std::exp(x[index_log_pressure(cells_)]);
+  const int row = cells_ * nv_;
+  r[row] = (p0 - pN) / load - 1.0;
+  trip.emplace_back(row, index_log_pressure(0), p0 / load);
+  trip.emplace_back(row, index_log_pressure(cells_), -pN / load);
+  J.resize(n_, n_);
+  J.setFromTriplets(trip.begin(), trip.end());
+}
+
+Vector SteadyProblem::pseudo_time_mass() const {
+  Vector m = Vector::Zero(n_);
+  for (int i = 0; i < cells_; ++i) {
+    m[index_us(i)] = 1.0;
+    if (terms_.fluid_phase) m[index_uf(i)] = 1.0;
+    m[index_log_theta(i)] = 1.0;
+  }
+  return m;
+}
+
+double SteadyProblem::step_limit(const Vector& /*x*/, const Vector& dx) const {
+  // Logarithmic unknowns (pressure, Θ) change by at most a factor e² per step.
+  double worst = 0.0;
+  for (int face = 0; face <= cells_; ++face) worst = std::max(worst, std::abs(dx[index_log_pressure(face)]));
+  for (int i = 0; i < cells_; ++i) worst = std::max(worst, std::abs(dx[index_log_theta(i)]));
+  worst = std::max(worst, std::abs(dx[index_wall_log_theta()]));
+  return worst > 2.0 ? 2.0 / worst : 1.0;
+}
+
+Vector SteadyProblem::initial_guess() const {
+  const Scene& s = scene_;
+  Vector x(n_);
+  const double gw = s.normal_buoyant_weight(), h = s.depth, a0 = s.mean_solid_fraction;
+  const double top = 1e-3 * gw * a0 * h;
+  for (int face = 0; face <= cells_; ++face)
+    x[index_log_pressure(face)] = std::log(gw * a0 * (h - grid_.faces[face]) + top);
+  const double theta0 = 0.02 * s.gravity * s.grains.diameter;
+  const double u0 = 0.1 * std::sqrt(s.gravity * h);
+  for (int i = 0; i < cells_; ++i) {
+    x[index_us(i)] = u0 * grid_.centres[i] / h;
+    if (terms_.fluid_phase) x[index_uf(i)] = x[index_us(i)];
+    x[index_log_theta(i)] = std::log(theta0);
+  }
+  x[index_wall_slip()] = s.bed == BedType::rigid ? 0.2 * u0 : 0.0;
+  x[index_wall_log_theta()] = std::log(theta0);
+  // Make the top pressure consistent with the inventory of the guess.
+  return x;
+}
+
+Vector SteadyProblem::interpolate_from(const SteadyProblem& other, const Vector& xo) const {
+  const Grid& go = other.grid();
+  auto interp = [](const std::vector<double>& zs, const std::vector<double>& vs, double z) {
+    if (z <= zs.front()) return vs.front();
+    if (z >= zs.back()) return vs.back();
+    const auto it = std::upper_bound(zs.begin(), zs.end(), z);
+    const size_t k = static_cast<size_t>(it - zs.begin());
+    const double t = (z - zs[k - 1]) / (zs[k] - zs[k - 1]);
+    return (1 - t) * vs[k - 1] + t * vs[k];
+  };
+  std::vector<double> q(go.faces.size()), us(go.centres.size()), uf(go.centres.size()), st(go.centres.size());
+  for (size_t j = 0; j < go.faces.size(); ++j) q[j] = xo[other.index_log_pressure(static_cast<int>(j))];
+  for (int i = 0; i < go.cells(); ++i) {
+    us[i] = xo[other.index_us(i)];
+    uf[i] = other.terms().fluid_phase ? xo[other.index_uf(i)] : us[i];
+    st[i] = xo[other.index_log_theta(i)];
+  }
+  Vector x(n_);
+  for (int j = 0; j <= cells_; ++j) x[index_log_pressure(j)] = interp(go.faces, q, grid_.faces[j]);
+  for (int i = 0; i < cells_; ++i) {
+    x[index_us(i)] = interp(go.centres, us, grid_.centres[i]);
+    if (terms_.fluid_phase) x[index_uf(i)] = interp(go.centres, uf, grid_.centres[i]);
+    x[index_log_theta(i)] = interp(go.centres, st, grid_.centres[i]);
+  }
+  x[index_wall_slip()] = xo[other.index_wall_slip()];
+  x[index_wall_log_theta()] = xo[other.index_wall_log_theta()];
+  return x;
+}
+
+std::vector<CellState<double>> SteadyProblem::cell_states(const Vector& x) const {
+  std::vector<CellState<double>> out(cells_);
+  for (int i = 0; i < cells_; ++i) {
+    const double lnp = 0.5 * (x[index_log_pressure(i)] + x[index_log_pressure(i + 1)]);
+    out[i] = cell_state(scene_, terms_, params_, lnp, x[index_us(i)],
+                        terms_.fluid_phase ? x[index_uf(i)] : 0.0, x[index_log_theta(i)]);
+  }
+  return out;
+}
+
+SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const Grid& g = problem.grid();
+  const auto cells = problem.cell_states(x);
+  const int N = g.cells();
+  SteadySummary out{};
+  constexpr double kSurfaceFraction = 0.01;
+  double mass = 0.0, qs = 0.0, qf = 0.0, clipped = 0.0, theta_max = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const auto& c = cells[i];
+    mass += c.alpha * g.widths[i];
+    qs += c.alpha * c.us * g.widths[i];
+    qf += c.alpha_f * c.uf * g.widths[i];
+    theta_max = std::max(theta_max, c.theta);
+    if (problem.terms().stokes_restitution) {
+      const ClosureParams cp = ClosureParams::of(s);
+      if (closures::restitution_stokes_unclipped(c.theta, cp.restitution) < 0.0) clipped += g.widths[i];
+    }
+  }
+  out.mean_solid_fraction = mass / s.depth;
+  out.solid_discharge = qs;
+  out.fluid_discharge = problem.terms().fluid_phase ? qf : 0.0;
+  out.max_granular_temperature = theta_max;
+  out.restitution_clip_fraction = clipped / s.depth;
+  // Granular surface: the top-most crossing of αs = 0.01 (interpolated in ln αs).
+  int top = N - 1;
+  while (top > 0 && cells[top].alpha < kSurfaceFraction) --top;
+  if (top == N - 1) {
+    out.granular_surface_height = s.depth;
+  } else {
+    const double a = std::log(cells[top].alpha), b = std::log(std::max(cells[top + 1].alpha, 1e-300));
+    const double t = (a - std::log(kSurfaceFraction)) / (a - b);
+    out.granular_surface_height = g.centres[top] + t * (g.centres[top + 1] - g.centres[top]);
+  }
+  out.surface_solid_velocity = cells[top].us;
+  double umax = 0.0;
+  for (int i = 0; i <= top; ++i) umax = std::max(umax, cells[i].us);
+  double z_base = 0.0;
+  if (!(cells[0].us >= 0.01 * umax)) {
+    for (int i = 1; i <= top; ++i)
+      if (cells[i].us >= 0.01 * umax) {
+        const double t = (0.01 * umax - cells[i - 1].us) / (cells[i].us - cells[i - 1].us);
+        z_base = g.centres[i - 1] + t * (g.centres[i] - g.centres[i - 1]);
+        break;
+      }
+  }
+  out.flowing_layer_thickness = std::max(0.0, out.granular_surface_height - z_base);
+  out.bed_normal_stress = std::exp(x[problem.index_log_pressure(0)]);
+  out.top_granular_pressure = std::exp(x[problem.index_log_pressure(N)]);
+  return out;
+}
+
+Scene homotopy_scene(const Scene& target, double lambda) {
+  // λ ∈ [0, 1]: the physics moves from the easy scene (constant e = e_d, blended drag, no
+  // sidewall, no Coulomb yield stress) to the target, with a smooth yield regularisation;
+  // λ ∈ [1, 2]: the regularisation sharpens to the target's (NOTES.md: large to small). Moving
+  // the yield front with a sharp regularisation costs a step per cell it crosses; sharpening a
+  // front already in place does not.
+  constexpr double kEasyRegularisationFactor = 1e3;
+  const double w = std::clamp(lambda, 0.0, 1.0);
+  const double sharpening = std::clamp(lambda - 1.0, 0.0, 1.0);
+  Scene s = target;
+  s.homotopy.restitution_weight = w;
+  s.homotopy.drag_weight = w;
+  s.homotopy.yield_weight = w;
+  if (target.has_sidewall()) s.channel_width = w > 0 ? target.channel_width / w : INFINITY;
+  s.numerics.strain_rate_regularisation =
+      target.numerics.strain_rate_regularisation * std::pow(kEasyRegularisationFactor, 1.0 - sharpening);
+  return s;
+}
+
+SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scene target = problem.scene();
+  SolveReport report;
+  NewtonOptions newton;
+  newton.tolerance = target.numerics.tolerance;
+  newton.max_iterations = target.numerics.max_iterations;
+  newton.verbose = options.verbose;
+  auto finish = [&](SolveReport& rep) {
+    problem.set_scene(target);
+    rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return rep;
+  };
+
+  if (options.initial && options.initial->size() == problem.size()) {
+    Vector trial = *options.initial;
+    NewtonOptions warm = newton;
+    warm.initial_pseudo_time = 0.0;
+    warm.max_iterations = 40;
+    const NewtonReport r = newton_solve(problem, trial, warm);
+    report.newton_iterations += r.iterations;
+    if (r.converged) {
+      x = trial;
+      report.converged = true;
+      report.warm_start = true;
+      report.residual_norm = r.residual_norm;
+      report.message = "converged from the warm start";
+      return finish(report);
+    }
+  }
+
+  x = problem.initial_guess();
+  // The yield stress and its regularisation are in every scene, so every cold start takes the path.
+  const bool continuation = target.numerics.continuation;
+  problem.set_scene(continuation ? homotopy_scene(target, 0.0) : target);
+  const NewtonReport first = newton_solve(problem, x, newton);
+  report.newton_iterations += first.iterations;
+  if (!first.converged) {
+    report.message = (continuation ? "the easy scene (constant e, blended drag, no sidewall, no yield stress) did not converge: "
+                                   : "Newton did not converge: ") + first.message;
+    report.residual_norm = first.residual_norm;
+    return finish(report);
+  }
+  if (continuation) {
+    ContinuationOptions copt;
+    copt.final_tolerance = target.numerics.tolerance;
+    copt.verbose = options.verbose;
+    ParameterFamily family{&problem, [&](double l) { problem.set_scene(homotopy_scene(target, l)); }};
+    const ContinuationReport c = arclength_continuation(family, x, 0.0, 2.0, copt);
+    report.newton_iterations += c.total_corrector_iterations;
+    report.continuation_steps = c.steps;
+    report.folds = c.folds;
+    if (!c.reached) {
+      report.message = "continuation to the scene failed: " + c.message;
+      return finish(report);
+    }
+  }
+  problem.set_scene(target);
+  Vector r;
+  problem.residual(x, r);
+  report.residual_norm = r.cwiseAbs().maxCoeff();
+  report.converged = (report.residual_norm < target.numerics.tolerance ||
+                      report.residual_norm < std::sqrt(target.numerics.tolerance)) && r.allFinite();
+  report.message = report.converged ? "converged" : "final residual above tolerance";
+  return finish(report);
+}
+
+template void SteadyProblem::cell_block<double>(int, const double*, double*) const;
+template void SteadyProblem::cell_block<Jet>(int, const Jet*, Jet*) const;
+
+}  // namespace gwflow

@@ -1,0 +1,29 @@
+#pragma once
+// Depth profiles: the one data type shared by the continuum solver and the coarse-graining tool
+// (DESIGN.md). A z axis, named columns in order (NaN = no value, written empty), optional
+// standard errors as columns named "<field>_se", and the parameters that made them.
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gwflow {
+
+struct Profiles {
+  std::vector<double> z;  // [m], bed first
+  std::vector<std::pair<std::string, std::vector<double>>> columns;
+  std::vector<std::pair<std::string, std::string>> attributes;  // parameters, provenance
+
+  void add(const std::string& name, std::vector<double> values);
+  bool has(const std::string& name) const;
+  const std::vector<double>& get(const std::string& name) const;  // throws if absent
+
+  // CSV: header "z,<names...>", one row per z; NaN as an empty field. Attributes are not in the CSV.
+  void write_csv(const std::string& path) const;
+  static Profiles read_csv(const std::string& path);
+
+  // HDF5: datasets /z and /<name> (float64), attributes on the root group.
+  void write_h5(const std::string& path) const;
+  static Profiles read_h5(const std::string& path);
+};
+
+}  // namespace gwflow

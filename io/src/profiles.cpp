@@ -1,0 +1,140 @@
+#include "gwflow/io/profiles.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace gwflow {
+
+void Profiles::add(const std::string& name, std::vector<double> values) {
+  if (values.size() != z.size())
+    throw std::invalid_argument(fmt::format("column {} has {} values for {} depths", name, values.size(), z.size()));
+  columns.emplace_back(name, std::move(values));
+}
+
+bool Profiles::has(const std::string& name) const {
+  for (const auto& c : columns)
+    if (c.first == name) return true;
+  return false;
+}
+
+const std::vector<double>& Profiles::get(const std::string& name) const {
+  for (const auto& c : columns)
+    if (c.first == name) return c.second;
+  throw std::out_of_range("no column " + name);
+}
+
+void Profiles::write_csv(const std::string& path) const {
+  auto out = fmt::output_file(path);
+  out.print("z");
+  for (const auto& c : columns) out.print(",{}", c.first);
+  out.print("\n");
+  for (size_t i = 0; i < z.size(); ++i) {
+    out.print("{:.10g}", z[i]);
+    for (const auto& c : columns) {
+      if (std::isnan(c.second[i])) out.print(",");
+      else out.print(",{:.10g}", c.second[i]);
+    }
+    out.print("\n");
+  }
+}
+
+Profiles Profiles::read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::string cell;
+    std::stringstream ss(s);
+    while (std::getline(ss, cell, ',')) out.push_back(cell);
+    if (!s.empty() && s.back() == ',') out.emplace_back();
+    return out;
+  };
+  const auto header = split(line);
+  if (header.empty() || header[0] != "z") throw std::runtime_error(path + ": the first column must be z");
+  Profiles p;
+  std::vector<std::vector<double>> cols(header.size() - 1);
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty()) continue;
+    const auto cells = split(line);
+    if (cells.size() != header.size())
+      throw std::runtime_error(fmt::format("{}:{}: {} fields, header has {}", path, row, cells.size(), header.size()));
+    p.z.push_back(std::stod(cells[0]));
+    for (size_t k = 1; k < cells.size(); ++k) cols[k - 1].push_back(cells[k].empty() ? NAN : std::stod(cells[k]));
+  }
+  for (size_t k = 1; k < header.size(); ++k) p.columns.emplace_back(header[k], std::move(cols[k - 1]));
+  return p;
+}
+
+namespace {
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5: " + what);
+}
+void write_dataset(hid_t file, const std::string& name, const std::vector<double>& v) {
+  hsize_t dims[1] = {v.size()};
+  hid_t space = H5Screate_simple(1, dims, nullptr);
+  hid_t set = H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (set < 0) throw std::runtime_error("HDF5: cannot create " + name);
+  check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);
+  H5Dclose(set);
+  H5Sclose(space);
+}
+std::vector<double> read_dataset(hid_t file, const std::string& name) {
+  hid_t set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  if (set < 0) throw std::runtime_error("HDF5: no dataset " + name);
+  hid_t space = H5Dget_space(set);
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space, &n, nullptr);
+  std::vector<double> v(n);
+  check(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + name);
+  H5Sclose(space);
+  H5Dclose(set);
+  return v;
+}
+}  // namespace
+
+void Profiles::write_h5(const std::string& path) const {
+  hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error(path + ": cannot create HDF5 file");
+  write_dataset(file, "z", z);
+  for (const auto& c : columns) write_dataset(file, c.first, c.second);
+  hid_t space = H5Screate(H5S_SCALAR);
+  for (const auto& [key, value] : attributes) {
+    hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, std::max<size_t>(1, value.size()));
+    hid_t attr = H5Acreate2(file, key.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
+    check(H5Awrite(attr, type, value.empty() ? " " : value.c_str()), "attribute " + key);
+    H5Aclose(attr);
+    H5Tclose(type);
+  }
+  H5Sclose(space);
+  H5Fclose(file);
+}
+
+Profiles Profiles::read_h5(const std::string& path) {
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error(path + ": cannot open HDF5 file");
+  Profiles p;
+  p.z = read_dataset(file, "z");
+  H5G_info_t info;
+  H5Gget_info(file, &info);
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    char name[256];
+    H5Lget_name_by_idx(file, ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT) >= 0 ||
+        H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof name, H5P_DEFAULT);
+    if (std::string(name) != "z") p.columns.emplace_back(name, read_dataset(file, name));
+  }
+  H5Fclose(file);
+  return p;
+}
+
+}  // namespace gwflow

@@ -1,1 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp)
+target_compile_definitions(gwflow_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
+target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_io GTest::gtest_main gwflow_warnings)
+gtest_discover_tests(gwflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The command line as a user meets it: each class of bad input is refused with exit status 2 and
+# no output written; the two Table 1 cases write the four outputs.
+add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
+add_test(NAME cli.solve_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_solve_outputs.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)

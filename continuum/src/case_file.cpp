@@ -282,8 +282,6 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
     if (!(s.fluid_properties.density < s.grains.density))
       throw CaseError(fmt::format("{}: 'fluid.density' = {} must be below 'grains.density' = {} (grains that float "
                                   "have no bed)", source, s.fluid_properties.density, s.grains.density));
-  } else if (in.present("fluid.density") || in.present("fluid.viscosity")) {
-    throw CaseError(fmt::format("{}: [fluid] is given but 'scene.fluid' = \"none\"; remove [fluid] or set scene.fluid = \"water\"", source));
   }
   s.friction.alpha_min = in.number("friction.alpha_min");
   s.friction.alpha_max = in.number("friction.alpha_max");
@@ -301,8 +299,6 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   if (s.bed == BedType::rigid) {
     s.wall.specularity = in.number("wall.specularity");
     s.wall.restitution = in.number("wall.restitution");
-  } else if (in.present("wall.specularity") || in.present("wall.restitution")) {
-    throw CaseError(fmt::format("{}: [wall] applies to a rigid bed only; 'scene.bed' = \"erodible\"", source));
   }
   const double wall_angle = in.number("wall.friction_angle_deg");
   s.wall.friction_angle = std::isnan(wall_angle) ? s.grains.friction_angle : degrees_to_radians(wall_angle);

@@ -321,6 +321,44 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
   return out;
 }
 
+SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const Grid& g = problem.grid();
+  const auto c = problem.cell_states(x);
+  const int N = g.cells();
+  SteadyBudgets b{};
+  const double sin_t = std::sin(s.slope);
+  for (int i = 0; i < N; ++i) {
+    const double dz = g.widths[i];
+    b.solid_gravity += c[i].alpha * s.grains.density * s.gravity * sin_t * dz;
+    if (problem.terms().fluid_phase) b.fluid_gravity += c[i].alpha_f * s.fluid_properties.density * s.gravity * sin_t * dz;
+    b.drag_on_solid += c[i].drag_K * c[i].slip * dz;
+    if (problem.terms().sidewall)
+      b.sidewall += s.sidewall_coefficient() * c[i].pressure * closures::smooth_sign(c[i].us, s.numerics.sign_velocity) * dz;
+    b.theta_dissipation += c[i].dissipation * dz;
+    b.theta_fluid += c[i].gamma * dz;
+    b.solid_fraction_integral += c[i].alpha * dz;
+    if (i > 0) {
+      const double delta = g.face_spacing[i];
+      const FaceFlux<double> f = face_flux(s, (c[i].us - c[i - 1].us) / delta, 0.5 * (c[i].mu_c + c[i - 1].mu_c),
+                                           0.5 * (c[i].p_f + c[i - 1].p_f), 0.5 * (c[i].alpha_f + c[i - 1].alpha_f),
+                                           (c[i].uf - c[i - 1].uf) / delta, 0.5 * (c[i].kappa + c[i - 1].kappa),
+                                           (c[i].theta - c[i - 1].theta) / delta);
+      b.theta_production += f.production * delta;
+    }
+  }
+  const double delta = g.face_spacing[0];
+  const double theta_w = std::exp(x[problem.index_wall_log_theta()]);
+  const FaceFlux<double> bed = face_flux(s, (c[0].us - x[problem.index_wall_slip()]) / delta, c[0].mu_c, c[0].p_f,
+                                         c[0].alpha_f, c[0].uf / delta, c[0].kappa, (c[0].theta - theta_w) / delta);
+  b.theta_production += bed.production * delta;
+  b.solid_bed_stress = bed.solid_stress;
+  b.fluid_bed_stress = problem.terms().fluid_phase ? bed.fluid_stress : 0.0;
+  b.theta_bed_flux = -bed.conduction;
+  b.pressure_drop = std::exp(x[problem.index_log_pressure(0)]) - std::exp(x[problem.index_log_pressure(N)]);
+  return b;
+}
+
 Scene homotopy_scene(const Scene& target, double lambda) {
   // λ ∈ [0, 1]: the physics moves from the easy scene (constant e = e_d, blended drag, no
   // sidewall, no Coulomb yield stress) to the target, with a smooth yield regularisation;

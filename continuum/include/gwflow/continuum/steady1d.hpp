@@ -84,6 +84,24 @@ struct SteadySummary {
 
 SteadySummary summarize(const SteadyProblem& problem, const Vector& x);
 
+// Depth-integrated budgets of a solution, per unit bed area, each term from the same discrete
+// operators the residual uses (for conservation checks and reports).
+struct SteadyBudgets {
+  double solid_gravity;        // Σ αs ρs g sinθ Δz [Pa]
+  double fluid_gravity;        // Σ αf ρf g sinθ Δz [Pa]
+  double drag_on_solid;        // Σ K (uf − us) Δz [Pa]
+  double sidewall;             // Σ (2μw/W) p_s sign(us) Δz [Pa]
+  double solid_bed_stress;     // τ_s at z = 0 [Pa]
+  double fluid_bed_stress;     // αf μf duf/dz at z = 0 [Pa]
+  double theta_production;     // Σ μs^c (dus/dz)² (faces) [W/m²]
+  double theta_dissipation;    // Σ αs ρs J_s Δz [W/m²]
+  double theta_fluid;          // Σ Γ Δz [W/m²]
+  double theta_bed_flux;       // flux of fluctuation energy from the bed into the flow [W/m²]
+  double solid_fraction_integral;  // Σ αs Δz [m]
+  double pressure_drop;            // P_0 − P_N [Pa]
+};
+SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x);
+
 struct SolveOptions {
   bool verbose = false;
   std::optional<Vector> initial;  // warm start on the same grid

@@ -1,0 +1,75 @@
+// Speed of the steady solver: each Table 1 case at N = 100 … 800 from a cold start (uniform α0,
+// linear velocity) and from a warm start (the solution at a slope 0.1° lower), and the cost of
+// one Jacobian for a wet scene against the same scene dry (the fluid unknowns, drag and Γ are not
+// assembled). Run: build/bench/bench_steady [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+#include <fmt/core.h>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/steady1d.hpp"
+
+using namespace gwflow;
+
+namespace {
+const char* kCases[] = {"erodible_bed.toml", "rigid_bed.toml"};
+
+Scene scene(int which, int cells, std::vector<std::string> sets = {}) {
+  sets.push_back("numerics.cells=" + std::to_string(cells));
+  return load_case(std::string(GWFLOW_CASES_DIR) + "/" + kCases[which], sets);
+}
+
+SteadyProblem problem_of(const Scene& s) {
+  return SteadyProblem(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+}
+
+void BM_ColdStart(benchmark::State& st) {
+  const Scene s = scene(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+  int iterations = 0;
+  for (auto _ : st) {
+    SteadyProblem p = problem_of(s);
+    Vector x;
+    const SolveReport r = solve_steady(p, x);
+    iterations = r.newton_iterations;
+    if (!r.converged) st.SkipWithError(r.message.c_str());
+  }
+  st.counters["newton_iterations"] = iterations;
+}
+
+void BM_WarmStart(benchmark::State& st) {
+  const int which = static_cast<int>(st.range(0)), cells = static_cast<int>(st.range(1));
+  const Scene base = scene(which, cells);
+  const Scene s = scene(which, cells, {fmt::format("scene.slope_deg={}", radians_to_degrees(base.slope) + 0.1)});
+  SteadyProblem p0 = problem_of(base);
+  Vector x0;
+  solve_steady(p0, x0);
+  int iterations = 0;
+  for (auto _ : st) {
+    SteadyProblem p = problem_of(s);
+    Vector x;
+    SolveOptions o;
+    o.initial = x0;
+    const SolveReport r = solve_steady(p, x, o);
+    iterations = r.newton_iterations;
+    if (!r.converged) st.SkipWithError(r.message.c_str());
+  }
+  st.counters["newton_iterations"] = iterations;
+}
+
+void BM_Jacobian(benchmark::State& st) {
+  const bool dry = st.range(0) == 1;
+  const Scene s = scene(1, 200, dry ? std::vector<std::string>{"scene.fluid=none"} : std::vector<std::string>{});
+  SteadyProblem p = problem_of(s);
+  Vector x = p.initial_guess(), r;
+  SparseMatrix J;
+  for (auto _ : st) {
+    p.jacobian(x, r, J);
+    benchmark::DoNotOptimize(J.valuePtr());
+  }
+  st.counters["unknowns"] = p.size();
+}
+}  // namespace
+
+BENCHMARK(BM_ColdStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_WarmStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Jacobian)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();

@@ -149,40 +149,64 @@ TEST(SteadyRigid, ProfilesHaveThePapersFeatures) {
   const auto amin = std::min_element(c.begin(), c.end(), [](auto& a, auto& b) { return a.alpha < b.alpha; });
   // (the minimum and the Θ peak sit within the lowest 5 % of the depth, a fraction of a grain
   // above the wall, not in the wall cell itself)
-  const long near_bed = static_cast<long>(c.size()) / 20;
-  EXPECT_LT(amin - c.begin(), near_bed);
+  const auto& z = s.problem->grid().centres;
+  const double near_bed = 0.05 * s.scene.depth;
+  EXPECT_LT(z[amin - c.begin()], near_bed);
   EXPECT_GT(amax - c.begin(), 0);
   EXPECT_LT(amax - c.begin(), static_cast<long>(c.size()) - 1);
   EXPECT_LT(c.back().alpha, amax->alpha);
   // Θ largest at the bed and falling toward the surface.
   const auto tmax = std::max_element(c.begin(), c.end(), [](auto& a, auto& b) { return a.theta < b.theta; });
-  EXPECT_LT(tmax - c.begin(), near_bed);
+  EXPECT_LT(z[tmax - c.begin()], near_bed);
   EXPECT_LT(c.back().theta, 1e-2 * tmax->theta);
   // Steepest velocity near the bed, the grains slip at the wall.
   EXPECT_GT(s.x[s.problem->index_wall_slip()], 0.0);
-  EXPECT_GT(c[1].us - c[0].us, c[c.size() / 2 + 1].us - c[c.size() / 2].us);
+  const size_t m = c.size() / 2;
+  EXPECT_GT((c[1].us - c[0].us) / (z[1] - z[0]), 5.0 * (c[m + 1].us - c[m].us) / (z[m + 1] - z[m]));
 }
 
-TEST(SteadyErodible, GridConvergesWithObservedOrder) {
-  // N = 50 … 800, each warm-started from the previous grid's solution.
+// N = 50 … 800, each warm-started from the previous grid's solution; returns the relative RMS
+// profile change between consecutive grids.
+std::vector<double> grid_study(const std::string& file, std::vector<std::string> sets) {
   std::vector<Solved> runs;
   for (int n : {50, 100, 200, 400, 800}) {
     const Solved* prev = runs.empty() ? nullptr : &runs.back();
-    runs.push_back(solve("erodible_bed.toml", {"numerics.cells=" + std::to_string(n)}, prev ? &prev->x : nullptr,
-                         prev ? prev->problem.get() : nullptr));
-    ASSERT_TRUE(runs.back().report.converged) << n << ": " << runs.back().report.message;
+    auto s = sets;
+    s.push_back("numerics.cells=" + std::to_string(n));
+    runs.push_back(solve(file, s, prev ? &prev->x : nullptr, prev ? prev->problem.get() : nullptr));
+    EXPECT_TRUE(runs.back().report.converged) << n << ": " << runs.back().report.message;
   }
   std::vector<double> d;
   for (size_t k = 0; k + 1 < runs.size(); ++k) d.push_back(profile_difference(runs[k], runs[k + 1]));
   for (size_t k = 0; k < d.size(); ++k)
-    std::printf("N=%d→%d: relative RMS profile change %.3e (max-norm %.3e)%s\n", 50 << k, 100 << k, d[k],
-                profile_difference(runs[k], runs[k + 1], true), k + 1 < d.size() ? "" : "");
+    std::printf("%s N=%d→%d: relative RMS profile change %.3e (max-norm %.3e)\n", file.c_str(), 50 << k, 100 << k,
+                d[k], profile_difference(runs[k], runs[k + 1], true));
   for (size_t k = 0; k + 1 < d.size(); ++k) std::printf("observed order %.2f\n", std::log2(d[k] / d[k + 1]));
-  // Measured on this commit: RMS changes 5.6e-2, 1.9e-2, 1.3e-2, 5.3e-3 (order ≈ 1 overall). The
-  // issue's target (< 1e-3 between the two finest grids) is NOT met yet; this pins what the
-  // discretisation gives so that a regression shows: the changes fall, at no worse than order 0.7
-  // from N = 100 to 800, and the finest pair differs by < 1e-2.
-  for (size_t k = 1; k < d.size(); ++k) EXPECT_LT(d[k], d[k - 1]);
+  return d;
+}
+
+TEST(SteadyRigid, GridConvergesAtSecondOrder) {
+  // Bed-refined grid of the case file (the water's wall layer is ~0.2 mm). Measured RMS changes:
+  // 5.4e-3, 1.2e-3, 4.1e-4, 1.4e-4 — order 2.2, 1.5, 1.5.
+  const auto d = grid_study("rigid_bed.toml", {});
+  EXPECT_LT(d.back(), 1e-3);
+  EXPECT_GT(std::log2(d[1] / d[3]) / 2, 1.3);
+}
+
+TEST(SteadyErodible, GridConvergesWithTheBlendedDrag) {
+  // With the smooth drag the finest pair differs by < 1e-3 (measured RMS changes 4.7e-2, 1.0e-2,
+  // 4.4e-3, 8.6e-4: order 2.2, 1.2, 2.4).
+  const auto d = grid_study("erodible_bed.toml", {"closures.drag=blended"});
+  EXPECT_LT(d.back(), 1e-3);
+  EXPECT_GT(std::log2(d[2] / d[3]), 1.5);
+}
+
+TEST(SteadyErodible, GridConvergenceWithThePapersDragJumpIsSlow) {
+  // The paper's Eq. 6 jumps by ×2–3 at αs = 0.2, which the erodible column crosses just below its
+  // surface; the kink in u_f moves with the grid. Measured RMS changes 5.6e-2, 1.9e-2, 1.3e-2,
+  // 5.3e-3: about first order, and the issue's < 1e-3 between the finest grids is NOT met with
+  // the paper's drag. This pins that behaviour (a regression shows) without hiding it.
+  const auto d = grid_study("erodible_bed.toml", {});
   EXPECT_LT(d.back(), 1e-2);
   EXPECT_GT(std::log2(d[1] / d.back()) / 2, 0.7);
 }

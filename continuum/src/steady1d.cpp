@@ -9,7 +9,34 @@
 
 namespace gwflow {
 namespace {
-constexpr int kLocal = 15;  // lnP_{i-1..i+2}, us_{i-1..i+1}, uf_{i-1..i+1}, lnΘ_{i-1..i+1}, u_w, lnΘ_w
+constexpr int kLocal = 15;
+
+// The half cell between the bed and the first centre. Its coefficients are the means of the
+// first cell's and the wall's (αs from the bed-face pressure P_0 and Θ_w), so the bed flux is as
+// accurate as an interior face.
+template <class T>
+struct BedHalfCell {
+  FaceFlux<T> flux;
+  T alpha_w, theta_w, pf_w;
+};
+
+template <class T>
+BedHalfCell<T> bed_half_cell(const Scene& s, const ClosureParams& cp, const CellState<T>& c, const T& log_p0,
+                             const T& u_w, const T& log_theta_w, double delta) {
+  using std::exp;
+  BedHalfCell<T> b;
+  const double rho = s.grains.density, d = s.grains.diameter;
+  b.theta_w = exp(log_theta_w);
+  const T eta_w = closures::eta_collision(restitution_of(s, cp, b.theta_w));
+  b.alpha_w = solid_fraction(s, log_p0, b.theta_w, eta_w);
+  b.pf_w = closures::frictional_pressure(s.closures.frictional_stress, b.alpha_w, s.friction, rho, s.gravity, d);
+  const T mu_w = closures::collisional_viscosity(b.alpha_w, b.theta_w, eta_w, rho, d);
+  const T kappa_w = closures::fluctuation_conductivity(b.alpha_w, b.theta_w, eta_w, rho, d);
+  b.flux = face_flux(s, T((c.us - u_w) / delta), T(0.5 * (c.mu_c + mu_w)), T(0.5 * (c.p_f + b.pf_w)),
+                     T(0.5 * (c.alpha_f + 1.0 - b.alpha_w)), T(c.uf / delta), T(0.5 * (c.kappa + kappa_w)),
+                     T((c.theta - b.theta_w) / delta));
+  return b;
+}  // lnP_{i-1..i+2}, us_{i-1..i+1}, uf_{i-1..i+1}, lnΘ_{i-1..i+1}, u_w, lnΘ_w
 using Jet = ceres::Jet<double, kLocal>;
 }  // namespace
 
@@ -55,6 +82,7 @@ void SteadyProblem::cell_block(int i, const T* L, T* out) const {
 
   const CellState<T> c = cell_state(s, terms_, params_, T(0.5 * (L[1] + L[2])), L[5], L[8], L[11]);
   FaceFlux<T> lower, upper;
+  BedHalfCell<T> bed;
   T production_dz(0.0);
   if (has_prev) {
     const CellState<T> b = cell_state(s, terms_, params_, T(0.5 * (L[0] + L[1])), L[4], L[7], L[10]);
@@ -66,9 +94,8 @@ void SteadyProblem::cell_block(int i, const T* L, T* out) const {
   } else {
     // Half cell between the bed and the first centre: wall values u_w, Θ_w.
     const double delta = grid_.face_spacing[0];
-    const T theta_w = exp(L[14]);
-    lower = face_flux(s, T((c.us - L[13]) / delta), c.mu_c, c.p_f, c.alpha_f, T(c.uf / delta), c.kappa,
-                      T((c.theta - theta_w) / delta));
+    bed = bed_half_cell(s, params_, c, L[1], L[13], L[14], delta);
+    lower = bed.flux;
     production_dz += delta * lower.production;
   }
   if (has_next) {
@@ -107,13 +134,9 @@ void SteadyProblem::cell_block(int i, const T* L, T* out) const {
       out[4] = L[13] / std::sqrt(g * d);  // no slip
       out[5] = L[14] - L[11];             // zero flux of Θ
     } else {
-      const T theta_w = exp(L[14]);
-      const T eta_w = closures::eta_collision(restitution_of(s, params_, theta_w));
-      const T alpha_w = solid_fraction(s, L[1], theta_w, eta_w);
-      const T pf_w = closures::frictional_pressure(s.closures.frictional_stress, alpha_w, s.friction, rho_s, g, d);
-      const T tau_w = closures::wall_shear_stress(alpha_w, theta_w, L[13], T(s.homotopy.yield_weight * pf_w),
+      const T tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, L[13], T(s.homotopy.yield_weight * bed.pf_w),
                                                   params_.wall, s.numerics.sign_velocity);
-      const T q_w = closures::wall_fluctuation_flux(alpha_w, theta_w, L[13], params_.wall);
+      const T q_w = closures::wall_fluctuation_flux(bed.alpha_w, bed.theta_w, L[13], params_.wall);
       out[4] = (lower.solid_stress - tau_w) / stress_scale;
       out[5] = (lower.conduction + q_w) / flux_scale;
     }
@@ -348,9 +371,9 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
     }
   }
   const double delta = g.face_spacing[0];
-  const double theta_w = std::exp(x[problem.index_wall_log_theta()]);
-  const FaceFlux<double> bed = face_flux(s, (c[0].us - x[problem.index_wall_slip()]) / delta, c[0].mu_c, c[0].p_f,
-                                         c[0].alpha_f, c[0].uf / delta, c[0].kappa, (c[0].theta - theta_w) / delta);
+  const FaceFlux<double> bed = bed_half_cell(s, ClosureParams::of(s), c[0], x[problem.index_log_pressure(0)],
+                                             x[problem.index_wall_slip()], x[problem.index_wall_log_theta()], delta)
+                                   .flux;
   b.theta_production += bed.production * delta;
   b.solid_bed_stress = bed.solid_stress;
   b.fluid_bed_stress = problem.terms().fluid_phase ? bed.fluid_stress : 0.0;

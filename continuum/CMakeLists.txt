@@ -8,7 +8,8 @@ add_library(gwflow_continuum
   src/case_file.cpp
 )
 target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)
 target_link_libraries(gwflow_continuum
   PUBLIC Eigen3::Eigen Ceres::ceres fmt::fmt
-  PRIVATE tomlplusplus::tomlplusplus
+  PRIVATE tomlplusplus::tomlplusplus klu amd colamd btf suitesparseconfig
   PRIVATE gwflow_warnings)

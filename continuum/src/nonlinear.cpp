@@ -1,6 +1,6 @@
 #include "gwflow/continuum/nonlinear.hpp"
 
-#include <Eigen/SparseLU>
+#include <Eigen/KLUSupport>
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -14,7 +14,9 @@ double max_abs(const Vector& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.
 
 bool all_finite(const Vector& v) { return v.allFinite(); }
 
-// Keep the sparsity analysis between factorizations: the pattern of a problem does not change.
+// Sparse LU by SuiteSparse's KLU (through Eigen), which suits the narrow-banded Jacobians of
+// depth columns far better than a supernodal LU. The symbolic analysis is kept between
+// factorizations: the pattern of a problem does not change.
 class LinearSolver {
  public:
   bool factorize(const SparseMatrix& A) {
@@ -30,7 +32,7 @@ class LinearSolver {
   Vector solve(const Vector& b) { return lu_.solve(b); }
 
  private:
-  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
+  Eigen::KLU<SparseMatrix> lu_;
   bool analyzed_ = false;
   Eigen::Index nonzeros_ = -1, rows_ = -1;
 };

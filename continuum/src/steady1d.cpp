@@ -71,7 +71,8 @@ void SteadyProblem::local_indices(int i, int* cols) const {
 }
 
 template <class T>
-void SteadyProblem::cell_block(int i, const T* L, T* out) const {
+void SteadyProblem::cell_block(int i, const T* L, const CellState<T>* b, const CellState<T>& c,
+                               const CellState<T>* a, T* out) const {
   using std::exp;
   using std::sinh;
   const Scene& s = scene_;
@@ -80,16 +81,14 @@ void SteadyProblem::cell_block(int i, const T* L, T* out) const {
   const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
   const bool has_prev = i > 0, has_next = i < N - 1;
 
-  const CellState<T> c = cell_state(s, terms_, params_, T(0.5 * (L[1] + L[2])), L[5], L[8], L[11]);
   FaceFlux<T> lower, upper;
   BedHalfCell<T> bed;
   T production_dz(0.0);
   if (has_prev) {
-    const CellState<T> b = cell_state(s, terms_, params_, T(0.5 * (L[0] + L[1])), L[4], L[7], L[10]);
     const double delta = grid_.face_spacing[i];
-    lower = face_flux(s, T((c.us - b.us) / delta), T(0.5 * (c.mu_c + b.mu_c)), T(0.5 * (c.p_f + b.p_f)),
-                      T(0.5 * (c.alpha_f + b.alpha_f)), T((c.uf - b.uf) / delta), T(0.5 * (c.kappa + b.kappa)),
-                      T((c.theta - b.theta) / delta));
+    lower = face_flux(s, T((c.us - b->us) / delta), T(0.5 * (c.mu_c + b->mu_c)), T(0.5 * (c.p_f + b->p_f)),
+                      T(0.5 * (c.alpha_f + b->alpha_f)), T((c.uf - b->uf) / delta), T(0.5 * (c.kappa + b->kappa)),
+                      T((c.theta - b->theta) / delta));
     production_dz += 0.5 * delta * lower.production;
   } else {
     // Half cell between the bed and the first centre: wall values u_w, Θ_w.
@@ -99,11 +98,10 @@ void SteadyProblem::cell_block(int i, const T* L, T* out) const {
     production_dz += delta * lower.production;
   }
   if (has_next) {
-    const CellState<T> a = cell_state(s, terms_, params_, T(0.5 * (L[2] + L[3])), L[6], L[9], L[12]);
     const double delta = grid_.face_spacing[i + 1];
-    upper = face_flux(s, T((a.us - c.us) / delta), T(0.5 * (c.mu_c + a.mu_c)), T(0.5 * (c.p_f + a.p_f)),
-                      T(0.5 * (c.alpha_f + a.alpha_f)), T((a.uf - c.uf) / delta), T(0.5 * (c.kappa + a.kappa)),
-                      T((a.theta - c.theta) / delta));
+    upper = face_flux(s, T((a->us - c.us) / delta), T(0.5 * (c.mu_c + a->mu_c)), T(0.5 * (c.p_f + a->p_f)),
+                      T(0.5 * (c.alpha_f + a->alpha_f)), T((a->uf - c.uf) / delta), T(0.5 * (c.kappa + a->kappa)),
+                      T((a->theta - c.theta) / delta));
     production_dz += 0.5 * delta * upper.production;
   }  // the top face (the water surface): no shear for either phase, no flux of Θ
 
@@ -160,13 +158,13 @@ void gather(const Vector& x, const int* cols, T* local) {
 
 void SteadyProblem::residual(const Vector& x, Vector& r) const {
   r.resize(n_);
+  const std::vector<CellState<double>> states = cell_states(x);
   int cols[kLocal];
   double local[kLocal], out[6];
   for (int i = 0; i < cells_; ++i) {
     local_indices(i, cols);
-    // uf slots of a dry scene: there is no fluid, any value will do.
-    gather(x, cols, local);
-    cell_block(i, local, out);
+    gather(x, cols, local);  // uf slots of a dry scene: there is no fluid, any value will do
+    cell_block(i, local, i > 0 ? &states[i - 1] : nullptr, states[i], i + 1 < cells_ ? &states[i + 1] : nullptr, out);
     r[i * nv_] = out[0];
     r[index_us(i)] = out[1];
     if (terms_.fluid_phase) r[index_uf(i)] = out[2];
@@ -180,8 +178,49 @@ void SteadyProblem::residual(const Vector& x, Vector& r) const {
   r[cells_ * nv_] = (std::exp(x[index_log_pressure(0)]) - std::exp(x[index_log_pressure(cells_)])) / load - 1.0;
 }
 
+namespace {
+// A cell's state depends on its own five unknowns (ln P below and above, u_s, u_f, ln Θ): it is
+// differentiated once, with 5-wide jets, then its derivatives are placed in the 15-wide local
+// numbering of each of the three blocks that use it.
+using CellJet = ceres::Jet<double, 5>;
+
+Jet lift(const CellJet& v, const int* slots) {
+  Jet out(v.a);
+  for (int k = 0; k < 5; ++k) out.v[slots[k]] = v.v[k];
+  return out;
+}
+
+CellState<Jet> lift(const CellState<CellJet>& c, const int* slots) {
+  CellState<Jet> o;
+  o.log_pressure = lift(c.log_pressure, slots);
+  o.pressure = lift(c.pressure, slots);
+  o.theta = lift(c.theta, slots);
+  o.restitution = lift(c.restitution, slots);
+  o.eta = lift(c.eta, slots);
+  o.alpha = lift(c.alpha, slots);
+  o.alpha_f = lift(c.alpha_f, slots);
+  o.mu_c = lift(c.mu_c, slots);
+  o.kappa = lift(c.kappa, slots);
+  o.p_f = lift(c.p_f, slots);
+  o.us = lift(c.us, slots);
+  o.uf = lift(c.uf, slots);
+  o.slip = lift(c.slip, slots);
+  o.drag_K = lift(c.drag_K, slots);
+  o.dissipation = lift(c.dissipation, slots);
+  o.gamma = lift(c.gamma, slots);
+  return o;
+}
+}  // namespace
+
 void SteadyProblem::jacobian(const Vector& x, Vector& r, SparseMatrix& J) const {
   r.resize(n_);
+  std::vector<CellState<CellJet>> states(cells_);
+  for (int i = 0; i < cells_; ++i) {
+    const CellJet lo(x[index_log_pressure(i)], 0), hi(x[index_log_pressure(i + 1)], 1);
+    states[i] = cell_state(scene_, terms_, params_, CellJet(0.5 * (lo + hi)), CellJet(x[index_us(i)], 2),
+                           CellJet(terms_.fluid_phase ? x[index_uf(i)] : 0.0, 3), CellJet(x[index_log_theta(i)], 4));
+  }
+  static constexpr int kSlots[3][5] = {{0, 1, 4, 7, 10}, {1, 2, 5, 8, 11}, {2, 3, 6, 9, 12}};
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(static_cast<size_t>(cells_) * nv_ * kLocal + 16);
   int cols[kLocal];
@@ -191,10 +230,14 @@ void SteadyProblem::jacobian(const Vector& x, Vector& r, SparseMatrix& J) const 
     for (int m = 0; m < kLocal; ++m)
       if (cols[m] >= 0) trip.emplace_back(row, cols[m], v.v[m]);
   };
+  CellState<Jet> prev, here, next;
   for (int i = 0; i < cells_; ++i) {
     local_indices(i, cols);
     gather(x, cols, local);
-    cell_block(i, local, out);
+    here = lift(states[i], kSlots[1]);
+    if (i > 0) prev = lift(states[i - 1], kSlots[0]);
+    if (i + 1 < cells_) next = lift(states[i + 1], kSlots[2]);
+    cell_block(i, local, i > 0 ? &prev : nullptr, here, i + 1 < cells_ ? &next : nullptr, out);
     put(i * nv_, out[0]);
     put(index_us(i), out[1]);
     if (terms_.fluid_phase) put(index_uf(i), out[2]);
@@ -468,7 +511,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
   return finish(report);
 }
 
-template void SteadyProblem::cell_block<double>(int, const double*, double*) const;
-template void SteadyProblem::cell_block<Jet>(int, const Jet*, Jet*) const;
+template void SteadyProblem::cell_block<double>(int, const double*, const CellState<double>*,
+                                                const CellState<double>&, const CellState<double>*, double*) const;
+template void SteadyProblem::cell_block<Jet>(int, const Jet*, const CellState<Jet>*, const CellState<Jet>&,
+                                             const CellState<Jet>*, Jet*) const;
 
 }  // namespace gwflow

@@ -58,7 +58,8 @@ class SteadyProblem : public NonlinearProblem {
 
  private:
   template <class T>
-  void cell_block(int i, const T* local, T* out) const;
+  void cell_block(int i, const T* local, const CellState<T>* below, const CellState<T>& cell,
+                  const CellState<T>* above, T* out) const;
   void local_indices(int i, int* cols) const;
 
   Scene scene_;

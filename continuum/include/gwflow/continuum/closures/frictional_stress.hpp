@@ -35,7 +35,7 @@ T frictional_pressure(FrictionalStressModel model, const T& solid_fraction, cons
   T gap = f.alpha_max - solid_fraction;
   if (gap < floor) gap = T(floor);
   return f.coefficient * grain_density * gravity * grain_diameter *
-         pow(T(solid_fraction - f.alpha_min), f.exponent_1) / pow(gap, f.exponent_2);
+         power(T(solid_fraction - f.alpha_min), f.exponent_1) / power(gap, f.exponent_2);
 }
 
 // Eq. 18: μs^f = p_s^f/Ŝ [ √(sin²φ + (∇·U cos²φ /(2Ŝ))²) + ∇·U cos²φ/(2Ŝ) ], Ŝ = √(2 S:S),

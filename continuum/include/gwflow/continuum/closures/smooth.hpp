@@ -35,4 +35,17 @@ T smooth_abs(const T& u, double floor) {
   return sqrt(u * u + floor * floor);
 }
 
+// x^e, by multiplication when e is a small whole number (Table 1's γ1 = 2, γ2 = 5): exact and
+// several times cheaper than pow, which dominates the cost of a Jacobian otherwise.
+template <class T>
+T power(const T& x, double e) {
+  using std::pow;
+  if (e >= 0.0 && e <= 8.0 && e == static_cast<int>(e)) {
+    T r(1.0);
+    for (int k = 0; k < static_cast<int>(e); ++k) r = r * x;
+    return r;
+  }
+  return pow(x, e);
+}
+
 }  // namespace gwflow::closures

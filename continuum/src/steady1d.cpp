@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -108,6 +109,8 @@ void SteadyProblem::cell_block(int i, const T* L, const CellState<T>* b, const C
   const double sin_t = std::sin(s.slope);
   // Normal balance of the grains in cell i, divided by the cell pressure √(P_i P_{i+1}).
   out[0] = 2.0 * sinh(0.5 * (L[1] - L[2])) - s.normal_buoyant_weight() * dz * c.alpha * exp(-c.log_pressure);
+  const std::array<double, 4> added = sources_.empty() ? std::array<double, 4>{} : sources_[i];
+  if (!sources_.empty()) out[0] -= added[0] * exp(-c.log_pressure);
   // Solid x-momentum (Eq. 4): sidewall friction opposes the motion (NOTES.md: the printed + is a typo).
   T sidewall(0.0);
   if (terms_.sidewall)
@@ -115,15 +118,15 @@ void SteadyProblem::cell_block(int i, const T* L, const CellState<T>* b, const C
   const T drag = c.drag_K * c.slip;  // F of Eq. 5, on the grains
   // Balances are written as −(flux difference + sources) so that dx/dτ = −r is the physical
   // direction of time (pseudo-transient continuation needs it).
-  out[1] = -(upper.solid_stress - lower.solid_stress + dz * (drag + c.alpha * rho_s * g * sin_t - sidewall)) /
+  out[1] = -(upper.solid_stress - lower.solid_stress + dz * (drag + c.alpha * rho_s * g * sin_t - sidewall) - added[1]) /
            (dz * rho_s * g);
   // Fluid x-momentum (Eq. 3).
   if (terms_.fluid_phase)
     out[2] = -(upper.fluid_stress - lower.fluid_stress +
-              dz * (-drag + c.alpha_f * s.fluid_properties.density * g * sin_t)) /
+              dz * (-drag + c.alpha_f * s.fluid_properties.density * g * sin_t) - added[2]) /
              (dz * rho_s * g);
   // Fluctuation energy (Eq. 12), steady.
-  out[3] = -(upper.conduction - lower.conduction + production_dz + dz * (c.gamma - c.dissipation)) /
+  out[3] = -(upper.conduction - lower.conduction + production_dz + dz * (c.gamma - c.dissipation) - added[3]) /
            (dz * rho_s * g * std::sqrt(g * d));
 
   if (i == 0) {

@@ -13,6 +13,7 @@
 // granular surface of the erodible case) — there the discrete atmosphere is exact for any Δz.
 #include <Eigen/Sparse>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +54,11 @@ class SteadyProblem : public NonlinearProblem {
   // Carry a solution to this problem's grid (for refinement studies and warm starts).
   Vector interpolate_from(const SteadyProblem& other, const Vector& x_other) const;
 
+  // Extra balance terms per cell, for manufactured-solution tests: {normal balance [Pa], solid and
+  // fluid x-momentum [Pa], fluctuation energy [W/m²]}, each the cell integral of a source that
+  // is subtracted from the cell's balance. Empty: none.
+  void set_manufactured_sources(std::vector<std::array<double, 4>> sources) { sources_ = std::move(sources); }
+
   // The state of every cell (for output and diagnostics).
   std::vector<CellState<double>> cell_states(const Vector& x) const;
 
@@ -67,6 +73,7 @@ class SteadyProblem : public NonlinearProblem {
   Terms terms_;
   ClosureParams params_;
   int cells_, nv_, n_;
+  std::vector<std::array<double, 4>> sources_;
 };
 
 // Diagnostics of a solution, in the paper's terms.

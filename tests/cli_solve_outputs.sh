@@ -12,4 +12,11 @@ grep -q '"converged": true' "$tmp/e/summary.json"
 # A dry scene leaves u_f empty.
 "$gwflow" solve "$cases/erodible_bed.toml" --cells 60 --set scene.fluid=none --set scene.slope_deg=20 --no-plot --out "$tmp/d"
 sed -n 2p "$tmp/d/profiles.csv" | grep -q '^[^,]*,[^,]*,[^,]*,,'
+
+# Pseudo-arclength continuation in a case key writes the branch; steeper slopes carry more grains.
+"$gwflow" solve "$cases/erodible_bed.toml" --cells 100 --continue scene.slope_deg=8:9 --no-plot --out "$tmp/c"
+test "$(head -1 "$tmp/c/branch.csv" | cut -d, -f1)" = "scene.slope_deg"
+awk -F, 'NR==2 && $1 != 8 {exit 1} NR>2 && $7 <= q {exit 1} NR>1 {q=$7; last=$1} END {exit !(last > 8.99)}' "$tmp/c/branch.csv"
+grep -q '"scene.slope_deg": "9"' "$tmp/c/summary.json"
+echo "continuation ok"
 echo "outputs ok"

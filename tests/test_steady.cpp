@@ -253,4 +253,15 @@ TEST(SteadyDry, RigidBedDryColumnConverges) {
   ASSERT_TRUE(s.report.converged) << s.report.message;
   EXPECT_EQ(s.problem->vars_per_cell(), 3);  // no fluid unknowns are assembled
   expect_exact_budgets(s);
+  EXPECT_FALSE(summarize(*s.problem, s.x).jammed);
+}
+
+TEST(SteadyDry, RigidBedDryColumnJamsWithSidewalls) {
+  // NOTES.md: with W = 0.08 m no column-filling steady flow was found (it jams). The solver finds
+  // the jammed state: the grains creep at the regularisation's rate only, and it says so.
+  const Solved s = solve("rigid_bed.toml", {"scene.fluid=none", "numerics.cells=100"});
+  ASSERT_TRUE(s.report.converged) << s.report.message;
+  const SteadySummary sum = summarize(*s.problem, s.x);
+  EXPECT_TRUE(sum.jammed);
+  EXPECT_LT(sum.surface_solid_velocity, 100 * s.scene.numerics.strain_rate_regularisation * s.scene.depth);
 }

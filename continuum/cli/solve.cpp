@@ -90,6 +90,7 @@ nlohmann::json summary_json(const SteadyProblem& problem, const Vector& x, const
   j["bed_normal_stress_Pa"] = s.bed_normal_stress;
   j["top_granular_pressure_Pa"] = s.top_granular_pressure;
   j["restitution_clip_depth_fraction"] = s.restitution_clip_fraction;
+  j["jammed"] = s.jammed;
   j["newton_iterations"] = rep.newton_iterations;
   j["continuation_steps"] = rep.continuation_steps;
   j["warm_start"] = rep.warm_start;
@@ -225,6 +226,8 @@ int run_solve(const SolveArgs& args) {
   fmt::print("  mean αs {:.4f}, surface u_s {:.4f} m/s, max Θ {:.3e} m²/s², granular surface {:.2f} mm, "
              "flowing layer {:.2f} mm\n", s.mean_solid_fraction, s.surface_solid_velocity, s.max_granular_temperature,
              1e3 * s.granular_surface_height, 1e3 * s.flowing_layer_thickness);
+  if (s.jammed)
+    fmt::print("  the column is jammed: the grains only creep at the regularisation's rate (no flowing steady state)\n");
   fmt::print("  wrote {}/{{profiles.csv,summary.json,fields.h5{}}}\n", out.string(), args.plot ? ",profiles.png" : "");
   return 0;
 }

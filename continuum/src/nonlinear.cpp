@@ -86,6 +86,12 @@ NewtonReport newton_solve(const NonlinearProblem& problem, Vector& x, const Newt
         dx.cwiseAbs().maxCoeff() < 1e-13 * (1.0 + x.cwiseAbs().maxCoeff())) {
       report.converged = true;
       report.message = "converged (step below round-off)";
+      if (options.verbose) {
+        Eigen::Index worst = 0;
+        r.cwiseAbs().maxCoeff(&worst);
+        fmt::print(stderr, "newton {:3d}: |r|_max {:.3e} (row {}) is round-off: the full Newton step is {:.1e}\n", it,
+                   report.residual_norm, worst, dx.cwiseAbs().maxCoeff());
+      }
       return report;
     }
     bool accepted = false;
@@ -275,6 +281,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   newton.tolerance = options.final_tolerance;
   newton.initial_pseudo_time = 0.0;
   newton.max_iterations = 30;
+  newton.verbose = options.verbose;
   const NewtonReport final_newton = newton_solve(problem, x, newton);
   report.total_corrector_iterations += final_newton.iterations;
   report.reached = final_newton.converged;

@@ -385,6 +385,8 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
       }
   }
   out.flowing_layer_thickness = std::max(0.0, out.granular_surface_height - z_base);
+  out.jammed = umax < 100.0 * s.numerics.strain_rate_regularisation * s.depth;
+  if (out.jammed) out.flowing_layer_thickness = 0.0;
   out.bed_normal_stress = std::exp(x[problem.index_log_pressure(0)]);
   out.top_granular_pressure = std::exp(x[problem.index_log_pressure(N)]);
   return out;
@@ -501,7 +503,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     report.continuation_steps = c.steps;
     report.folds = c.folds;
     if (!c.reached) {
-      report.message = "continuation to the scene failed: " + c.message;
+      report.message = "continuation to the scene failed: " + c.message +
+                       " (the path from the easy scene met a state it cannot pass; a scene that jams or "
+                       "stays static — no Θ, no shear — is the usual cause)";
       return finish(report);
     }
   }

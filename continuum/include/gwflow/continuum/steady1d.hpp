@@ -88,6 +88,8 @@ struct SteadySummary {
   double bed_normal_stress;          // P_0 [Pa]
   double top_granular_pressure;      // P_N [Pa]
   double restitution_clip_fraction;  // share of the depth where Eq. 11 is clipped at 0
+  bool jammed;                       // the grains only creep: surface u_s < 100 Ŝ_r h (the regularised
+                                     // Coulomb law's creep), i.e. the column has no flowing state
 };
 
 SteadySummary summarize(const SteadyProblem& problem, const Vector& x);

@@ -84,6 +84,7 @@ nlohmann::json summary_json(const SteadyProblem& problem, const Vector& x, const
   j["surface_solid_velocity_m_s"] = s.surface_solid_velocity;
   j["max_granular_temperature_m2_s2"] = s.max_granular_temperature;
   j["granular_surface_height_m"] = s.granular_surface_height;
+  j["half_concentration_height_m"] = s.half_concentration_height;
   j["flowing_layer_thickness_m"] = s.flowing_layer_thickness;
   j["solid_discharge_m2_s"] = s.solid_discharge;
   j["fluid_discharge_m2_s"] = problem.terms().fluid_phase ? nlohmann::json(s.fluid_discharge) : nlohmann::json(nullptr);
@@ -223,9 +224,10 @@ int run_solve(const SolveArgs& args) {
   const SteadySummary s = summarize(problem, x);
   fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
              scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);
-  fmt::print("  mean αs {:.4f}, surface u_s {:.4f} m/s, max Θ {:.3e} m²/s², granular surface {:.2f} mm, "
-             "flowing layer {:.2f} mm\n", s.mean_solid_fraction, s.surface_solid_velocity, s.max_granular_temperature,
-             1e3 * s.granular_surface_height, 1e3 * s.flowing_layer_thickness);
+  fmt::print("  mean αs {:.4f}, surface u_s {:.4f} m/s, max Θ {:.3e} m²/s², granular surface {:.2f} mm "
+             "(αs = ½ αs,bed at {:.2f} mm), flowing layer {:.2f} mm\n", s.mean_solid_fraction, s.surface_solid_velocity,
+             s.max_granular_temperature, 1e3 * s.granular_surface_height, 1e3 * s.half_concentration_height,
+             1e3 * s.flowing_layer_thickness);
   if (s.jammed)
     fmt::print("  the column is jammed: the grains only creep at the regularisation's rate (no flowing steady state)\n");
   fmt::print("  wrote {}/{{profiles.csv,summary.json,fields.h5{}}}\n", out.string(), args.plot ? ",profiles.png" : "");

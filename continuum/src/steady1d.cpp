@@ -373,6 +373,16 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
     out.granular_surface_height = g.centres[top] + t * (g.centres[top + 1] - g.centres[top]);
   }
   out.surface_solid_velocity = cells[top].us;
+  {
+    const double half = 0.5 * cells[0].alpha;
+    out.half_concentration_height = s.depth;
+    for (int i = N - 1; i > 0; --i)
+      if (cells[i - 1].alpha >= half && cells[i].alpha < half) {
+        const double t = (cells[i - 1].alpha - half) / (cells[i - 1].alpha - cells[i].alpha);
+        out.half_concentration_height = g.centres[i - 1] + t * (g.centres[i] - g.centres[i - 1]);
+        break;
+      }
+  }
   double umax = 0.0;
   for (int i = 0; i <= top; ++i) umax = std::max(umax, cells[i].us);
   double z_base = 0.0;

@@ -82,6 +82,7 @@ struct SteadySummary {
   double surface_solid_velocity;     // u_s of the top-most cell with αs ≥ 0.01 [m/s]
   double max_granular_temperature;   // [m²/s²]
   double granular_surface_height;    // h_s: where αs falls through 0.01 [m]
+  double half_concentration_height;  // where αs falls through half its bed value [m]
   double flowing_layer_thickness;    // h_s − (lowest z where u_s ≥ 1% of its maximum) [m]
   double solid_discharge;            // ∫ αs u_s dz per unit width [m²/s]
   double fluid_discharge;            // ∫ αf u_f dz per unit width [m²/s]

@@ -241,9 +241,9 @@ TEST(SteadyWarmStart, NeighbouringSolutionConvergesInAFewIterations) {
   const Solved b = solve("erodible_bed.toml", {"scene.slope_deg=8.1"}, &a.x);
   ASSERT_TRUE(b.report.converged);
   EXPECT_TRUE(b.report.warm_start);
-  // Measured: 14 Newton iterations for a 0.1° change (the static-bed front moves by a cell); a
-  // cold start takes ~200 plus 31 continuation steps.
-  EXPECT_LE(b.report.newton_iterations, 20);
+  // Measured: 9 Newton iterations for a 0.1° change; a cold start takes ~210 over 31 continuation
+  // steps.
+  EXPECT_LE(b.report.newton_iterations, 12);
 }
 
 TEST(SteadyDry, RigidBedDryColumnConverges) {

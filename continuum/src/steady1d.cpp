@@ -476,8 +476,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
   if (options.initial && options.initial->size() == problem.size()) {
     Vector trial = *options.initial;
     NewtonOptions warm = newton;
-    warm.initial_pseudo_time = 100.0;  // a little pseudo time damps the first steps (measured: 11–12
-                                       // iterations at N = 100…800 for a 0.1° change, against 9–251 without)
+    warm.initial_pseudo_time = 1e4;  // a little pseudo time damps the first steps (measured: 8–11
+                                  // iterations at N = 100…800 for a 0.1° change, both cases; plain
+                                  // Newton took 9, 14, 23 and failed at N = 800 on the erodible case)
     warm.max_iterations = 40;
     const NewtonReport r = newton_solve(problem, trial, warm);
     report.newton_iterations += r.iterations;

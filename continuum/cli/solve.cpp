@@ -34,45 +34,33 @@ struct SolveArgs {
   bool plot = true;
 };
 
-Profiles to_profiles(const SteadyProblem& problem, const Vector& x) {
-  const auto cells = problem.cell_states(x);
+template <class Get>
+std::vector<double> column(const std::vector<CellState<double>>& cells, Get get) {
+  std::vector<double> v(cells.size());
+  for (size_t i = 0; i < cells.size(); ++i) v[i] = get(cells[i]);
+  return v;
+}
+
+Profiles to_profiles(const SteadyProblem& problem, const std::vector<CellState<double>>& cells) {
   Profiles p;
   p.z = problem.grid().centres;
-  const size_t n = cells.size();
-  std::vector<double> a(n), us(n), uf(n), th(n), ps(n);
-  for (size_t i = 0; i < n; ++i) {
-    a[i] = cells[i].alpha;
-    us[i] = cells[i].us;
-    uf[i] = problem.terms().fluid_phase ? cells[i].uf : NAN;
-    th[i] = cells[i].theta;
-    ps[i] = cells[i].pressure;
-  }
-  p.add("alpha_s", a);
-  p.add("u_s", us);
-  p.add("u_f", uf);
-  p.add("theta", th);
-  p.add("p_s", ps);
+  const bool wet = problem.terms().fluid_phase;
+  p.add("alpha_s", column(cells, [](const auto& c) { return c.alpha; }));
+  p.add("u_s", column(cells, [](const auto& c) { return c.us; }));
+  p.add("u_f", column(cells, [wet](const auto& c) { return wet ? c.uf : NAN; }));
+  p.add("theta", column(cells, [](const auto& c) { return c.theta; }));
+  p.add("p_s", column(cells, [](const auto& c) { return c.pressure; }));
   for (const auto& kv : resolved_parameters(problem.scene())) p.attributes.push_back(kv);
   return p;
 }
 
 // Extra fields for fields.h5: the closures' values at the solution.
-void add_closure_fields(Profiles& p, const SteadyProblem& problem, const Vector& x) {
-  const auto cells = problem.cell_states(x);
-  const size_t n = cells.size();
-  std::vector<double> e(n), pf(n), muc(n), kap(n), K(n);
-  for (size_t i = 0; i < n; ++i) {
-    e[i] = cells[i].restitution;
-    pf[i] = cells[i].p_f;
-    muc[i] = cells[i].mu_c;
-    kap[i] = cells[i].kappa;
-    K[i] = cells[i].drag_K;
-  }
-  p.add("restitution", e);
-  p.add("p_s_frictional", pf);
-  p.add("mu_s_collisional", muc);
-  p.add("kappa_s", kap);
-  p.add("drag_K", K);
+void add_closure_fields(Profiles& p, const std::vector<CellState<double>>& cells) {
+  p.add("restitution", column(cells, [](const auto& c) { return c.restitution; }));
+  p.add("p_s_frictional", column(cells, [](const auto& c) { return c.p_f; }));
+  p.add("mu_s_collisional", column(cells, [](const auto& c) { return c.mu_c; }));
+  p.add("kappa_s", column(cells, [](const auto& c) { return c.kappa; }));
+  p.add("drag_K", column(cells, [](const auto& c) { return c.drag_K; }));
 }
 
 nlohmann::json summary_json(const SteadyProblem& problem, const Vector& x, const SolveReport& rep) {
@@ -216,9 +204,10 @@ int run_solve(const SolveArgs& args) {
     fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name, rep.message);
     return 1;
   }
-  Profiles profiles = to_profiles(problem, x);
+  const auto cells = problem.cell_states(x);
+  Profiles profiles = to_profiles(problem, cells);
   profiles.write_csv((out / "profiles.csv").string());
-  add_closure_fields(profiles, problem, x);
+  add_closure_fields(profiles, cells);
   profiles.write_h5((out / "fields.h5").string());
   if (args.plot) plot(out / "profiles.csv", out / "profiles.png", scene.name);
   const SteadySummary s = summarize(problem, x);

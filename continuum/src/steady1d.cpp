@@ -346,16 +346,15 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
   SteadySummary out{};
   constexpr double kSurfaceFraction = 0.01;
   double mass = 0.0, qs = 0.0, qf = 0.0, clipped = 0.0, theta_max = 0.0;
+  const ClosureParams cp = ClosureParams::of(s);
   for (int i = 0; i < N; ++i) {
     const auto& c = cells[i];
     mass += c.alpha * g.widths[i];
     qs += c.alpha * c.us * g.widths[i];
     qf += c.alpha_f * c.uf * g.widths[i];
     theta_max = std::max(theta_max, c.theta);
-    if (problem.terms().stokes_restitution) {
-      const ClosureParams cp = ClosureParams::of(s);
-      if (closures::restitution_stokes_unclipped(c.theta, cp.restitution) < 0.0) clipped += g.widths[i];
-    }
+    if (problem.terms().stokes_restitution && closures::restitution_stokes_unclipped(c.theta, cp.restitution) < 0.0)
+      clipped += g.widths[i];
   }
   out.mean_solid_fraction = mass / s.depth;
   out.solid_discharge = qs;

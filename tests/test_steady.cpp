@@ -236,6 +236,15 @@ TEST(SteadyRigid, RegularisationTenTimesSmallerChangesLittle) {
   EXPECT_LT(profile_difference(b, a), 1e-3);
 }
 
+TEST(SteadyColdStart, GridSequencingAndTheDirectPathFindTheSameSolution) {
+  for (const char* file : {"erodible_bed.toml", "rigid_bed.toml"}) {
+    const Solved& a = cached(file);
+    const Solved b = solve(file, {"numerics.grid_sequencing=false"});
+    ASSERT_TRUE(b.report.converged) << b.report.message;
+    EXPECT_LT(profile_difference(a, b, true), 1e-6) << file;
+  }
+}
+
 TEST(SteadyWarmStart, NeighbouringSolutionConvergesInAFewIterations) {
   const Solved& a = cached("erodible_bed.toml");
   const Solved b = solve("erodible_bed.toml", {"scene.slope_deg=8.1"}, &a.x);

@@ -68,6 +68,7 @@ const std::vector<KeySpec>& case_schema() {
       num("numerics.tolerance", false, "1e-10", 0, true, 1, true, "Newton: max scaled residual"),
       KeySpec{"numerics.max_iterations", KeySpec::integer, false, "200", 1, 1e6, false, false, {}, "Newton iterations per solve", ""},
       KeySpec{"numerics.continuation", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts follow the homotopy from the easy scene", ""},
+      KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
   };
   return schema;
 }
@@ -321,6 +322,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.tolerance = in.number("numerics.tolerance");
   s.numerics.max_iterations = in.integer("numerics.max_iterations");
   s.numerics.continuation = in.boolean("numerics.continuation");
+  s.numerics.grid_sequencing = in.boolean("numerics.grid_sequencing");
   return s;
 }
 
@@ -374,6 +376,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.tolerance", g(s.numerics.tolerance)},
       {"numerics.max_iterations", std::to_string(s.numerics.max_iterations)},
       {"numerics.continuation", s.numerics.continuation ? "true" : "false"},
+      {"numerics.grid_sequencing", s.numerics.grid_sequencing ? "true" : "false"},
   };
 }
 

@@ -2,11 +2,13 @@
 
 #include <ceres/jet.h>
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 namespace gwflow {
 namespace {
@@ -439,6 +441,10 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
   return b;
 }
 
+namespace {
+constexpr int kCoarsestSequencedGrid = 50;
+}  // namespace
+
 Scene homotopy_scene(const Scene& target, double lambda) {
   // λ ∈ [0, 1]: the physics moves from the easy scene (constant e = e_d, blended drag, no
   // sidewall, no Coulomb yield stress) to the target, with a smooth yield regularisation;
@@ -491,32 +497,93 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     }
   }
 
-  x = problem.initial_guess();
-  // The yield stress and its regularisation are in every scene, so every cold start takes the path.
-  const bool continuation = target.numerics.continuation;
-  problem.set_scene(continuation ? homotopy_scene(target, 0.0) : target);
-  const NewtonReport first = newton_solve(problem, x, newton);
-  report.newton_iterations += first.iterations;
-  if (!first.converged) {
-    report.message = (continuation ? "the easy scene (constant e, blended drag, no sidewall, no yield stress) did not converge: "
-                                   : "Newton did not converge: ") + first.message;
-    report.residual_norm = first.residual_norm;
-    return finish(report);
-  }
-  if (continuation) {
+  // Cold start. The path of scenes (homotopy_scene): Newton on the easy scene at λ = 0, the
+  // physics λ: 0 → 1 with a smooth yield regularisation, its sharpening λ: 1 → 2.
+  if (!target.numerics.continuation) {
+    x = problem.initial_guess();
+    const NewtonReport r = newton_solve(problem, x, newton);
+    report.newton_iterations += r.iterations;
+    if (!r.converged) {
+      report.message = "Newton did not converge: " + r.message;
+      report.residual_norm = r.residual_norm;
+      return finish(report);
+    }
+  } else {
     ContinuationOptions copt;
     copt.final_tolerance = target.numerics.tolerance;
     copt.verbose = options.verbose;
-    ParameterFamily family{&problem, [&](double l) { problem.set_scene(homotopy_scene(target, l)); }};
-    const ContinuationReport c = arclength_continuation(family, x, 0.0, 2.0, copt);
-    report.newton_iterations += c.total_corrector_iterations;
-    report.continuation_steps = c.steps;
-    report.folds = c.folds;
-    if (!c.reached) {
-      report.message = "continuation to the scene failed: " + c.message +
-                       " (the path from the easy scene met a state it cannot pass; a scene that jams or "
-                       "stays static — no Θ, no shear — is the usual cause)";
-      return finish(report);
+    // Follow the path on problem p from λ = from to λ = to; false (with the message) on failure.
+    auto follow = [&](SteadyProblem& p, Vector& xp, double from, double to) {
+      ParameterFamily family{&p, [&](double l) { p.set_scene(homotopy_scene(target, l)); }};
+      const ContinuationReport c = arclength_continuation(family, xp, from, to, copt);
+      report.newton_iterations += c.total_corrector_iterations;
+      report.continuation_steps += c.steps;
+      report.folds += c.folds;
+      if (!c.reached)
+        report.message = "continuation to the scene failed: " + c.message +
+                         " (the path from the easy scene met a state it cannot pass; a scene that jams or "
+                         "stays static — no Θ, no shear — is the usual cause)";
+      return c.reached;
+    };
+    auto easy_start = [&](SteadyProblem& p, Vector& xp) {
+      xp = p.initial_guess();
+      p.set_scene(homotopy_scene(target, 0.0));
+      const NewtonReport r = newton_solve(p, xp, newton);
+      report.newton_iterations += r.iterations;
+      if (!r.converged) {
+        report.message = "the easy scene (constant e, blended drag, no sidewall, no yield stress) did not converge: " +
+                         r.message;
+        report.residual_norm = r.residual_norm;
+      }
+      return r.converged;
+    };
+    // Grid sequencing: the physics half of the path on a coarse grid (its cost per step is
+    // what N sets), carried to finer grids while the yield regularisation is still smooth —
+    // a sharp yield front does not survive interpolation — then the sharpening on this grid.
+    bool done = false;
+    const int cells = problem.grid().cells();
+    if (target.numerics.grid_sequencing && cells >= 2 * kCoarsestSequencedGrid) {
+      std::vector<int> levels{cells};
+      while (levels.back() / 2 >= kCoarsestSequencedGrid) levels.push_back((levels.back() + 1) / 2);
+      std::reverse(levels.begin(), levels.end());
+      auto level_problem = [&](int n) {
+        Scene sk = target;
+        sk.numerics.cells = n;
+        return std::make_unique<SteadyProblem>(sk, Grid::make(target.depth, n, target.numerics.grid,
+                                                              target.numerics.bed_refinement));
+      };
+      auto coarse = level_problem(levels.front());
+      Vector xc;
+      // Hand-off at λ = 1.3 (regularisation 126× the target's). Measured at N = 200 / 800: 170 / 540 ms
+      // (erodible), 190 / 560 ms (rigid); at λ = 1.0 210 / 840 and 220 / 770; from 1.5 on, the
+      // carried front no longer converges on the rigid case and the direct path runs after it.
+      constexpr double handoff = 1.3;
+      bool ok = easy_start(*coarse, xc) && follow(*coarse, xc, 0.0, handoff);
+      NewtonOptions carry = newton;
+      carry.initial_pseudo_time = 1e4;
+      carry.max_iterations = 40;
+      for (size_t k = 1; ok && k < levels.size(); ++k) {
+        const bool last = k + 1 == levels.size();
+        auto owned = last ? nullptr : level_problem(levels[k]);
+        SteadyProblem& pk = last ? problem : *owned;
+        pk.set_scene(homotopy_scene(target, handoff));
+        Vector xk = pk.interpolate_from(*coarse, xc);
+        const NewtonReport r = newton_solve(pk, xk, carry);
+        report.newton_iterations += r.iterations;
+        ok = r.converged;
+        if (ok && last) {
+          x = xk;
+        } else if (ok) {
+          coarse = std::move(owned);
+          xc = std::move(xk);
+        }
+      }
+      done = ok && follow(problem, x, handoff, 2.0);
+      if (done) report.message = fmt::format("grid sequence {}", fmt::join(levels, " → "));
+    }
+    if (!done) {
+      if (!easy_start(problem, x)) return finish(report);
+      if (!follow(problem, x, 0.0, 2.0)) return finish(report);
     }
   }
   problem.set_scene(target);
@@ -525,7 +592,8 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
   report.residual_norm = r.cwiseAbs().maxCoeff();
   report.converged = (report.residual_norm < target.numerics.tolerance ||
                       report.residual_norm < std::sqrt(target.numerics.tolerance)) && r.allFinite();
-  report.message = report.converged ? "converged" : "final residual above tolerance";
+  report.message = report.converged ? (report.message.empty() ? "converged" : "converged (" + report.message + ")")
+                                    : "final residual above tolerance";
   return finish(report);
 }
 

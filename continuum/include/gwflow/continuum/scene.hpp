@@ -53,6 +53,7 @@ struct Numerics {
   double tolerance = 1e-10;                  // Newton: max scaled residual
   int max_iterations = 200;                  // Newton iterations per solve
   bool continuation = true;                  // reach the scene from an easy one (see steady1d)
+  bool grid_sequencing = true;               // cold starts: solve on a coarse grid first, then refine
 };
 
 // Weights that the continuation moves from 0 (easy scene) to 1 (the scene as given).

@@ -19,4 +19,10 @@ test "$(head -1 "$tmp/c/branch.csv" | cut -d, -f1)" = "scene.slope_deg"
 awk -F, 'NR==2 && $1 != 8 {exit 1} NR>2 && $7 <= q {exit 1} NR>1 {q=$7; last=$1} END {exit !(last > 8.99)}' "$tmp/c/branch.csv"
 grep -q '"scene.slope_deg": "9"' "$tmp/c/summary.json"
 echo "continuation ok"
+# The README documents every case-file key the schema knows.
+readme="$(dirname "$cases")/README.md"
+"$gwflow" keys | awk -F'`' 'NR>2 {print $2}' | while read -r key; do
+  grep -q "\`$key\`" "$readme" || { echo "README lacks key $key"; exit 1; }
+done
+echo "README documents every key"
 echo "outputs ok"

@@ -19,6 +19,7 @@ check "alpha_min" "$cases/erodible_bed.toml" --set friction.alpha_min=0.71
 check "slope_deg" "$cases/erodible_bed.toml" --set scene.slope_deg=95
 check "restitution" "$cases/rigid_bed.toml" --set wall.restitution=2
 check "must be a number" "$cases/erodible_bed.toml" --set 'scene.depth="deep"'
+check "numerics.cells" "$cases/erodible_bed.toml" --cells -5
 check "cannot open" "$tmp/missing.toml"
 printf '[scene]\nbed = "erodible"\n' > "$tmp/short.toml"
 check "missing key" "$tmp/short.toml"

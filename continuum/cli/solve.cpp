@@ -119,7 +119,7 @@ int run_solve(const SolveArgs& args) {
     text = ss.str();
   }
   std::vector<std::string> sets = args.sets;
-  if (args.cells > 0) sets.push_back(fmt::format("numerics.cells={}", args.cells));
+  if (args.cells != 0) sets.push_back(fmt::format("numerics.cells={}", args.cells));
   std::string cont_key;
   double cont_from = 0, cont_to = 0;
   Scene scene;

@@ -163,7 +163,6 @@ class Reader {
     throw std::logic_error("no schema entry " + path);
   }
 
-  bool present(const std::string& path) const { return static_cast<bool>(root_.at_path(path)); }
 
   bool required_now(const KeySpec& k) const {
     if (!k.required) return false;

@@ -12,8 +12,6 @@
 
 namespace gwflow {
 namespace {
-constexpr int kLocal = 15;
-
 // The half cell between the bed and the first centre. Its coefficients are the means of the
 // first cell's and the wall's (αs from the bed-face pressure P_0 and Θ_w), so the bed flux is as
 // accurate as an interior face.
@@ -39,8 +37,7 @@ BedHalfCell<T> bed_half_cell(const Scene& s, const ClosureParams& cp, const Cell
                      T(0.5 * (c.alpha_f + 1.0 - b.alpha_w)), T(c.uf / delta), T(0.5 * (c.kappa + kappa_w)),
                      T((c.theta - b.theta_w) / delta));
   return b;
-}  // lnP_{i-1..i+2}, us_{i-1..i+1}, uf_{i-1..i+1}, lnΘ_{i-1..i+1}, u_w, lnΘ_w
-using Jet = ceres::Jet<double, kLocal>;
+}
 }  // namespace
 
 SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(grid)) {
@@ -56,25 +53,8 @@ void SteadyProblem::set_scene(const Scene& scene) {
   n_ = cells_ * nv_ + 3;
 }
 
-void SteadyProblem::local_indices(int i, int* cols) const {
-  const int N = cells_;
-  for (int k = 0; k < 4; ++k) {
-    const int face = i - 1 + k;
-    cols[k] = (face >= 0 && face <= N) ? index_log_pressure(face) : -1;
-  }
-  for (int k = 0; k < 3; ++k) {
-    const int c = i - 1 + k;
-    const bool in = c >= 0 && c < N;
-    cols[4 + k] = in ? index_us(c) : -1;
-    cols[7 + k] = (in && terms_.fluid_phase) ? index_uf(c) : -1;
-    cols[10 + k] = in ? index_log_theta(c) : -1;
-  }
-  cols[13] = index_wall_slip();
-  cols[14] = index_wall_log_theta();
-}
-
 template <class T>
-void SteadyProblem::cell_block(int i, const T* L, const CellState<T>* b, const CellState<T>& c,
+void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>* b, const CellState<T>& c,
                                const CellState<T>* a, T* out) const {
   using std::exp;
   using std::sinh;
@@ -96,7 +76,7 @@ void SteadyProblem::cell_block(int i, const T* L, const CellState<T>* b, const C
   } else {
     // Half cell between the bed and the first centre: wall values u_w, Θ_w.
     const double delta = grid_.face_spacing[0];
-    bed = bed_half_cell(s, params_, c, L[1], L[13], L[14], delta);
+    bed = bed_half_cell(s, params_, c, v.log_p_lo, v.wall_slip, v.wall_log_theta, delta);
     lower = bed.flux;
     production_dz += delta * lower.production;
   }
@@ -110,7 +90,7 @@ void SteadyProblem::cell_block(int i, const T* L, const CellState<T>* b, const C
 
   const double sin_t = std::sin(s.slope);
   // Normal balance of the grains in cell i, divided by the cell pressure √(P_i P_{i+1}).
-  out[0] = 2.0 * sinh(0.5 * (L[1] - L[2])) - s.normal_buoyant_weight() * dz * c.alpha * exp(-c.log_pressure);
+  out[0] = 2.0 * sinh(0.5 * (v.log_p_lo - v.log_p_hi)) - s.normal_buoyant_weight() * dz * c.alpha * exp(-c.log_pressure);
   const std::array<double, 4> added = sources_.empty() ? std::array<double, 4>{} : sources_[i];
   if (!sources_.empty()) out[0] -= added[0] * exp(-c.log_pressure);
   // Solid x-momentum (Eq. 4): sidewall friction opposes the motion (NOTES.md: the printed + is a typo).
@@ -134,42 +114,26 @@ void SteadyProblem::cell_block(int i, const T* L, const CellState<T>* b, const C
   if (i == 0) {
     const double stress_scale = rho_s * g * d, flux_scale = rho_s * std::pow(g * d, 1.5);
     if (s.bed == BedType::erodible) {
-      out[4] = L[13] / std::sqrt(g * d);  // no slip
-      out[5] = L[14] - L[11];             // zero flux of Θ
+      out[4] = v.wall_slip / std::sqrt(g * d);  // no slip
+      out[5] = v.wall_log_theta - v.log_theta;  // zero flux of Θ
     } else {
-      const T tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, L[13], T(s.homotopy.yield_weight * bed.pf_w),
+      const T tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, v.wall_slip, T(s.homotopy.yield_weight * bed.pf_w),
                                                   params_.wall, s.numerics.sign_velocity);
-      const T q_w = closures::wall_fluctuation_flux(bed.alpha_w, bed.theta_w, L[13], params_.wall);
+      const T q_w = closures::wall_fluctuation_flux(bed.alpha_w, bed.theta_w, v.wall_slip, params_.wall);
       out[4] = (lower.solid_stress - tau_w) / stress_scale;
       out[5] = (lower.conduction + q_w) / flux_scale;
     }
   }
 }
 
-namespace {
-template <class T>
-void gather(const Vector& x, const int* cols, T* local) {
-  // Absent neighbours take the cell's own value; their derivatives are never scattered.
-  const int fallback[kLocal] = {1, 1, 2, 2, 5, 5, 5, 8, 8, 8, 11, 11, 11, 13, 14};
-  for (int m = 0; m < kLocal; ++m) {
-    int c = cols[m] >= 0 ? cols[m] : cols[fallback[m]];
-    if (c < 0) c = cols[fallback[fallback[m]]];
-    double v = c >= 0 ? x[c] : 0.0;
-    if constexpr (std::is_same_v<T, double>) local[m] = v;
-    else local[m] = T(v, m);
-  }
-}
-}  // namespace
-
 void SteadyProblem::residual(const Vector& x, Vector& r) const {
   r.resize(n_);
   const std::vector<CellState<double>> states = cell_states(x);
-  int cols[kLocal];
-  double local[kLocal], out[6];
+  double out[6];
   for (int i = 0; i < cells_; ++i) {
-    local_indices(i, cols);
-    gather(x, cols, local);  // uf slots of a dry scene: there is no fluid, any value will do
-    cell_block(i, local, i > 0 ? &states[i - 1] : nullptr, states[i], i + 1 < cells_ ? &states[i + 1] : nullptr, out);
+    const BlockVars<double> v{x[index_log_pressure(i)], x[index_log_pressure(i + 1)], x[index_log_theta(i)],
+                              x[index_wall_slip()], x[index_wall_log_theta()]};
+    cell_block(i, v, i > 0 ? &states[i - 1] : nullptr, states[i], i + 1 < cells_ ? &states[i + 1] : nullptr, out);
     r[i * nv_] = out[0];
     r[index_us(i)] = out[1];
     if (terms_.fluid_phase) r[index_uf(i)] = out[2];
@@ -184,65 +148,114 @@ void SteadyProblem::residual(const Vector& x, Vector& r) const {
 }
 
 namespace {
-// A cell's state depends on its own five unknowns (ln P below and above, u_s, u_f, ln Θ): it is
-// differentiated once, with 5-wide jets, then its derivatives are placed in the 15-wide local
-// numbering of each of the three blocks that use it.
-using CellJet = ceres::Jet<double, 5>;
+// The unknowns the rows of cell i depend on, numbered locally: ln P on faces i−1…i+2, u_s, (u_f,)
+// ln Θ of cells i−1…i+1, then u_w and ln Θ_w — 15 in a wet scene, 12 in a dry one, whose jets
+// carry no fluid slots at all.
+template <bool Wet>
+struct Layout {
+  static constexpr int kLocal = Wet ? 15 : 12;
+  static constexpr int kCell = Wet ? 5 : 4;  // a cell's own: ln P below, ln P above, u_s, (u_f,) ln Θ
+  static constexpr int q(int k) { return k; }
+  static constexpr int us(int k) { return 4 + k; }
+  static constexpr int uf(int k) { return 7 + k; }
+  static constexpr int log_theta(int k) { return (Wet ? 10 : 7) + k; }
+  static constexpr int wall_slip = Wet ? 13 : 10;
+  static constexpr int wall_log_theta = Wet ? 14 : 11;
+};
 
-Jet lift(const CellJet& v, const int* slots) {
-  Jet out(v.a);
-  for (int k = 0; k < 5; ++k) out.v[slots[k]] = v.v[k];
+// A cell's state is differentiated once, with jets over its own unknowns, then its derivatives
+// are placed in the local numbering of each of the three blocks that use it.
+template <int M, int C>
+ceres::Jet<double, M> lift(const ceres::Jet<double, C>& v, const int* slots) {
+  ceres::Jet<double, M> out(v.a);
+  for (int k = 0; k < C; ++k) out.v[slots[k]] = v.v[k];
   return out;
 }
 
-CellState<Jet> lift(const CellState<CellJet>& c, const int* slots) {
-  CellState<Jet> o;
-  o.log_pressure = lift(c.log_pressure, slots);
-  o.pressure = lift(c.pressure, slots);
-  o.theta = lift(c.theta, slots);
-  o.restitution = lift(c.restitution, slots);
-  o.eta = lift(c.eta, slots);
-  o.alpha = lift(c.alpha, slots);
-  o.alpha_f = lift(c.alpha_f, slots);
-  o.mu_c = lift(c.mu_c, slots);
-  o.kappa = lift(c.kappa, slots);
-  o.p_f = lift(c.p_f, slots);
-  o.us = lift(c.us, slots);
-  o.uf = lift(c.uf, slots);
-  o.slip = lift(c.slip, slots);
-  o.drag_K = lift(c.drag_K, slots);
-  o.dissipation = lift(c.dissipation, slots);
-  o.gamma = lift(c.gamma, slots);
+template <int M, int C>
+CellState<ceres::Jet<double, M>> lift(const CellState<ceres::Jet<double, C>>& c, const int* slots) {
+  CellState<ceres::Jet<double, M>> o;
+  auto L = [slots](const ceres::Jet<double, C>& v) { return lift<M, C>(v, slots); };
+  o.log_pressure = L(c.log_pressure);
+  o.pressure = L(c.pressure);
+  o.theta = L(c.theta);
+  o.restitution = L(c.restitution);
+  o.eta = L(c.eta);
+  o.alpha = L(c.alpha);
+  o.alpha_f = L(c.alpha_f);
+  o.mu_c = L(c.mu_c);
+  o.kappa = L(c.kappa);
+  o.p_f = L(c.p_f);
+  o.us = L(c.us);
+  o.uf = L(c.uf);
+  o.slip = L(c.slip);
+  o.drag_K = L(c.drag_K);
+  o.dissipation = L(c.dissipation);
+  o.gamma = L(c.gamma);
   return o;
 }
 }  // namespace
 
 void SteadyProblem::jacobian(const Vector& x, Vector& r, SparseMatrix& J) const {
+  if (terms_.fluid_phase) jacobian_impl<true>(x, r, J);
+  else jacobian_impl<false>(x, r, J);
+}
+
+template <bool Wet>
+void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) const {
+  using Lay = Layout<Wet>;
+  constexpr int M = Lay::kLocal, C = Lay::kCell;
+  using BlockJet = ceres::Jet<double, M>;
+  using CellJet = ceres::Jet<double, C>;
   r.resize(n_);
   std::vector<CellState<CellJet>> states(cells_);
   for (int i = 0; i < cells_; ++i) {
     const CellJet lo(x[index_log_pressure(i)], 0), hi(x[index_log_pressure(i + 1)], 1);
-    states[i] = cell_state(scene_, terms_, params_, CellJet(0.5 * (lo + hi)), CellJet(x[index_us(i)], 2),
-                           CellJet(terms_.fluid_phase ? x[index_uf(i)] : 0.0, 3), CellJet(x[index_log_theta(i)], 4));
+    const CellJet uf = Wet ? CellJet(x[index_uf(i)], 3) : CellJet(0.0);
+    states[i] = cell_state(scene_, terms_, params_, CellJet(0.5 * (lo + hi)), CellJet(x[index_us(i)], 2), uf,
+                           CellJet(x[index_log_theta(i)], C - 1));
   }
-  static constexpr int kSlots[3][5] = {{0, 1, 4, 7, 10}, {1, 2, 5, 8, 11}, {2, 3, 6, 9, 12}};
+  int slots[3][C];
+  for (int k = 0; k < 3; ++k) {
+    slots[k][0] = Lay::q(k);
+    slots[k][1] = Lay::q(k + 1);
+    slots[k][2] = Lay::us(k);
+    if constexpr (Wet) slots[k][3] = Lay::uf(k);
+    slots[k][C - 1] = Lay::log_theta(k);
+  }
   std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<size_t>(cells_) * nv_ * kLocal + 16);
-  int cols[kLocal];
-  Jet local[kLocal], out[6];
-  auto put = [&](int row, const Jet& v) {
+  trip.reserve(static_cast<size_t>(cells_) * nv_ * M + 16);
+  int cols[M];
+  BlockJet out[6];
+  auto put = [&](int row, const BlockJet& v) {
     r[row] = v.a;
-    for (int m = 0; m < kLocal; ++m)
+    for (int m = 0; m < M; ++m)
       if (cols[m] >= 0) trip.emplace_back(row, cols[m], v.v[m]);
   };
-  CellState<Jet> prev, here, next;
+  CellState<BlockJet> prev, here, next;
   for (int i = 0; i < cells_; ++i) {
-    local_indices(i, cols);
-    gather(x, cols, local);
-    here = lift(states[i], kSlots[1]);
-    if (i > 0) prev = lift(states[i - 1], kSlots[0]);
-    if (i + 1 < cells_) next = lift(states[i + 1], kSlots[2]);
-    cell_block(i, local, i > 0 ? &prev : nullptr, here, i + 1 < cells_ ? &next : nullptr, out);
+    for (int k = 0; k < 4; ++k) {
+      const int face = i - 1 + k;
+      cols[Lay::q(k)] = (face >= 0 && face <= cells_) ? index_log_pressure(face) : -1;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const int c = i - 1 + k;
+      const bool in = c >= 0 && c < cells_;
+      cols[Lay::us(k)] = in ? index_us(c) : -1;
+      if constexpr (Wet) cols[Lay::uf(k)] = in ? index_uf(c) : -1;
+      cols[Lay::log_theta(k)] = in ? index_log_theta(c) : -1;
+    }
+    cols[Lay::wall_slip] = index_wall_slip();
+    cols[Lay::wall_log_theta] = index_wall_log_theta();
+    const BlockVars<BlockJet> v{BlockJet(x[index_log_pressure(i)], Lay::q(1)),
+                                BlockJet(x[index_log_pressure(i + 1)], Lay::q(2)),
+                                BlockJet(x[index_log_theta(i)], Lay::log_theta(1)),
+                                BlockJet(x[index_wall_slip()], Lay::wall_slip),
+                                BlockJet(x[index_wall_log_theta()], Lay::wall_log_theta)};
+    here = lift<M, C>(states[i], slots[1]);
+    if (i > 0) prev = lift<M, C>(states[i - 1], slots[0]);
+    if (i + 1 < cells_) next = lift<M, C>(states[i + 1], slots[2]);
+    cell_block(i, v, i > 0 ? &prev : nullptr, here, i + 1 < cells_ ? &next : nullptr, out);
     put(i * nv_, out[0]);
     put(index_us(i), out[1]);
     if (terms_.fluid_phase) put(index_uf(i), out[2]);
@@ -596,10 +609,5 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
                                     : "final residual above tolerance";
   return finish(report);
 }
-
-template void SteadyProblem::cell_block<double>(int, const double*, const CellState<double>*,
-                                                const CellState<double>&, const CellState<double>*, double*) const;
-template void SteadyProblem::cell_block<Jet>(int, const Jet*, const CellState<Jet>*, const CellState<Jet>&,
-                                             const CellState<Jet>*, Jet*) const;
 
 }  // namespace gwflow

@@ -25,6 +25,14 @@
 
 namespace gwflow {
 
+// The block unknowns a cell's rows use besides the states of the cells around it.
+template <class T>
+struct BlockVars {
+  T log_p_lo, log_p_hi;  // ln P on the cell's lower and upper faces
+  T log_theta;           // the cell's ln Θ
+  T wall_slip, wall_log_theta;  // u_w, ln Θ_w at the bed
+};
+
 class SteadyProblem : public NonlinearProblem {
  public:
   SteadyProblem(const Scene& scene, Grid grid);
@@ -64,9 +72,10 @@ class SteadyProblem : public NonlinearProblem {
 
  private:
   template <class T>
-  void cell_block(int i, const T* local, const CellState<T>* below, const CellState<T>& cell,
+  void cell_block(int i, const BlockVars<T>& v, const CellState<T>* below, const CellState<T>& cell,
                   const CellState<T>* above, T* out) const;
-  void local_indices(int i, int* cols) const;
+  template <bool Wet>
+  void jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) const;
 
   Scene scene_;
   Grid grid_;

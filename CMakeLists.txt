@@ -19,6 +19,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(MPI COMPONENTS CXX)      # parallel sweeps (Open MPI); optional
 
 # Warnings for project code only (third-party headers are included as SYSTEM).
 add_library(gwflow_warnings INTERFACE)

@@ -2,12 +2,14 @@
 #include <CLI/CLI.hpp>
 
 #include "../continuum/cli/solve.hpp"
+#include "../continuum/cli/sweep.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
   app.require_subcommand(1);
   gwflow::cli::add_solve_command(app);
   gwflow::cli::add_keys_command(app);
+  gwflow::cli::add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -6,6 +6,7 @@ add_library(gwflow_continuum
   src/nonlinear.cpp
   src/steady1d.cpp
   src/case_file.cpp
+  src/sweep.cpp
 )
 target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)

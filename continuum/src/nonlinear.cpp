@@ -187,6 +187,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   Vector r(n);
 
   double lambda = from;
+  report.last_parameter = from;
   family.set_parameter(lambda);
   // Initial tangent from J tₓ = −r_λ with t_λ = direction.
   problem.jacobian(x, r, J);
@@ -268,6 +269,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     if (lc != lambda) last_dl = lc - lambda;
     x = xc;
     lambda = lc;
+    report.last_parameter = lambda;
     if (on_point) on_point({lambda, x, iters});
     if (options.verbose) fmt::print(stderr, "arclength: λ={:.6g} ({} corrector iterations, ds {:.3g})\n", lambda, iters, ds);
     if (std::abs(lambda - to) <= 1e-12 * std::max(1.0, span) || (lambda - to) * direction > 0) break;

@@ -458,7 +458,7 @@ namespace {
 constexpr int kCoarsestSequencedGrid = 50;
 }  // namespace
 
-Scene homotopy_scene(const Scene& target, double lambda) {
+Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield) {
   // λ ∈ [0, 1]: the physics moves from the easy scene (constant e = e_d, blended drag, no
   // sidewall, no Coulomb yield stress) to the target, with a smooth yield regularisation;
   // λ ∈ [1, 2]: the regularisation sharpens to the target's (NOTES.md: large to small). Moving
@@ -470,8 +470,8 @@ Scene homotopy_scene(const Scene& target, double lambda) {
   Scene s = target;
   s.homotopy.restitution_weight = w;
   s.homotopy.drag_weight = w;
-  s.homotopy.yield_weight = w;
-  if (target.has_sidewall()) s.channel_width = w > 0 ? target.channel_width / w : INFINITY;
+  s.homotopy.yield_weight = keep_yield ? 1.0 : w;
+  if (target.has_sidewall() && !keep_yield) s.channel_width = w > 0 ? target.channel_width / w : INFINITY;
   s.numerics.strain_rate_regularisation =
       target.numerics.strain_rate_regularisation * std::pow(kEasyRegularisationFactor, 1.0 - sharpening);
   return s;
@@ -525,13 +525,15 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     ContinuationOptions copt;
     copt.final_tolerance = target.numerics.tolerance;
     copt.verbose = options.verbose;
+    bool keep_yield = false;
     // Follow the path on problem p from λ = from to λ = to; false (with the message) on failure.
     auto follow = [&](SteadyProblem& p, Vector& xp, double from, double to) {
-      ParameterFamily family{&p, [&](double l) { p.set_scene(homotopy_scene(target, l)); }};
+      ParameterFamily family{&p, [&](double l) { p.set_scene(homotopy_scene(target, l, keep_yield)); }};
       const ContinuationReport c = arclength_continuation(family, xp, from, to, copt);
       report.newton_iterations += c.total_corrector_iterations;
       report.continuation_steps += c.steps;
       report.folds += c.folds;
+      report.path_parameter = c.reached ? to : c.last_parameter;
       if (!c.reached)
         report.message = "continuation to the scene failed: " + c.message +
                          " (the path from the easy scene met a state it cannot pass; a scene that jams or "
@@ -539,12 +541,18 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
       return c.reached;
     };
     auto easy_start = [&](SteadyProblem& p, Vector& xp) {
-      xp = p.initial_guess();
-      p.set_scene(homotopy_scene(target, 0.0));
-      const NewtonReport r = newton_solve(p, xp, newton);
-      report.newton_iterations += r.iterations;
+      NewtonReport r;
+      for (bool yield : {false, true}) {  // without the yield stress first; with it if that fails
+        keep_yield = yield;
+        xp = p.initial_guess();
+        p.set_scene(homotopy_scene(target, 0.0, keep_yield));
+        r = newton_solve(p, xp, newton);
+        report.newton_iterations += r.iterations;
+        if (r.converged) break;
+      }
       if (!r.converged) {
-        report.message = "the easy scene (constant e, blended drag, no sidewall, no yield stress) did not converge: " +
+        report.message = "the easy scene (constant e, blended drag, no sidewall; with and without the yield stress) "
+                         "did not converge: " +
                          r.message;
         report.residual_norm = r.residual_norm;
       }
@@ -579,7 +587,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
         const bool last = k + 1 == levels.size();
         auto owned = last ? nullptr : level_problem(levels[k]);
         SteadyProblem& pk = last ? problem : *owned;
-        pk.set_scene(homotopy_scene(target, handoff));
+        pk.set_scene(homotopy_scene(target, handoff, keep_yield));
         Vector xk = pk.interpolate_from(*coarse, xc);
         const NewtonReport r = newton_solve(pk, xk, carry);
         report.newton_iterations += r.iterations;

@@ -72,6 +72,7 @@ struct ContinuationReport {
   int rejected_steps = 0;
   int total_corrector_iterations = 0;
   int folds = 0;  // changes of direction in λ along the branch
+  double last_parameter = 0.0;  // λ of the last accepted point
   std::string message;
 };
 

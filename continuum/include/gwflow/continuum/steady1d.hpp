@@ -14,6 +14,7 @@
 #include <Eigen/Sparse>
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -135,6 +136,7 @@ struct SolveReport {
   double residual_norm = 0.0;
   double wall_seconds = 0.0;
   bool warm_start = false;
+  double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   std::string message;
 };
 
@@ -144,7 +146,10 @@ struct SolveReport {
 // falling back to the cold path if that fails.
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options = {});
 
-// The family of scenes the cold path follows: λ = 0 easy, λ = 1 the target.
-Scene homotopy_scene(const Scene& target, double lambda);
+// The family of scenes the cold path follows: λ = 0 easy, λ = 2 the target. `keep_yield`: the
+// easy scene keeps the (smoothly regularised) Coulomb yield stress and the sidewall friction —
+// the fallback for scenes whose easy member has no steady state without them (deep or steep
+// columns accelerate).
+Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield = false);
 
 }  // namespace gwflow

@@ -1,0 +1,117 @@
+// Thin front end of the stability stress test: cases are dealt round-robin to MPI ranks (one rank
+// without MPI), each rank writes its rows, rank 0 merges them in case order and reports.
+#include "sweep.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#ifdef GWFLOW_WITH_MPI
+#include <mpi.h>
+#endif
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/sweep.hpp"
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct SweepArgs {
+  std::string spec_path;
+  std::string out_dir = "out/sweep";
+  int samples = 0;
+};
+
+int run_sweep(const SweepArgs& args) {
+  int rank = 0, size = 1;
+#ifdef GWFLOW_WITH_MPI
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) MPI_Init(nullptr, nullptr);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  auto finish = [](int code) {
+    MPI_Finalize();
+    return code;
+  };
+#else
+  auto finish = [](int code) { return code; };
+#endif
+  std::vector<SweepCase> cases;
+  try {
+    SweepSpec spec = load_sweep_spec(args.spec_path);
+    if (args.samples > 0) spec.samples = args.samples;
+    cases = latin_hypercube(spec);
+  } catch (const CaseError& e) {
+    if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
+    return finish(2);
+  }
+  fs::create_directories(args.out_dir);
+  const fs::path part = fs::path(args.out_dir) / fmt::format("sweep.rank{}.csv", rank);
+  {
+    auto f = fmt::output_file(part.string());
+    const bool tty = rank == 0 && isatty(STDERR_FILENO);
+    int done = 0, mine = 0;
+    for (size_t i = rank; i < cases.size(); i += size) ++mine;
+    for (size_t i = rank; i < cases.size(); i += size) {
+      const SweepRow row = run_sweep_case(cases[i]);
+      f.print("{}\n", sweep_csv_row(cases[i], row));
+      ++done;
+      if (tty) fmt::print(stderr, "\rsweep: {}/{} cases on rank 0 ({} ranks)", done, mine, size);
+    }
+    if (tty) fmt::print(stderr, "\n");
+  }
+#ifdef GWFLOW_WITH_MPI
+  MPI_Barrier(MPI_COMM_WORLD);
+#endif
+  if (rank == 0) {
+    std::vector<std::pair<int, std::string>> rows;
+    for (int r = 0; r < size; ++r) {
+      const fs::path p = fs::path(args.out_dir) / fmt::format("sweep.rank{}.csv", r);
+      std::ifstream in(p);
+      std::string line;
+      while (std::getline(in, line)) rows.emplace_back(std::stoi(line.substr(0, line.find(','))), line);
+      fs::remove(p);
+    }
+    std::sort(rows.begin(), rows.end());
+    std::map<std::string, int> counts;
+    double seconds = 0;
+    {
+      auto out = fmt::output_file((fs::path(args.out_dir) / "sweep.csv").string());
+      out.print("{}\n", sweep_csv_header());
+      for (const auto& [index, line] : rows) {
+        out.print("{}\n", line);
+        std::stringstream ss(line);
+        std::string cell;
+        for (int k = 0; k <= 11 && std::getline(ss, cell, ','); ++k)
+          if (k == 11) ++counts[cell];
+        std::getline(ss, cell, ',');  // iterations
+        std::getline(ss, cell, ',');
+        seconds += std::stod(cell);
+      }
+    }
+    fmt::print("sweep: {} cases on {} rank(s), {:.1f} s of solver time\n", rows.size(), size, seconds);
+    for (const auto& [k, v] : counts) fmt::print("  {:>13}: {}\n", k, v);
+    fmt::print("  wrote {}\n", (fs::path(args.out_dir) / "sweep.csv").string());
+  }
+  return finish(0);
+}
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  auto* cmd = app.add_subcommand("sweep", "stability stress test: a Latin-hypercube sample of steady scenes");
+  cmd->add_option("spec", args->spec_path, "sweep specification (TOML)")->required();
+  cmd->add_option("--out", args->out_dir, "output folder (default out/sweep)");
+  cmd->add_option("--samples", args->samples, "override sweep.samples");
+  cmd->callback([args]() { throw CLI::RuntimeError(run_sweep(*args)); });
+}
+
+}  // namespace gwflow::cli

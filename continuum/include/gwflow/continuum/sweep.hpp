@@ -1,0 +1,67 @@
+#pragma once
+// Stability stress test of the steady solver: a Latin-hypercube sample of scenes over wide
+// parameter ranges, each solved from a cold start and checked against the invariants of the model.
+// Outcomes keep physical answers (no steady uniform state: the bed stays static, or the flow
+// accelerates) apart from numerical failures.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gwflow/continuum/scene.hpp"
+
+namespace gwflow {
+
+struct SweepRanges {
+  double slope_deg[2] = {2.0, 35.0};
+  double depth[2] = {0.005, 0.2};         // [m]
+  double diameter[2] = {0.5e-3, 10e-3};   // [m], sampled log-uniformly
+  double density[2] = {1100.0, 3000.0};   // [kg/m³]
+  double mean_solid_fraction[2] = {0.2, 0.65};
+  double restitution_dry[2] = {0.5, 0.98};
+  double friction_angle_deg[2] = {15.0, 40.0};
+  double inverse_width[2] = {0.0, 50.0};  // 1/W [1/m]: W from 0.02 m to ∞
+};
+
+struct SweepSpec {
+  int samples = 1000;
+  std::uint64_t seed = 1;
+  int cells = 100;
+  std::string erodible_case;  // base case files (closures, friction constants, wall, fluid)
+  std::string rigid_case;
+  SweepRanges ranges;
+};
+
+// One sampled scene: the base case of its bed with the sampled values put in.
+struct SweepCase {
+  int index;
+  Scene scene;
+};
+
+std::vector<SweepCase> latin_hypercube(const SweepSpec& spec);
+
+enum class SweepOutcome { steady, static_bed, accelerating, failed, invalid };
+const char* to_string(SweepOutcome o);
+
+struct SweepRow {
+  int index;
+  SweepOutcome outcome;
+  int iterations;
+  double seconds;
+  double path_parameter;     // where the cold path stopped (2 = reached)
+  double alpha_min, alpha_max, theta_min;
+  double budget_residual;    // worst relative residual of the momentum and Θ budgets
+  bool invariants_hold;      // 0 ≤ αs < α_max, Θ > 0, all finite, budgets closed (< 1e-6)
+  double surface_velocity;
+  std::string message;
+};
+
+SweepRow run_sweep_case(const SweepCase& c);
+
+std::string sweep_csv_header();
+std::string sweep_csv_row(const SweepCase& c, const SweepRow& r);
+
+// Parse a sweep spec (TOML): [sweep] samples, seed, cells, erodible_case, rigid_case and optional
+// [ranges] (two-element arrays). Unknown keys are refused with the valid ones named.
+SweepSpec load_sweep_spec(const std::string& path);
+
+}  // namespace gwflow

@@ -1,0 +1,217 @@
+#include "gwflow/continuum/sweep.hpp"
+
+#include <fmt/core.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numeric>
+#include <random>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/steady1d.hpp"
+
+namespace gwflow {
+
+const char* to_string(SweepOutcome o) {
+  switch (o) {
+    case SweepOutcome::steady: return "steady";
+    case SweepOutcome::static_bed: return "static";
+    case SweepOutcome::accelerating: return "accelerating";
+    case SweepOutcome::failed: return "failed";
+    case SweepOutcome::invalid: return "invalid";
+  }
+  return "?";
+}
+
+std::vector<SweepCase> latin_hypercube(const SweepSpec& spec) {
+  const int n = spec.samples;
+  std::mt19937_64 rng(spec.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  constexpr int kDims = 10;  // 8 continuous, bed, fluid
+  std::vector<std::vector<double>> u(kDims, std::vector<double>(n));
+  for (int d = 0; d < kDims; ++d) {
+    std::vector<int> perm(n);
+    std::iota(perm.begin(), perm.end(), 0);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    for (int i = 0; i < n; ++i) u[d][i] = (perm[i] + unit(rng)) / n;  // one sample per stratum
+  }
+  const Scene erodible = load_case(spec.erodible_case), rigid = load_case(spec.rigid_case);
+  const SweepRanges& r = spec.ranges;
+  auto lin = [](const double* range, double t) { return range[0] + t * (range[1] - range[0]); };
+  auto logu = [](const double* range, double t) { return range[0] * std::pow(range[1] / range[0], t); };
+  std::vector<SweepCase> out;
+  out.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    Scene s = u[8][i] < 0.5 ? erodible : rigid;
+    s.name = fmt::format("sweep_{:05d}", i);
+    s.slope = degrees_to_radians(lin(r.slope_deg, u[0][i]));
+    s.depth = lin(r.depth, u[1][i]);
+    s.grains.diameter = logu(r.diameter, u[2][i]);
+    s.grains.density = lin(r.density, u[3][i]);
+    s.mean_solid_fraction = lin(r.mean_solid_fraction, u[4][i]);
+    s.grains.restitution_dry = lin(r.restitution_dry, u[5][i]);
+    s.grains.friction_angle = degrees_to_radians(lin(r.friction_angle_deg, u[6][i]));
+    s.friction.friction_angle = s.grains.friction_angle;
+    if (s.bed == BedType::rigid) s.wall.friction_angle = s.grains.friction_angle;
+    const double inv_w = lin(r.inverse_width, u[7][i]);
+    s.channel_width = inv_w > 0 ? 1.0 / inv_w : INFINITY;
+    s.fluid = u[9][i] < 0.5 ? FluidType::water : FluidType::none;
+    if (s.has_fluid() && !(s.fluid_properties.density < s.grains.density)) s.fluid = FluidType::none;
+    s.numerics.cells = spec.cells;
+    out.push_back({i, s});
+  }
+  return out;
+}
+
+SweepRow run_sweep_case(const SweepCase& c) {
+  SweepRow row{};
+  row.index = c.index;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const Scene& s = c.scene;
+    SteadyProblem problem(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+    Vector x;
+    const SolveReport rep = solve_steady(problem, x);
+    row.iterations = rep.newton_iterations;
+    row.path_parameter = rep.path_parameter;
+    row.message = rep.message;
+    const auto cells = problem.cell_states(x);
+    row.alpha_min = INFINITY;
+    row.alpha_max = -INFINITY;
+    row.theta_min = INFINITY;
+    bool finite = x.allFinite();
+    for (const auto& cs : cells) {
+      row.alpha_min = std::min(row.alpha_min, cs.alpha);
+      row.alpha_max = std::max(row.alpha_max, cs.alpha);
+      row.theta_min = std::min(row.theta_min, cs.theta);
+      finite = finite && std::isfinite(cs.alpha) && std::isfinite(cs.theta) && std::isfinite(cs.us);
+    }
+    const SteadySummary sum = summarize(problem, x);
+    row.surface_velocity = sum.surface_solid_velocity;
+    if (rep.converged) {
+      const SteadyBudgets b = budgets(problem, x);
+      const double drive = b.solid_gravity + b.fluid_gravity;
+      const double solid = std::abs(b.solid_gravity + b.drag_on_solid - b.sidewall - b.solid_bed_stress) / drive;
+      const double fluid = std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive;
+      const double theta = std::abs(b.theta_production + b.theta_fluid + b.theta_bed_flux - b.theta_dissipation) /
+                           std::max(b.theta_production + b.theta_dissipation, 1e-300);
+      row.budget_residual = std::max({solid, fluid, b.theta_production + b.theta_dissipation > 0 ? theta : 0.0});
+      row.invariants_hold = finite && row.alpha_min >= 0 && row.alpha_max < s.friction.alpha_max &&
+                            row.theta_min > 0 && row.budget_residual < 1e-6;
+      row.outcome = !row.invariants_hold ? SweepOutcome::invalid
+                                         : (sum.jammed ? SweepOutcome::static_bed : SweepOutcome::steady);
+    } else {
+      row.budget_residual = NAN;
+      row.invariants_hold = finite;
+      // The path, with the scene's physics fully in (λ ≥ 1), ran into a flow that keeps
+      // accelerating: no steady uniform state exists. Anything else is a numerical failure.
+      const double scale = std::sqrt(s.gravity * s.depth);
+      row.outcome = finite && rep.path_parameter >= 1.0 && sum.surface_solid_velocity > 5.0 * scale
+                        ? SweepOutcome::accelerating
+                        : SweepOutcome::failed;
+    }
+  } catch (const std::exception& e) {
+    row.outcome = SweepOutcome::failed;
+    row.message = std::string("exception: ") + e.what();
+  }
+  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return row;
+}
+
+std::string sweep_csv_header() {
+  return "index,bed,fluid,slope_deg,depth,diameter,density,mean_solid_fraction,restitution_dry,friction_angle_deg,"
+         "channel_width,outcome,iterations,seconds,path_parameter,alpha_min,alpha_max,theta_min,budget_residual,"
+         "invariants_hold,surface_velocity,message";
+}
+
+std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
+  const Scene& s = c.scene;
+  std::string msg = r.message;
+  std::replace(msg.begin(), msg.end(), ',', ';');
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},\"{}\"",
+                     r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
+                     radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
+                     s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
+                     std::isinf(s.channel_width) ? std::string("inf") : fmt::format("{:.6g}", s.channel_width),
+                     to_string(r.outcome), r.iterations, r.seconds, r.path_parameter, r.alpha_min, r.alpha_max,
+                     r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, msg);
+}
+
+SweepSpec load_sweep_spec(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw CaseError(fmt::format("{}: not valid TOML: {}", path, e.description()));
+  }
+  SweepSpec spec;
+  const auto dir = std::filesystem::path(path).parent_path();
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    if (key != "sweep" && key != "ranges")
+      throw CaseError(fmt::format("{}: unknown section [{}]; valid sections: sweep, ranges", path, key));
+  }
+  auto need_table = [&](const char* name) -> const toml::table* {
+    const auto* t = root[name].as_table();
+    return t;
+  };
+  const toml::table* sw = need_table("sweep");
+  if (!sw) throw CaseError(fmt::format("{}: missing section [sweep]", path));
+  const char* sweep_keys[] = {"samples", "seed", "cells", "erodible_case", "rigid_case"};
+  for (const auto& [k, v] : *sw) {
+    if (std::find_if(std::begin(sweep_keys), std::end(sweep_keys), [&](const char* s) { return k.str() == s; }) ==
+        std::end(sweep_keys))
+      throw CaseError(fmt::format("{}: unknown key 'sweep.{}'; valid keys in [sweep]: samples, seed, cells, "
+                                  "erodible_case, rigid_case", path, k.str()));
+  }
+  auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t fallback) {
+    const auto n = (*sw)[key];
+    if (!n) return fallback;
+    const auto v = n.value_exact<int64_t>();
+    if (!v || *v < lo || *v > hi)
+      throw CaseError(fmt::format("{}: 'sweep.{}' must be an integer in [{}, {}]", path, key, lo, hi));
+    return *v;
+  };
+  spec.samples = static_cast<int>(integer("samples", 1, 10000000, 1000));
+  spec.seed = static_cast<std::uint64_t>(integer("seed", 0, INT64_MAX, 1));
+  spec.cells = static_cast<int>(integer("cells", 4, 100000, 100));
+  auto file = [&](const char* key) {
+    const auto v = (*sw)[key].value<std::string>();
+    if (!v) throw CaseError(fmt::format("{}: missing key 'sweep.{}' (a base case file)", path, key));
+    const std::filesystem::path p(*v);
+    return (p.is_absolute() ? p : dir / p).string();
+  };
+  spec.erodible_case = file("erodible_case");
+  spec.rigid_case = file("rigid_case");
+  if (const toml::table* rg = need_table("ranges")) {
+    struct Entry { const char* key; double* range; };
+    SweepRanges& r = spec.ranges;
+    const Entry entries[] = {{"slope_deg", r.slope_deg}, {"depth", r.depth}, {"diameter", r.diameter},
+                             {"density", r.density}, {"mean_solid_fraction", r.mean_solid_fraction},
+                             {"restitution_dry", r.restitution_dry}, {"friction_angle_deg", r.friction_angle_deg},
+                             {"inverse_width", r.inverse_width}};
+    for (const auto& [k, v] : *rg) {
+      const Entry* e = nullptr;
+      for (const auto& en : entries)
+        if (k.str() == en.key) e = &en;
+      if (!e)
+        throw CaseError(fmt::format("{}: unknown key 'ranges.{}'; valid keys in [ranges]: slope_deg, depth, diameter, "
+                                    "density, mean_solid_fraction, restitution_dry, friction_angle_deg, inverse_width",
+                                    path, k.str()));
+      const auto* arr = v.as_array();
+      if (!arr || arr->size() != 2 || !(*arr)[0].value<double>() || !(*arr)[1].value<double>())
+        throw CaseError(fmt::format("{}: 'ranges.{}' must be [low, high]", path, k.str()));
+      e->range[0] = *(*arr)[0].value<double>();
+      e->range[1] = *(*arr)[1].value<double>();
+      if (!(e->range[0] <= e->range[1]))
+        throw CaseError(fmt::format("{}: 'ranges.{}' needs low ≤ high", path, k.str()));
+    }
+  }
+  return spec;
+}
+
+}  // namespace gwflow

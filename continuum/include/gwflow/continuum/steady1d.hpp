@@ -9,8 +9,8 @@
 // The pressure lives on faces so that each cell's weight is balanced exactly, P_i − P_{i+1} =
 // (ρs − ρf) g cosθ αs,i Δz_i, and the inventory Σ αs,i Δz_i = α0 h reads P_0 − P_N = (ρs−ρf) g cosθ α0 h.
 // αs,i follows from inverting p_s(αs, Θ_i) = √(P_i P_{i+1}), so iterates stay in (0, α_max);
-// the geometric mean keeps P > 0 even where the grains thin out over less than a cell (the
-// granular surface of the erodible case) — there the discrete atmosphere is exact for any Δz.
+// the geometric mean keeps P > 0 for any Δz, even where the grains thin out over less than a
+// cell (the dilute top of the erodible case), where an arithmetic mean would make P negative.
 #include <Eigen/Sparse>
 
 #include <array>
@@ -141,9 +141,10 @@ struct SolveReport {
 };
 
 // Solve the scene on its grid. From a cold start: Newton (globalised by pseudo-transient
-// continuation) on the easy member of the family — constant e = e_d, blended drag, no sidewall —
-// then pseudo-arclength continuation to the scene itself. From a warm start: Newton directly,
-// falling back to the cold path if that fails.
+// continuation) on the easy member of the family (homotopy_scene at λ = 0), then pseudo-arclength
+// continuation to the scene itself (λ = 2), the first part on coarser grids when
+// numerics.grid_sequencing is on. From a warm start: Newton with a little pseudo time, falling
+// back to the cold path if that fails.
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options = {});
 
 // The family of scenes the cold path follows: λ = 0 easy, λ = 2 the target. `keep_yield`: the

@@ -120,8 +120,8 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
       const T tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, v.wall_slip, T(s.homotopy.yield_weight * bed.pf_w),
                                                   params_.wall, s.numerics.sign_velocity);
       const T q_w = closures::wall_fluctuation_flux(bed.alpha_w, bed.theta_w, v.wall_slip, params_.wall);
-      out[4] = (lower.solid_stress - tau_w) / stress_scale;
-      out[5] = (lower.conduction + q_w) / flux_scale;
+      out[4] = (lower.solid_stress - tau_w - wall_sources_[0]) / stress_scale;
+      out[5] = (lower.conduction + q_w - wall_sources_[1]) / flux_scale;
     }
   }
 }

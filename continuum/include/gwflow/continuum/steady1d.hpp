@@ -67,6 +67,9 @@ class SteadyProblem : public NonlinearProblem {
   // fluid x-momentum [Pa], fluctuation energy [W/m²]}, each the cell integral of a source that
   // is subtracted from the cell's balance. Empty: none.
   void set_manufactured_sources(std::vector<std::array<double, 4>> sources) { sources_ = std::move(sources); }
+  // The same for the rigid bed's two wall conditions: {shear stress [Pa], Θ flux [W/m²]} that the
+  // Johnson–Jackson conditions (Eqs. 20–21) are to miss by.
+  void set_manufactured_wall_sources(std::array<double, 2> s) { wall_sources_ = s; }
 
   // The state of every cell (for output and diagnostics).
   std::vector<CellState<double>> cell_states(const Vector& x) const;
@@ -84,6 +87,7 @@ class SteadyProblem : public NonlinearProblem {
   ClosureParams params_;
   int cells_, nv_, n_;
   std::vector<std::array<double, 4>> sources_;
+  std::array<double, 2> wall_sources_{0.0, 0.0};
 };
 
 // Diagnostics of a solution, in the paper's terms.

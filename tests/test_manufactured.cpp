@@ -163,10 +163,12 @@ TEST(ManufacturedSolution, ErodibleBedSecondOrderInTheMaxNorm) {
 
 TEST(ManufacturedSolution, RigidBedWithJohnsonJacksonWallsConverges) {
   // Measured: 1.6e-3, 1.5e-3, 8.9e-5, 1.1e-5 — the rate between neighbouring grids is erratic
-  // (on N = 30…90 the error jumps ×5–10 at N = 42 and 80, in Θ near the wall); the cause is not
-  // found yet (not the |ΔU| kink of the drag at the slip reversal, not the material: the erodible
-  // profiles on the rigid material converge smoothly at order 2). Over N = 25 → 200 the rate is
-  // 2.4; this pins it and the fine-grid error.
+  // (on N = 30…90 the error jumps ×5–10 at N = 42 and 80). The cause is the |U_f − U_s| of Eq. 6:
+  // at a rigid bed the water sticks under slipping grains, so the slip reverses inside the flow,
+  // and K (hence the drag's derivative and Γ's −3KΘ) has a kink there whose place in its cell
+  // changes with N. Rounding |ΔU| over 0.05 m/s (a test only, not the model) makes the error fall
+  // monotonically at order 1.5, 1.9, 2.0. Over N = 25 → 200 the rate is 2.4; this pins it and the
+  // fine-grid error.
   const auto err = errors<ExactRigid>("rigid_bed.toml");
   EXPECT_GT(std::log2(err.front() / err.back()) / 3.0, 1.8);
   EXPECT_LT(err.back(), 3e-5);

@@ -298,11 +298,21 @@ Vector SteadyProblem::initial_guess() const {
   const Scene& s = scene_;
   Vector x(n_);
   const double gw = s.normal_buoyant_weight(), h = s.depth, a0 = s.mean_solid_fraction;
-  const double top = 1e-3 * gw * a0 * h;
-  for (int face = 0; face <= cells_; ++face)
-    x[index_log_pressure(face)] = std::log(gw * a0 * (h - grid_.faces[face]) + top);
   const double theta0 = 0.02 * s.gravity * s.grains.diameter;
   const double u0 = 0.1 * std::sqrt(s.gravity * h);
+  // The grains settled: a layer at αs = (α_min + α_max)/2 holding the inventory, with the
+  // atmosphere of a uniform Θ0 above it (scale height ρs Θ0 / ((ρs − ρf) g cosθ)); a column
+  // that cannot settle that far starts from its mean α0. A dilute scene started from a uniform
+  // α0 has to move its granular surface across most of the depth, which Newton does poorly.
+  const double a_settled = std::max(a0, 0.5 * (s.friction.alpha_min + s.friction.alpha_max));
+  const double h_settled = a0 * h / a_settled;
+  const double scale_height = s.grains.density * theta0 / gw;
+  const double p_surface = 1e-3 * gw * a0 * h;
+  for (int face = 0; face <= cells_; ++face) {
+    const double z = grid_.faces[face];
+    x[index_log_pressure(face)] = z < h_settled ? std::log(gw * a_settled * (h_settled - z) + p_surface)
+                                                : std::log(p_surface) - (z - h_settled) / scale_height;
+  }
   for (int i = 0; i < cells_; ++i) {
     x[index_us(i)] = u0 * grid_.centres[i] / h;
     if (terms_.fluid_phase) x[index_uf(i)] = x[index_us(i)];
@@ -310,7 +320,6 @@ Vector SteadyProblem::initial_guess() const {
   }
   x[index_wall_slip()] = s.bed == BedType::rigid ? 0.2 * u0 : 0.0;
   x[index_wall_log_theta()] = std::log(theta0);
-  // Make the top pressure consistent with the inventory of the guess.
   return x;
 }
 

@@ -245,6 +245,16 @@ TEST(SteadyColdStart, GridSequencingAndTheDirectPathFindTheSameSolution) {
   }
 }
 
+TEST(SteadyColdStart, GridSequencingCarriesBothCasesToFineGrids) {
+  // The sequence must not fall back to the direct path (3x slower at N = 800, measured) — a
+  // change of the cold guess once made it do so silently for the rigid case at N ≥ 400.
+  for (const char* file : {"erodible_bed.toml", "rigid_bed.toml"}) {
+    const Solved s = solve(file, {"numerics.cells=400"});
+    ASSERT_TRUE(s.report.converged) << s.report.message;
+    EXPECT_NE(s.report.message.find("grid sequence 50 → 100 → 200 → 400"), std::string::npos) << file << ": " << s.report.message;
+  }
+}
+
 TEST(SteadyWarmStart, NeighbouringSolutionConvergesInAFewIterations) {
   const Solved& a = cached("erodible_bed.toml");
   const Solved b = solve("erodible_bed.toml", {"scene.slope_deg=8.1"}, &a.x);

@@ -300,11 +300,13 @@ Vector SteadyProblem::initial_guess() const {
   const double gw = s.normal_buoyant_weight(), h = s.depth, a0 = s.mean_solid_fraction;
   const double theta0 = 0.02 * s.gravity * s.grains.diameter;
   const double u0 = 0.1 * std::sqrt(s.gravity * h);
-  // The grains settled: a layer at αs = (α_min + α_max)/2 holding the inventory, with the
-  // atmosphere of a uniform Θ0 above it (scale height ρs Θ0 / ((ρs − ρf) g cosθ)); a column
-  // that cannot settle that far starts from its mean α0. A dilute scene started from a uniform
-  // α0 has to move its granular surface across most of the depth, which Newton does poorly.
-  const double a_settled = std::max(a0, 0.5 * (s.friction.alpha_min + s.friction.alpha_max));
+  // A dilute column (α0 < α_min) starts settled: a layer at αs = (α_min + α_max)/2 holding the
+  // inventory, with the atmosphere of a uniform Θ0 above it (scale height ρs Θ0 / ((ρs − ρf) g
+  // cosθ)); from a uniform α0 its granular surface would have to cross most of the depth, which
+  // Newton does poorly. A dense one starts from its mean α0 (the Table 1 cases: measured, the
+  // settled start sends the rigid case's N ≥ 400 grid sequence onto the slow direct path).
+  const double a_settled =
+      a0 < s.friction.alpha_min ? 0.5 * (s.friction.alpha_min + s.friction.alpha_max) : a0;
   const double h_settled = a0 * h / a_settled;
   const double scale_height = s.grains.density * theta0 / gw;
   const double p_surface = 1e-3 * gw * a0 * h;

@@ -7,10 +7,11 @@ add_library(gwflow_continuum
   src/steady1d.cpp
   src/case_file.cpp
   src/sweep.cpp
+  src/steady_profiles.cpp
 )
 target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)
 target_link_libraries(gwflow_continuum
-  PUBLIC Eigen3::Eigen Ceres::ceres fmt::fmt
+  PUBLIC gwflow_io Eigen3::Eigen Ceres::ceres fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus klu amd colamd btf suitesparseconfig
   PRIVATE gwflow_warnings)

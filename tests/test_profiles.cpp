@@ -29,3 +29,20 @@ TEST(Profiles, CsvAndHdf5RoundTrip) {
   std::remove(csv.c_str());
   std::remove(h5.c_str());
 }
+
+TEST(Profiles, RelativeDifferenceIsExactForScaledAndShiftedProfiles) {
+  Profiles b;
+  b.z = {0.0, 1.0, 2.0, 3.0};
+  b.add("u", {1.0, 2.0, 3.0, 4.0});
+  b.add("v", {NAN, NAN, NAN, NAN});  // no finite values: skipped
+  Profiles a = b;
+  a.columns[0].second = {1.1, 2.2, 3.3, 4.4};  // a = 1.1 b: RMS and max relative difference 0.1
+  EXPECT_NEAR(gwflow::relative_difference(a, b, {"u", "v", "w"}).worst, 0.1, 1e-12);
+  EXPECT_NEAR(gwflow::relative_difference(a, b, {"u"}, true).worst, 0.1, 1e-12);
+  EXPECT_EQ(gwflow::relative_difference(a, b, {"u", "v"}).fields.size(), 1u);
+  // a on a finer axis, linear in z: interpolation onto b's depths is exact.
+  Profiles fine;
+  fine.z = {0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+  fine.add("u", {1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0});
+  EXPECT_NEAR(gwflow::relative_difference(fine, b, {"u"}).worst, 0.0, 1e-15);
+}

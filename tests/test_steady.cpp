@@ -10,6 +10,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/steady_profiles.hpp"
 
 using namespace gwflow;
 
@@ -43,43 +44,12 @@ const Solved& cached(const std::string& file) {
 
 std::vector<CellState<double>> states(const Solved& s) { return s.problem->cell_states(s.x); }
 
-// Relative difference of the profiles, field by field (αs, u_s, u_f, Θ), after interpolating a onto
-// b's centres: RMS of |a − b| over RMS of b (max_norm: max |a − b| over max |b|); the worst field.
+// Relative difference of the profiles (αs, u_s, u_f, Θ) of a interpolated onto b's centres: the
+// worst field's RMS (or max-norm) change, by the library's comparison.
 double profile_difference(const Solved& a, const Solved& b, bool max_norm = false) {
-  const auto ca = states(a), cb = states(b);
-  const auto& za = a.problem->grid().centres;
-  const auto& zb = b.problem->grid().centres;
-  auto at = [&](auto get, double z) {
-    if (z <= za.front()) return get(ca.front());
-    if (z >= za.back()) return get(ca.back());
-    const size_t k = std::upper_bound(za.begin(), za.end(), z) - za.begin();
-    const double t = (z - za[k - 1]) / (za[k] - za[k - 1]);
-    return (1 - t) * get(ca[k - 1]) + t * get(ca[k]);
-  };
-  double worst = 0;
-  auto field = [&](auto get) {
-    double scale = 0, diff = 0;
-    for (size_t i = 0; i < cb.size(); ++i) {
-      const double v = get(cb[i]), dv = at(get, zb[i]) - v;
-      if (max_norm) {
-        scale = std::max(scale, std::abs(v));
-        diff = std::max(diff, std::abs(dv));
-      } else {
-        scale += v * v;
-        diff += dv * dv;
-      }
-    }
-    if (!max_norm) {
-      scale = std::sqrt(scale);
-      diff = std::sqrt(diff);
-    }
-    worst = std::max(worst, diff / scale);
-  };
-  field([](const CellState<double>& c) { return c.alpha; });
-  field([](const CellState<double>& c) { return c.us; });
-  if (a.problem->terms().fluid_phase) field([](const CellState<double>& c) { return c.uf; });
-  field([](const CellState<double>& c) { return c.theta; });
-  return worst;
+  return relative_difference(steady_profiles(*a.problem, a.x), steady_profiles(*b.problem, b.x), steady_fields(),
+                             max_norm)
+      .worst;
 }
 
 void expect_exact_budgets(const Solved& s) {

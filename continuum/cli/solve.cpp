@@ -13,6 +13,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/steady_profiles.hpp"
 #include "gwflow/io/profiles.hpp"
 
 #ifndef GWFLOW_PLOT_SCRIPT
@@ -33,35 +34,6 @@ struct SolveArgs {
   bool verbose = false;
   bool plot = true;
 };
-
-template <class Get>
-std::vector<double> column(const std::vector<CellState<double>>& cells, Get get) {
-  std::vector<double> v(cells.size());
-  for (size_t i = 0; i < cells.size(); ++i) v[i] = get(cells[i]);
-  return v;
-}
-
-Profiles to_profiles(const SteadyProblem& problem, const std::vector<CellState<double>>& cells) {
-  Profiles p;
-  p.z = problem.grid().centres;
-  const bool wet = problem.terms().fluid_phase;
-  p.add("alpha_s", column(cells, [](const auto& c) { return c.alpha; }));
-  p.add("u_s", column(cells, [](const auto& c) { return c.us; }));
-  p.add("u_f", column(cells, [wet](const auto& c) { return wet ? c.uf : NAN; }));
-  p.add("theta", column(cells, [](const auto& c) { return c.theta; }));
-  p.add("p_s", column(cells, [](const auto& c) { return c.pressure; }));
-  for (const auto& kv : resolved_parameters(problem.scene())) p.attributes.push_back(kv);
-  return p;
-}
-
-// Extra fields for fields.h5: the closures' values at the solution.
-void add_closure_fields(Profiles& p, const std::vector<CellState<double>>& cells) {
-  p.add("restitution", column(cells, [](const auto& c) { return c.restitution; }));
-  p.add("p_s_frictional", column(cells, [](const auto& c) { return c.p_f; }));
-  p.add("mu_s_collisional", column(cells, [](const auto& c) { return c.mu_c; }));
-  p.add("kappa_s", column(cells, [](const auto& c) { return c.kappa; }));
-  p.add("drag_K", column(cells, [](const auto& c) { return c.drag_K; }));
-}
 
 nlohmann::json summary_json(const SteadyProblem& problem, const Vector& x, const SolveReport& rep) {
   const SteadySummary s = summarize(problem, x);
@@ -204,11 +176,8 @@ int run_solve(const SolveArgs& args) {
     fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name, rep.message);
     return 1;
   }
-  const auto cells = problem.cell_states(x);
-  Profiles profiles = to_profiles(problem, cells);
-  profiles.write_csv((out / "profiles.csv").string());
-  add_closure_fields(profiles, cells);
-  profiles.write_h5((out / "fields.h5").string());
+  steady_profiles(problem, x).write_csv((out / "profiles.csv").string());
+  steady_profiles(problem, x, true).write_h5((out / "fields.h5").string());
   if (args.plot) plot(out / "profiles.csv", out / "profiles.png", scene.name);
   const SteadySummary s = summarize(problem, x);
   fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",

@@ -4,6 +4,7 @@
 #include <fmt/os.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -135,6 +136,50 @@ Profiles Profiles::read_h5(const std::string& path) {
   }
   H5Fclose(file);
   return p;
+}
+
+}  // namespace gwflow
+
+namespace gwflow {
+
+ProfileDifference relative_difference(const Profiles& a, const Profiles& b, const std::vector<std::string>& fields,
+                                      bool max_norm) {
+  ProfileDifference out;
+  auto at = [&](const std::vector<double>& v, double z) {
+    const auto& za = a.z;
+    if (z <= za.front()) return v.front();
+    if (z >= za.back()) return v.back();
+    const size_t k = static_cast<size_t>(std::upper_bound(za.begin(), za.end(), z) - za.begin());
+    const double t = (z - za[k - 1]) / (za[k] - za[k - 1]);
+    return (1 - t) * v[k - 1] + t * v[k];
+  };
+  for (const auto& name : fields) {
+    if (!a.has(name) || !b.has(name)) continue;
+    const auto& va = a.get(name);
+    const auto& vb = b.get(name);
+    double scale = 0, diff = 0;
+    int n = 0;
+    for (size_t i = 0; i < b.z.size(); ++i) {
+      const double v = vb[i], d = at(va, b.z[i]) - v;
+      if (!std::isfinite(v) || !std::isfinite(d)) continue;
+      ++n;
+      if (max_norm) {
+        scale = std::max(scale, std::abs(v));
+        diff = std::max(diff, std::abs(d));
+      } else {
+        scale += v * v;
+        diff += d * d;
+      }
+    }
+    if (n == 0 || scale == 0) continue;
+    const double rel = max_norm ? diff / scale : std::sqrt(diff / scale);
+    out.fields.emplace_back(name, rel);
+    if (rel >= out.worst) {
+      out.worst = rel;
+      out.worst_field = name;
+    }
+  }
+  return out;
 }
 
 }  // namespace gwflow

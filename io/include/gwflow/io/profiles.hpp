@@ -27,3 +27,19 @@ struct Profiles {
 };
 
 }  // namespace gwflow
+
+namespace gwflow {
+
+// Relative difference of two profile sets on `b`'s depths (a is interpolated linearly in z onto
+// them; depths outside a's range take its end values), field by field: the RMS of a − b over the
+// RMS of b, or with max_norm the max |a − b| over max |b|. Fields absent from either side, or
+// with no finite value in b, are skipped. Returns the worst field and each field's value.
+struct ProfileDifference {
+  double worst = 0.0;
+  std::string worst_field;
+  std::vector<std::pair<std::string, double>> fields;
+};
+ProfileDifference relative_difference(const Profiles& a, const Profiles& b, const std::vector<std::string>& fields,
+                                      bool max_norm = false);
+
+}  // namespace gwflow

@@ -1,0 +1,38 @@
+#include "gwflow/continuum/steady_profiles.hpp"
+
+#include <cmath>
+
+#include "gwflow/continuum/case_file.hpp"
+
+namespace gwflow {
+namespace {
+template <class Get>
+std::vector<double> column(const std::vector<CellState<double>>& cells, Get get) {
+  std::vector<double> v(cells.size());
+  for (size_t i = 0; i < cells.size(); ++i) v[i] = get(cells[i]);
+  return v;
+}
+}  // namespace
+
+Profiles steady_profiles(const SteadyProblem& problem, const Vector& x, bool closure_fields) {
+  const auto cells = problem.cell_states(x);
+  Profiles p;
+  p.z = problem.grid().centres;
+  const bool wet = problem.terms().fluid_phase;
+  p.add("alpha_s", column(cells, [](const auto& c) { return c.alpha; }));
+  p.add("u_s", column(cells, [](const auto& c) { return c.us; }));
+  p.add("u_f", column(cells, [wet](const auto& c) { return wet ? c.uf : NAN; }));
+  p.add("theta", column(cells, [](const auto& c) { return c.theta; }));
+  p.add("p_s", column(cells, [](const auto& c) { return c.pressure; }));
+  if (closure_fields) {
+    p.add("restitution", column(cells, [](const auto& c) { return c.restitution; }));
+    p.add("p_s_frictional", column(cells, [](const auto& c) { return c.p_f; }));
+    p.add("mu_s_collisional", column(cells, [](const auto& c) { return c.mu_c; }));
+    p.add("kappa_s", column(cells, [](const auto& c) { return c.kappa; }));
+    p.add("drag_K", column(cells, [](const auto& c) { return c.drag_K; }));
+  }
+  for (const auto& kv : resolved_parameters(problem.scene())) p.attributes.push_back(kv);
+  return p;
+}
+
+}  // namespace gwflow

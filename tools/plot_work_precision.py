@@ -1,0 +1,32 @@
+#!/usr/bin/env python3
+"""Work–precision diagram from bench/work_precision's CSV: error against wall time, log–log.
+usage: plot_work_precision.py work_precision.csv out.png"""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    rows = list(csv.DictReader(open(sys.argv[1])))
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for scene in dict.fromkeys(r["scene"] for r in rows):
+        rs = [r for r in rows if r["scene"] == scene]
+        t = [float(r["seconds"]) for r in rs]
+        e = [float(r["error_rms"]) for r in rs]
+        ax.loglog(t, e, "o-", label=scene)
+        for r, ti, ei in zip(rs, t, e):
+            ax.annotate(r["cells"], (ti, ei), textcoords="offset points", xytext=(4, 3), fontsize=7)
+    ax.set_xlabel("wall time of a cold-start solve [s]")
+    ax.set_ylabel("relative RMS error vs N = 6400 (worst field)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(sys.argv[2], dpi=110)
+
+
+if __name__ == "__main__":
+    main()

@@ -3,6 +3,7 @@
 
 #include "../continuum/cli/solve.hpp"
 #include "../continuum/cli/sweep.hpp"
+#include "../io/cli/compare.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   gwflow::cli::add_solve_command(app);
   gwflow::cli::add_keys_command(app);
   gwflow::cli::add_sweep_command(app);
+  gwflow::cli::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -19,6 +19,13 @@ test "$(head -1 "$tmp/c/branch.csv" | cut -d, -f1)" = "scene.slope_deg"
 awk -F, 'NR==2 && $1 != 8 {exit 1} NR>2 && $7 <= q {exit 1} NR>1 {q=$7; last=$1} END {exit !(last > 8.99)}' "$tmp/c/branch.csv"
 grep -q '"scene.slope_deg": "9"' "$tmp/c/summary.json"
 echo "continuation ok"
+# gwflow compare: a file against itself differs by exactly 0; a missing file is refused with 2.
+"$gwflow" compare "$tmp/e/profiles.csv" "$tmp/e/profiles.csv" --no-plot --out "$tmp/cmp"
+awk -F, 'NR>1 && ($3 != 0 || $4 != 0) {exit 1}' "$tmp/cmp/compare.csv"
+test "$(($(wc -l < "$tmp/cmp/compare.csv") - 1))" -eq 5
+set +e; "$gwflow" compare "$tmp/nothing.csv" "$tmp/e/profiles.csv" --out "$tmp/cmp2" 2>/dev/null; rc=$?; set -e
+test $rc -eq 2
+echo "compare ok"
 # The README documents every case-file key the schema knows.
 readme="$(dirname "$cases")/README.md"
 "$gwflow" keys | awk -F'`' 'NR>2 {print $2}' | while read -r key; do

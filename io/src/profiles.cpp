@@ -142,9 +142,10 @@ Profiles Profiles::read_h5(const std::string& path) {
 
 namespace gwflow {
 
-ProfileDifference relative_difference(const Profiles& a, const Profiles& b, const std::vector<std::string>& fields,
-                                      bool max_norm) {
-  ProfileDifference out;
+std::vector<FieldComparison> compare_profiles(const Profiles& a, const Profiles& b, const std::vector<std::string>& fields,
+                                              bool common_range_only) {
+  std::vector<FieldComparison> out;
+  if (a.z.empty() || b.z.empty()) return out;
   auto at = [&](const std::vector<double>& v, double z) {
     const auto& za = a.z;
     if (z <= za.front()) return v.front();
@@ -157,26 +158,36 @@ ProfileDifference relative_difference(const Profiles& a, const Profiles& b, cons
     if (!a.has(name) || !b.has(name)) continue;
     const auto& va = a.get(name);
     const auto& vb = b.get(name);
-    double scale = 0, diff = 0;
-    int n = 0;
+    FieldComparison c{name, 0, 0.0, 0.0, 0.0, 0.0};
+    double sum_b2 = 0, max_b = 0, sum_d2 = 0;
     for (size_t i = 0; i < b.z.size(); ++i) {
+      if (common_range_only && (b.z[i] < a.z.front() || b.z[i] > a.z.back())) continue;
       const double v = vb[i], d = at(va, b.z[i]) - v;
       if (!std::isfinite(v) || !std::isfinite(d)) continue;
-      ++n;
-      if (max_norm) {
-        scale = std::max(scale, std::abs(v));
-        diff = std::max(diff, std::abs(d));
-      } else {
-        scale += v * v;
-        diff += d * d;
-      }
+      ++c.points;
+      sum_b2 += v * v;
+      max_b = std::max(max_b, std::abs(v));
+      sum_d2 += d * d;
+      c.max = std::max(c.max, std::abs(d));
     }
-    if (n == 0 || scale == 0) continue;
-    const double rel = max_norm ? diff / scale : std::sqrt(diff / scale);
-    out.fields.emplace_back(name, rel);
+    if (c.points == 0 || max_b == 0) continue;
+    c.rms = std::sqrt(sum_d2 / c.points);
+    c.relative_rms = std::sqrt(sum_d2 / sum_b2);
+    c.relative_max = c.max / max_b;
+    out.push_back(c);
+  }
+  return out;
+}
+
+ProfileDifference relative_difference(const Profiles& a, const Profiles& b, const std::vector<std::string>& fields,
+                                      bool max_norm) {
+  ProfileDifference out;
+  for (const auto& c : compare_profiles(a, b, fields, false)) {
+    const double rel = max_norm ? c.relative_max : c.relative_rms;
+    out.fields.emplace_back(c.name, rel);
     if (rel >= out.worst) {
       out.worst = rel;
-      out.worst_field = name;
+      out.worst_field = c.name;
     }
   }
   return out;

@@ -34,6 +34,17 @@ namespace gwflow {
 // them; depths outside a's range take its end values), field by field: the RMS of a − b over the
 // RMS of b, or with max_norm the max |a − b| over max |b|. Fields absent from either side, or
 // with no finite value in b, are skipped. Returns the worst field and each field's value.
+struct FieldComparison {
+  std::string name;
+  int points;                        // depths of b compared
+  double rms, max;                   // of a − b, in the field's units
+  double relative_rms, relative_max; // over the RMS and the max of |b|
+};
+// Field-by-field comparison on b's depths; with common_range_only, only those inside a's z range
+// (else a's end values stand beyond it).
+std::vector<FieldComparison> compare_profiles(const Profiles& a, const Profiles& b, const std::vector<std::string>& fields,
+                                              bool common_range_only);
+
 struct ProfileDifference {
   double worst = 0.0;
   std::string worst_field;

@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries also go into the Python module
 
 option(GWFLOW_BUILD_TESTS "Build the tests" ON)
 option(GWFLOW_BUILD_BENCH "Build the benchmarks" ON)
@@ -28,6 +29,16 @@ target_compile_options(gwflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 add_subdirectory(io)
 add_subdirectory(continuum)
 add_subdirectory(app)
+
+# The Python module, for Debian's interpreter (not a pyenv or venv one on PATH).
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python_EXECUTABLE)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 
 if(GWFLOW_BUILD_TESTS)
   enable_testing()

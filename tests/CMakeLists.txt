@@ -15,3 +15,7 @@ set_tests_properties(cli.sweep_small PROPERTIES TIMEOUT 300)
 # The full stress test (1,000 cases, minutes): ctest -L long
 add_test(NAME long.sweep_full COMMAND $<TARGET_FILE:gwflow> sweep ${PROJECT_SOURCE_DIR}/cases/sweeps/stress.toml --out ${CMAKE_BINARY_DIR}/sweep_full)
 set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 3600)
+if(TARGET gwflow_python)
+  add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py ${PROJECT_SOURCE_DIR}/cases)
+  set_tests_properties(python.module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()

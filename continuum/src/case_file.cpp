@@ -325,6 +325,16 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   return s;
 }
 
+std::string case_text_with(const std::string& toml_text, const std::string& source,
+                           const std::vector<std::string>& overrides) {
+  parse_case(toml_text, source, overrides);  // refuse what parse_case refuses
+  toml::table root = toml::parse(toml_text, source);
+  for (const auto& o : overrides) apply_override(root, o);
+  std::stringstream out;
+  out << root << "\n";
+  return out.str();
+}
+
 Scene load_case(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream f(path);
   if (!f) throw CaseError(fmt::format("{}: cannot open the case file", path));

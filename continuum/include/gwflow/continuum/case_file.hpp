@@ -35,6 +35,11 @@ Scene load_case(const std::string& path, const std::vector<std::string>& overrid
 Scene parse_case(const std::string& toml_text, const std::string& source_name,
                  const std::vector<std::string>& overrides = {});
 
+// The case text with the overrides applied, validated like parse_case, as TOML (comments are not
+// kept) — a calibrated case file that `gwflow solve` loads as is.
+std::string case_text_with(const std::string& toml_text, const std::string& source_name,
+                           const std::vector<std::string>& overrides);
+
 // The resolved parameters, every schema key with the value used (for summary.json and HDF5).
 std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene& scene);
 

@@ -1,0 +1,196 @@
+#include "gwflow/calibrate/calibration.hpp"
+
+#include <ceres/ceres.h>
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/steady_profiles.hpp"
+
+namespace gwflow {
+namespace {
+
+// The data points that enter the fit: one residual each, (model − data)/σ.
+struct DataPoint {
+  size_t field;  // index into target.fields
+  double z, value, sigma;
+};
+
+std::vector<DataPoint> data_points(const CalibrationTarget& t) {
+  std::vector<DataPoint> pts;
+  for (size_t f = 0; f < t.fields.size(); ++f) {
+    const std::string& name = t.fields[f];
+    if (!t.data.has(name)) throw std::invalid_argument("the data have no column " + name);
+    const auto& v = t.data.get(name);
+    const bool has_se = t.data.has(name + "_se");
+    const auto it = t.sigma.find(name);
+    if (!has_se && it == t.sigma.end())
+      throw std::invalid_argument("no standard error for " + name + ": give a " + name + "_se column or a sigma");
+    for (size_t i = 0; i < t.data.z.size(); ++i) {
+      const double s = has_se ? t.data.get(name + "_se")[i] : it->second;
+      if (std::isfinite(v[i]) && std::isfinite(s) && s > 0) pts.push_back({f, t.data.z[i], v[i], s});
+    }
+  }
+  return pts;
+}
+
+// One steady solve per evaluation, warm-started from the last converged one on the same grid.
+class ModelResiduals {
+ public:
+  ModelResiduals(std::string text, std::string name, std::vector<std::string> fixed, std::vector<FitParameter> params,
+                 const CalibrationTarget& target)
+      : text_(std::move(text)), name_(std::move(name)), fixed_(std::move(fixed)), params_(std::move(params)),
+        target_(target), points_(data_points(target)) {}
+
+  int residual_count() const { return static_cast<int>(points_.size()); }
+  int evaluations() const { return evaluations_; }
+
+  std::vector<std::string> overrides(const double* p) const {
+    auto o = fixed_;
+    for (size_t k = 0; k < params_.size(); ++k) o.push_back(fmt::format("{}={:.17g}", params_[k].key, p[k]));
+    return o;
+  }
+
+  bool operator()(double const* const* parameters, double* residuals) const {
+    ++evaluations_;
+    Scene scene;
+    try {
+      scene = parse_case(text_, name_, overrides(parameters[0]));
+    } catch (const CaseError&) {
+      return false;
+    }
+    auto problem = std::make_unique<SteadyProblem>(
+        scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement));
+    Vector x;
+    SolveOptions o;
+    if (last_ && last_->size() == problem->size()) o.initial = *last_;
+    const SolveReport r = solve_steady(*problem, x, o);
+    if (!r.converged) return false;
+    last_ = x;
+    const Profiles model = steady_profiles(*problem, x);
+    for (size_t k = 0; k < points_.size(); ++k) {
+      const DataPoint& d = points_[k];
+      const auto& v = model.get(target_.fields[d.field]);
+      const auto& z = model.z;
+      double m;
+      if (d.z <= z.front()) m = v.front();
+      else if (d.z >= z.back()) m = v.back();
+      else {
+        const size_t j = static_cast<size_t>(std::upper_bound(z.begin(), z.end(), d.z) - z.begin());
+        const double t = (d.z - z[j - 1]) / (z[j] - z[j - 1]);
+        m = (1 - t) * v[j - 1] + t * v[j];
+      }
+      residuals[k] = (m - d.value) / d.sigma;
+    }
+    return true;
+  }
+
+  std::vector<std::pair<std::string, double>> rms_per_field(const double* p) const {
+    std::vector<double> r(points_.size());
+    const double* blocks[] = {p};
+    std::vector<std::pair<std::string, double>> out;
+    if (!(*this)(blocks, r.data())) return out;
+    for (size_t f = 0; f < target_.fields.size(); ++f) {
+      double s = 0;
+      int n = 0;
+      for (size_t k = 0; k < points_.size(); ++k)
+        if (points_[k].field == f) {
+          s += r[k] * r[k];
+          ++n;
+        }
+      if (n) out.emplace_back(target_.fields[f], std::sqrt(s / n));
+    }
+    return out;
+  }
+
+ private:
+  std::string text_, name_;
+  std::vector<std::string> fixed_;
+  std::vector<FitParameter> params_;
+  const CalibrationTarget& target_;
+  std::vector<DataPoint> points_;
+  // Ceres calls the functor as const; the warm start and the count are bookkeeping, not state of
+  // the model.
+  mutable std::optional<Vector> last_;
+  mutable int evaluations_ = 0;
+};
+
+}  // namespace
+
+CalibrationResult calibrate(const std::string& case_text, const std::string& case_name,
+                            const std::vector<std::string>& fixed_overrides, const std::vector<FitParameter>& parameters,
+                            const CalibrationTarget& target, const CalibrationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CalibrationResult result;
+  const Scene base = parse_case(case_text, case_name, fixed_overrides);
+  const auto resolved = resolved_parameters(base);
+  std::vector<double> p;
+  for (const auto& fp : parameters) {
+    result.keys.push_back(fp.key);
+    const auto it = std::find_if(resolved.begin(), resolved.end(), [&](const auto& kv) { return kv.first == fp.key; });
+    if (it == resolved.end()) throw CaseError("calibrate: '" + fp.key + "' is not a case key");
+    double v;
+    try {
+      v = std::stod(it->second);
+    } catch (const std::exception&) {
+      throw CaseError("calibrate: '" + fp.key + "' is not a number");
+    }
+    if (!(fp.lower < fp.upper) || v < fp.lower || v > fp.upper)
+      throw CaseError(fmt::format("calibrate: '{}' = {} must lie within its bounds [{}, {}]", fp.key, v, fp.lower, fp.upper));
+    p.push_back(v);
+  }
+  result.initial = p;
+  auto* model = new ModelResiduals(case_text, case_name, fixed_overrides, parameters, target);
+  ModelResiduals& m = *model;
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 1e-4;  // well above the solver's tolerance-level noise
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<ModelResiduals, ceres::CENTRAL>(
+      model, ceres::TAKE_OWNERSHIP, nd);
+  cost->AddParameterBlock(static_cast<int>(p.size()));
+  cost->SetNumResiduals(m.residual_count());
+  result.residuals = m.residual_count();
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, p.data());
+  for (size_t k = 0; k < parameters.size(); ++k) {
+    problem.SetParameterLowerBound(p.data(), static_cast<int>(k), parameters[k].lower);
+    problem.SetParameterUpperBound(p.data(), static_cast<int>(k), parameters[k].upper);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.minimizer_progress_to_stdout = options.verbose;
+  so.function_tolerance = 1e-10;
+  so.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  result.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
+  result.final_cost = summary.final_cost;
+  result.message = summary.BriefReport();
+  result.values = p;
+  // Uncertainties: residuals are in units of σ, so the covariance is (JᵀJ)⁻¹.
+  ceres::Covariance::Options co;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{p.data(), p.data()}};
+  const int n = static_cast<int>(p.size());
+  result.standard_errors.assign(n, NAN);
+  result.correlation = Eigen::MatrixXd::Constant(n, n, NAN);
+  if (covariance.Compute(blocks, &problem)) {
+    Eigen::MatrixXd c(n, n);
+    covariance.GetCovarianceBlock(p.data(), p.data(), c.data());
+    for (int i = 0; i < n; ++i) result.standard_errors[i] = std::sqrt(c(i, i));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) result.correlation(i, j) = c(i, j) / std::sqrt(c(i, i) * c(j, j));
+  }
+  result.rms_normalised_residual = m.rms_per_field(p.data());
+  result.evaluations = m.evaluations();
+  result.calibrated_case = case_text_with(case_text, case_name, m.overrides(p.data()));
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace gwflow

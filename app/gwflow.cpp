@@ -3,6 +3,7 @@
 
 #include "../continuum/cli/solve.hpp"
 #include "../continuum/cli/sweep.hpp"
+#include "../calibrate/cli/calibrate.hpp"
 #include "../io/cli/compare.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   gwflow::cli::add_keys_command(app);
   gwflow::cli::add_sweep_command(app);
   gwflow::cli::add_compare_command(app);
+  gwflow::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

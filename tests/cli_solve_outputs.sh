@@ -26,6 +26,14 @@ test "$(($(wc -l < "$tmp/cmp/compare.csv") - 1))" -eq 5
 set +e; "$gwflow" compare "$tmp/nothing.csv" "$tmp/e/profiles.csv" --out "$tmp/cmp2" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2
 echo "compare ok"
+# gwflow calibrate on noise-free data of the case itself, started off: it finds e_d = 0.9 again,
+# and its calibrated case file solves as is.
+"$gwflow" calibrate "$cases/erodible_bed.toml" "$tmp/e/profiles.csv" --set numerics.cells=100 \
+  --set grains.restitution_dry=0.85 --fit grains.restitution_dry=0.5:0.98 \
+  --sigma alpha_s=0.005 --sigma u_s=0.005 --sigma theta=1e-4 --out "$tmp/cal"
+/usr/bin/python3 -c "import json,sys; v=json.load(open('$tmp/cal/calibration.json'))['parameters']['grains.restitution_dry']['value']; sys.exit(abs(v-0.9) > 1e-3)"
+"$gwflow" solve "$tmp/cal/calibrated.toml" --no-plot --out "$tmp/calsolve" > /dev/null
+echo "calibrate ok"
 # The README documents every case-file key the schema knows.
 readme="$(dirname "$cases")/README.md"
 "$gwflow" keys | awk -F'`' 'NR>2 {print $2}' | while read -r key; do

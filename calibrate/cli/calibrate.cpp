@@ -1,0 +1,118 @@
+// Thin front end of the calibration: parse arguments, read the data, fit, write calibrated.toml
+// and calibration.json, report.
+#include "calibrate.hpp"
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gwflow/calibrate/calibration.hpp"
+#include "gwflow/continuum/case_file.hpp"
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct CalibrateArgs {
+  std::string case_path, data_path, out_dir;
+  std::vector<std::string> fits, sigmas, sets;
+  std::vector<std::string> fields{"alpha_s", "u_s", "theta"};
+  int max_iterations = 50;
+  bool verbose = false;
+};
+
+int run_calibrate(const CalibrateArgs& a) {
+  std::string text;
+  {
+    std::ifstream f(a.case_path);
+    if (!f) {
+      fmt::print(stderr, "error: {}: cannot open the case file\n", a.case_path);
+      return 2;
+    }
+    std::stringstream ss;
+    ss << f.rdbuf();
+    text = ss.str();
+  }
+  std::vector<FitParameter> params;
+  CalibrationTarget target;
+  try {
+    for (const auto& s : a.fits) {
+      const auto eq = s.find('='), colon = s.find(':');
+      if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+        throw CaseError(fmt::format("--fit '{}': expected key=lower:upper, e.g. grains.restitution_dry=0.5:0.98", s));
+      params.push_back({s.substr(0, eq), std::stod(s.substr(eq + 1, colon - eq - 1)), std::stod(s.substr(colon + 1))});
+    }
+    if (params.empty()) throw CaseError("give at least one --fit key=lower:upper");
+    for (const auto& s : a.sigmas) {
+      const auto eq = s.find('=');
+      if (eq == std::string::npos) throw CaseError(fmt::format("--sigma '{}': expected field=value", s));
+      target.sigma[s.substr(0, eq)] = std::stod(s.substr(eq + 1));
+    }
+    target.data = Profiles::read_csv(a.data_path);
+    target.fields = a.fields;
+    parse_case(text, a.case_path, a.sets);  // refuse a bad case before any solve
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  CalibrationOptions options;
+  options.max_iterations = a.max_iterations;
+  options.verbose = a.verbose;
+  CalibrationResult r;
+  try {
+    r = calibrate(text, a.case_path, a.sets, params, target, options);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  const Scene scene = parse_case(text, a.case_path, a.sets);
+  const fs::path out = a.out_dir.empty() ? fs::path("out") / (scene.name + "_calibrated") : fs::path(a.out_dir);
+  fs::create_directories(out);
+  std::ofstream(out / "calibrated.toml") << "# calibrated by gwflow calibrate from " << a.case_path << " against "
+                                         << a.data_path << "\n"
+                                         << r.calibrated_case;
+  nlohmann::json j;
+  j["converged"] = r.converged;
+  j["message"] = r.message;
+  j["evaluations"] = r.evaluations;
+  j["residuals"] = r.residuals;
+  j["final_cost"] = r.final_cost;
+  j["wall_time_s"] = r.seconds;
+  for (size_t k = 0; k < r.keys.size(); ++k)
+    j["parameters"][r.keys[k]] = {{"initial", r.initial[k]}, {"value", r.values[k]}, {"standard_error", r.standard_errors[k]}};
+  for (size_t i = 0; i < r.keys.size(); ++i)
+    for (size_t k = 0; k < r.keys.size(); ++k)
+      j["correlation"][r.keys[i]][r.keys[k]] = r.correlation(static_cast<long>(i), static_cast<long>(k));
+  for (const auto& [field, rms] : r.rms_normalised_residual) j["rms_residual_in_sigma"][field] = rms;
+  std::ofstream(out / "calibration.json") << j.dump(2) << "\n";
+  for (size_t k = 0; k < r.keys.size(); ++k)
+    fmt::print("{:>28} = {:.6g} ± {:.2g}   (from {:.6g})\n", r.keys[k], r.values[k], r.standard_errors[k], r.initial[k]);
+  for (const auto& [field, rms] : r.rms_normalised_residual) fmt::print("  RMS residual {:>8}: {:.3f} σ\n", field, rms);
+  fmt::print("{} steady solves, {:.2f} s; {}\n  wrote {}/{{calibrated.toml,calibration.json}}\n", r.evaluations, r.seconds,
+             r.converged ? "converged" : "NOT converged: " + r.message, out.string());
+  return r.converged ? 0 : 1;
+}
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto a = std::make_shared<CalibrateArgs>();
+  auto* cmd = app.add_subcommand("calibrate", "fit case parameters to a profiles file (Ceres, solver in the loop)");
+  cmd->add_option("case", a->case_path, "case file (TOML): the model and the starting values")->required();
+  cmd->add_option("data", a->data_path, "profiles.csv to fit (with <field>_se columns, or give --sigma)")->required();
+  cmd->add_option("--fit", a->fits, "a numeric case key and its bounds: key=lower:upper (repeatable)")->required();
+  cmd->add_option("--sigma", a->sigmas, "standard error of a field without an _se column: field=value (repeatable)");
+  cmd->add_option("--fields", a->fields, "fields that enter the fit (default alpha_s,u_s,theta)")->delimiter(',');
+  cmd->add_option("--set", a->sets, "override a case key: dotted.key=value (repeatable)");
+  cmd->add_option("--out", a->out_dir, "output folder (default out/<case>_calibrated/)");
+  cmd->add_option("--max-iterations", a->max_iterations, "Levenberg–Marquardt iterations");
+  cmd->add_flag("--verbose,-v", a->verbose, "print the optimiser's progress");
+  cmd->callback([a]() { throw CLI::RuntimeError(run_calibrate(*a)); });
+}
+
+}  // namespace gwflow::cli

@@ -3,9 +3,7 @@
 // reported standard errors, and the normalised residual must be ~1 (the noise level).
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "gwflow/calibrate/calibration.hpp"
 #include "gwflow/continuum/case_file.hpp"
@@ -15,10 +13,7 @@
 using namespace gwflow;
 
 TEST(Calibration, SyntheticRoundTripRecoversRestitutionAndFrictionAngle) {
-  std::ifstream f(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = read_case_text(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml");
   const std::vector<std::string> fixed{"numerics.cells=100"};
   // Truth: Table 1 (e_d = 0.9, φ = 20°).
   const Scene truth = parse_case(text, "erodible_bed.toml", fixed);

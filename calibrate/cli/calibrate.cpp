@@ -26,15 +26,11 @@ struct CalibrateArgs {
 
 int run_calibrate(const CalibrateArgs& a) {
   std::string text;
-  {
-    std::ifstream f(a.case_path);
-    if (!f) {
-      fmt::print(stderr, "error: {}: cannot open the case file\n", a.case_path);
-      return 2;
-    }
-    std::stringstream ss;
-    ss << f.rdbuf();
-    text = ss.str();
+  try {
+    text = read_case_text(a.case_path);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
   }
   std::vector<FitParameter> params;
   CalibrationTarget target;

@@ -80,15 +80,11 @@ void plot(const fs::path& csv, const fs::path& png, const std::string& title) {
 
 int run_solve(const SolveArgs& args) {
   std::string text;
-  {
-    std::ifstream f(args.case_path);
-    if (!f) {
-      fmt::print(stderr, "error: {}: cannot open the case file\n", args.case_path);
-      return 2;
-    }
-    std::stringstream ss;
-    ss << f.rdbuf();
-    text = ss.str();
+  try {
+    text = read_case_text(args.case_path);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
   }
   std::vector<std::string> sets = args.sets;
   if (args.cells != 0) sets.push_back(fmt::format("numerics.cells={}", args.cells));

@@ -335,12 +335,16 @@ std::string case_text_with(const std::string& toml_text, const std::string& sour
   return out.str();
 }
 
-Scene load_case(const std::string& path, const std::vector<std::string>& overrides) {
+std::string read_case_text(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw CaseError(fmt::format("{}: cannot open the case file", path));
   std::stringstream ss;
   ss << f.rdbuf();
-  return parse_case(ss.str(), path, overrides);
+  return ss.str();
+}
+
+Scene load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_case(read_case_text(path), path, overrides);
 }
 
 std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene& s) {

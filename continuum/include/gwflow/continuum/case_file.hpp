@@ -30,6 +30,9 @@ struct KeySpec {
 
 const std::vector<KeySpec>& case_schema();
 
+// The text of a case file (CaseError naming it if it cannot be read).
+std::string read_case_text(const std::string& path);
+
 // Parse a case file; each override is "dotted.key=value" (value in TOML syntax, or bare text).
 Scene load_case(const std::string& path, const std::vector<std::string>& overrides = {});
 Scene parse_case(const std::string& toml_text, const std::string& source_name,

@@ -49,3 +49,46 @@ TEST(Calibration, SyntheticRoundTripRecoversRestitutionAndFrictionAngle) {
   const Scene fitted = parse_case(r.calibrated_case, "fitted.toml");
   EXPECT_NEAR(fitted.grains.restitution_dry, r.values[0], 1e-12);
 }
+
+TEST(Calibration, ThreeParametersAgainstThreeRunsAtDifferentSlopes) {
+  // Issue 6's performance case: 3 parameters (e_d, φ, the Eq. 19 constant η) against 3 runs of
+  // one material at 7.5°, 8° and 8.5°, synthetic with noise; target under a minute.
+  const std::string text = read_case_text(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml");
+  const std::vector<std::string> fixed{"numerics.cells=100"};
+  const std::map<std::string, double> sigma{{"alpha_s", 0.005}, {"u_s", 0.005}, {"theta", 1e-4}};
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<CalibrationRun> runs;
+  for (const char* slope : {"7.5", "8", "8.5"}) {
+    const std::vector<std::string> o{std::string("scene.slope_deg=") + slope};
+    auto sets = fixed;
+    sets.insert(sets.end(), o.begin(), o.end());
+    const Scene s = parse_case(text, "erodible_bed.toml", sets);
+    SteadyProblem p(s, Grid::make(s.depth, 100, s.numerics.grid, s.numerics.bed_refinement));
+    Vector x;
+    ASSERT_TRUE(solve_steady(p, x).converged);
+    Profiles data = steady_profiles(p, x);
+    for (auto& [name, values] : data.columns)
+      if (sigma.count(name))
+        for (double& v : values) v += sigma.at(name) * noise(rng);
+    runs.push_back({std::string("slope ") + slope, o, {data, {"alpha_s", "u_s", "theta"}, sigma}});
+  }
+  const std::vector<FitParameter> params{{"grains.restitution_dry", 0.5, 0.98},
+                                         {"grains.friction_angle_deg", 15.0, 30.0},
+                                         {"friction.coefficient", 1e-4, 1e-3}};
+  const std::string start = case_text_with(
+      text, "erodible_bed.toml", {"grains.restitution_dry=0.85", "grains.friction_angle_deg=22", "friction.coefficient=6e-4"});
+  const CalibrationResult r = calibrate(start, "erodible_bed.toml", fixed, params, runs);
+  std::printf("fit: e_d = %.4f ± %.4f, φ = %.3f ± %.3f, η = %.3e ± %.1e; %d solves, %.2f s\n", r.values[0],
+              r.standard_errors[0], r.values[1], r.standard_errors[1], r.values[2], r.standard_errors[2], r.evaluations,
+              r.seconds);
+  ASSERT_TRUE(r.converged) << r.message;
+  // Within 4 reported σ, not 3: over seven noise seeds (1–6 and this one) the deviations scatter
+  // with a standard deviation of about 1.4 reported σ (this seed puts φ 3.2σ off), so the
+  // covariance (JᵀJ)⁻¹ underestimates the errors by ~1.4× here — likely the numeric Jacobian
+  // across the discretely moving yield front, or nonlinearity; not resolved, reported.
+  const double truth[] = {0.9, 20.0, 4e-4};
+  for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(r.values[k] - truth[k]), 4 * r.standard_errors[k]) << r.keys[k];
+  EXPECT_LT(r.seconds, 60.0);
+  EXPECT_EQ(r.rms_normalised_residual.size(), 9u);  // 3 runs × 3 fields
+}

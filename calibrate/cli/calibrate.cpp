@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "gwflow/calibrate/calibration.hpp"
@@ -17,7 +18,8 @@ namespace fs = std::filesystem;
 
 namespace {
 struct CalibrateArgs {
-  std::string case_path, data_path, out_dir;
+  std::string case_path, out_dir;
+  std::vector<std::string> data;  // FILE or FILE@key=value,key=value
   std::vector<std::string> fits, sigmas, sets;
   std::vector<std::string> fields{"alpha_s", "u_s", "theta"};
   int max_iterations = 50;
@@ -33,7 +35,8 @@ int run_calibrate(const CalibrateArgs& a) {
     return 2;
   }
   std::vector<FitParameter> params;
-  CalibrationTarget target;
+  std::map<std::string, double> sigma;
+  std::vector<CalibrationRun> runs;
   try {
     for (const auto& s : a.fits) {
       const auto eq = s.find('='), colon = s.find(':');
@@ -45,11 +48,24 @@ int run_calibrate(const CalibrateArgs& a) {
     for (const auto& s : a.sigmas) {
       const auto eq = s.find('=');
       if (eq == std::string::npos) throw CaseError(fmt::format("--sigma '{}': expected field=value", s));
-      target.sigma[s.substr(0, eq)] = std::stod(s.substr(eq + 1));
+      sigma[s.substr(0, eq)] = std::stod(s.substr(eq + 1));
     }
-    target.data = Profiles::read_csv(a.data_path);
-    target.fields = a.fields;
-    parse_case(text, a.case_path, a.sets);  // refuse a bad case before any solve
+    for (const auto& d : a.data) {
+      const auto at = d.find('@');
+      CalibrationRun run;
+      run.label = d;
+      const std::string file = d.substr(0, at);
+      if (at != std::string::npos) {
+        std::stringstream ss(d.substr(at + 1));
+        std::string item;
+        while (std::getline(ss, item, ',')) run.overrides.push_back(item);
+      }
+      run.target = {Profiles::read_csv(file), a.fields, sigma};
+      auto sets = a.sets;
+      sets.insert(sets.end(), run.overrides.begin(), run.overrides.end());
+      parse_case(text, a.case_path, sets);  // refuse a bad case before any solve
+      runs.push_back(std::move(run));
+    }
   } catch (const CaseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
@@ -62,7 +78,7 @@ int run_calibrate(const CalibrateArgs& a) {
   options.verbose = a.verbose;
   CalibrationResult r;
   try {
-    r = calibrate(text, a.case_path, a.sets, params, target, options);
+    r = calibrate(text, a.case_path, a.sets, params, runs, options);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
@@ -70,9 +86,12 @@ int run_calibrate(const CalibrateArgs& a) {
   const Scene scene = parse_case(text, a.case_path, a.sets);
   const fs::path out = a.out_dir.empty() ? fs::path("out") / (scene.name + "_calibrated") : fs::path(a.out_dir);
   fs::create_directories(out);
-  std::ofstream(out / "calibrated.toml") << "# calibrated by gwflow calibrate from " << a.case_path << " against "
-                                         << a.data_path << "\n"
-                                         << r.calibrated_case;
+  {
+    std::ofstream f(out / "calibrated.toml");
+    f << "# calibrated by gwflow calibrate from " << a.case_path << " against";
+    for (const auto& d : a.data) f << " " << d;
+    f << "\n" << r.calibrated_case;
+  }
   nlohmann::json j;
   j["converged"] = r.converged;
   j["message"] = r.message;
@@ -100,7 +119,10 @@ void add_calibrate_command(CLI::App& app) {
   auto a = std::make_shared<CalibrateArgs>();
   auto* cmd = app.add_subcommand("calibrate", "fit case parameters to a profiles file (Ceres, solver in the loop)");
   cmd->add_option("case", a->case_path, "case file (TOML): the model and the starting values")->required();
-  cmd->add_option("data", a->data_path, "profiles.csv to fit (with <field>_se columns, or give --sigma)")->required();
+  cmd->add_option("data", a->data,
+                  "profiles.csv to fit (with <field>_se columns, or give --sigma); several runs as "
+                  "FILE@key=value,key=value (e.g. run7.csv@scene.slope_deg=7.5)")
+      ->required();
   cmd->add_option("--fit", a->fits, "a numeric case key and its bounds: key=lower:upper (repeatable)")->required();
   cmd->add_option("--sigma", a->sigmas, "standard error of a field without an _se column: field=value (repeatable)");
   cmd->add_option("--fields", a->fields, "fields that enter the fit (default alpha_s,u_s,theta)")->delimiter(',');

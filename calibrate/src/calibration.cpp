@@ -39,15 +39,21 @@ std::vector<DataPoint> data_points(const CalibrationTarget& t) {
   return pts;
 }
 
-// One steady solve per evaluation, warm-started from the last converged one on the same grid.
+// One steady solve per run and evaluation, each warm-started from its last converged one.
 class ModelResiduals {
  public:
   ModelResiduals(std::string text, std::string name, std::vector<std::string> fixed, std::vector<FitParameter> params,
-                 const CalibrationTarget& target)
+                 const std::vector<CalibrationRun>& runs)
       : text_(std::move(text)), name_(std::move(name)), fixed_(std::move(fixed)), params_(std::move(params)),
-        target_(target), points_(data_points(target)) {}
+        runs_(runs), points_(runs.size()), last_(runs.size()) {
+    for (size_t r = 0; r < runs.size(); ++r) points_[r] = data_points(runs[r].target);
+  }
 
-  int residual_count() const { return static_cast<int>(points_.size()); }
+  int residual_count() const {
+    int n = 0;
+    for (const auto& p : points_) n += static_cast<int>(p.size());
+    return n;
+  }
   int evaluations() const { return evaluations_; }
 
   std::vector<std::string> overrides(const double* p) const {
@@ -57,53 +63,62 @@ class ModelResiduals {
   }
 
   bool operator()(double const* const* parameters, double* residuals) const {
-    ++evaluations_;
-    Scene scene;
-    try {
-      scene = parse_case(text_, name_, overrides(parameters[0]));
-    } catch (const CaseError&) {
-      return false;
-    }
-    auto problem = std::make_unique<SteadyProblem>(
-        scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement));
-    Vector x;
-    SolveOptions o;
-    if (last_ && last_->size() == problem->size()) o.initial = *last_;
-    const SolveReport r = solve_steady(*problem, x, o);
-    if (!r.converged) return false;
-    last_ = x;
-    const Profiles model = steady_profiles(*problem, x);
-    for (size_t k = 0; k < points_.size(); ++k) {
-      const DataPoint& d = points_[k];
-      const auto& v = model.get(target_.fields[d.field]);
-      const auto& z = model.z;
-      double m;
-      if (d.z <= z.front()) m = v.front();
-      else if (d.z >= z.back()) m = v.back();
-      else {
-        const size_t j = static_cast<size_t>(std::upper_bound(z.begin(), z.end(), d.z) - z.begin());
-        const double t = (d.z - z[j - 1]) / (z[j] - z[j - 1]);
-        m = (1 - t) * v[j - 1] + t * v[j];
+    const auto fitted = overrides(parameters[0]);
+    double* out = residuals;
+    for (size_t r = 0; r < runs_.size(); ++r) {
+      ++evaluations_;
+      auto o = fitted;
+      o.insert(o.end(), runs_[r].overrides.begin(), runs_[r].overrides.end());
+      Scene scene;
+      try {
+        scene = parse_case(text_, name_, o);
+      } catch (const CaseError&) {
+        return false;
       }
-      residuals[k] = (m - d.value) / d.sigma;
+      SteadyProblem problem(scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid,
+                                              scene.numerics.bed_refinement));
+      Vector x;
+      SolveOptions so;
+      if (last_[r] && last_[r]->size() == problem.size()) so.initial = *last_[r];
+      if (!solve_steady(problem, x, so).converged) return false;
+      last_[r] = x;
+      const Profiles model = steady_profiles(problem, x);
+      for (const DataPoint& d : points_[r]) {
+        const auto& v = model.get(runs_[r].target.fields[d.field]);
+        const auto& z = model.z;
+        double m;
+        if (d.z <= z.front()) m = v.front();
+        else if (d.z >= z.back()) m = v.back();
+        else {
+          const size_t j = static_cast<size_t>(std::upper_bound(z.begin(), z.end(), d.z) - z.begin());
+          const double t = (d.z - z[j - 1]) / (z[j] - z[j - 1]);
+          m = (1 - t) * v[j - 1] + t * v[j];
+        }
+        *out++ = (m - d.value) / d.sigma;
+      }
     }
     return true;
   }
 
   std::vector<std::pair<std::string, double>> rms_per_field(const double* p) const {
-    std::vector<double> r(points_.size());
+    std::vector<double> res(static_cast<size_t>(residual_count()));
     const double* blocks[] = {p};
     std::vector<std::pair<std::string, double>> out;
-    if (!(*this)(blocks, r.data())) return out;
-    for (size_t f = 0; f < target_.fields.size(); ++f) {
-      double s = 0;
-      int n = 0;
-      for (size_t k = 0; k < points_.size(); ++k)
-        if (points_[k].field == f) {
-          s += r[k] * r[k];
-          ++n;
-        }
-      if (n) out.emplace_back(target_.fields[f], std::sqrt(s / n));
+    if (!(*this)(blocks, res.data())) return out;
+    size_t offset = 0;
+    for (size_t r = 0; r < runs_.size(); ++r) {
+      const auto& fields = runs_[r].target.fields;
+      for (size_t f = 0; f < fields.size(); ++f) {
+        double s = 0;
+        int n = 0;
+        for (size_t k = 0; k < points_[r].size(); ++k)
+          if (points_[r][k].field == f) {
+            s += res[offset + k] * res[offset + k];
+            ++n;
+          }
+        if (n) out.emplace_back(runs_.size() == 1 ? fields[f] : runs_[r].label + ":" + fields[f], std::sqrt(s / n));
+      }
+      offset += points_[r].size();
     }
     return out;
   }
@@ -112,11 +127,11 @@ class ModelResiduals {
   std::string text_, name_;
   std::vector<std::string> fixed_;
   std::vector<FitParameter> params_;
-  const CalibrationTarget& target_;
-  std::vector<DataPoint> points_;
-  // Ceres calls the functor as const; the warm start and the count are bookkeeping, not state of
+  const std::vector<CalibrationRun>& runs_;
+  std::vector<std::vector<DataPoint>> points_;
+  // Ceres calls the functor as const; the warm starts and the count are bookkeeping, not state of
   // the model.
-  mutable std::optional<Vector> last_;
+  mutable std::vector<std::optional<Vector>> last_;
   mutable int evaluations_ = 0;
 };
 
@@ -125,6 +140,13 @@ class ModelResiduals {
 CalibrationResult calibrate(const std::string& case_text, const std::string& case_name,
                             const std::vector<std::string>& fixed_overrides, const std::vector<FitParameter>& parameters,
                             const CalibrationTarget& target, const CalibrationOptions& options) {
+  return calibrate(case_text, case_name, fixed_overrides, parameters, std::vector<CalibrationRun>{{"", {}, target}},
+                   options);
+}
+
+CalibrationResult calibrate(const std::string& case_text, const std::string& case_name,
+                            const std::vector<std::string>& fixed_overrides, const std::vector<FitParameter>& parameters,
+                            const std::vector<CalibrationRun>& runs, const CalibrationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CalibrationResult result;
   const Scene base = parse_case(case_text, case_name, fixed_overrides);
@@ -145,7 +167,8 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
     p.push_back(v);
   }
   result.initial = p;
-  auto* model = new ModelResiduals(case_text, case_name, fixed_overrides, parameters, target);
+  if (runs.empty()) throw CaseError("calibrate: no data to fit");
+  auto* model = new ModelResiduals(case_text, case_name, fixed_overrides, parameters, runs);
   ModelResiduals& m = *model;
   ceres::NumericDiffOptions nd;
   nd.relative_step_size = 1e-4;  // well above the solver's tolerance-level noise

@@ -23,6 +23,13 @@ struct CalibrationTarget {
   std::map<std::string, double> sigma;  // a field's standard error where the data has no _se column
 };
 
+// One measured run: its data and what sets it apart from the case (e.g. its slope).
+struct CalibrationRun {
+  std::string label;
+  std::vector<std::string> overrides;
+  CalibrationTarget target;
+};
+
 struct CalibrationOptions {
   int max_iterations = 50;
   bool verbose = false;
@@ -33,7 +40,8 @@ struct CalibrationResult {
   std::vector<std::string> keys;
   std::vector<double> initial, values, standard_errors;  // σ from the covariance (JᵀJ)⁻¹
   Eigen::MatrixXd correlation;
-  std::vector<std::pair<std::string, double>> rms_normalised_residual;  // per field, in units of σ
+  std::vector<std::pair<std::string, double>> rms_normalised_residual;  // per run and field ("run:field"; the field
+                                                                        // alone for one run), in units of σ
   int evaluations = 0;  // steady solves
   int residuals = 0;
   double final_cost = 0.0;  // ½ Σ r²
@@ -42,7 +50,13 @@ struct CalibrationResult {
   std::string calibrated_case;  // the case as TOML with the fitted values
 };
 
-// The case (its text, plus fixed overrides) is solved at each trial parameter vector.
+// The case (its text, plus fixed overrides, plus each run's overrides) is solved for every run at
+// each trial parameter vector; all runs' residuals enter one least-squares problem.
+CalibrationResult calibrate(const std::string& case_text, const std::string& case_name,
+                            const std::vector<std::string>& fixed_overrides, const std::vector<FitParameter>& parameters,
+                            const std::vector<CalibrationRun>& runs, const CalibrationOptions& options = {});
+
+// One run: the case as it is.
 CalibrationResult calibrate(const std::string& case_text, const std::string& case_name,
                             const std::vector<std::string>& fixed_overrides, const std::vector<FitParameter>& parameters,
                             const CalibrationTarget& target, const CalibrationOptions& options = {});

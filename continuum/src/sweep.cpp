@@ -19,6 +19,7 @@ const char* to_string(SweepOutcome o) {
   switch (o) {
     case SweepOutcome::steady: return "steady";
     case SweepOutcome::static_bed: return "static";
+    case SweepOutcome::jammed_on_path: return "jammed_on_path";
     case SweepOutcome::accelerating: return "accelerating";
     case SweepOutcome::failed: return "failed";
     case SweepOutcome::invalid: return "invalid";
@@ -109,9 +110,13 @@ SweepRow run_sweep_case(const SweepCase& c) {
       // The path, with the scene's physics fully in (λ ≥ 1), ran into a flow that keeps
       // accelerating: no steady uniform state exists. Anything else is a numerical failure.
       const double scale = std::sqrt(s.gravity * s.depth);
-      row.outcome = finite && rep.path_parameter >= 1.0 && sum.surface_solid_velocity > 5.0 * scale
-                        ? SweepOutcome::accelerating
-                        : SweepOutcome::failed;
+      // The yield regularisation of the scene where the path stopped.
+      const double reg = homotopy_scene(s, rep.path_parameter).numerics.strain_rate_regularisation;
+      const bool physics_in = finite && rep.path_parameter >= 1.0;
+      if (physics_in && sum.surface_solid_velocity > 5.0 * scale) row.outcome = SweepOutcome::accelerating;
+      else if (physics_in && std::abs(sum.surface_solid_velocity) < 100.0 * reg * s.depth)
+        row.outcome = SweepOutcome::jammed_on_path;
+      else row.outcome = SweepOutcome::failed;
     }
   } catch (const std::exception& e) {
     row.outcome = SweepOutcome::failed;

@@ -39,7 +39,11 @@ struct SweepCase {
 
 std::vector<SweepCase> latin_hypercube(const SweepSpec& spec);
 
-enum class SweepOutcome { steady, static_bed, accelerating, failed, invalid };
+// steady: converged and flowing; static: converged, jammed; jammed_on_path: the path, with the
+// scene's physics fully in (λ ≥ 1), stalled on a column creeping at the regularisation's rate
+// while that was sharpened (physically at rest, numerically unfinished); accelerating: the path
+// ran into an ever faster flow; failed: anything else; invalid: converged but an invariant broken.
+enum class SweepOutcome { steady, static_bed, jammed_on_path, accelerating, failed, invalid };
 const char* to_string(SweepOutcome o);
 
 struct SweepRow {

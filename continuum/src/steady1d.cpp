@@ -614,6 +614,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
       if (done) report.message = fmt::format("grid sequence {}", fmt::join(levels, " → "));
     }
     if (!done) {
+      report.path_parameter = NAN;  // the direct path starts over: where the sequence stopped no longer applies
       if (!easy_start(problem, x)) return finish(report);
       if (!follow(problem, x, 0.0, 2.0)) return finish(report);
     }

@@ -194,16 +194,27 @@ TEST(SteadyErodible, RegularisationTenTimesSmallerChangesLittle) {
   const Solved b = solve("erodible_bed.toml", {"numerics.strain_rate_regularisation=1e-4"}, &a.x);
   ASSERT_TRUE(b.report.converged) << b.report.message;
   EXPECT_LT(profile_difference(b, a), 1e-3);
-  const Solved c = solve("erodible_bed.toml", {"numerics.restitution_clip_width=0.002"}, &a.x);
-  ASSERT_TRUE(c.report.converged) << c.report.message;
-  std::printf("clip width 0.02 → 0.002: max relative profile change %.3e\n", profile_difference(c, a));
+  // The other blend widths, ten times smaller: the C¹ clip of Eq. 11 and the smooth sign of
+  // the sidewall friction.
+  for (const char* set : {"numerics.restitution_clip_width=0.002", "numerics.sign_velocity=1e-5"}) {
+    const Solved c = solve("erodible_bed.toml", {set}, &a.x);
+    ASSERT_TRUE(c.report.converged) << set << ": " << c.report.message;
+    const double d = profile_difference(c, a);
+    std::printf("%s: relative profile change %.3e\n", set, d);
+    EXPECT_LT(d, 1e-3) << set;
+  }
 }
 
 TEST(SteadyRigid, RegularisationTenTimesSmallerChangesLittle) {
   const Solved& a = cached("rigid_bed.toml");
-  const Solved b = solve("rigid_bed.toml", {"numerics.strain_rate_regularisation=1e-4"}, &a.x);
-  ASSERT_TRUE(b.report.converged) << b.report.message;
-  EXPECT_LT(profile_difference(b, a), 1e-3);
+  for (const char* set : {"numerics.strain_rate_regularisation=1e-4", "numerics.restitution_clip_width=0.002",
+                          "numerics.sign_velocity=1e-5"}) {
+    const Solved b = solve("rigid_bed.toml", {set}, &a.x);
+    ASSERT_TRUE(b.report.converged) << set << ": " << b.report.message;
+    const double d = profile_difference(b, a);
+    std::printf("%s: relative profile change %.3e\n", set, d);
+    EXPECT_LT(d, 1e-3) << set;
+  }
 }
 
 TEST(SteadyColdStart, GridSequencingAndTheDirectPathFindTheSameSolution) {

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +13,7 @@
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 
 #ifndef GWFLOW_PLOT_SCRIPT
@@ -63,19 +63,6 @@ nlohmann::json summary_json(const SteadyProblem& problem, const Vector& x, const
   for (const auto& [k, v] : resolved_parameters(problem.scene())) params[k] = v;
   j["parameters"] = params;
   return j;
-}
-
-std::string python() {
-  for (const char* p : {"/usr/bin/python3", "/usr/local/bin/python3"})
-    if (fs::exists(p)) return p;
-  return "python3";
-}
-
-void plot(const fs::path& csv, const fs::path& png, const std::string& title) {
-  const std::string cmd = fmt::format("\"{}\" \"{}\" \"{}\" \"{}\" \"{}\" 2>&1", python(), GWFLOW_PLOT_SCRIPT,
-                                      csv.string(), png.string(), title);
-  if (std::system(cmd.c_str()) != 0)
-    fmt::print(stderr, "warning: could not draw {} (needs python3-matplotlib)\n", png.string());
 }
 
 int run_solve(const SolveArgs& args) {
@@ -174,7 +161,9 @@ int run_solve(const SolveArgs& args) {
   }
   steady_profiles(problem, x).write_csv((out / "profiles.csv").string());
   steady_profiles(problem, x, true).write_h5((out / "fields.h5").string());
-  if (args.plot) plot(out / "profiles.csv", out / "profiles.png", scene.name);
+  if (args.plot)
+    run_plot_script(GWFLOW_PLOT_SCRIPT, {(out / "profiles.csv").string(), (out / "profiles.png").string(), scene.name},
+                    (out / "profiles.png").string());
   const SteadySummary s = summarize(problem, x);
   fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
              scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);

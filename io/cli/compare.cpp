@@ -5,9 +5,9 @@
 #include <fmt/core.h>
 #include <fmt/os.h>
 
-#include <cstdlib>
 #include <filesystem>
 
+#include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 
 #ifndef GWFLOW_PLOT_COMPARE_SCRIPT
@@ -51,10 +51,7 @@ int run_compare(const CompareArgs& args) {
   csv.close();
   if (args.plot) {
     const fs::path png = fs::path(args.out_dir) / "compare.png";
-    const std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = fmt::format("\"{}\" \"{}\" \"{}\" \"{}\" \"{}\" 2>&1", py, GWFLOW_PLOT_COMPARE_SCRIPT, args.a,
-                                        args.b, png.string());
-    if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: could not draw {}\n", png.string());
+    run_plot_script(GWFLOW_PLOT_COMPARE_SCRIPT, {args.a, args.b, png.string()}, png.string());
   }
   fmt::print("wrote {}\n", (fs::path(args.out_dir) / "compare.csv").string());
   return 0;

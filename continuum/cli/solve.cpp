@@ -35,8 +35,7 @@ struct SolveArgs {
   bool plot = true;
 };
 
-nlohmann::json summary_json(const SteadyProblem& problem, const Vector& x, const SolveReport& rep) {
-  const SteadySummary s = summarize(problem, x);
+nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s, const SolveReport& rep) {
   nlohmann::json j;
   j["case"] = problem.scene().name;
   j["converged"] = rep.converged;
@@ -150,7 +149,8 @@ int run_solve(const SolveArgs& args) {
                             : c.message;
     fmt::print("branch: {}\n", (out / "branch.csv").string());
   }
-  const auto summary = summary_json(problem, x, rep);
+  const SteadySummary s = summarize(problem, x);
+  const auto summary = summary_json(problem, s, rep);
   {
     std::ofstream f(out / "summary.json");
     f << summary.dump(2) << "\n";
@@ -159,12 +159,13 @@ int run_solve(const SolveArgs& args) {
     fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name, rep.message);
     return 1;
   }
-  steady_profiles(problem, x).write_csv((out / "profiles.csv").string());
-  steady_profiles(problem, x, true).write_h5((out / "fields.h5").string());
+  Profiles profiles = steady_profiles(problem, x, true);
+  profiles.write_h5((out / "fields.h5").string());
+  profiles.columns.resize(5);  // profiles.csv: exactly alpha_s, u_s, u_f, theta, p_s
+  profiles.write_csv((out / "profiles.csv").string());
   if (args.plot)
     run_plot_script(GWFLOW_PLOT_SCRIPT, {(out / "profiles.csv").string(), (out / "profiles.png").string(), scene.name},
                     (out / "profiles.png").string());
-  const SteadySummary s = summarize(problem, x);
   fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
              scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);
   fmt::print("  mean αs {:.4f}, surface u_s {:.4f} m/s, max Θ {:.3e} m²/s², granular surface {:.2f} mm "

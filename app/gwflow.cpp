@@ -5,6 +5,7 @@
 #include "../continuum/cli/sweep.hpp"
 #include "../calibrate/cli/calibrate.hpp"
 #include "../io/cli/compare.hpp"
+#include "../coarsegrain/cli/cg.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   gwflow::cli::add_sweep_command(app);
   gwflow::cli::add_compare_command(app);
   gwflow::cli::add_calibrate_command(app);
+  gwflow::cli::add_cg_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -5,3 +5,5 @@ target_link_libraries(bench_steady PRIVATE gwflow_continuum benchmark::benchmark
 add_executable(work_precision work_precision.cpp)
 target_compile_definitions(work_precision PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 target_link_libraries(work_precision PRIVATE gwflow_continuum gwflow_warnings)
+add_executable(cg_throughput cg_throughput.cpp)
+target_link_libraries(cg_throughput PRIVATE gwflow_coarsegrain gwflow_warnings)

@@ -1,9 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp)
+add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp)
 target_compile_definitions(gwflow_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
-target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_calibrate gwflow_io GTest::gtest_main gwflow_warnings)
+target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_io GTest::gtest_main gwflow_warnings)
 gtest_discover_tests(gwflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The command line as a user meets it: each class of bad input is refused with exit status 2 and
@@ -19,3 +19,6 @@ if(TARGET gwflow_python)
   add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py ${PROJECT_SOURCE_DIR}/cases)
   set_tests_properties(python.module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
+# Coarse-graining a real LIGGGHTS run (a small steady chute, about a minute).
+add_test(NAME cg.small_chute COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cg_small_chute.sh $<TARGET_FILE:gwflow> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set_tests_properties(cg.small_chute PROPERTIES TIMEOUT 600)

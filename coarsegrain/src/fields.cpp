@@ -1,0 +1,332 @@
+#include "gwflow/coarsegrain/fields.hpp"
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gwflow::cg {
+
+void FrameStats::add(const FrameStats& o) {
+  particles += o.particles;
+  flowing += o.flowing;
+  frozen += o.frozen;
+  outside += o.outside;
+  contacts += o.contacts;
+  contacts_used += o.contacts_used;
+  flowing_mass += o.flowing_mass;
+  flowing_volume += o.flowing_volume;
+  diameter_sum += o.diameter_sum;
+  frozen_top = std::max(frozen_top, o.frozen_top);
+}
+
+KernelShape kernel_shape(const std::string& name) {
+  if (name == "gauss" || name == "gaussian") return KernelShape::gauss;
+  if (name == "lucy") return KernelShape::lucy;
+  if (name == "heaviside") return KernelShape::heaviside;
+  if (name == "exact") return KernelShape::exact;
+  throw std::invalid_argument(fmt::format("unknown kernel '{}' (valid: gauss, lucy, heaviside, exact)", name));
+}
+
+std::string kernel_name(KernelShape shape) {
+  switch (shape) {
+    case KernelShape::gauss: return "gauss";
+    case KernelShape::lucy: return "lucy";
+    case KernelShape::heaviside: return "heaviside";
+    case KernelShape::exact: return "exact";
+  }
+  return "?";
+}
+
+namespace {
+
+struct Weight {
+  int cell;
+  double w;  // cell average of the kernel [1/m]
+};
+
+// Cell averages of a point kernel centred at zp, with the mass beyond either end of the grid
+// mirrored back (an image at 2 z_end − zp).
+template <class K>
+void point_weights(const K& k, double zp, const Grid& g, std::vector<Weight>& out) {
+  const double dz = g.dz(), c = k.cutoff();
+  auto one = [&](double centre) {
+    const int i0 = std::max(0, static_cast<int>(std::floor((centre - c - g.z_lo) / dz)));
+    const int i1 = std::min(g.cells - 1, static_cast<int>(std::floor((centre + c - g.z_lo) / dz)));
+    double lower = k.cdf(g.z_lo + i0 * dz - centre);
+    for (int i = i0; i <= i1; ++i) {
+      const double upper = k.cdf(g.z_lo + (i + 1) * dz - centre);
+      if (upper != lower) out.push_back({i, (upper - lower) / dz});
+      lower = upper;
+    }
+  };
+  one(zp);
+  if (zp - c < g.z_lo) one(2.0 * g.z_lo - zp);
+  if (zp + c > g.z_hi) one(2.0 * g.z_hi - zp);
+}
+
+// ∫₀¹ Φ(x − s Δ) ds: the line integral of the cumulative kernel along a branch.
+template <class K>
+double line_cdf(const K& k, double x, double delta, double scale) {
+  if (std::abs(delta) < 1e-6 * scale) return k.cdf(x - 0.5 * delta);
+  return (k.cdf_integral(x) - k.cdf_integral(x - delta)) / delta;
+}
+
+// Cell averages of the line kernel from za to zb (weights integrate to 1 over z), mirrored.
+template <class K>
+void line_weights(const K& k, double za, double zb, const Grid& g, std::vector<Weight>& out) {
+  const double dz = g.dz(), c = k.cutoff();
+  const double scale = c + dz;
+  auto one = [&](double a, double b) {
+    const double delta = b - a;  // z(s) = a + s Δ
+    const double lo = std::min(a, b) - c, hi = std::max(a, b) + c;
+    const int i0 = std::max(0, static_cast<int>(std::floor((lo - g.z_lo) / dz)));
+    const int i1 = std::min(g.cells - 1, static_cast<int>(std::floor((hi - g.z_lo) / dz)));
+    double lower = line_cdf(k, g.z_lo + i0 * dz - a, delta, scale);
+    for (int i = i0; i <= i1; ++i) {
+      const double upper = line_cdf(k, g.z_lo + (i + 1) * dz - a, delta, scale);
+      if (upper != lower) out.push_back({i, (upper - lower) / dz});
+      lower = upper;
+    }
+  };
+  one(za, zb);
+  if (std::min(za, zb) - c < g.z_lo) one(2.0 * g.z_lo - za, 2.0 * g.z_lo - zb);
+  if (std::max(za, zb) + c > g.z_hi) one(2.0 * g.z_hi - za, 2.0 * g.z_hi - zb);
+}
+
+int need(const Table& t, const std::string& name, const char* what) {
+  const int c = t.column(name);
+  if (c < 0)
+    throw DumpError(fmt::format("{} frame at timestep {} has no '{}' column (it has: {})", what, t.timestep, name,
+                                fmt::join(t.columns, " ")));
+  return c;
+}
+
+struct Particle {
+  double x, y, z, r, m, vol, v[3];
+  bool frozen;
+};
+
+template <class PointKernelFor, class LineKernel>
+std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vector<std::int64_t>& id_to_row,
+                               const Table* contacts, const CoarseGrainSettings& s, double area, FrameStats& stats,
+                               PointKernelFor&& point_kernel, const LineKernel& line_kernel) {
+  const Grid& g = s.grid;
+  const int n = g.cells;
+  std::vector<double> f(static_cast<std::size_t>(kPrimaryCount) * n, 0.0);
+  auto F = [&](int field, int cell) -> double& { return f[static_cast<std::size_t>(field) * n + cell]; };
+
+  // Pass 1: mass, volume, momentum; the weights are kept for pass 2.
+  thread_local std::vector<Weight> weights;  // kept between frames: no page faults per frame
+  thread_local std::vector<std::size_t> offset;
+  weights.clear();
+  offset.assign(ps.size() + 1, 0);
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    offset[p] = weights.size();
+    const Particle& q = ps[p];
+    if (q.frozen) continue;
+    if (q.z < g.z_lo || q.z > g.z_hi) {
+      ++stats.outside;
+      continue;
+    }
+    point_weights(point_kernel(q), q.z, g, weights);
+    for (std::size_t k = offset[p]; k < weights.size(); ++k) {
+      const auto [i, w] = weights[k];
+      const double mw = q.m * w / area;
+      F(kRho, i) += mw;
+      F(kVolume, i) += q.vol * w / area;
+      F(kMomX, i) += mw * q.v[0];
+      F(kMomY, i) += mw * q.v[1];
+      F(kMomZ, i) += mw * q.v[2];
+    }
+  }
+  offset[ps.size()] = weights.size();
+
+  // The mean velocity field at cell centres, then at each particle by linear interpolation.
+  std::vector<double> mean[3];
+  for (int d = 0; d < 3; ++d) {
+    mean[d].assign(n, 0.0);
+    for (int i = 0; i < n; ++i)
+      if (F(kRho, i) > 0.0) mean[d][i] = F(kMomX + d, i) / F(kRho, i);
+  }
+  auto mean_at = [&](double z, int d) {
+    const double u = (z - g.z_lo) / g.dz() - 0.5;
+    int i = static_cast<int>(std::floor(u));
+    if (i < 0) return F(kRho, 0) > 0.0 ? mean[d][0] : 0.0;
+    if (i >= n - 1) return mean[d][n - 1];
+    const double t = u - i;
+    const bool a = F(kRho, i) > 0.0, b = F(kRho, i + 1) > 0.0;
+    if (a && b) return (1.0 - t) * mean[d][i] + t * mean[d][i + 1];
+    return a ? mean[d][i] : mean[d][i + 1];
+  };
+
+  // Pass 2: kinetic stress about the mean field at the particle.
+  for (std::size_t p = 0; p < ps.size(); ++p) {
+    if (offset[p] == offset[p + 1]) continue;
+    const Particle& q = ps[p];
+    double vp[3];
+    for (int d = 0; d < 3; ++d) vp[d] = q.v[d] - mean_at(q.z, d);
+    const double kxx = q.m * vp[0] * vp[0], kyy = q.m * vp[1] * vp[1], kzz = q.m * vp[2] * vp[2];
+    const double kxy = q.m * vp[0] * vp[1], kxz = q.m * vp[0] * vp[2], kyz = q.m * vp[1] * vp[2];
+    for (std::size_t k = offset[p]; k < offset[p + 1]; ++k) {
+      const auto [i, w0] = weights[k];
+      const double w = w0 / area;
+      F(kKinXX, i) += kxx * w;
+      F(kKinYY, i) += kyy * w;
+      F(kKinZZ, i) += kzz * w;
+      F(kKinXY, i) += kxy * w;
+      F(kKinXZ, i) += kxz * w;
+      F(kKinYZ, i) += kyz * w;
+    }
+  }
+
+  // Contacts: force on particle 1 along the branch line (minimum image across periodic sides).
+  if (contacts) {
+    const Table& c = *contacts;
+    const int cx1 = need(c, "x1", "contact"), cy1 = need(c, "y1", "contact"), cz1 = need(c, "z1", "contact");
+    const int cx2 = need(c, "x2", "contact"), cy2 = need(c, "y2", "contact"), cz2 = need(c, "z2", "contact");
+    const int cid1 = need(c, "id1", "contact"), cid2 = need(c, "id2", "contact");
+    const int cfx = need(c, "fx", "contact"), cfy = need(c, "fy", "contact"), cfz = need(c, "fz", "contact");
+    const Box& box = c.box;
+    thread_local std::vector<Weight> lw;
+    for (std::size_t r = 0; r < c.rows(); ++r) {
+      ++stats.contacts;
+      const auto id1 = static_cast<std::int64_t>(c.at(r, cid1)), id2 = static_cast<std::int64_t>(c.at(r, cid2));
+      auto row_of = [&](std::int64_t id) -> std::int64_t {
+        return id >= 0 && id < static_cast<std::int64_t>(id_to_row.size()) ? id_to_row[id] : -1;
+      };
+      const std::int64_t r1 = row_of(id1), r2 = row_of(id2);
+      if (r1 < 0 || r2 < 0)
+        throw DumpError(fmt::format("contact frame at timestep {}: particle id {} is not in the particle frame", c.timestep,
+                                    r1 < 0 ? id1 : id2));
+      const Particle& p1 = ps[r1];
+      const Particle& p2 = ps[r2];
+      if (p1.frozen && p2.frozen) continue;
+      double pos1[3] = {c.at(r, cx1), c.at(r, cy1), c.at(r, cz1)};
+      double pos2[3] = {c.at(r, cx2), c.at(r, cy2), c.at(r, cz2)};
+      double branch[3];  // pos1 − pos2, minimum image
+      for (int d = 0; d < 3; ++d) {
+        branch[d] = pos1[d] - pos2[d];
+        if (box.periodic[d]) {
+          const double L = box.length(d);
+          branch[d] -= L * std::round(branch[d] / L);
+        }
+      }
+      double force[3] = {c.at(r, cfx), c.at(r, cfy), c.at(r, cfz)};
+      double za = pos1[2], zb = pos1[2] - branch[2];
+      double arm[3] = {branch[0], branch[1], branch[2]};
+      if (p1.frozen || p2.frozen) {
+        // From the flowing particle's centre to the contact point.
+        const double dist = std::sqrt(branch[0] * branch[0] + branch[1] * branch[1] + branch[2] * branch[2]);
+        const double overlap = p1.r + p2.r - dist;
+        if (p2.frozen) {
+          const double to_contact = (p1.r - 0.5 * overlap) / dist;  // along −branch from particle 1
+          for (int d = 0; d < 3; ++d) arm[d] = branch[d] * to_contact;
+          za = pos1[2];
+          zb = pos1[2] - arm[2];
+        } else {
+          const double to_contact = (p2.r - 0.5 * overlap) / dist;  // along +branch from particle 2
+          for (int d = 0; d < 3; ++d) {
+            arm[d] = -branch[d] * to_contact;  // particle 2's centre minus the contact point
+            force[d] = -force[d];              // the force on particle 2
+          }
+          za = pos1[2] - branch[2];
+          zb = za - arm[2];
+        }
+      }
+      ++stats.contacts_used;
+      lw.clear();
+      line_weights(line_kernel, za, zb, g, lw);
+      const double sxx = force[0] * arm[0], syy = force[1] * arm[1], szz = force[2] * arm[2];
+      const double sxy = force[0] * arm[1], sxz = force[0] * arm[2], syz = force[1] * arm[2];
+      for (const auto& [i, w0] : lw) {
+        const double w = w0 / area;
+        F(kConXX, i) += sxx * w;
+        F(kConYY, i) += syy * w;
+        F(kConZZ, i) += szz * w;
+        F(kConXY, i) += sxy * w;
+        F(kConXZ, i) += sxz * w;
+        F(kConYZ, i) += syz * w;
+      }
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
+std::vector<double> coarse_grain_frame(const Table& t, const Table* contacts, const CoarseGrainSettings& s,
+                                       FrameStats& stats) {
+  const int cid = need(t, "id", "particle"), cz = need(t, "z", "particle");
+  const int cx = need(t, "x", "particle"), cy = need(t, "y", "particle");
+  const int cvx = need(t, "vx", "particle"), cvy = need(t, "vy", "particle"), cvz = need(t, "vz", "particle");
+  int crad = t.column("radius");
+  const int cdia = t.column("diameter");
+  if (crad < 0 && cdia < 0) need(t, "radius", "particle");
+  const int cmass = t.column("mass"), ctype = t.column("type");
+  if (cmass < 0 && !(s.density > 0.0))
+    throw DumpError(fmt::format("particle frame at timestep {} has no 'mass' column: give the particle density (--density)",
+                                t.timestep));
+  if (!s.frozen_types.empty() && ctype < 0)
+    throw DumpError(fmt::format("particle frame at timestep {} has no 'type' column, needed to tell frozen particles",
+                                t.timestep));
+  const double area = t.box.length(0) * t.box.length(1);
+  if (!(area > 0.0)) throw DumpError(fmt::format("frame at timestep {}: the box has no x–y area", t.timestep));
+
+  std::vector<Particle> ps(t.rows());
+  std::int64_t max_id = 0;
+  for (std::size_t r = 0; r < t.rows(); ++r) max_id = std::max<std::int64_t>(max_id, static_cast<std::int64_t>(t.at(r, cid)));
+  std::vector<std::int64_t> id_to_row(static_cast<std::size_t>(max_id) + 1, -1);
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    Particle& q = ps[r];
+    q.x = t.at(r, cx);
+    q.y = t.at(r, cy);
+    q.z = t.at(r, cz);
+    q.r = crad >= 0 ? t.at(r, crad) : 0.5 * t.at(r, cdia);
+    q.vol = 4.0 / 3.0 * M_PI * q.r * q.r * q.r;
+    q.m = cmass >= 0 ? t.at(r, cmass) : s.density * q.vol;
+    q.v[0] = t.at(r, cvx);
+    q.v[1] = t.at(r, cvy);
+    q.v[2] = t.at(r, cvz);
+    q.frozen = ctype >= 0 && s.frozen_types.count(static_cast<int>(t.at(r, ctype))) > 0;
+    const auto id = static_cast<std::int64_t>(t.at(r, cid));
+    if (id >= 0) id_to_row[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(r);
+    ++stats.particles;
+    if (q.frozen) {
+      ++stats.frozen;
+      stats.frozen_top = std::max(stats.frozen_top, q.z + q.r);
+    } else {
+      ++stats.flowing;
+      stats.flowing_mass += q.m;
+      stats.flowing_volume += q.vol;
+      stats.diameter_sum += 2.0 * q.r;
+    }
+  }
+  if (contacts && contacts->timestep != t.timestep)
+    throw DumpError(fmt::format("contact frame at timestep {} paired with particle frame at timestep {}", contacts->timestep,
+                                t.timestep));
+
+  switch (s.shape) {
+    case KernelShape::gauss: {
+      thread_local Tabulated<GaussKernel> table;  // built once per width and thread
+      if (table.F.empty() || table.c != GaussKernel{s.width}.cutoff()) table = Tabulated<GaussKernel>(GaussKernel{s.width});
+      const Tabulated<GaussKernel>& k = table;
+      return accumulate(ps, id_to_row, contacts, s, area, stats, [&](const Particle&) -> const Tabulated<GaussKernel>& { return k; }, k);
+    }
+    case KernelShape::lucy: {
+      const LucyKernel k{s.width};
+      return accumulate(ps, id_to_row, contacts, s, area, stats, [&](const Particle&) { return k; }, k);
+    }
+    case KernelShape::heaviside: {
+      const HeavisideKernel k{s.width};
+      return accumulate(ps, id_to_row, contacts, s, area, stats, [&](const Particle&) { return k; }, k);
+    }
+    case KernelShape::exact:
+      return accumulate(ps, id_to_row, contacts, s, area, stats, [](const Particle& q) { return SphereKernel{q.r}; },
+                        DiracKernel{});
+  }
+  return {};
+}
+
+}  // namespace gwflow::cg

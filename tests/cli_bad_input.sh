@@ -25,5 +25,26 @@ printf '[scene]\nbed = "erodible"\n' > "$tmp/short.toml"
 check "missing key" "$tmp/short.toml"
 printf 'this is = = not toml\n' > "$tmp/bad.toml"
 check "not valid TOML" "$tmp/bad.toml"
+
+# gwflow cg: bad inputs are refused the same way.
+check_cg() {  # check_cg <expected text> <args...>
+  local want=$1; shift
+  out=$("$gwflow" cg "$@" --out "$tmp/out" --no-plot 2>&1); rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL (rc=$rc, want 2): cg $*"; fail=1; fi
+  if ! grep -q -- "$want" <<<"$out"; then echo "FAIL (message lacks '$want'): cg $* -> $out"; fail=1; fi
+  if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): cg $*"; fail=1; rm -rf "$tmp/out"; fi
+}
+check_cg "no particle dump matches" --particles "$tmp/none.*"
+check_cg "no run manifest" "$tmp"
+check_cg "give a run folder" --kernel gauss
+printf 'ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp ff\n0 1\n0 1\n0 1\nITEM: ATOMS id x y z\n1 0.5 0.5 0.5\n' > "$tmp/d.txt"
+check_cg "no 'vx' column" --particles "$tmp/d.txt"
+check_cg "kernel" --particles "$tmp/d.txt" --kernel triangle
+check_cg "needs the time step" --particles "$tmp/d.txt" --t0 1.0
+check_cg "contact frame has 4 columns" --particles "$tmp/d.txt" --contacts "$tmp/d.txt"
+printf "x" > "$tmp/p.bin"
+check_cg "carries no column names" --particles "$tmp/p.bin"
+echo '{"dumps": {}}' > "$tmp/run.json"
+check_cg "has no 'particles'" "$tmp"
 [ $fail -eq 0 ] && echo "all bad inputs refused with status 2"
 exit $fail

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Draw a profiles.csv (solver or coarse-grained) like the paper's Fig. 2:
-concentration, velocities, granular temperature and granular pressure against depth.
+concentration, velocities, granular temperature and granular pressure against depth
+(with ±1 standard-error bands where the file has <field>_se columns).
 usage: plot_profiles.py profiles.csv profiles.png [title]"""
 import csv
 import math
@@ -25,6 +26,19 @@ def main():
     p = read(csv_path)
     z = [v * 1e3 for v in p["z"]]
     fig, ax = plt.subplots(1, 4, figsize=(13, 4.2), sharey=True)
+    def band(a, name, color="0.7"):
+        """The standard-error band of a coarse-grained field, when the file has one."""
+        se = p.get(name + "_se")
+        if se is None:
+            return
+        lo = [v - e for v, e in zip(p[name], se)]
+        hi = [v + e for v, e in zip(p[name], se)]
+        a.fill_betweenx(z, lo, hi, color=color, alpha=0.5, lw=0)
+
+    band(ax[0], "alpha_s")
+    band(ax[1], "u_s")
+    band(ax[2], "theta")
+    band(ax[3], "p_s")
     ax[0].plot(p["alpha_s"], z, "k-")
     ax[0].set_xlabel(r"$\alpha_s$")
     ax[0].set_ylabel("z [mm]")

@@ -7,31 +7,12 @@
 #include <vector>
 
 #include "gwflow/continuum/scene.hpp"
+#include "gwflow/io/schema.hpp"
 
 namespace gwflow {
 
-// A refused case: the message names the key and what is allowed. The CLI exits with status 2.
-class CaseError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct KeySpec {
-  std::string path;                  // dotted TOML path, e.g. "scene.slope_deg"
-  enum Kind { number, integer, text, boolean } kind;
-  bool required;                     // else `fallback` applies
-  std::string fallback;              // default, as TOML text ("" when required)
-  double lo, hi;                     // allowed range for numbers
-  bool lo_open, hi_open;             // open ends of the range
-  std::vector<std::string> choices;  // allowed values for text
-  std::string meaning;               // symbol, units, where it comes from
-  std::string required_when;         // "" or a condition, e.g. "scene.fluid = water"
-};
-
 const std::vector<KeySpec>& case_schema();
 
-// The text of a case file (CaseError naming it if it cannot be read).
-std::string read_case_text(const std::string& path);
 
 // Parse a case file; each override is "dotted.key=value" (value in TOML syntax, or bare text).
 Scene load_case(const std::string& path, const std::vector<std::string>& overrides = {});
@@ -46,7 +27,7 @@ std::string case_text_with(const std::string& toml_text, const std::string& sour
 // The resolved parameters, every schema key with the value used (for summary.json and HDF5).
 std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene& scene);
 
-// Markdown table of the schema (README).
+// Markdown table of the continuum schema (README).
 std::string schema_markdown();
 
 }  // namespace gwflow

@@ -29,6 +29,7 @@ target_compile_options(gwflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 add_subdirectory(io)
 add_subdirectory(continuum)
 add_subdirectory(coarsegrain)
+add_subdirectory(dem)
 add_subdirectory(calibrate)
 add_subdirectory(app)
 

@@ -6,6 +6,7 @@
 #include "../calibrate/cli/calibrate.hpp"
 #include "../io/cli/compare.hpp"
 #include "../coarsegrain/cli/cg.hpp"
+#include "../dem/cli/dem.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   gwflow::cli::add_compare_command(app);
   gwflow::cli::add_calibrate_command(app);
   gwflow::cli::add_cg_command(app);
+  gwflow::cli::add_dem_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -22,3 +22,8 @@ endif()
 # Coarse-graining a real LIGGGHTS run (a small steady chute, about a minute).
 add_test(NAME cg.small_chute COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cg_small_chute.sh $<TARGET_FILE:gwflow> ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set_tests_properties(cg.small_chute PROPERTIES TIMEOUT 600)
+# gwflow dem: the small chute to its steady state, its energy balance, and gwflow cg on its output.
+if(GWFLOW_WITH_LIGGGHTS)
+  add_test(NAME dem.small_chute COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_small_chute.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
+  set_tests_properties(dem.small_chute PROPERTIES TIMEOUT 900)
+endif()

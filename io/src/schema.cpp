@@ -26,6 +26,12 @@ KeySpec number_key(std::string path, bool required, std::string fallback, double
   return KeySpec{std::move(path), KeySpec::number, required, std::move(fallback), lo, hi, lo_open, hi_open, {},
                  std::move(meaning), std::move(when)};
 }
+KeySpec integer_key(std::string path, std::string fallback, double lo, double hi, std::string meaning) {
+  return KeySpec{std::move(path), KeySpec::integer, false, std::move(fallback), lo, hi, false, false, {}, std::move(meaning), ""};
+}
+KeySpec boolean_key(std::string path, std::string fallback, std::string meaning) {
+  return KeySpec{std::move(path), KeySpec::boolean, false, std::move(fallback), 0, 0, false, false, {}, std::move(meaning), ""};
+}
 KeySpec text_key(std::string path, bool required, std::string fallback, std::vector<std::string> choices, std::string meaning) {
   return KeySpec{std::move(path), KeySpec::text, required, std::move(fallback), 0, 0, false, false,
                  std::move(choices), std::move(meaning), ""};

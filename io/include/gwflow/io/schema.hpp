@@ -31,6 +31,8 @@ struct KeySpec {
 KeySpec number_key(std::string path, bool required, std::string fallback, double lo, bool lo_open, double hi, bool hi_open,
                    std::string meaning, std::string when = "");
 KeySpec text_key(std::string path, bool required, std::string fallback, std::vector<std::string> choices, std::string meaning);
+KeySpec integer_key(std::string path, std::string fallback, double lo, double hi, std::string meaning);
+KeySpec boolean_key(std::string path, std::string fallback, std::string meaning);
 
 // "[lo, hi)" for numbers, "a | b" for choices.
 std::string range_text(const KeySpec& k);

@@ -1,0 +1,152 @@
+// Thin front end. The parent process validates the case, then runs the DEM in a worker process
+// (the same program, under mpirun for --np > 1): LIGGGHTS aborts the process on an error, and the
+// parent turns that abort into a clear message from LIGGGHTS' log.
+#include "dem.hpp"
+
+#include <fmt/core.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gwflow/dem/dem_case.hpp"
+#include "gwflow/dem/liggghts_input.hpp"
+#include "gwflow/io/plot.hpp"
+
+#ifdef GWFLOW_WITH_LIGGGHTS
+#include <mpi.h>
+
+#include "gwflow/dem/runner.hpp"
+#endif
+
+#ifndef GWFLOW_PLOT_STEADY_SCRIPT
+#define GWFLOW_PLOT_STEADY_SCRIPT "tools/plot_steady.py"
+#endif
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct DemArgs {
+  std::string case_path, out_dir;
+  std::vector<std::string> sets;
+  int np = 1;
+  bool worker = false, input_only = false, plot = true;
+};
+
+// The last ERROR lines LIGGGHTS wrote before aborting.
+std::string liggghts_error(const fs::path& out) {
+  std::string found;
+  for (const char* name : {"log.liggghts", "screen.liggghts"}) {
+    std::ifstream f(out / name);
+    std::string line;
+    while (std::getline(f, line))
+      if (line.find("ERROR") != std::string::npos) found = line;
+    if (!found.empty()) break;
+  }
+  return found;
+}
+
+int run_parent(const DemArgs& a) {
+  dem::DemCase c;
+  try {
+    c = dem::load_dem_case(a.case_path, a.sets);
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  if (a.np < 1) {
+    fmt::print(stderr, "error: --np must be ≥ 1 (got {})\n", a.np);
+    return 2;
+  }
+  const fs::path out = a.out_dir.empty() ? fs::path("out") / "dem" / c.name : fs::path(a.out_dir);
+  fs::create_directories(out);
+  const auto g = dem::dem_geometry(c);
+  if (a.input_only) {
+    const long spinup = std::lround(3.0 / g.timestep), sample = dem::sample_steps(c, g);
+    std::ofstream(out / "in.liggghts") << dem::input_file_text(c, g, spinup, sample);
+    fmt::print("wrote {} (a fixed 3 s spin-up; `gwflow dem` waits for the steady state instead)\n", (out / "in.liggghts").string());
+    return 0;
+  }
+#ifndef GWFLOW_WITH_LIGGGHTS
+  fmt::print(stderr, "error: this gwflow was built without LIGGGHTS (install liggghts and libliggghts-dev, rerun setup.sh)\n");
+  return 2;
+#else
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  std::vector<std::string> args;
+  if (a.np > 1) {
+    args = {"mpirun", "-np", std::to_string(a.np)};
+    if (::geteuid() == 0) args.push_back("--allow-run-as-root");
+    args.push_back("--oversubscribe");
+  }
+  args.insert(args.end(), {self, "dem", a.case_path, "--out", out.string(), "--worker"});
+  for (const auto& s : a.sets) args.insert(args.end(), {"--set", s});
+  std::fflush(stdout);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (auto& s : args) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    ::execvp(argv[0], argv.data());
+    std::perror("gwflow dem: cannot start the DEM worker");
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string why = liggghts_error(out);
+    fmt::print(stderr, "error: the DEM run failed{}{}\n", why.empty() ? "" : ": ", why.empty() ? fmt::format(" (see {})", (out / "log.liggghts").string()) : why);
+    return WIFEXITED(status) && WEXITSTATUS(status) == 2 ? 2 : 1;
+  }
+  if (a.plot) run_plot_script(GWFLOW_PLOT_STEADY_SCRIPT, {(out / "steady.csv").string(), (out / "steady.png").string(), c.name},
+                              (out / "steady.png").string());
+  fmt::print("wrote {}/{{run.json,steady.csv,{},{}in.liggghts,log.liggghts{}}}\n", out.string(), dem::particle_dump_name(c),
+             c.contacts ? "dump.contacts," : "", a.plot ? ",steady.png" : "");
+  return 0;
+#endif
+}
+
+#ifdef GWFLOW_WITH_LIGGGHTS
+int run_worker(const DemArgs& a) {
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) MPI_Init(nullptr, nullptr);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int rc = 0;
+  try {
+    const auto c = dem::load_dem_case(a.case_path, a.sets);
+    const auto r = dem::run_dem(c, a.out_dir, true);
+    if (rank == 0)
+      fmt::print("{} steps in {:.1f} s: {:.3g} particle-steps/s; mean kinetic energy {:.3e} J, discharge {:.3e} m²/s{}\n", r.steps,
+                 r.wall_seconds, r.particle_steps_per_second, r.mean_kinetic, r.mean_discharge, r.steady ? "" : " (not steady)");
+  } catch (const std::exception& e) {
+    if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
+    rc = 2;
+  }
+  MPI_Finalize();
+  return rc;
+}
+#endif
+}  // namespace
+
+void add_dem_command(CLI::App& app) {
+  auto a = std::make_shared<DemArgs>();
+  auto* cmd = app.add_subcommand("dem", "run a LIGGGHTS periodic chute (dry, or saturated with a coupled 1D fluid)");
+  cmd->add_option("case", a->case_path, "DEM case file (TOML)")->required();
+  cmd->add_option("--out", a->out_dir, "output folder (default out/dem/<case name>)");
+  cmd->add_option("--np", a->np, "MPI ranks (mpirun; the processor grid splits x and y, never z)");
+  cmd->add_option("--set", a->sets, "override a case key, e.g. --set scene.slope_deg=25");
+  cmd->add_flag("--input-only", a->input_only, "only write in.liggghts (to run LIGGGHTS yourself)");
+  cmd->add_flag("--worker", a->worker, "(internal) run the DEM in this process")->group("");
+  cmd->add_flag("!--no-plot", a->plot, "do not draw steady.png");
+  cmd->callback([a]() {
+#ifdef GWFLOW_WITH_LIGGGHTS
+    if (a->worker) throw CLI::RuntimeError(run_worker(*a));
+#endif
+    throw CLI::RuntimeError(run_parent(*a));
+  });
+}
+
+}  // namespace gwflow::cli

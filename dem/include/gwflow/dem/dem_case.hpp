@@ -1,0 +1,70 @@
+#pragma once
+// DEM case files: a periodic inclined chute in LIGGGHTS, described in SI units (angles in degrees,
+// box sizes in grain diameters). Same schema machinery as the continuum cases (io/schema.hpp):
+// unknown keys are errors naming the valid ones, `--set key=value` overrides, `gwflow keys --dem`.
+#include <string>
+#include <vector>
+
+#include "gwflow/io/schema.hpp"
+
+namespace gwflow::dem {
+
+enum class Base { rough, flat };
+enum class ContactModel { hertz, hooke };
+
+struct DemCase {
+  std::string name;
+  double slope_deg = 24.0;
+  Base base = Base::rough;
+  bool water = false;
+  double gravity = 9.81;
+
+  double length_d = 8.0, width_d = 4.0;  // periodic x, y [grain diameters]
+  double height_d = 0.0;                // box height [d]; 0: from the flow depth
+
+  double diameter = 0.002, density = 2500.0;
+  int count = 0;                  // flowing grains (0: from depth)
+  double depth = 0.0;             // [m] target flow depth when count = 0
+  double polydispersity = 0.0;    // half-width of the size spread relative to d (5 sizes, equal numbers)
+
+  ContactModel model = ContactModel::hertz;
+  double youngs_modulus = 5e6, poisson_ratio = 0.3, restitution = 0.8, friction = 0.5, rolling_friction = 0.0;
+
+  double base_size_ratio = 1.0;                       // rough base: frozen-sphere diameter / d
+  double wall_restitution = 0.8, wall_friction = 0.5;  // flat base (and the grains against the rough base's floor)
+
+  double timestep = 0.0;           // [s]; 0: min(contact time / 20, Rayleigh time / 5)
+  double max_spinup = 10.0;        // [s] give up waiting for a steady state after this
+  double steady_window = 1.0;      // [s] kinetic energy and discharge flat over this window and the one before
+  double steady_tolerance = 0.03;  // their relative drift over the window
+  double check_interval = 0.02;    // [s] between steady-state checks
+  double sample_time = 1.0;        // [s] sampling after the steady state
+  double sample_interval = 0.01;   // [s] between frames
+  bool binary_dumps = false;
+  bool contacts = true;
+  int seed = 15485863;             // prime > 10000 (LIGGGHTS' rule)
+
+  // Saturated chutes (scene.fluid = water): the coupled 1D fluid.
+  double fluid_density = 1000.0, fluid_viscosity = 1e-3;
+  double fluid_cells_per_diameter = 1.0;
+};
+
+const std::vector<KeySpec>& dem_schema();
+DemCase parse_dem_case(const std::string& toml_text, const std::string& source, const std::vector<std::string>& overrides = {});
+DemCase load_dem_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Derived quantities every part of the run agrees on.
+struct DemGeometry {
+  double lx, ly, lz;          // box [m]
+  int count;                  // flowing grains
+  double flow_depth;          // estimated at solid fraction 0.58 [m]
+  double grain_volume;        // mean over the size distribution [m³]
+  std::vector<double> diameters;  // the size classes (equal numbers)
+  int base_count;             // frozen spheres to insert (rough base)
+  double contact_time;        // Hertz, at the impact speed √(g h) [s]
+  double rayleigh_time;       // [s]
+  double timestep;            // used [s]
+};
+DemGeometry dem_geometry(const DemCase& c);
+
+}  // namespace gwflow::dem

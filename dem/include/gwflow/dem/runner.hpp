@@ -1,0 +1,45 @@
+#pragma once
+// Running a DEM case: LIGGGHTS linked as a library (one process per MPI rank). The run is fed its
+// input piece by piece, spun up in chunks until the grains' kinetic energy and discharge are flat
+// over a window (both logged to steady.csv), then sampled: particle and contact dumps, and a
+// run.json manifest that `gwflow cg` reads.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gwflow/dem/dem_case.hpp"
+
+namespace gwflow::dem {
+
+struct MonitorSample {
+  double time;       // [s]
+  double kinetic;    // Σ ½ m v² of the grains [J]
+  double discharge;  // Σ V v_x / (Lx Ly): the solid discharge per unit width [m²/s]
+};
+
+// Steady when, for both the kinetic energy and the discharge, the linear trend over the last
+// `window` seconds and the change of the mean from the window before are each below `tolerance`
+// of the mean.
+struct SteadyCriterion {
+  double window, tolerance;
+  struct Verdict {
+    bool steady = false;
+    double kinetic_drift = 0.0, discharge_drift = 0.0;  // relative change over the window
+  };
+  Verdict judge(const std::vector<MonitorSample>& history) const;
+};
+
+struct DemRunReport {
+  bool steady = false, at_rest = false;
+  double steady_at = 0.0;            // [s]
+  long steps = 0;
+  int grains = 0, base_spheres = 0;
+  double wall_seconds = 0.0, particle_steps_per_second = 0.0;
+  double mean_kinetic = 0.0, mean_discharge = 0.0, mean_solid_fraction = 0.0, flow_depth = 0.0;
+};
+
+// Runs in every rank of MPI_COMM_WORLD (MPI initialised by the caller); rank 0 writes the files.
+// Throws std::runtime_error for what the case cannot do (too few grains inserted, grains lost).
+DemRunReport run_dem(const DemCase& c, const std::string& out_dir, bool progress);
+
+}  // namespace gwflow::dem

@@ -1,0 +1,156 @@
+#include "gwflow/dem/dem_case.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace gwflow::dem {
+namespace {
+constexpr double kInf = INFINITY;
+
+bool is_prime(long n) {
+  if (n < 2) return false;
+  for (long k = 2; k * k <= n; ++k)
+    if (n % k == 0) return false;
+  return true;
+}
+}  // namespace
+
+const std::vector<KeySpec>& dem_schema() {
+  static const std::vector<KeySpec> schema = {
+      text_key("scene.name", false, "", {}, "run name; default: the file name without .toml"),
+      number_key("scene.slope_deg", true, "", 0, false, 60, true, "θ, chute inclination [°] (gravity tilted by it)"),
+      text_key("scene.base", true, "", {"rough", "flat"},
+               "rough: a random layer of frozen spheres (the erodible-bed analogue); flat: a wall (the rigid-bed analogue)"),
+      text_key("scene.fluid", false, "\"none\"", {"none", "water"}, "water: grains coupled two-way to a depth-resolved 1D fluid"),
+      number_key("scene.gravity", false, "9.81", 0, true, kInf, true, "g [m/s²]"),
+      number_key("box.length_d", false, "8", 2, false, 1000, false, "periodic x size [grain diameters]"),
+      number_key("box.width_d", false, "4", 2, false, 1000, false, "periodic y size [grain diameters]"),
+      number_key("box.height_d", false, "0", 0, false, 1e4, false, "box height [d]; 0: twice the flow depth plus 20 d"),
+      number_key("grains.diameter", true, "", 0, true, kInf, true, "d, mean grain diameter [m]"),
+      number_key("grains.density", true, "", 0, true, kInf, true, "ρs [kg/m³]"),
+      integer_key("grains.count", "0", 0, 1e7, "flowing grains; 0: from grains.depth"),
+      number_key("grains.depth", false, "0", 0, false, kInf, true, "flow depth [m] at solid fraction 0.58, when grains.count = 0"),
+      number_key("grains.polydispersity", false, "0", 0, false, 0.5, true,
+                 "half-width of a uniform size spread relative to d (5 size classes, equal numbers); 0: monodisperse"),
+      text_key("contact.model", false, "\"hertz\"", {"hertz", "hooke"}, "normal model, with tangential history"),
+      number_key("contact.youngs_modulus", true, "", 0, true, kInf, true, "E [Pa] (soft values give a longer time step)"),
+      number_key("contact.poisson_ratio", false, "0.3", 0, false, 0.5, true, "ν"),
+      number_key("contact.restitution", true, "", 0, true, 1, false, "e, normal restitution grain–grain"),
+      number_key("contact.friction", true, "", 0, false, kInf, true, "μ, Coulomb friction grain–grain"),
+      number_key("contact.rolling_friction", false, "0", 0, false, kInf, true, "rolling resistance (CDT model); 0: none"),
+      number_key("base.size_ratio", false, "1", 0.2, false, 5, false, "rough base: frozen-sphere diameter / d"),
+      number_key("base.restitution", false, "0.8", 0, true, 1, false, "restitution grain–base (frozen spheres, floor wall)"),
+      number_key("base.friction", false, "0.5", 0, false, kInf, true, "friction grain–base"),
+      number_key("run.timestep", false, "0", 0, false, 1, true, "Δt [s]; 0: min(contact time / 20, Rayleigh time / 5)"),
+      number_key("run.max_spinup", false, "10", 0, true, 1e4, false, "[s] stop waiting for a steady state after this"),
+      number_key("run.steady_window", false, "1", 0, true, 1e3, false, "[s] kinetic energy and discharge flat over this window and the one before"),
+      number_key("run.steady_tolerance", false, "0.03", 0, true, 1, false, "their allowed relative drift over the window"),
+      number_key("run.check_interval", false, "0.02", 0, true, 10, false, "[s] between steady-state checks"),
+      number_key("run.sample_time", false, "1", 0, true, 1e4, false, "[s] sampling after the steady state"),
+      number_key("run.sample_interval", false, "0.01", 0, true, 100, false, "[s] between dumped frames"),
+      text_key("run.dump_format", false, "\"text\"", {"text", "binary"}, "particle dumps; contacts are always text (dump local)"),
+      boolean_key("run.contacts", "true", "dump the contacts (compute pair/gran/local) for the stresses"),
+      integer_key("run.seed", "15485863", 10001, 2147483647, "random seed, a prime > 10000 (LIGGGHTS)"),
+      number_key("fluid.density", false, "1000", 0, true, kInf, true, "ρf [kg/m³] (scene.fluid = water)"),
+      number_key("fluid.viscosity", false, "1e-3", 0, true, kInf, true, "μf [Pa s] (scene.fluid = water)"),
+      number_key("fluid.cells_per_diameter", false, "1", 0.1, false, 10, false, "fluid grid: cells per grain diameter"),
+  };
+  return schema;
+}
+
+DemCase parse_dem_case(const std::string& toml_text, const std::string& source, const std::vector<std::string>& overrides) {
+  toml::table root = parse_toml(toml_text, source);
+  for (const auto& o : overrides) apply_override(root, o);
+  SchemaReader in(root, source, dem_schema());
+  in.check_unknown_keys();
+  DemCase c;
+  c.name = in.text("scene.name");
+  if (c.name.empty()) c.name = case_stem(source);
+  c.slope_deg = in.number("scene.slope_deg");
+  c.base = in.text("scene.base") == "flat" ? Base::flat : Base::rough;
+  c.water = in.text("scene.fluid") == "water";
+  c.gravity = in.number("scene.gravity");
+  c.length_d = in.number("box.length_d");
+  c.width_d = in.number("box.width_d");
+  c.height_d = in.number("box.height_d");
+  c.diameter = in.number("grains.diameter");
+  c.density = in.number("grains.density");
+  c.count = in.integer("grains.count");
+  c.depth = in.number("grains.depth");
+  if (c.count == 0 && !(c.depth > 0))
+    throw CaseError(fmt::format("{}: give 'grains.count' (> 0) or 'grains.depth' (> 0 m)", source));
+  c.polydispersity = in.number("grains.polydispersity");
+  c.model = in.text("contact.model") == "hooke" ? ContactModel::hooke : ContactModel::hertz;
+  c.youngs_modulus = in.number("contact.youngs_modulus");
+  c.poisson_ratio = in.number("contact.poisson_ratio");
+  c.restitution = in.number("contact.restitution");
+  c.friction = in.number("contact.friction");
+  c.rolling_friction = in.number("contact.rolling_friction");
+  c.base_size_ratio = in.number("base.size_ratio");
+  c.wall_restitution = in.number("base.restitution");
+  c.wall_friction = in.number("base.friction");
+  c.timestep = in.number("run.timestep");
+  c.max_spinup = in.number("run.max_spinup");
+  c.steady_window = in.number("run.steady_window");
+  c.steady_tolerance = in.number("run.steady_tolerance");
+  c.check_interval = in.number("run.check_interval");
+  c.sample_time = in.number("run.sample_time");
+  c.sample_interval = in.number("run.sample_interval");
+  c.binary_dumps = in.text("run.dump_format") == "binary";
+  c.contacts = in.boolean("run.contacts");
+  c.seed = in.integer("run.seed");
+  if (!is_prime(c.seed)) throw CaseError(fmt::format("{}: 'run.seed' = {} must be a prime > 10000 (LIGGGHTS)", source, c.seed));
+  if (c.steady_window < 3 * c.check_interval)
+    throw CaseError(fmt::format("{}: 'run.steady_window' = {} s must span at least 3 checks ('run.check_interval' = {} s)",
+                                source, c.steady_window, c.check_interval));
+  c.fluid_density = in.number("fluid.density");
+  c.fluid_viscosity = in.number("fluid.viscosity");
+  c.fluid_cells_per_diameter = in.number("fluid.cells_per_diameter");
+  if (c.water && !(c.fluid_density < c.density))
+    throw CaseError(fmt::format("{}: 'fluid.density' = {} must be below 'grains.density' = {}", source, c.fluid_density, c.density));
+  const DemGeometry g = dem_geometry(c);
+  if (c.timestep > 0 && c.timestep > g.contact_time / 10)
+    throw CaseError(fmt::format("{}: 'run.timestep' = {} s is above a tenth of the contact time {:.3g} s: contacts would not be "
+                                "resolved (leave it 0 for {:.3g} s)", source, c.timestep, g.contact_time, g.contact_time / 20));
+  if (c.sample_interval < 5 * g.timestep)
+    throw CaseError(fmt::format("{}: 'run.sample_interval' = {} s is below 5 time steps ({:.3g} s)", source, c.sample_interval, g.timestep));
+  return c;
+}
+
+DemCase load_dem_case(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_dem_case(read_case_text(path), path, overrides);
+}
+
+DemGeometry dem_geometry(const DemCase& c) {
+  DemGeometry g{};
+  const double d = c.diameter;
+  g.lx = c.length_d * d;
+  g.ly = c.width_d * d;
+  const int classes = c.polydispersity > 0 ? 5 : 1;
+  double mean_volume = 0.0;
+  for (int k = 0; k < classes; ++k) {
+    const double dk = classes == 1 ? d : d * (1.0 - c.polydispersity + 2.0 * c.polydispersity * k / (classes - 1));
+    g.diameters.push_back(dk);
+    mean_volume += M_PI * dk * dk * dk / 6.0 / classes;
+  }
+  g.grain_volume = mean_volume;
+  g.count = c.count > 0 ? c.count : std::max(1, static_cast<int>(std::lround(0.58 * c.depth * g.lx * g.ly / mean_volume)));
+  g.flow_depth = g.count * mean_volume / (0.58 * g.lx * g.ly);
+  g.lz = c.height_d > 0 ? c.height_d * d : 2.0 * g.flow_depth + 20.0 * d;
+  const double db = c.base_size_ratio * d;
+  g.base_count = c.base == Base::rough ? static_cast<int>(std::ceil(0.9 * g.lx * g.ly / (M_PI * db * db / 4.0))) : 0;
+  // Hertz contact time at the impact speed √(g h) (Johnson 1985), Rayleigh time (LIGGGHTS' rule).
+  const double m = c.density * M_PI * d * d * d / 6.0, m_eff = m / 2.0, r_eff = d / 4.0;
+  const double e_eff = c.youngs_modulus / (2.0 * (1.0 - c.poisson_ratio * c.poisson_ratio));
+  const double v = std::sqrt(c.gravity * std::max(g.flow_depth, d));
+  g.contact_time = 2.87 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v), 0.2);
+  const double shear_modulus = c.youngs_modulus / (2.0 * (1.0 + c.poisson_ratio));
+  const double r_min = 0.5 * g.diameters.front();
+  g.rayleigh_time = M_PI * r_min * std::sqrt(c.density / shear_modulus) / (0.1631 * c.poisson_ratio + 0.8766);
+  g.timestep = c.timestep > 0 ? c.timestep : std::min(g.contact_time / 20.0, g.rayleigh_time / 5.0);
+  return g;
+}
+
+}  // namespace gwflow::dem

@@ -1,0 +1,155 @@
+#include "gwflow/dem/liggghts_input.hpp"
+
+#include <fmt/core.h>
+
+#include <cmath>
+
+namespace gwflow::dem {
+
+long next_prime(long n) {
+  auto prime = [](long k) {
+    if (k < 2) return false;
+    for (long q = 2; q * q <= k; ++q)
+      if (k % q == 0) return false;
+    return true;
+  };
+  while (!prime(n)) ++n;
+  return n;
+}
+
+const std::vector<std::string>& particle_dump_columns() {
+  static const std::vector<std::string> cols{"id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz",
+                                             "omegax", "omegay", "omegaz", "fx", "fy", "fz", "tqx", "tqy", "tqz"};
+  return cols;
+}
+
+std::string particle_dump_name(const DemCase& c) { return c.binary_dumps ? "dump.particles.bin" : "dump.particles"; }
+
+namespace {
+std::string g17(double v) { return fmt::format("{:.10g}", v); }
+
+std::string contact_model(const DemCase& c) {
+  return fmt::format("model {} tangential history{}", c.model == ContactModel::hertz ? "hertz" : "hooke",
+                     c.rolling_friction > 0 ? " rolling_friction cdt" : "");
+}
+}  // namespace
+
+std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g) {
+  std::vector<InputPiece> p;
+  const double d_max = g.diameters.back();
+  const double db = c.base_size_ratio * c.diameter;
+  const double theta = c.slope_deg * M_PI / 180.0;
+  long seed = c.seed;
+  auto seed_next = [&]() {
+    seed = next_prime(seed + 2);
+    return seed;
+  };
+
+  p.push_back({"domain: periodic in x and y, the processor grid never splits z (the default would put every grain on one rank)",
+               {"atom_style granular", "atom_modify map array", "boundary p p f", "newton off", "communicate single vel yes",
+                "units si", "processors * * 1",
+                fmt::format("region box block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(g.lz)), "create_box 2 box",
+                fmt::format("neighbor {} bin", g17(0.25 * d_max)), "neigh_modify delay 0"}});
+
+  InputPiece materials{"materials: type 1 grains, type 2 the base (frozen spheres and walls)", {}};
+  materials.commands.push_back(fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}", g17(c.youngs_modulus),
+                                           g17(c.youngs_modulus)));
+  materials.commands.push_back(fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {}", g17(c.poisson_ratio),
+                                           g17(c.poisson_ratio)));
+  materials.commands.push_back(fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair 2 {} {} {} {}",
+                                           g17(c.restitution), g17(c.wall_restitution), g17(c.wall_restitution),
+                                           g17(c.wall_restitution)));
+  materials.commands.push_back(fmt::format("fix m4 all property/global coefficientFriction peratomtypepair 2 {} {} {} {}",
+                                           g17(c.friction), g17(c.wall_friction), g17(c.wall_friction), g17(c.wall_friction)));
+  if (c.rolling_friction > 0)
+    materials.commands.push_back(fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair 2 {0} {0} {0} {0}",
+                                             g17(c.rolling_friction)));
+  if (c.model == ContactModel::hooke)  // LIGGGHTS' Hooke model derives its stiffness at this speed
+    materials.commands.push_back(fmt::format("fix m6 all property/global characteristicVelocity scalar {}",
+                                             g17(std::sqrt(c.gravity * g.flow_depth))));
+  p.push_back(materials);
+
+  p.push_back({"contacts", {"pair_style gran " + contact_model(c), "pair_coeff * *", fmt::format("timestep {}", g17(g.timestep))}});
+
+  p.push_back({"gravity, tilted by the slope: x downslope, z normal to the bed",
+               {fmt::format("fix gravi all gravity {} vector {} 0 {}", g17(c.gravity), g17(std::sin(theta)), g17(-std::cos(theta)))}});
+
+  p.push_back({"walls: the floor (the flat base, or under the rough one) and a lid that keeps saltating grains in the box",
+               {fmt::format("fix floor all wall/gran {} primitive type {} zplane 0.0", contact_model(c), kBaseType),
+                fmt::format("fix lid all wall/gran {} primitive type {} zplane {}", contact_model(c), kBaseType, g17(g.lz))}});
+
+  if (c.contacts)
+    p.push_back({"contact data for the stresses (LIGGGHTS writes its 35 columns in a fixed order)",
+                 {"compute pgl all pair/gran/local pos vel id force force_normal force_tangential torque history contactArea delta "
+                  "contactPoint"}});
+
+  InputPiece grains{"grains: random insertion above the base, equal numbers in each size class", {}};
+  std::string distribution;
+  double mass_sum = 0;
+  for (double dk : g.diameters) mass_sum += dk * dk * dk;
+  for (std::size_t k = 0; k < g.diameters.size(); ++k) {
+    grains.commands.push_back(fmt::format("fix pts{} all particletemplate/sphere {} atom_type {} density constant {} radius constant {}",
+                                          k + 1, seed_next(), kGrainType, g17(c.density), g17(0.5 * g.diameters[k])));
+    distribution += fmt::format(" pts{} {}", k + 1, g17(std::pow(g.diameters[k], 3) / mass_sum));
+  }
+  grains.commands.push_back(fmt::format("fix pdd all particledistribution/discrete {} {}{}", seed_next(), g.diameters.size(), distribution));
+  const double z0 = (c.base == Base::rough ? 1.25 * db : 0.0) + 0.6 * d_max, z1 = g.lz - 0.6 * d_max;
+  grains.commands.push_back(fmt::format("region ins block 0 {} 0 {} {} {} units box", g17(g.lx), g17(g.ly), g17(z0), g17(z1)));
+  grains.commands.push_back(fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd insert_every once overlapcheck yes "
+                                        "all_in yes particles_in_region {} region ins",
+                                        seed_next(), g.count));
+  grains.commands.push_back("run 1");
+  grains.commands.push_back("unfix ins");
+  p.push_back(grains);
+
+  if (c.base == Base::rough) {
+    p.push_back({"rough base: a random layer of frozen spheres (a lattice would let the flow crystallise and slide)",
+                 {fmt::format("fix ptsb all particletemplate/sphere {} atom_type {} density constant {} radius constant {}", seed_next(),
+                              kBaseType, g17(c.density), g17(0.5 * db)),
+                  fmt::format("fix pddb all particledistribution/discrete {} 1 ptsb 1.0", seed_next()),
+                  fmt::format("region baseslab block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(1.25 * db)),
+                  fmt::format("fix insb all insert/pack seed {} distributiontemplate pddb insert_every once overlapcheck yes all_in yes "
+                              "particles_in_region {} region baseslab",
+                              seed_next(), g.base_count),
+                  "run 1", "unfix insb"}});
+  }
+
+  p.push_back({"integration of the grains only (the base is never moved) and the monitors",
+               {fmt::format("group grains type {}", kGrainType), fmt::format("group base type {}", kBaseType),
+                "fix integrate grains nve/sphere", "compute ke grains ke", "variable mvx atom mass*vx",
+                "compute mvx grains reduce sum v_mvx", "thermo_style custom step atoms c_ke c_mvx", "thermo 1000000000"}});
+  return p;
+}
+
+long sample_every(const DemCase& c, const DemGeometry& g) { return std::max(1L, std::lround(c.sample_interval / g.timestep)); }
+long sample_steps(const DemCase& c, const DemGeometry& g) {
+  return sample_every(c, g) * std::max(1L, std::lround(c.sample_time / c.sample_interval));
+}
+
+std::vector<std::string> sampling_dumps(const DemCase& c, const DemGeometry& g, const std::string& dir) {
+  const std::string prefix = dir.empty() || dir == "." ? "" : dir + "/";
+  const long every = sample_every(c, g);
+  std::string cols;
+  for (const auto& s : particle_dump_columns()) cols += " " + s;
+  std::vector<std::string> out{fmt::format("dump dp all custom {} {}{}{}", every, prefix, particle_dump_name(c), cols)};
+  if (c.contacts) {
+    std::string ccols;
+    for (int i = 1; i <= 35; ++i) ccols += fmt::format(" c_pgl[{}]", i);  // LIGGGHTS 3.8 does not take c_pgl[*]
+    out.push_back(fmt::format("dump dc all local {} {}dump.contacts{}", every, prefix, ccols));
+  }
+  return out;
+}
+
+std::string input_file_text(const DemCase& c, const DemGeometry& g, long spinup_steps, long sample_steps) {
+  std::string s = fmt::format("# {} — written by gwflow dem; units SI\n", c.name);
+  for (const auto& piece : setup_input(c, g)) {
+    s += "\n# " + piece.name + "\n";
+    for (const auto& cmd : piece.commands) s += cmd + "\n";
+  }
+  s += fmt::format("\n# spin-up\nthermo {}\nrun {}\n\n# sampling\n", std::max(1L, spinup_steps / 50), spinup_steps);
+  for (const auto& d : sampling_dumps(c, g, ".")) s += d + "\n";
+  s += fmt::format("run {}\n", sample_steps);
+  return s;
+}
+
+}  // namespace gwflow::dem

@@ -1,0 +1,248 @@
+#include "gwflow/dem/runner.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <mpi.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "gwflow/dem/liggghts_input.hpp"
+#include "library.h"  // LIGGGHTS' C library interface (libliggghts-dev)
+
+namespace gwflow::dem {
+namespace fs = std::filesystem;
+
+SteadyCriterion::Verdict SteadyCriterion::judge(const std::vector<MonitorSample>& h) const {
+  Verdict v;
+  if (h.empty() || h.back().time - h.front().time < 2.0 * window) return v;
+  auto start_of = [&](double t0) {
+    std::size_t i = h.size();
+    while (i > 0 && h[i - 1].time > t0) --i;
+    return i;
+  };
+  const std::size_t last = start_of(h.back().time - window), previous = start_of(h.back().time - 2.0 * window);
+  if (h.size() - last < 3 || last - previous < 3) return v;
+  // Both the linear trend over the last window and the change of the mean from the window before:
+  // a fluctuation can flatten one of them for a while, a slow acceleration shows in the other.
+  auto drift = [&](auto value) {
+    double st = 0, sy = 0, stt = 0, sty = 0, sy_prev = 0;
+    const double n = static_cast<double>(h.size() - last);
+    for (std::size_t i = last; i < h.size(); ++i) {
+      const double t = h[i].time, y = value(h[i]);
+      st += t;
+      sy += y;
+      stt += t * t;
+      sty += t * y;
+    }
+    for (std::size_t i = previous; i < last; ++i) sy_prev += value(h[i]);
+    const double mean_t = st / n, mean_y = sy / n, mean_prev = sy_prev / static_cast<double>(last - previous);
+    const double slope = (sty / n - mean_t * mean_y) / (stt / n - mean_t * mean_t);
+    if (!(std::abs(mean_y) > 0)) return static_cast<double>(INFINITY);
+    return std::max(std::abs(slope) * window, std::abs(mean_y - mean_prev)) / std::abs(mean_y);
+  };
+  v.kinetic_drift = drift([](const MonitorSample& s) { return s.kinetic; });
+  v.discharge_drift = drift([](const MonitorSample& s) { return s.discharge; });
+  v.steady = v.kinetic_drift < tolerance && v.discharge_drift < tolerance;
+  return v;
+}
+
+namespace {
+
+struct Liggghts {
+  void* lmp = nullptr;
+  std::ofstream record;  // every command, in order: the run's input as it happened
+  Liggghts(const std::string& out_dir, int rank) {
+    const std::string log = (fs::path(out_dir) / "log.liggghts").string();
+    const std::string screen = rank == 0 ? (fs::path(out_dir) / "screen.liggghts").string() : "none";
+    std::vector<std::string> args{"liggghts", "-log", log, "-screen", screen, "-echo", "log", "-nocite"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    lammps_open(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD, &lmp);
+    if (rank == 0) record.open(fs::path(out_dir) / "in.liggghts");
+  }
+  ~Liggghts() {
+    if (lmp) lammps_close(lmp);
+  }
+  void command(const std::string& cmd) {
+    if (record.is_open()) record << cmd << "\n" << std::flush;
+    lammps_command(lmp, cmd.c_str());
+  }
+  void comment(const std::string& text) {
+    if (record.is_open()) record << "\n# " << text << "\n";
+  }
+  double compute_scalar(const char* id) { return *static_cast<double*>(lammps_extract_compute(lmp, id, 0, 0)); }
+  long natoms() { return lammps_get_natoms(lmp); }
+  long step() { return static_cast<long>(*static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"))); }
+};
+
+void write_monitor(const std::string& path, const std::vector<MonitorSample>& h, const char* phase) {
+  auto f = fmt::output_file(path);
+  f.print("time,kinetic_energy,discharge,phase\n");
+  for (const auto& s : h) f.print("{:.6g},{:.6e},{:.6e},{}\n", s.time, s.kinetic, s.discharge, phase);
+}
+
+}  // namespace
+
+DemRunReport run_dem(const DemCase& c, const std::string& out_dir, bool progress) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const DemGeometry g = dem_geometry(c);
+  const auto start = std::chrono::steady_clock::now();
+  DemRunReport rep;
+  Liggghts L(out_dir, rank);
+  auto say = [&](const std::string& line, bool transient = false) {
+    if (rank != 0 || !progress) return;
+    if (transient && ::isatty(STDOUT_FILENO)) fmt::print("\r{}   ", line);
+    else if (!transient) fmt::print("{}\n", line);
+    std::fflush(stdout);
+  };
+  say(fmt::format("{}: {} grains (d = {:.3g} mm), box {:.3g} × {:.3g} × {:.3g} mm, flow depth ≈ {:.3g} mm; "
+                  "Δt = {:.3g} s (contact time {:.3g} s / {:.0f}, Rayleigh time {:.3g} s)",
+                  c.name, g.count, c.diameter * 1e3, g.lx * 1e3, g.ly * 1e3, g.lz * 1e3, g.flow_depth * 1e3, g.timestep,
+                  g.contact_time, g.contact_time / g.timestep, g.rayleigh_time));
+
+  for (const auto& piece : setup_input(c, g)) {
+    L.comment(piece.name);
+    for (const auto& cmd : piece.commands) L.command(cmd);
+    if (piece.name.rfind("grains", 0) == 0 && L.natoms() < g.count)
+      throw std::runtime_error(fmt::format("only {} of {} grains fit in the insertion region: raise box.height_d (now {:.3g} d)",
+                                           L.natoms(), g.count, g.lz / c.diameter));
+  }
+  rep.grains = g.count;
+  rep.base_spheres = static_cast<int>(L.natoms()) - g.count;
+  const long total = L.natoms();
+
+  const double area = g.lx * g.ly;
+  auto sample = [&]() {
+    return MonitorSample{L.step() * g.timestep, L.compute_scalar("ke"), L.compute_scalar("mvx") / (c.density * area)};
+  };
+  const long chunk = std::max(1L, std::lround(c.check_interval / g.timestep));
+  std::vector<MonitorSample> spinup;
+  const SteadyCriterion criterion{c.steady_window, c.steady_tolerance};
+  bool first_run = true;
+  auto run = [&](long steps) {
+    L.command(first_run ? fmt::format("run {}", steps) : fmt::format("run {} pre no post no", steps));
+    first_run = false;
+    if (L.natoms() != total)
+      throw std::runtime_error(fmt::format("{} grains lost from the box at t = {:.3g} s", total - L.natoms(), L.step() * g.timestep));
+  };
+  L.comment("spin-up until the kinetic energy and the discharge are flat");
+  while (true) {
+    run(chunk);
+    spinup.push_back(sample());
+    const auto v = criterion.judge(spinup);
+    const double t = spinup.back().time;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    say(fmt::format("spin-up  step {}  t = {:.3f} s  KE = {:.3e} J  q = {:.3e} m²/s  drift over {:.2g} s: KE {:.1f} %, q {:.1f} %  "
+                    "(at most {:.0f} s more)",
+                    L.step(), t, spinup.back().kinetic, spinup.back().discharge, c.steady_window, 100 * v.kinetic_drift,
+                    100 * v.discharge_drift, elapsed / t * (c.max_spinup - t)),
+        true);
+    if (v.steady) {
+      rep.steady = true;
+      rep.steady_at = t;
+      break;
+    }
+    // A pile at rest: the grains' speeds below 1e-3 √(g d) (relative drifts of a vanishing energy
+    // mean nothing).
+    const double grain_mass = c.density * g.grain_volume;
+    if (t >= 2.0 * c.steady_window &&
+        spinup.back().kinetic < g.count * 0.5 * grain_mass * 1e-6 * c.gravity * c.diameter) {
+      rep.steady = true;
+      rep.at_rest = true;
+      rep.steady_at = t;
+      break;
+    }
+    if (t >= c.max_spinup) break;
+  }
+  say("");
+  say(rep.at_rest ? fmt::format("at rest at t = {:.3f} s (below the angle of flow)", rep.steady_at)
+      : rep.steady ? fmt::format("steady at t = {:.3f} s", rep.steady_at)
+                 : fmt::format("warning: no steady state within run.max_spinup = {} s; sampling anyway", c.max_spinup));
+
+  L.comment("sampling");
+  // Start on a multiple of the frame interval: LIGGGHTS writes frames at multiples of it (and one
+  // when the dump is defined), so the run then has exactly K + 1 frames.
+  const long every = sample_every(c, g);
+  if (L.step() % every != 0) run(every - L.step() % every);
+  for (const auto& d : sampling_dumps(c, g, fs::absolute(out_dir).string())) L.command(d);
+  first_run = true;  // new dumps need the run's set-up
+  const double sample_start = L.step() * g.timestep;
+  const long sample_steps = dem::sample_steps(c, g);
+  std::vector<MonitorSample> sampling;
+  for (long done = 0; done < sample_steps;) {
+    const long n = std::min(chunk, sample_steps - done);
+    run(n);
+    done += n;
+    sampling.push_back(sample());
+    say(fmt::format("sampling  t = {:.3f} s  {:.0f} %  KE = {:.3e} J", sampling.back().time, 100.0 * done / sample_steps,
+                    sampling.back().kinetic),
+        true);
+  }
+  say("");
+  rep.steps = L.step();
+  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rep.particle_steps_per_second = static_cast<double>(rep.steps) * static_cast<double>(total) / rep.wall_seconds;
+  for (const auto& s : sampling) {
+    rep.mean_kinetic += s.kinetic / sampling.size();
+    rep.mean_discharge += s.discharge / sampling.size();
+  }
+  rep.flow_depth = g.flow_depth;
+
+  if (rank == 0) {
+    write_monitor((fs::path(out_dir) / "steady.csv").string(), spinup, "spinup");
+    {
+      std::ofstream f(fs::path(out_dir) / "steady.csv", std::ios::app);
+      for (const auto& s : sampling) f << fmt::format("{:.6g},{:.6e},{:.6e},sampling\n", s.time, s.kinetic, s.discharge);
+    }
+    const double theta = c.slope_deg * M_PI / 180.0;
+    nlohmann::json j;
+    j["gwflow_run"] = 1;
+    j["case"] = c.name;
+    j["units"] = "si";
+    j["liggghts_version"] = "3.8.0";
+    j["box"] = {{"lo", {0.0, 0.0, 0.0}}, {"hi", {g.lx, g.ly, g.lz}}};
+    j["periodic"] = {true, true, false};
+    j["gravity"] = {c.gravity * std::sin(theta), 0.0, -c.gravity * std::cos(theta)};
+    j["slope_deg"] = c.slope_deg;
+    j["timestep"] = g.timestep;
+    j["contact_time"] = g.contact_time;
+    j["rayleigh_time"] = g.rayleigh_time;
+    j["particle_density"] = c.density;
+    j["grains"] = {{"type", kGrainType}, {"count", g.count}, {"diameters", g.diameters}, {"density", c.density}};
+    j["base"] = {{"kind", c.base == Base::rough ? "rough" : "flat"}, {"type", kBaseType}, {"spheres", rep.base_spheres},
+                 {"diameter", c.base_size_ratio * c.diameter}};
+    j["frozen_types"] = c.base == Base::rough ? std::vector<int>{kBaseType} : std::vector<int>{};
+    j["contact"] = {{"model", c.model == ContactModel::hertz ? "hertz" : "hooke"}, {"youngs_modulus", c.youngs_modulus},
+                    {"poisson_ratio", c.poisson_ratio}, {"restitution", c.restitution}, {"friction", c.friction},
+                    {"rolling_friction", c.rolling_friction}, {"base_restitution", c.wall_restitution},
+                    {"base_friction", c.wall_friction}};
+    j["dumps"] = {{"particles", particle_dump_name(c)}, {"format", c.binary_dumps ? "binary" : "text"},
+                  {"particle_columns", particle_dump_columns()}};
+    if (c.contacts) {
+      j["dumps"]["contacts"] = "dump.contacts";
+      j["dumps"]["contact_keywords"] = {"pos", "vel", "id", "force", "force_normal", "force_tangential", "torque", "history",
+                                        "contactArea", "delta", "contactPoint"};
+    }
+    j["sampling"] = {{"start", sample_start}, {"end", L.step() * g.timestep}, {"interval", c.sample_interval}};
+    j["steady"] = {{"reached", rep.steady}, {"at_rest", rep.at_rest}, {"at", rep.steady_at}, {"window", c.steady_window}, {"tolerance", c.steady_tolerance}};
+    j["mean_kinetic_energy"] = rep.mean_kinetic;
+    j["mean_discharge"] = rep.mean_discharge;
+    j["steps"] = rep.steps;
+    j["wall_time_s"] = rep.wall_seconds;
+    j["particle_steps_per_second"] = rep.particle_steps_per_second;
+    int ranks = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    j["ranks"] = ranks;
+    std::ofstream(fs::path(out_dir) / "run.json") << j.dump(2) << "\n";
+  }
+  return rep;
+}
+
+}  // namespace gwflow::dem

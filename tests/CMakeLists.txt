@@ -1,9 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp)
+add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp test_dem.cpp)
 target_compile_definitions(gwflow_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
-target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_io GTest::gtest_main gwflow_warnings)
+target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_dem gwflow_io GTest::gtest_main gwflow_warnings)
 gtest_discover_tests(gwflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The command line as a user meets it: each class of bad input is refused with exit status 2 and
@@ -26,4 +26,8 @@ set_tests_properties(cg.small_chute PROPERTIES TIMEOUT 600)
 if(GWFLOW_WITH_LIGGGHTS)
   add_test(NAME dem.small_chute COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_small_chute.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
   set_tests_properties(dem.small_chute PROPERTIES TIMEOUT 900)
+endif()
+if(GWFLOW_WITH_LIGGGHTS)
+  add_test(NAME dem.coupled COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_coupled.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
+  set_tests_properties(dem.coupled PROPERTIES TIMEOUT 600)
 endif()

@@ -41,10 +41,7 @@ std::string kernel_name(KernelShape shape) {
 
 namespace {
 
-struct Weight {
-  int cell;
-  double w;  // cell average of the kernel [1/m]
-};
+using Weight = CellWeight;  // cell average of the kernel [1/m]
 
 // Cell averages of a point kernel centred at zp, with the mass beyond either end of the grid
 // mirrored back (an image at 2 z_end − zp).
@@ -254,7 +251,22 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
   return f;
 }
 
+const Tabulated<GaussKernel>& gauss_table(double width) {
+  thread_local Tabulated<GaussKernel> table;  // built once per width and thread
+  if (table.F.empty() || table.c != GaussKernel{width}.cutoff()) table = Tabulated<GaussKernel>(GaussKernel{width});
+  return table;
+}
+
 }  // namespace
+
+void particle_weights(KernelShape shape, double width, double radius, double z, const Grid& grid, std::vector<CellWeight>& out) {
+  switch (shape) {
+    case KernelShape::gauss: point_weights(gauss_table(width), z, grid, out); break;
+    case KernelShape::lucy: point_weights(LucyKernel{width}, z, grid, out); break;
+    case KernelShape::heaviside: point_weights(HeavisideKernel{width}, z, grid, out); break;
+    case KernelShape::exact: point_weights(SphereKernel{radius}, z, grid, out); break;
+  }
+}
 
 std::vector<double> coarse_grain_frame(const Table& t, const Table* contacts, const CoarseGrainSettings& s,
                                        FrameStats& stats) {
@@ -309,9 +321,7 @@ std::vector<double> coarse_grain_frame(const Table& t, const Table* contacts, co
 
   switch (s.shape) {
     case KernelShape::gauss: {
-      thread_local Tabulated<GaussKernel> table;  // built once per width and thread
-      if (table.F.empty() || table.c != GaussKernel{s.width}.cutoff()) table = Tabulated<GaussKernel>(GaussKernel{s.width});
-      const Tabulated<GaussKernel>& k = table;
+      const Tabulated<GaussKernel>& k = gauss_table(s.width);
       return accumulate(ps, id_to_row, contacts, s, area, stats, [&](const Particle&) -> const Tabulated<GaussKernel>& { return k; }, k);
     }
     case KernelShape::lucy: {

@@ -56,6 +56,9 @@ const std::vector<KeySpec>& dem_schema() {
       number_key("fluid.density", false, "1000", 0, true, kInf, true, "ρf [kg/m³] (scene.fluid = water)"),
       number_key("fluid.viscosity", false, "1e-3", 0, true, kInf, true, "μf [Pa s] (scene.fluid = water)"),
       number_key("fluid.cells_per_diameter", false, "1", 0.1, false, 10, false, "fluid grid: cells per grain diameter"),
+      integer_key("fluid.coupling_interval", "2", 1, 1000,
+                  "DEM steps per fluid step; the drag is held in between (its relaxation time is ~1000 steps)"),
+      number_key("fluid.depth", false, "0", 0, false, kInf, true, "water surface above the floor [m]; 0: the flow depth (saturated to its top)"),
   };
   return schema;
 }
@@ -108,6 +111,10 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   c.fluid_density = in.number("fluid.density");
   c.fluid_viscosity = in.number("fluid.viscosity");
   c.fluid_cells_per_diameter = in.number("fluid.cells_per_diameter");
+  c.fluid_depth = in.number("fluid.depth");
+  c.coupling_interval = in.integer("fluid.coupling_interval");
+  if (c.water && c.fluid_depth > 0 && c.height_d > 0 && c.fluid_depth > c.height_d * c.diameter)
+    throw CaseError(fmt::format("{}: 'fluid.depth' = {} m is above the box top ({} m)", source, c.fluid_depth, c.height_d * c.diameter));
   if (c.water && !(c.fluid_density < c.density))
     throw CaseError(fmt::format("{}: 'fluid.density' = {} must be below 'grains.density' = {}", source, c.fluid_density, c.density));
   const DemGeometry g = dem_geometry(c);
@@ -150,6 +157,7 @@ DemGeometry dem_geometry(const DemCase& c) {
   const double r_min = 0.5 * g.diameters.front();
   g.rayleigh_time = M_PI * r_min * std::sqrt(c.density / shear_modulus) / (0.1631 * c.poisson_ratio + 0.8766);
   g.timestep = c.timestep > 0 ? c.timestep : std::min(g.contact_time / 20.0, g.rayleigh_time / 5.0);
+  g.fluid_depth = c.fluid_depth > 0 ? c.fluid_depth : g.flow_depth;
   return g;
 }
 

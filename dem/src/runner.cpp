@@ -12,7 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "gwflow/coarsegrain/block_average.hpp"
+#include "gwflow/dem/coupler.hpp"
 #include "gwflow/dem/liggghts_input.hpp"
+#include <memory>
 #include "library.h"  // LIGGGHTS' C library interface (libliggghts-dev)
 
 namespace gwflow::dem {
@@ -116,6 +119,15 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, bool progress
   }
   rep.grains = g.count;
   rep.base_spheres = static_cast<int>(L.natoms()) - g.count;
+  std::unique_ptr<FluidCoupler> coupler;
+  if (c.water) {
+    L.comment("the coupled fluid: drag and buoyancy through fix external (set every step by gwflow's callback)");
+    L.command(fmt::format("fix fluid all external pf/callback {} 1", c.coupling_interval));
+    coupler = std::make_unique<FluidCoupler>(L.lmp, c, g);
+    coupler->attach("fluid");
+    say(fmt::format("fluid: water to {:.3g} mm on {} cells, drag of Eqs. 5–7 (paper), buoyancy", g.fluid_depth * 1e3,
+                    coupler->column().grid().cells));
+  }
   const long total = L.natoms();
 
   const double area = g.lx * g.ly;
@@ -176,10 +188,36 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, bool progress
   const double sample_start = L.step() * g.timestep;
   const long sample_steps = dem::sample_steps(c, g);
   std::vector<MonitorSample> sampling;
+  std::unique_ptr<cg::BlockAverager> fluid_average;
+  std::ofstream fluid_frames;
+  auto record_fluid = [&]() {
+    if (!coupler) return;
+    const auto& col = coupler->column();
+    const int n = col.grid().cells;
+    std::vector<double> x(2 * n);
+    for (int j = 0; j < n; ++j) {
+      x[j] = coupler->solid_fraction()[j];
+      x[n + j] = col.velocity()[j];
+    }
+    if (!fluid_average) fluid_average = std::make_unique<cg::BlockAverager>(x.size());
+    fluid_average->add(x);
+    if (rank == 0) {
+      if (!fluid_frames.is_open()) {
+        fluid_frames.open(fs::path(out_dir) / "fluid_frames.csv");
+        fluid_frames << "time,z,alpha_s,u_f\n";
+      }
+      for (int j = 0; j < n; ++j)
+        fluid_frames << fmt::format("{:.6g},{:.6g},{:.6e},{:.6e}\n", L.step() * g.timestep, col.grid().center(j), x[j], x[n + j]);
+    }
+  };
+  // With a fluid, run frame by frame so its profiles are recorded at the particle frames' times.
+  const long frame_chunk = coupler ? every : every * std::max(1L, chunk / every);
   for (long done = 0; done < sample_steps;) {
-    const long n = std::min(chunk, sample_steps - done);
+    const long n = std::min(frame_chunk, sample_steps - done);
+    if (done == 0) record_fluid();
     run(n);
     done += n;
+    record_fluid();
     sampling.push_back(sample());
     say(fmt::format("sampling  t = {:.3f} s  {:.0f} %  KE = {:.3e} J", sampling.back().time, 100.0 * done / sample_steps,
                     sampling.back().kinetic),
@@ -194,6 +232,10 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, bool progress
     rep.mean_discharge += s.discharge / sampling.size();
   }
   rep.flow_depth = g.flow_depth;
+  if (coupler) {
+    rep.coupling_fraction = coupler->seconds() / rep.wall_seconds;
+    rep.momentum_mismatch = coupler->worst_mismatch();
+  }
 
   if (rank == 0) {
     write_monitor((fs::path(out_dir) / "steady.csv").string(), spinup, "spinup");
@@ -240,6 +282,20 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, bool progress
     int ranks = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
     j["ranks"] = ranks;
+    if (coupler) {
+      const auto& col = coupler->column();
+      const int n = col.grid().cells;
+      const auto est = fluid_average->estimate([](const std::vector<double>& m) { return m; });
+      auto f = fmt::output_file((fs::path(out_dir) / "fluid_profiles.csv").string());
+      f.print("z,alpha_s,u_f,alpha_s_se,u_f_se\n");
+      for (int k = 0; k < n; ++k)
+        f.print("{:.6g},{:.6e},{:.6e},{:.3e},{:.3e}\n", col.grid().center(k), est.value[k], est.value[n + k], est.error[k], est.error[n + k]);
+      f.close();
+      j["fluid"] = {{"density", c.fluid_density}, {"viscosity", c.fluid_viscosity}, {"depth", g.fluid_depth}, {"cells", n},
+                    {"drag", "paper (Eqs. 5-7)"}, {"kernel", "lucy, radius d"}, {"profiles", "fluid_profiles.csv"},
+                    {"frames", "fluid_frames.csv"}, {"coupling_fraction_of_wall_time", rep.coupling_fraction},
+                    {"worst_x_momentum_mismatch_relative", rep.momentum_mismatch}};
+    }
     std::ofstream(fs::path(out_dir) / "run.json") << j.dump(2) << "\n";
   }
   return rep;

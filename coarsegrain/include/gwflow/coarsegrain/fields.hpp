@@ -55,6 +55,15 @@ struct FrameStats {
   void add(const FrameStats& o);
 };
 
+// One particle's kernel as cell averages on the grid (mass beyond the ends mirrored back): the
+// weights [1/m] sum to 1/Δz·Δz = 1 over the cells. The same weights the fields use; the coupled
+// DEM–fluid driver spreads particles onto its fluid grid with them.
+struct CellWeight {
+  int cell;
+  double weight;
+};
+void particle_weights(KernelShape shape, double width, double radius, double z, const Grid& grid, std::vector<CellWeight>& out);
+
 // The primary fields of one frame (kPrimaryCount × cells). Throws DumpError when a needed column
 // is missing (it names the column and the columns present).
 std::vector<double> coarse_grain_frame(const Table& particles, const Table* contacts, const CoarseGrainSettings& settings,

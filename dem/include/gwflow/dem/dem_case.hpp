@@ -47,6 +47,8 @@ struct DemCase {
   // Saturated chutes (scene.fluid = water): the coupled 1D fluid.
   double fluid_density = 1000.0, fluid_viscosity = 1e-3;
   double fluid_cells_per_diameter = 1.0;
+  double fluid_depth = 0.0;  // water surface above the floor [m]; 0: the flow depth
+  int coupling_interval = 2;  // DEM steps per fluid step (the drag is held between them)
 };
 
 const std::vector<KeySpec>& dem_schema();
@@ -64,6 +66,7 @@ struct DemGeometry {
   double contact_time;        // Hertz, at the impact speed √(g h) [s]
   double rayleigh_time;       // [s]
   double timestep;            // used [s]
+  double fluid_depth;         // water surface [m] (saturated runs)
 };
 DemGeometry dem_geometry(const DemCase& c);
 

@@ -35,6 +35,7 @@ struct DemRunReport {
   long steps = 0;
   int grains = 0, base_spheres = 0;
   double wall_seconds = 0.0, particle_steps_per_second = 0.0;
+  double coupling_fraction = 0.0, momentum_mismatch = 0.0;  // saturated runs
   double mean_kinetic = 0.0, mean_discharge = 0.0, mean_solid_fraction = 0.0, flow_depth = 0.0;
 };
 

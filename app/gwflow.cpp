@@ -7,12 +7,23 @@
 #include "../io/cli/compare.hpp"
 #include "../coarsegrain/cli/cg.hpp"
 #include "../dem/cli/dem.hpp"
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/dem/dem_case.hpp"
+
+#include <fmt/core.h>
 
 int main(int argc, char** argv) {
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
   app.require_subcommand(1);
   gwflow::cli::add_solve_command(app);
-  gwflow::cli::add_keys_command(app);
+  {  // every case-file key of a schema, its range, default and meaning (the README's tables)
+    auto* keys = app.add_subcommand("keys", "print every case-file key, its range, default and meaning");
+    auto dem = std::make_shared<bool>(false);
+    keys->add_flag("--dem", *dem, "the DEM case keys (gwflow dem) instead of the continuum ones");
+    keys->callback([dem]() {
+      fmt::print("{}", *dem ? gwflow::schema_markdown(gwflow::dem::dem_schema()) : gwflow::schema_markdown());
+    });
+  }
   gwflow::cli::add_sweep_command(app);
   gwflow::cli::add_compare_command(app);
   gwflow::cli::add_calibrate_command(app);

@@ -39,5 +39,8 @@ readme="$(dirname "$cases")/README.md"
 "$gwflow" keys | awk -F'`' 'NR>2 {print $2}' | while read -r key; do
   grep -q "\`$key\`" "$readme" || { echo "README lacks key $key"; exit 1; }
 done
+"$gwflow" keys --dem | awk -F'`' 'NR>2 {print $2}' | while read -r key; do
+  grep -q "\`$key\`" "$readme" || { echo "README lacks DEM key $key"; exit 1; }
+done
 echo "README documents every key"
 echo "outputs ok"

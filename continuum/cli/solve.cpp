@@ -194,9 +194,4 @@ void add_solve_command(CLI::App& app) {
   cmd->callback([args]() { throw CLI::RuntimeError(run_solve(*args)); });
 }
 
-void add_keys_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("keys", "print every case-file key, its range, default and meaning");
-  cmd->callback([]() { fmt::print("{}", schema_markdown()); });
-}
-
 }  // namespace gwflow::cli

@@ -4,6 +4,4 @@
 namespace gwflow::cli {
 // `gwflow solve CASE.toml [--out DIR] [--cells N] [--set key=value]... [--continue key=a:b]`
 void add_solve_command(CLI::App& app);
-// `gwflow keys`: the case-file schema as a Markdown table.
-void add_keys_command(CLI::App& app);
 }  // namespace gwflow::cli

@@ -32,7 +32,7 @@ struct DemArgs {
   std::string case_path, out_dir;
   std::vector<std::string> sets;
   int np = 1;
-  bool worker = false, input_only = false, plot = true;
+  bool worker = false, input_only = false, plot = true, terminal = false;
 };
 
 // The last ERROR lines LIGGGHTS wrote before aborting.
@@ -81,6 +81,9 @@ int run_parent(const DemArgs& a) {
     args.push_back("--oversubscribe");
   }
   args.insert(args.end(), {self, "dem", a.case_path, "--out", out.string(), "--worker"});
+  // The ranks' stdout may be a pseudo-terminal of mpirun's: whether to redraw one progress line is
+  // decided here, from this process's stdout.
+  if (::isatty(STDOUT_FILENO)) args.push_back("--terminal");
   for (const auto& s : a.sets) args.insert(args.end(), {"--set", s});
   std::fflush(stdout);
   const pid_t pid = ::fork();
@@ -117,7 +120,7 @@ int run_worker(const DemArgs& a) {
   int rc = 0;
   try {
     const auto c = dem::load_dem_case(a.case_path, a.sets);
-    const auto r = dem::run_dem(c, a.out_dir, true);
+    const auto r = dem::run_dem(c, a.out_dir, a.terminal ? dem::Progress::terminal : dem::Progress::lines);
     if (rank == 0)
       fmt::print("{} steps in {:.1f} s: {:.3g} particle-steps/s; mean kinetic energy {:.3e} J, discharge {:.3e} m²/s{}\n", r.steps,
                  r.wall_seconds, r.particle_steps_per_second, r.mean_kinetic, r.mean_discharge, r.steady ? "" : " (not steady)");
@@ -140,6 +143,7 @@ void add_dem_command(CLI::App& app) {
   cmd->add_option("--set", a->sets, "override a case key, e.g. --set scene.slope_deg=25");
   cmd->add_flag("--input-only", a->input_only, "only write in.liggghts (to run LIGGGHTS yourself)");
   cmd->add_flag("--worker", a->worker, "(internal) run the DEM in this process")->group("");
+  cmd->add_flag("--terminal", a->terminal, "(internal) redraw one progress line")->group("");
   cmd->add_flag("!--no-plot", a->plot, "do not draw steady.png");
   cmd->callback([a]() {
 #ifdef GWFLOW_WITH_LIGGGHTS

@@ -92,17 +92,26 @@ void write_monitor(const std::string& path, const std::vector<MonitorSample>& h,
 
 }  // namespace
 
-DemRunReport run_dem(const DemCase& c, const std::string& out_dir, bool progress) {
+DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress progress) {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const DemGeometry g = dem_geometry(c);
   const auto start = std::chrono::steady_clock::now();
   DemRunReport rep;
   Liggghts L(out_dir, rank);
+  auto last_line = start;
   auto say = [&](const std::string& line, bool transient = false) {
-    if (rank != 0 || !progress) return;
-    if (transient && ::isatty(STDOUT_FILENO)) fmt::print("\r{}   ", line);
-    else if (!transient) fmt::print("{}\n", line);
+    if (rank != 0 || progress == Progress::none) return;
+    if (transient && progress == Progress::terminal) {
+      fmt::print("\r{}   ", line);
+    } else if (transient) {  // not a terminal: a line now and then
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_line < std::chrono::seconds(1)) return;
+      last_line = now;
+      fmt::print("{}\n", line);
+    } else if (!line.empty() || progress == Progress::terminal) {
+      fmt::print("{}\n", line);
+    }
     std::fflush(stdout);
   };
   say(fmt::format("{}: {} grains (d = {:.3g} mm), box {:.3g} × {:.3g} × {:.3g} mm, flow depth ≈ {:.3g} mm; "

@@ -217,7 +217,9 @@ std::string schema_markdown(const std::vector<KeySpec>& schema) {
   for (const auto& k : schema) {
     std::string def = k.required ? (k.required_when.empty() ? "required" : "required when " + k.required_when)
                                  : (k.fallback.empty() ? "—" : "`" + k.fallback + "`");
-    out += fmt::format("| `{}` | {} | {} | {} |\n", k.path, range_text(k), def, k.meaning);
+    std::string allowed = range_text(k);  // a choice's "|" would split the table's column
+    for (std::size_t at = allowed.find('|'); at != std::string::npos; at = allowed.find('|', at + 2)) allowed.replace(at, 1, "\\|");
+    out += fmt::format("| `{}` | {} | {} | {} |\n", k.path, allowed, def, k.meaning);
   }
   return out;
 }

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Long DEM checks (ctest -L long):
+#   series     the dry chute series at 23°, 24°, 25° to steady state: discharge grows with slope
+#   saturated  the saturated chute to its steady state (or its spin-up limit), coupled to round-off
+set -eu
+gwflow=$1; cases=$2; what=$3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+case $what in
+series)
+  for s in 23 24 25; do "$gwflow" dem "$cases/dem/dry_series/slope_$s.toml" --np 2 --out "$tmp/s$s" --no-plot | tail -2; done
+  /usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+q = [json.load(open(f"{sys.argv[1]}/s{s}/run.json"))["mean_discharge"] for s in (23, 24, 25)]
+print("mean discharge at 23°, 24°, 25°:", q)
+assert q[0] < q[1] < q[2], q
+PY
+  ;;
+saturated)
+  "$gwflow" dem "$cases/dem/saturated_chute.toml" --np 2 --out "$tmp/sat" --no-plot | tail -3
+  /usr/bin/python3 -c "
+import json; m = json.load(open('$tmp/sat/run.json'))
+print('steady:', m['steady'], 'coupling:', m['fluid']['coupling_fraction_of_wall_time'])
+assert m['fluid']['worst_x_momentum_mismatch_relative'] < 1e-10"
+  "$gwflow" cg "$tmp/sat" --out "$tmp/cg" --no-plot
+  ;;
+esac
+echo ok

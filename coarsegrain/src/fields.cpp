@@ -114,6 +114,13 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
   std::vector<double> f(static_cast<std::size_t>(kPrimaryCount) * n, 0.0);
   auto F = [&](int field, int cell) -> double& { return f[static_cast<std::size_t>(field) * n + cell]; };
 
+  // a ⊗ b (components xx yy zz xy xz yz from `first`) spread with the weights over the area.
+  auto add_tensor = [&](int first, const double* a, const double* b, const Weight* w_begin, const Weight* w_end) {
+    const double t[6] = {a[0] * b[0], a[1] * b[1], a[2] * b[2], a[0] * b[1], a[0] * b[2], a[1] * b[2]};
+    for (const Weight* w = w_begin; w != w_end; ++w)
+      for (int c = 0; c < 6; ++c) F(first + c, w->cell) += t[c] * w->weight / area;
+  };
+
   // Pass 1: mass, volume, momentum; the weights are kept for pass 2.
   thread_local std::vector<Weight> weights;  // kept between frames: no page faults per frame
   thread_local std::vector<std::size_t> offset;
@@ -164,18 +171,8 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
     const Particle& q = ps[p];
     double vp[3];
     for (int d = 0; d < 3; ++d) vp[d] = q.v[d] - mean_at(q.z, d);
-    const double kxx = q.m * vp[0] * vp[0], kyy = q.m * vp[1] * vp[1], kzz = q.m * vp[2] * vp[2];
-    const double kxy = q.m * vp[0] * vp[1], kxz = q.m * vp[0] * vp[2], kyz = q.m * vp[1] * vp[2];
-    for (std::size_t k = offset[p]; k < offset[p + 1]; ++k) {
-      const auto [i, w0] = weights[k];
-      const double w = w0 / area;
-      F(kKinXX, i) += kxx * w;
-      F(kKinYY, i) += kyy * w;
-      F(kKinZZ, i) += kzz * w;
-      F(kKinXY, i) += kxy * w;
-      F(kKinXZ, i) += kxz * w;
-      F(kKinYZ, i) += kyz * w;
-    }
+    const double mv[3] = {q.m * vp[0], q.m * vp[1], q.m * vp[2]};
+    add_tensor(kKinXX, mv, vp, weights.data() + offset[p], weights.data() + offset[p + 1]);
   }
 
   // Contacts: force on particle 1 along the branch line (minimum image across periodic sides).
@@ -235,17 +232,7 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
       ++stats.contacts_used;
       lw.clear();
       line_weights(line_kernel, za, zb, g, lw);
-      const double sxx = force[0] * arm[0], syy = force[1] * arm[1], szz = force[2] * arm[2];
-      const double sxy = force[0] * arm[1], sxz = force[0] * arm[2], syz = force[1] * arm[2];
-      for (const auto& [i, w0] : lw) {
-        const double w = w0 / area;
-        F(kConXX, i) += sxx * w;
-        F(kConYY, i) += syy * w;
-        F(kConZZ, i) += szz * w;
-        F(kConXY, i) += sxy * w;
-        F(kConXZ, i) += sxz * w;
-        F(kConYZ, i) += syz * w;
-      }
+      add_tensor(kConXX, force, arm, lw.data(), lw.data() + lw.size());
     }
   }
   return f;

@@ -7,6 +7,7 @@
 #include "../io/cli/compare.hpp"
 #include "../coarsegrain/cli/cg.hpp"
 #include "../dem/cli/dem.hpp"
+#include "../calibrate/cli/closures.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/dem/dem_case.hpp"
 
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
   gwflow::cli::add_calibrate_command(app);
   gwflow::cli::add_cg_command(app);
   gwflow::cli::add_dem_command(app);
+  gwflow::cli::add_closures_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp test_dem.cpp)
+add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp)
 target_compile_definitions(gwflow_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_dem gwflow_io GTest::gtest_main gwflow_warnings)
 gtest_discover_tests(gwflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -36,3 +36,5 @@ if(GWFLOW_WITH_LIGGGHTS)
   add_test(NAME long.dem_saturated COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases saturated)
   set_tests_properties(long.dem_dry_series long.dem_saturated PROPERTIES LABELS long TIMEOUT 3600)
 endif()
+# Closure checks on a stored coarse-grained DEM run.
+add_test(NAME cli.closures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_closures.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_SOURCE_DIR}/data)

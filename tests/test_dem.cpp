@@ -67,7 +67,9 @@ TEST(FluidColumn, ReachesTheFilmFlowAtSecondOrder) {
       worst = std::max(worst, std::abs(col.velocity()[j] - scale * (h * z - 0.5 * z * z)));
     }
     worst /= scale * 0.5 * h * h;
-    if (previous > 0) EXPECT_NEAR(previous / worst, 4.0, 0.4) << cells;
+    if (previous > 0) {
+      EXPECT_NEAR(previous / worst, 4.0, 0.4) << cells;
+    }
     EXPECT_LT(worst, 0.02);
     previous = worst;
   }

@@ -1,0 +1,97 @@
+// Thin front end of the closure checks: read the coarse-grained profiles and the case (the DEM's
+// material and the closures' constants), compare, write closures.csv, closures.json, closures.png.
+#include "closures.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gwflow/calibrate/closure_check.hpp"
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/io/plot.hpp"
+
+#ifndef GWFLOW_PLOT_CLOSURES_SCRIPT
+#define GWFLOW_PLOT_CLOSURES_SCRIPT "tools/plot_closures.py"
+#endif
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct ClosuresArgs {
+  std::string profiles, case_path, out_dir = "out/closures";
+  std::vector<std::string> sets;
+  double z_min = -1.0, min_alpha = 0.05;
+  bool plot = true;
+};
+
+int run_closures(const ClosuresArgs& a) {
+  try {
+    const Profiles m = Profiles::read_csv(a.profiles);
+    const Scene scene = load_case(a.case_path, a.sets);
+    ClosureCheckOptions o;
+    o.min_solid_fraction = a.min_alpha;
+    o.z_min = a.z_min;
+    if (o.z_min < 0) {  // gwflow cg's balance check knows where the base stops reaching
+      o.z_min = 0.0;
+      const fs::path summary = fs::path(a.profiles).parent_path() / "summary.json";
+      std::ifstream f(summary);
+      if (f) {
+        const auto j = nlohmann::json::parse(f);
+        if (j.contains("momentum_balance")) o.z_min = j["momentum_balance"]["from_z_m"].get<double>();
+      }
+    }
+    const ClosureCheck c = check_closures(m, scene, o);
+    fs::create_directories(a.out_dir);
+    auto csv = fmt::output_file((fs::path(a.out_dir) / "closures.csv").string());
+    csv.print("closure,z,measured,measured_se,closure_case,closure_fitted\n");
+    nlohmann::json j;
+    j["points"] = c.points;
+    j["z_min_m"] = o.z_min;
+    fmt::print("{} depths from z = {:.3g} mm (αs ≥ {}):\n", c.points, o.z_min * 1e3, a.min_alpha);
+    for (const auto& k : c.closures) {
+      for (std::size_t i = 0; i < k.z.size(); ++i)
+        csv.print("{},{:.6g},{:.6e},{:.3e},{:.6e},{:.6e}\n", k.name, k.z[i], k.measured[i], k.measured_error[i], k.closure_case[i],
+                  k.closure_fitted[i]);
+      j["closures"][k.name] = {{"constant", k.fitted_constant}, {"case_value", k.case_value}, {"fitted_value", k.fitted_value},
+                               {"fitted_standard_error", k.fitted_error}, {"fit_at_bound", k.at_bound}, {"rms_relative_case", k.rms_relative_case},
+                               {"rms_relative_fitted", k.rms_relative_fitted}, {"chi2_per_point_case", k.chi2_per_point_case},
+                               {"chi2_per_point_fitted", k.chi2_per_point_fitted}};
+      fmt::print("  {:<13} RMS error {:6.1f} % with the case's {} = {:.4g}; {:6.1f} % with {} = {:.4g} ± {:.2g} fitted{}\n", k.name,
+                 100 * k.rms_relative_case, k.fitted_constant, k.case_value, 100 * k.rms_relative_fitted, k.fitted_constant,
+                 k.fitted_value, k.fitted_error, k.at_bound ? " (on its bound)" : "");
+    }
+    csv.close();
+    std::ofstream(fs::path(a.out_dir) / "closures.json") << j.dump(2) << "\n";
+    if (a.plot)
+      run_plot_script(GWFLOW_PLOT_CLOSURES_SCRIPT, {(fs::path(a.out_dir) / "closures.csv").string(), (fs::path(a.out_dir) / "closures.png").string()},
+                      "closures.png");
+    fmt::print("wrote {}/{{closures.csv,closures.json{}}}\n", a.out_dir, a.plot ? ",closures.png" : "");
+    return 0;
+  } catch (const CaseError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+}
+}  // namespace
+
+void add_closures_command(CLI::App& app) {
+  auto a = std::make_shared<ClosuresArgs>();
+  auto* cmd = app.add_subcommand("closures", "check the pressure, shear-stress and Θ-budget closures against coarse-grained fields");
+  cmd->add_option("profiles", a->profiles, "profiles.csv from gwflow cg (alpha_s, theta, p_s, tau, shear_rate, with _se)")->required();
+  cmd->add_option("--case", a->case_path, "continuum case with the DEM's material and the closures' constants")->required();
+  cmd->add_option("--set", a->sets, "override a case key (repeatable)");
+  cmd->add_option("--z-min", a->z_min, "ignore depths below [m] (default: where gwflow cg's balance check starts)");
+  cmd->add_option("--min-alpha", a->min_alpha, "ignore depths below this solid fraction (default 0.05)");
+  cmd->add_option("--out", a->out_dir, "output folder (default out/closures)");
+  cmd->add_flag("!--no-plot", a->plot, "do not draw closures.png");
+  cmd->callback([a]() { throw CLI::RuntimeError(run_closures(*a)); });
+}
+
+}  // namespace gwflow::cli

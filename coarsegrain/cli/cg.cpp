@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 struct CgArgs {
   std::string run_dir, particles, contacts, fluid, out_dir;
-  std::string kernel = "gauss";
+  std::string kernel = "gauss", z_origin = "box";
   std::vector<std::string> columns, contact_keywords;
   std::vector<int> frozen_types;
   std::vector<double> gravity;
@@ -81,6 +81,7 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
     o.width_diameters = a.width;
     o.cells = a.cells;
     o.threads = a.threads;
+    o.origin_at_base = a.z_origin == "base";
 
     const cg::CoarseGrainResult r = cg::coarse_grain(o);
     const fs::path out = a.out_dir.empty() ? fs::path("out") / "cg" : fs::path(a.out_dir);
@@ -101,6 +102,7 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
     j["kernel_width_diameters"] = a.width;
     j["cells"] = r.grid.cells;
     j["cell_size_m"] = r.grid.dz();
+    j["z_origin_m"] = r.z_origin;
     j["mean_diameter_m"] = r.diameter;
     j["material_density_kg_m3"] = r.material_density;
     j["flowing_particles_per_frame"] = r.frames_used ? r.totals.flowing / r.frames_used : 0;
@@ -159,6 +161,8 @@ void add_cg_command(CLI::App& app) {
   cmd->add_option("--t1", a->t1, "end of the averaging window [s]");
   cmd->add_option("--fluid", a->fluid, "profiles.csv of the coupled fluid (its u_f is interpolated onto the grid)");
   cmd->add_option("--threads", a->threads, "threads (default: all cores)");
+  cmd->add_option("--z-origin", a->z_origin, "z from the box floor (box) or from the top of the frozen base (base: the continuum's bed)")
+      ->check(CLI::IsMember({"box", "base"}));
   cmd->add_option("--out", a->out_dir, "output folder (default out/cg)");
   cmd->add_flag("!--no-plot", a->plot, "do not draw profiles.png");
   cmd->callback([a, cmd]() { throw CLI::RuntimeError(run_cg(*a, *cmd)); });

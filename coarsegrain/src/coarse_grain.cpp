@@ -404,6 +404,13 @@ CoarseGrainResult coarse_grain(const CoarseGrainOptions& o) {
   a.emplace_back("material_density", fmt::format("{:.9g}", rho_p));
   a.emplace_back("stress_sign", "compressive positive; sigma_ab = sum f_a r_b; tau = -sigma_xz");
   if (has_gravity) a.emplace_back("gravity", fmt::format("{:.9g},{:.9g},{:.9g}", gravity[0], gravity[1], gravity[2]));
+  if (o.origin_at_base) {
+    if (!(res.totals.frozen > 0)) throw DumpError("--z-origin base: the run has no frozen base particles (--frozen-types)");
+    res.z_origin = res.totals.frozen_top;
+    for (double& zi : prof.z) zi -= res.z_origin;
+    res.balance_z_from -= res.z_origin;
+  }
+  a.emplace_back("z_origin_m", fmt::format("{:.9g}", res.z_origin));
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }

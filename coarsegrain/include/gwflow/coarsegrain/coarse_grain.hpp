@@ -45,6 +45,7 @@ struct CoarseGrainOptions {
   double density = 0.0;
   std::array<double, 3> gravity{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
   std::string fluid_profiles;                        // profiles.csv with u_f, interpolated onto z
+  bool origin_at_base = false;                       // z from the top of the frozen base (the continuum's bed), not the box floor
   int threads = 0;                                   // 0: all cores
   bool progress = true;
 };
@@ -55,6 +56,7 @@ struct CoarseGrainResult {
   std::vector<std::string> problems;                 // one line per skipped frame (file:line: what)
   FrameStats totals;
   double width = 0.0, diameter = 0.0, material_density = 0.0;
+  double z_origin = 0.0;                             // subtracted from z (the base's top with origin_at_base)
   Grid grid;
   double seconds = 0.0;
   std::uint64_t bytes = 0, particle_records = 0, contact_records = 0;

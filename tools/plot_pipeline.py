@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""DEM (coarse-grained, ±1 SE) against the calibrated continuum at each slope of a pipeline run:
+αs, u_s and Θ against the height above the bed. usage: plot_pipeline.py OUT slope..."""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    rows = list(csv.DictReader(open(path)))
+    return {k: [float(r[k]) if r[k] != "" else math.nan for r in rows] for k in rows[0]}
+
+
+def main():
+    out, slopes = sys.argv[1], sys.argv[2:]
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4.5), sharey=True)
+    colors = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
+    for s, c in zip(slopes, colors):
+        dem = read(f"{out}/cg_{s}/profiles.csv")
+        z = [v * 1e3 for v in dem["z"]]
+        for a, f in zip(ax, ("alpha_s", "u_s", "theta")):
+            lo = [v - e for v, e in zip(dem[f], dem[f + "_se"])]
+            hi = [v + e for v, e in zip(dem[f], dem[f + "_se"])]
+            a.fill_betweenx(z, lo, hi, color=c, alpha=0.25, lw=0)
+            a.plot(dem[f], z, "-", color=c, label=f"DEM {s}°")
+        sol = f"{out}/solve_{s}/profiles.csv"
+        if os.path.exists(sol):
+            cont = read(sol)
+            zc = [v * 1e3 for v in cont["z"]]
+            for a, f in zip(ax, ("alpha_s", "u_s", "theta")):
+                a.plot(cont[f], zc, "--", color=c, label=f"continuum {s}°")
+    for a, label in zip(ax, (r"$\alpha_s$", r"$u_s$ [m/s]", r"$\Theta$ [m$^2$/s$^2$]")):
+        a.set_xlabel(label)
+        a.grid(alpha=0.3)
+    ax[2].set_xscale("log")
+    ax[0].set_ylabel("height above the bed [mm]")
+    ax[0].set_ylim(bottom=0)
+    ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(f"{out}/pipeline.png", dpi=110)
+
+
+if __name__ == "__main__":
+    main()

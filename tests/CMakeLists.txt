@@ -38,3 +38,10 @@ if(GWFLOW_WITH_LIGGGHTS)
 endif()
 # Closure checks on a stored coarse-grained DEM run.
 add_test(NAME cli.closures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_closures.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# The Python calibration example on the stored DEM run: e_d comes out near 0.53 (the pipeline's
+# 0.52 and the Θ-budget closure's 0.54 ± 0.07 on the same chute).
+if(TARGET gwflow_python)
+  add_test(NAME python.calibrate_from_dem COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/cases/python/calibrate_from_dem.py)
+  set_tests_properties(python.calibrate_from_dem PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+                       PASS_REGULAR_EXPRESSION "e_d = 0\\.5[0-9]" WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

@@ -2,6 +2,9 @@
 # Long DEM checks (ctest -L long):
 #   series     the dry chute series at 23°, 24°, 25° to steady state: discharge grows with slope
 #   saturated  the saturated chute to its steady state (or its spin-up limit), coupled to round-off
+#   pipeline   cases/pipeline/dry_series.sh, with the acceptance of issue 6 (SedFoam's tolerances):
+#              RMS(αs) ≤ 0.03, RMS(u_s)/u_surface ≤ 0.05, RMS(Θ)/mean(Θ) ≤ 0.4 at every slope
+#              (not met on this commit: see the README)
 set -eu
 gwflow=$1; cases=$2; what=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -22,6 +25,12 @@ import json; m = json.load(open('$tmp/sat/run.json'))
 print('steady:', m['steady'], 'coupling:', m['fluid']['coupling_fraction_of_wall_time'])
 assert m['fluid']['worst_x_momentum_mismatch_relative'] < 1e-10"
   "$gwflow" cg "$tmp/sat" --out "$tmp/cg" --no-plot
+  ;;
+pipeline)
+  bash "$cases/pipeline/dry_series.sh" "$tmp/pipe"
+  /usr/bin/python3 -c "
+import json, sys; rows = json.load(open('$tmp/pipe/acceptance.json'))
+sys.exit(0 if len(rows) == 3 and all(r['accepted'] for r in rows) else 1)"
   ;;
 esac
 echo ok

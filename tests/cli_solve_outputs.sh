@@ -33,6 +33,13 @@ echo "compare ok"
   --sigma alpha_s=0.005 --sigma u_s=0.005 --sigma theta=1e-4 --out "$tmp/cal"
 /usr/bin/python3 -c "import json,sys; v=json.load(open('$tmp/cal/calibration.json'))['parameters']['grains.restitution_dry']['value']; sys.exit(abs(v-0.9) > 1e-3)"
 "$gwflow" solve "$tmp/cal/calibrated.toml" --no-plot --out "$tmp/calsolve" > /dev/null
+# The same through the issue's interface: --case, --params by name, FILE.csv:overrides.
+"$gwflow" calibrate --case "$cases/erodible_bed.toml" --params e_d "$tmp/e/profiles.csv:numerics.cells=100" \
+  --set grains.restitution_dry=0.85 --sigma alpha_s=0.005 --sigma u_s=0.005 --sigma theta=1e-4 --out "$tmp/cal2" > /dev/null
+/usr/bin/python3 -c "import json,sys; v=json.load(open('$tmp/cal2/calibration.json'))['parameters']['grains.restitution_dry']['value']; sys.exit(abs(v-0.9) > 1e-3)"
+set +e; "$gwflow" calibrate --case "$cases/erodible_bed.toml" --params zeta "$tmp/e/profiles.csv" 2>/dev/null; rc=$?; set -e
+test $rc -eq 2
+test -s "$tmp/cmp/compare.json"
 echo "calibrate ok"
 # The README documents every case-file key the schema knows.
 readme="$(dirname "$cases")/README.md"

@@ -17,8 +17,22 @@ namespace gwflow::cli {
 namespace fs = std::filesystem;
 
 namespace {
+// The closure constants by their paper names, with the bounds a fit gets when none are given.
+struct NamedParameter {
+  const char *name, *key;
+  double lower, upper;
+};
+const NamedParameter kNamedParameters[] = {
+    {"e_d", "grains.restitution_dry", 0.3, 0.99},  {"phi", "grains.friction_angle_deg", 10.0, 45.0},
+    {"eta", "friction.coefficient", 1e-6, 1.0},    {"gamma1", "friction.exponent_1", 1.01, 5.0},
+    {"gamma2", "friction.exponent_2", 1.0, 10.0},  {"alpha_min", "friction.alpha_min", 0.3, 0.6},
+    {"alpha_max", "friction.alpha_max", 0.58, 0.74}, {"psi", "wall.specularity", 1e-4, 1.0},
+    {"e_w", "wall.restitution", 0.3, 1.0},
+};
+
 struct CalibrateArgs {
-  std::string case_path, out_dir;
+  std::string case_path, case_option, out_dir;
+  std::vector<std::string> params;
   std::vector<std::string> data;  // FILE or FILE@key=value,key=value
   std::vector<std::string> fits, sigmas, sets;
   std::vector<std::string> fields{"alpha_s", "u_s", "theta"};
@@ -26,7 +40,28 @@ struct CalibrateArgs {
   bool verbose = false;
 };
 
-int run_calibrate(const CalibrateArgs& a) {
+int run_calibrate(CalibrateArgs a) {
+  // `gwflow calibrate --case CASE DATA…` or `gwflow calibrate CASE DATA…`.
+  if (!a.case_option.empty()) {
+    if (!a.case_path.empty()) a.data.insert(a.data.begin(), a.case_path);
+    a.case_path = a.case_option;
+  }
+  if (a.case_path.empty() || a.data.empty()) {
+    fmt::print(stderr, "error: give a case file and at least one data file\n");
+    return 2;
+  }
+  for (const auto& name : a.params) {
+    const NamedParameter* found = nullptr;
+    for (const auto& n : kNamedParameters)
+      if (name == n.name || name == n.key) found = &n;
+    if (!found) {
+      std::string names;
+      for (const auto& n : kNamedParameters) names += std::string(names.empty() ? "" : ", ") + n.name;
+      fmt::print(stderr, "error: --params: unknown parameter '{}' (known: {}; other keys via --fit key=lower:upper)\n", name, names);
+      return 2;
+    }
+    a.fits.push_back(fmt::format("{}={}:{}", found->key, found->lower, found->upper));
+  }
   std::string text;
   try {
     text = read_case_text(a.case_path);
@@ -44,14 +79,18 @@ int run_calibrate(const CalibrateArgs& a) {
         throw CaseError(fmt::format("--fit '{}': expected key=lower:upper, e.g. grains.restitution_dry=0.5:0.98", s));
       params.push_back({s.substr(0, eq), std::stod(s.substr(eq + 1, colon - eq - 1)), std::stod(s.substr(colon + 1))});
     }
-    if (params.empty()) throw CaseError("give at least one --fit key=lower:upper");
+    if (params.empty()) throw CaseError("give the parameters to fit: --params e_d,phi,... or --fit key=lower:upper");
     for (const auto& s : a.sigmas) {
       const auto eq = s.find('=');
       if (eq == std::string::npos) throw CaseError(fmt::format("--sigma '{}': expected field=value", s));
       sigma[s.substr(0, eq)] = std::stod(s.substr(eq + 1));
     }
     for (const auto& d : a.data) {
-      const auto at = d.find('@');
+      // FILE@key=v,key=v, or FILE.csv:key=v,key=v
+      auto at = d.find('@');
+      if (at == std::string::npos)
+        for (const char* ext : {".csv:", ".h5:"})
+          if (const auto p = d.find(ext); p != std::string::npos) at = p + std::string(ext).size() - 1;
       CalibrationRun run;
       run.label = d;
       const std::string file = d.substr(0, at);
@@ -118,19 +157,23 @@ int run_calibrate(const CalibrateArgs& a) {
 void add_calibrate_command(CLI::App& app) {
   auto a = std::make_shared<CalibrateArgs>();
   auto* cmd = app.add_subcommand("calibrate", "fit case parameters to a profiles file (Ceres, solver in the loop)");
-  cmd->add_option("case", a->case_path, "case file (TOML): the model and the starting values")->required();
+  cmd->add_option("case", a->case_path, "case file (TOML): the model and the starting values (or --case)");
   cmd->add_option("data", a->data,
                   "profiles.csv to fit (with <field>_se columns, or give --sigma); several runs as "
-                  "FILE@key=value,key=value (e.g. run7.csv@scene.slope_deg=7.5)")
-      ->required();
-  cmd->add_option("--fit", a->fits, "a numeric case key and its bounds: key=lower:upper (repeatable)")->required();
+                  "FILE@key=value,key=value or FILE.csv:key=value (e.g. run7.csv:scene.slope_deg=7.5)");
+  cmd->add_option("--case", a->case_option, "case file, when given as an option");
+  cmd->add_option("--params", a->params, "closure constants by name with default bounds: e_d, phi, eta, gamma1, gamma2, "
+                                         "alpha_min, alpha_max, psi, e_w")
+      ->delimiter(',')
+      ->allow_extra_args(false);  // one token (comma-separated): the data files follow
+  cmd->add_option("--fit", a->fits, "a numeric case key and its bounds: key=lower:upper (repeatable)");
   cmd->add_option("--sigma", a->sigmas, "standard error of a field without an _se column: field=value (repeatable)");
-  cmd->add_option("--fields", a->fields, "fields that enter the fit (default alpha_s,u_s,theta)")->delimiter(',');
+  cmd->add_option("--fields", a->fields, "fields that enter the fit (default alpha_s,u_s,theta)")->delimiter(',')->allow_extra_args(false);
   cmd->add_option("--set", a->sets, "override a case key: dotted.key=value (repeatable)");
   cmd->add_option("--out", a->out_dir, "output folder (default out/<case>_calibrated/)");
   cmd->add_option("--max-iterations", a->max_iterations, "Levenberg–Marquardt iterations");
   cmd->add_flag("--verbose,-v", a->verbose, "print the optimiser's progress");
-  cmd->callback([a]() { throw CLI::RuntimeError(run_calibrate(*a)); });
+  cmd->callback([a]() { throw CLI::RuntimeError(run_calibrate(*a)); });  // a copy: run_calibrate resolves --case and --params
 }
 
 }  // namespace gwflow::cli

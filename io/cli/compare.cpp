@@ -1,11 +1,13 @@
 // Thin front end: read two profile files, compare them field by field on their common depths,
-// write compare.csv and a side-by-side plot.
+// write compare.csv, compare.json and a side-by-side plot.
 #include "compare.hpp"
 
 #include <fmt/core.h>
 #include <fmt/os.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
@@ -49,11 +51,18 @@ int run_compare(const CompareArgs& args) {
                r.relative_max);
   }
   csv.close();
+  nlohmann::json j;
+  j["a"] = args.a;
+  j["b"] = args.b;
+  for (const auto& r : rows)
+    j["fields"][r.name] = {{"points", r.points}, {"rms", r.rms}, {"max", r.max}, {"relative_rms", r.relative_rms},
+                           {"relative_max", r.relative_max}};
+  std::ofstream(fs::path(args.out_dir) / "compare.json") << j.dump(2) << "\n";
   if (args.plot) {
     const fs::path png = fs::path(args.out_dir) / "compare.png";
     run_plot_script(GWFLOW_PLOT_COMPARE_SCRIPT, {args.a, args.b, png.string()}, png.string());
   }
-  fmt::print("wrote {}\n", (fs::path(args.out_dir) / "compare.csv").string());
+  fmt::print("wrote {}/{{compare.csv,compare.json{}}}\n", args.out_dir, args.plot ? ",compare.png" : "");
   return 0;
 }
 }  // namespace

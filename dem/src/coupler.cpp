@@ -58,13 +58,19 @@ void FluidCoupler::couple(int nlocal, double** x, double** fext) {
   // Solid fraction on the fluid grid (all particles: the frozen base is porous bed for the fluid).
   std::fill(local_.begin(), local_.end(), 0.0);
   weights_.clear();
+  weights_.reserve(static_cast<std::size_t>(nlocal) * 4);
   offset_.assign(static_cast<std::size_t>(nlocal) + 1, 0);
+  volume_.resize(static_cast<std::size_t>(nlocal));
+  const double per_area = 1.0 / area_;
   for (int i = 0; i < nlocal; ++i) {
     offset_[i] = weights_.size();
     if (x[i][2] < 0.0 || x[i][2] > surface) continue;  // above the water: dry
-    cg::particle_weights(cg::KernelShape::lucy, case_.diameter, radius[i], x[i][2], grid, weights_);
-    const double volume = 4.0 / 3.0 * M_PI * radius[i] * radius[i] * radius[i];
-    for (std::size_t k = offset_[i]; k < weights_.size(); ++k) local_[weights_[k].cell] += volume * weights_[k].weight / area_;
+    // A top hat one diameter wide: on cells of d, cloud-in-cell (the Lucy kernel of radius d made
+    // the coupling a fifth dearer, measured, for a smoother but equally conservative spread).
+    cg::particle_weights(cg::KernelShape::heaviside, 0.5 * case_.diameter, radius[i], x[i][2], grid, weights_);
+    volume_[i] = 4.0 / 3.0 * M_PI * radius[i] * radius[i] * radius[i];
+    const double v_per_area = volume_[i] * per_area;
+    for (std::size_t k = offset_[i]; k < weights_.size(); ++k) local_[weights_[k].cell] += v_per_area * weights_[k].weight;
   }
   offset_[nlocal] = weights_.size();
   MPI_Allreduce(local_.data(), alpha_.data(), n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
@@ -81,12 +87,13 @@ void FluidCoupler::couple(int nlocal, double** x, double** fext) {
   double drag_x = 0.0;
   for (int i = 0; i < nlocal; ++i) {
     if (offset_[i] == offset_[i + 1]) continue;
-    const double z = x[i][2], r = radius[i], volume = 4.0 / 3.0 * M_PI * r * r * r;
-    const auto force = particle_fluid_force(volume, 2.0 * r, alpha_at(z), column_.velocity_at(z), {v[i][0], v[i][1], v[i][2]},
-                                            fluid_, normal_gravity);
+    const double z = x[i][2];
+    const auto force = particle_fluid_force(volume_[i], 2.0 * radius[i], alpha_at(z), column_.velocity_at(z),
+                                            {v[i][0], v[i][1], v[i][2]}, fluid_, normal_gravity);
     for (int d = 0; d < 3; ++d) fext[i][d] = force[d];
     drag_x += force[0];
-    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) local_[weights_[k].cell] -= force[0] * weights_[k].weight / area_;
+    const double f_per_area = force[0] * per_area;
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) local_[weights_[k].cell] -= f_per_area * weights_[k].weight;
   }
   local_[n] = drag_x;
   thread_local std::vector<double> global;

@@ -301,7 +301,7 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
         f.print("{:.6g},{:.6e},{:.6e},{:.3e},{:.3e}\n", col.grid().center(k), est.value[k], est.value[n + k], est.error[k], est.error[n + k]);
       f.close();
       j["fluid"] = {{"density", c.fluid_density}, {"viscosity", c.fluid_viscosity}, {"depth", g.fluid_depth}, {"cells", n},
-                    {"drag", "paper (Eqs. 5-7)"}, {"kernel", "lucy, radius d"}, {"profiles", "fluid_profiles.csv"},
+                    {"drag", "paper (Eqs. 5-7)"}, {"kernel", "heaviside, one diameter wide (cloud-in-cell on cells of d)"}, {"profiles", "fluid_profiles.csv"},
                     {"frames", "fluid_frames.csv"}, {"coupling_fraction_of_wall_time", rep.coupling_fraction},
                     {"worst_x_momentum_mismatch_relative", rep.momentum_mismatch}};
     }

@@ -43,6 +43,7 @@ class FluidCoupler {
   std::vector<double> alpha_, source_, local_;
   std::vector<cg::CellWeight> weights_;
   std::vector<std::size_t> offset_;
+  std::vector<double> volume_;
   double particle_drag_x_ = 0.0, fluid_source_x_ = 0.0, worst_mismatch_ = 0.0, seconds_ = 0.0;
   long calls_ = 0;
 };

@@ -115,10 +115,20 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
   auto F = [&](int field, int cell) -> double& { return f[static_cast<std::size_t>(field) * n + cell]; };
 
   // a ⊗ b (components xx yy zz xy xz yz from `first`) spread with the weights over the area.
-  auto add_tensor = [&](int first, const double* a, const double* b, const Weight* w_begin, const Weight* w_end) {
+  const double per_area = 1.0 / area;
+  auto add_tensor = [&, per_area](int first, const double* a, const double* b, const Weight* w_begin, const Weight* w_end) {
     const double t[6] = {a[0] * b[0], a[1] * b[1], a[2] * b[2], a[0] * b[1], a[0] * b[2], a[1] * b[2]};
-    for (const Weight* w = w_begin; w != w_end; ++w)
-      for (int c = 0; c < 6; ++c) F(first + c, w->cell) += t[c] * w->weight / area;
+    double* field = &F(first, 0);  // the six components are consecutive fields, n apart
+    for (const Weight* w = w_begin; w != w_end; ++w) {
+      const double s = w->weight * per_area;
+      double* cell = field + w->cell;
+      cell[0] += t[0] * s;
+      cell[n] += t[1] * s;
+      cell[2 * n] += t[2] * s;
+      cell[3 * n] += t[3] * s;
+      cell[4 * n] += t[4] * s;
+      cell[5 * n] += t[5] * s;
+    }
   };
 
   // Pass 1: mass, volume, momentum; the weights are kept for pass 2.

@@ -46,5 +46,20 @@ printf "x" > "$tmp/p.bin"
 check_cg "carries no column names" --particles "$tmp/p.bin"
 echo '{"dumps": {}}' > "$tmp/run.json"
 check_cg "has no 'particles'" "$tmp"
+
+# gwflow dem: a bad DEM case is refused before LIGGGHTS starts.
+check_dem() {  # check_dem <expected text> <args...>
+  local want=$1; shift
+  out=$("$gwflow" dem "$@" --out "$tmp/out" --no-plot 2>&1); rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL (rc=$rc, want 2): dem $*"; fail=1; fi
+  if ! grep -q -- "$want" <<<"$out"; then echo "FAIL (message lacks '$want'): dem $* -> $out"; fail=1; fi
+  if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): dem $*"; fail=1; rm -rf "$tmp/out"; fi
+}
+dem_case="$(dirname "$cases")/cases/dem/small_chute.toml"
+check_dem "valid keys in \[grains\]" "$dem_case" --set grains.cont=5
+check_dem "prime" "$dem_case" --set run.seed=20000
+check_dem "contact time" "$dem_case" --set run.timestep=1e-3
+check_dem "cannot open" "$tmp/missing.toml"
+check_dem "--np must be" "$dem_case" --np 0
 [ $fail -eq 0 ] && echo "all bad inputs refused with status 2"
 exit $fail

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Long DEM checks (ctest -L long):
 #   series     the dry chute series at 23°, 24°, 25° to steady state: discharge grows with slope
-#   saturated  the saturated chute to its steady state (or its spin-up limit), coupled to round-off
+#   saturated  the saturated chute to its steady state, coupled to round-off, and the coarse-grained
+#              stresses balancing gravity, drag and buoyancy
 #   pipeline   cases/pipeline/dry_series.sh, with the acceptance of issue 6 (SedFoam's tolerances):
 #              RMS(αs) ≤ 0.03, RMS(u_s)/u_surface ≤ 0.05, RMS(Θ)/mean(Θ) ≤ 0.4 at every slope
 #              (not met on this commit: see the README)
@@ -25,6 +26,10 @@ import json; m = json.load(open('$tmp/sat/run.json'))
 print('steady:', m['steady'], 'coupling:', m['fluid']['coupling_fraction_of_wall_time'])
 assert m['fluid']['worst_x_momentum_mismatch_relative'] < 1e-10"
   "$gwflow" cg "$tmp/sat" --out "$tmp/cg" --no-plot
+  # The grains' stresses balance gravity, the water's drag and the buoyancy (measured ≤ 2.4 SE).
+  /usr/bin/python3 -c "
+import json; b = json.load(open('$tmp/cg/summary.json'))['momentum_balance']; print(b)
+assert b['max_x_residual_over_se'] < 3 and b['max_z_residual_over_se'] < 3, b"
   ;;
 pipeline)
   bash "$cases/pipeline/dry_series.sh" "$tmp/pipe"

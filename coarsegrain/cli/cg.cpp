@@ -55,6 +55,7 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
       o.gravity = m.gravity;
       o.density = m.density;
       if (!m.fluid_profiles.empty()) o.fluid_profiles = (dir / m.fluid_profiles).string();
+      o.fluid_density = m.fluid_density;
       label = m.case_name.empty() ? a.run_dir : m.case_name;
     } else if (a.particles.empty()) {
       fmt::print(stderr, "error: give a run folder (RUN_DIR, with run.json) or --particles GLOB\n");

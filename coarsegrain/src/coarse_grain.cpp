@@ -57,6 +57,7 @@ RunManifest read_manifest(const std::string& run_dir) {
     if (j.contains("sampling") && j.at("sampling").contains("start")) m.sample_start = j.at("sampling").at("start").get<double>();
     if (j.contains("particle_density")) m.density = j.at("particle_density").get<double>();
     if (j.contains("fluid") && j.at("fluid").contains("profiles")) m.fluid_profiles = j.at("fluid").at("profiles").get<std::string>();
+    if (j.contains("fluid") && j.at("fluid").contains("density")) m.fluid_density = j.at("fluid").at("density").get<double>();
     if (j.contains("case")) m.case_name = j.at("case").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     throw DumpError(fmt::format("{}: {}", path.string(), e.what()));
@@ -84,7 +85,7 @@ enum Derived : int {
 // Every reported field from the time-averaged primary densities: a pure function, so the
 // jackknife gives each its standard error.
 std::vector<double> derive(const std::vector<double>& P, const Grid& g, double diameter, double material_density,
-                           const std::array<double, 3>& gravity) {
+                           const std::array<double, 3>& gravity, const std::vector<double>& fluid_drag_x, double fluid_density) {
   const int n = g.cells;
   const double dz = g.dz();
   std::vector<double> D(static_cast<std::size_t>(dCount) * n, kNaN);
@@ -116,14 +117,19 @@ std::vector<double> derive(const std::vector<double>& P, const Grid& g, double d
       out(dInertial, i) = std::abs(out(dShear, i)) * diameter / std::sqrt(out(dP, i) / material_density);
   }
   if (std::isfinite(gravity[0])) {
-    double above = 0.0;  // ∫ ρ dz from the cell's top to the grid's top
+    // ∫ from the cell's centre to the grid's top of the body forces on the grains per unit volume:
+    // gravity, and with a fluid its drag and the buoyancy of the hydrostatic pressure.
+    double above_x = 0.0, above_z = 0.0;
     for (int i = n - 1; i >= 0; --i) {
-      const double column = above + 0.5 * in(kRho, i) * dz;
-      out(dWx, i) = gravity[0] * column;
-      out(dWz, i) = -gravity[2] * column;
+      const double fx = gravity[0] * in(kRho, i) + (fluid_drag_x.empty() ? 0.0 : fluid_drag_x[i]);
+      // Buoyancy only on the grains below the water surface, spread with the same kernel as their mass.
+      const double fz = -gravity[2] * (in(kRho, i) - fluid_density * in(kWetVolume, i));
+      out(dWx, i) = above_x + 0.5 * fx * dz;
+      out(dWz, i) = above_z + 0.5 * fz * dz;
       out(dBx, i) = out(dTau, i) - out(dWx, i);
       out(dBz, i) = out(dSzz, i) - out(dWz, i);
-      above += in(kRho, i) * dz;
+      above_x += fx * dz;
+      above_z += fz * dz;
     }
   }
   return D;
@@ -154,6 +160,15 @@ CoarseGrainResult coarse_grain(const CoarseGrainOptions& o) {
   if (!(o.width_diameters > 0.0)) throw DumpError(fmt::format("kernel width must be > 0 diameters (got {})", o.width_diameters));
   if (o.cells < 0) throw DumpError(fmt::format("cells must be > 0 (got {})", o.cells));
 
+  // A coupled fluid's time-averaged profiles: its u_f for the output and, with its density, its
+  // forces on the grains for the balance check (buoyancy below its surface).
+  std::optional<Profiles> fluid;
+  double water_surface = -1e300;
+  if (!o.fluid_profiles.empty()) {
+    fluid = Profiles::read_csv(o.fluid_profiles);
+    if (!fluid->has("u_f")) throw DumpError(fmt::format("{}: no u_f column", o.fluid_profiles));
+    if (fluid->z.size() > 1 && o.fluid_density > 0) water_surface = fluid->z.back() + 0.5 * (fluid->z[1] - fluid->z[0]);
+  }
   const std::vector<std::string> contact_cols =
       o.contact_files.empty() ? std::vector<std::string>{}
                               : contact_columns(o.contact_keywords.empty() ? all_contact_keywords() : o.contact_keywords);
@@ -215,6 +230,7 @@ CoarseGrainResult coarse_grain(const CoarseGrainOptions& o) {
     CoarseGrainSettings s;
     s.frozen_types = o.frozen_types;
     s.density = o.density;
+    s.water_surface = water_surface;
     // Width from the flowing particles' mean diameter in this first frame.
     FrameStats probe;
     CoarseGrainSettings tmp = s;
@@ -328,7 +344,15 @@ CoarseGrainResult coarse_grain(const CoarseGrainOptions& o) {
   const Grid g = settings->grid;
   const double d = res.diameter, rho_p = res.material_density;
   const auto gravity = o.gravity;
-  const auto est = averager->estimate([&](const std::vector<double>& P) { return derive(P, g, d, rho_p, gravity); });
+  // The coupled fluid's drag on the grains, on this grid (zero above the water).
+  std::vector<double> drag_x;
+  const double rho_f = o.fluid_density > 0 && fluid ? o.fluid_density : 0.0;
+  if (rho_f > 0 && fluid->has("drag_x"))
+    for (int i = 0; i < g.cells; ++i) {
+      const double zc = g.center(i);
+      drag_x.push_back(zc > water_surface ? 0.0 : interpolate(fluid->z, fluid->get("drag_x"), zc));
+    }
+  const auto est = averager->estimate([&](const std::vector<double>& P) { return derive(P, g, d, rho_p, gravity, drag_x, rho_f); });
   res.block_length = averager->block_length();
 
   // Trim the empty cells above the flow (the box is usually much taller than the flow).
@@ -343,12 +367,10 @@ CoarseGrainResult coarse_grain(const CoarseGrainOptions& o) {
   };
   const auto& names = derived_field_names();
   std::vector<double> u_f(keep, kNaN), u_f_se(keep, kNaN);
-  if (!o.fluid_profiles.empty()) {
-    const Profiles fluid = Profiles::read_csv(o.fluid_profiles);
-    if (!fluid.has("u_f")) throw DumpError(fmt::format("{}: no u_f column", o.fluid_profiles));
+  if (fluid) {
     for (int i = 0; i < keep; ++i) {
-      u_f[i] = interpolate(fluid.z, fluid.get("u_f"), prof.z[i]);
-      if (fluid.has("u_f_se")) u_f_se[i] = interpolate(fluid.z, fluid.get("u_f_se"), prof.z[i]);
+      u_f[i] = interpolate(fluid->z, fluid->get("u_f"), prof.z[i]);
+      if (fluid->has("u_f_se")) u_f_se[i] = interpolate(fluid->z, fluid->get("u_f_se"), prof.z[i]);
     }
   }
   const bool has_gravity = std::isfinite(gravity[0]);
@@ -364,8 +386,8 @@ CoarseGrainResult coarse_grain(const CoarseGrainOptions& o) {
   }
 
   // The steady momentum balance above the base, where the kernel no longer reaches frozen
-  // particles or the grid's bottom.
-  if (has_gravity && contacts) {
+  // particles or the grid's bottom (with a fluid, only when its forces are known).
+  if (has_gravity && contacts && (!fluid || !drag_x.empty())) {  // with a fluid, only when its forces are known
     res.balance_checked = true;
     const double reach = settings->shape == KernelShape::gauss ? 3.0 * settings->width
                          : settings->shape == KernelShape::exact ? 0.5 * d

@@ -150,6 +150,7 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
       const double mw = q.m * w / area;
       F(kRho, i) += mw;
       F(kVolume, i) += q.vol * w / area;
+      if (q.z <= s.water_surface) F(kWetVolume, i) += q.vol * w / area;
       F(kMomX, i) += mw * q.v[0];
       F(kMomY, i) += mw * q.v[1];
       F(kMomZ, i) += mw * q.v[2];

@@ -203,20 +203,22 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     if (!coupler) return;
     const auto& col = coupler->column();
     const int n = col.grid().cells;
-    std::vector<double> x(2 * n);
+    std::vector<double> x(3 * n);
     for (int j = 0; j < n; ++j) {
       x[j] = coupler->solid_fraction()[j];
       x[n + j] = col.velocity()[j];
+      x[2 * n + j] = -coupler->fluid_source()[j];  // the water's x-drag on the grains per unit volume
     }
     if (!fluid_average) fluid_average = std::make_unique<cg::BlockAverager>(x.size());
     fluid_average->add(x);
     if (rank == 0) {
       if (!fluid_frames.is_open()) {
         fluid_frames.open(fs::path(out_dir) / "fluid_frames.csv");
-        fluid_frames << "time,z,alpha_s,u_f\n";
+        fluid_frames << "time,z,alpha_s,u_f,drag_x\n";
       }
       for (int j = 0; j < n; ++j)
-        fluid_frames << fmt::format("{:.6g},{:.6g},{:.6e},{:.6e}\n", L.step() * g.timestep, col.grid().center(j), x[j], x[n + j]);
+        fluid_frames << fmt::format("{:.6g},{:.6g},{:.6e},{:.6e},{:.6e}\n", L.step() * g.timestep, col.grid().center(j), x[j],
+                                    x[n + j], x[2 * n + j]);
     }
   };
   // With a fluid, run frame by frame so its profiles are recorded at the particle frames' times.
@@ -296,9 +298,10 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
       const int n = col.grid().cells;
       const auto est = fluid_average->estimate([](const std::vector<double>& m) { return m; });
       auto f = fmt::output_file((fs::path(out_dir) / "fluid_profiles.csv").string());
-      f.print("z,alpha_s,u_f,alpha_s_se,u_f_se\n");
+      f.print("z,alpha_s,u_f,drag_x,alpha_s_se,u_f_se,drag_x_se\n");
       for (int k = 0; k < n; ++k)
-        f.print("{:.6g},{:.6e},{:.6e},{:.3e},{:.3e}\n", col.grid().center(k), est.value[k], est.value[n + k], est.error[k], est.error[n + k]);
+        f.print("{:.6g},{:.6e},{:.6e},{:.6e},{:.3e},{:.3e},{:.3e}\n", col.grid().center(k), est.value[k], est.value[n + k],
+                est.value[2 * n + k], est.error[k], est.error[n + k], est.error[2 * n + k]);
       f.close();
       j["fluid"] = {{"density", c.fluid_density}, {"viscosity", c.fluid_viscosity}, {"depth", g.fluid_depth}, {"cells", n},
                     {"drag", "paper (Eqs. 5-7)"}, {"kernel", "heaviside, one diameter wide (cloud-in-cell on cells of d)"}, {"profiles", "fluid_profiles.csv"},

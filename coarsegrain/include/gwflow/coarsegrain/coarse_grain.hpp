@@ -26,6 +26,7 @@ struct RunManifest {
   std::array<double, 3> gravity{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
   double density = 0.0;                              // particle material density [kg/m³]
   std::string fluid_profiles;                        // coupled fluid's time-averaged profiles (optional)
+  double fluid_density = 0.0;                        // [kg/m³] of the coupled fluid (0: a dry run)
   std::string case_name;
 };
 // Throws DumpError naming the file and the key.
@@ -44,7 +45,10 @@ struct CoarseGrainOptions {
   std::set<int> frozen_types;
   double density = 0.0;
   std::array<double, 3> gravity{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
-  std::string fluid_profiles;                        // profiles.csv with u_f, interpolated onto z
+  std::string fluid_profiles;                        // profiles.csv with u_f (and drag_x), interpolated onto z
+  // With a fluid: its forces on the grains enter the balance check — the drag_x profile [N/m³] and
+  // the buoyancy αs ρf |g_z| of the hydrostatic pressure.
+  double fluid_density = 0.0;
   bool origin_at_base = false;                       // z from the top of the frozen base (the continuum's bed), not the box floor
   int threads = 0;                                   // 0: all cores
   bool progress = true;

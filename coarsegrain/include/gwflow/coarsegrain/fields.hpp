@@ -36,6 +36,7 @@ enum Primary : int {
   kMomX, kMomY, kMomZ,                   // momentum density [kg/(m² s)]
   kKinXX, kKinYY, kKinZZ, kKinXY, kKinXZ, kKinYZ,  // kinetic stress [Pa]
   kConXX, kConYY, kConZZ, kConXY, kConXZ, kConYZ,  // contact stress [Pa]
+  kWetVolume,                            // solid fraction of the grains below the water surface
   kPrimaryCount
 };
 
@@ -45,6 +46,7 @@ struct CoarseGrainSettings {
   double width = 0.0;                 // [m]
   std::set<int> frozen_types;         // base particles: not part of the fields, only of contacts
   double density = 0.0;               // particle material density when the dump has no mass column
+  double water_surface = -1e300;      // [m] a coupled fluid's surface: grains below it are wet (buoyant)
 };
 
 struct FrameStats {

@@ -22,6 +22,8 @@ class FluidCoupler {
 
   const FluidColumn& column() const { return column_; }
   const std::vector<double>& solid_fraction() const { return alpha_; }
+  // The last coupling's x-source of the water [N/m³]: minus the drag on the grains per unit volume.
+  const std::vector<double>& fluid_source() const { return source_; }
   // Of the last step, summed over ranks: x-momentum given to the particles and taken from the fluid
   // by the drag [N], and their largest mismatch over all steps so far, relative to the drag.
   double particle_drag_x() const { return particle_drag_x_; }

@@ -4,13 +4,14 @@ set -u
 gwflow=$1; cases=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail=0
-check() {  # check <expected text> <args...>
-  local want=$1; shift
-  out=$("$gwflow" solve "$@" --out "$tmp/out" 2>&1); rc=$?
-  if [ $rc -ne 2 ]; then echo "FAIL (rc=$rc, want 2): $*"; fail=1; fi
-  if ! grep -q -- "$want" <<<"$out"; then echo "FAIL (message lacks '$want'): $* -> $out"; fail=1; fi
-  if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): $*"; fail=1; rm -rf "$tmp/out"; fi
+refused() {  # refused <subcommand> <expected text> <args...>: exit 2, the message, no output
+  local cmd=$1 want=$2; shift 2
+  out=$("$gwflow" "$cmd" "$@" --out "$tmp/out" 2>&1); rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL (rc=$rc, want 2): $cmd $*"; fail=1; fi
+  if ! grep -q -- "$want" <<<"$out"; then echo "FAIL (message lacks '$want'): $cmd $* -> $out"; fail=1; fi
+  if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): $cmd $*"; fail=1; rm -rf "$tmp/out"; fi
 }
+check() { refused solve "$@"; }
 check "scene.slop_deg" "$cases/erodible_bed.toml" --set scene.slop_deg=8
 check "scene.depth" "$cases/erodible_bed.toml" --set scene.depth=0
 check "grains.density" "$cases/erodible_bed.toml" --set grains.density=-1
@@ -27,13 +28,7 @@ printf 'this is = = not toml\n' > "$tmp/bad.toml"
 check "not valid TOML" "$tmp/bad.toml"
 
 # gwflow cg: bad inputs are refused the same way.
-check_cg() {  # check_cg <expected text> <args...>
-  local want=$1; shift
-  out=$("$gwflow" cg "$@" --out "$tmp/out" --no-plot 2>&1); rc=$?
-  if [ $rc -ne 2 ]; then echo "FAIL (rc=$rc, want 2): cg $*"; fail=1; fi
-  if ! grep -q -- "$want" <<<"$out"; then echo "FAIL (message lacks '$want'): cg $* -> $out"; fail=1; fi
-  if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): cg $*"; fail=1; rm -rf "$tmp/out"; fi
-}
+check_cg() { local want=$1; shift; refused cg "$want" "$@" --no-plot; }
 check_cg "no particle dump matches" --particles "$tmp/none.*"
 check_cg "no run manifest" "$tmp"
 check_cg "give a run folder" --kernel gauss
@@ -48,13 +43,7 @@ echo '{"dumps": {}}' > "$tmp/run.json"
 check_cg "has no 'particles'" "$tmp"
 
 # gwflow dem: a bad DEM case is refused before LIGGGHTS starts.
-check_dem() {  # check_dem <expected text> <args...>
-  local want=$1; shift
-  out=$("$gwflow" dem "$@" --out "$tmp/out" --no-plot 2>&1); rc=$?
-  if [ $rc -ne 2 ]; then echo "FAIL (rc=$rc, want 2): dem $*"; fail=1; fi
-  if ! grep -q -- "$want" <<<"$out"; then echo "FAIL (message lacks '$want'): dem $* -> $out"; fail=1; fi
-  if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): dem $*"; fail=1; rm -rf "$tmp/out"; fi
-}
+check_dem() { local want=$1; shift; refused dem "$want" "$@" --no-plot; }
 dem_case="$(dirname "$cases")/cases/dem/small_chute.toml"
 check_dem "valid keys in \[grains\]" "$dem_case" --set grains.cont=5
 check_dem "prime" "$dem_case" --set run.seed=20000

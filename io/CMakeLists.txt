@@ -4,3 +4,4 @@ add_library(gwflow_io src/profiles.cpp src/plot.cpp src/progress.cpp src/schema.
 target_include_directories(gwflow_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(gwflow_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(gwflow_io PUBLIC fmt::fmt tomlplusplus::tomlplusplus PRIVATE ${HDF5_C_LIBRARIES} gwflow_warnings)
+target_compile_definitions(gwflow_io PRIVATE GWFLOW_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")  # the matplotlib scripts

@@ -13,10 +13,6 @@
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/io/plot.hpp"
 
-#ifndef GWFLOW_PLOT_CLOSURES_SCRIPT
-#define GWFLOW_PLOT_CLOSURES_SCRIPT "tools/plot_closures.py"
-#endif
-
 namespace gwflow::cli {
 namespace fs = std::filesystem;
 
@@ -67,14 +63,11 @@ int run_closures(const ClosuresArgs& a) {
     csv.close();
     std::ofstream(fs::path(a.out_dir) / "closures.json") << j.dump(2) << "\n";
     if (a.plot)
-      run_plot_script(GWFLOW_PLOT_CLOSURES_SCRIPT, {(fs::path(a.out_dir) / "closures.csv").string(), (fs::path(a.out_dir) / "closures.png").string()},
+      run_plot_script("plot_closures.py", {(fs::path(a.out_dir) / "closures.csv").string(), (fs::path(a.out_dir) / "closures.png").string()},
                       "closures.png");
     fmt::print("wrote {}/{{closures.csv,closures.json{}}}\n", a.out_dir, a.plot ? ",closures.png" : "");
     return 0;
-  } catch (const CaseError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // a refused case (CaseError), unreadable profiles, too few depths
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }

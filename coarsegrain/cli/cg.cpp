@@ -12,10 +12,6 @@
 #include "gwflow/coarsegrain/coarse_grain.hpp"
 #include "gwflow/io/plot.hpp"
 
-#ifndef GWFLOW_PLOT_SCRIPT
-#define GWFLOW_PLOT_SCRIPT "tools/plot_profiles.py"
-#endif
-
 namespace gwflow::cli {
 namespace fs = std::filesystem;
 
@@ -131,7 +127,7 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
                  r.balance_z_from * 1e3, r.balance_x_max_sigmas, r.balance_z_max_sigmas);
     fmt::print("  {:.3g} s, {:.3g} records/s; wrote {}/{{profiles.csv,fields.h5,summary.json{}}}\n", r.seconds,
                static_cast<double>(r.particle_records + r.contact_records) / r.seconds, out.string(), a.plot ? ",profiles.png" : "");
-    if (a.plot) run_plot_script(GWFLOW_PLOT_SCRIPT, {(out / "profiles.csv").string(), (out / "profiles.png").string(), label},
+    if (a.plot) run_plot_script("plot_profiles.py", {(out / "profiles.csv").string(), (out / "profiles.png").string(), label},
                                 (out / "profiles.png").string());
     return 0;
   } catch (const std::exception& e) {

@@ -16,10 +16,6 @@
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 
-#ifndef GWFLOW_PLOT_SCRIPT
-#define GWFLOW_PLOT_SCRIPT "tools/plot_profiles.py"
-#endif
-
 namespace gwflow::cli {
 namespace fs = std::filesystem;
 
@@ -164,7 +160,7 @@ int run_solve(const SolveArgs& args) {
   profiles.columns.resize(5);  // profiles.csv: exactly alpha_s, u_s, u_f, theta, p_s
   profiles.write_csv((out / "profiles.csv").string());
   if (args.plot)
-    run_plot_script(GWFLOW_PLOT_SCRIPT, {(out / "profiles.csv").string(), (out / "profiles.png").string(), scene.name},
+    run_plot_script("plot_profiles.py", {(out / "profiles.csv").string(), (out / "profiles.png").string(), scene.name},
                     (out / "profiles.png").string());
   fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
              scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);

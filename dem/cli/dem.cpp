@@ -20,10 +20,6 @@
 #include "gwflow/dem/runner.hpp"
 #endif
 
-#ifndef GWFLOW_PLOT_STEADY_SCRIPT
-#define GWFLOW_PLOT_STEADY_SCRIPT "tools/plot_steady.py"
-#endif
-
 namespace gwflow::cli {
 namespace fs = std::filesystem;
 
@@ -102,7 +98,7 @@ int run_parent(const DemArgs& a) {
     fmt::print(stderr, "error: the DEM run failed{}{}\n", why.empty() ? "" : ": ", why.empty() ? fmt::format(" (see {})", (out / "log.liggghts").string()) : why);
     return WIFEXITED(status) && WEXITSTATUS(status) == 2 ? 2 : 1;
   }
-  if (a.plot) run_plot_script(GWFLOW_PLOT_STEADY_SCRIPT, {(out / "steady.csv").string(), (out / "steady.png").string(), c.name},
+  if (a.plot) run_plot_script("plot_steady.py", {(out / "steady.csv").string(), (out / "steady.png").string(), c.name},
                               (out / "steady.png").string());
   fmt::print("wrote {}/{{run.json,steady.csv,{},{}in.liggghts,log.liggghts{}}}\n", out.string(), dem::particle_dump_name(c),
              c.contacts ? "dump.contacts," : "", a.plot ? ",steady.png" : "");

@@ -12,10 +12,6 @@
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 
-#ifndef GWFLOW_PLOT_COMPARE_SCRIPT
-#define GWFLOW_PLOT_COMPARE_SCRIPT "tools/plot_compare.py"
-#endif
-
 namespace gwflow::cli {
 namespace fs = std::filesystem;
 
@@ -60,7 +56,7 @@ int run_compare(const CompareArgs& args) {
   std::ofstream(fs::path(args.out_dir) / "compare.json") << j.dump(2) << "\n";
   if (args.plot) {
     const fs::path png = fs::path(args.out_dir) / "compare.png";
-    run_plot_script(GWFLOW_PLOT_COMPARE_SCRIPT, {args.a, args.b, png.string()}, png.string());
+    run_plot_script("plot_compare.py", {args.a, args.b, png.string()}, png.string());
   }
   fmt::print("wrote {}/{{compare.csv,compare.json{}}}\n", args.out_dir, args.plot ? ",compare.png" : "");
   return 0;

@@ -14,7 +14,8 @@ bool run_plot_script(const std::string& script, const std::vector<std::string>& 
       python = p;
       break;
     }
-  std::string cmd = fmt::format("\"{}\" \"{}\"", python, script);
+  const std::string path = (std::filesystem::path(GWFLOW_TOOLS_DIR) / script).string();
+  std::string cmd = fmt::format("\"{}\" \"{}\"", python, path);
   for (const auto& a : args) cmd += fmt::format(" \"{}\"", a);
   cmd += " 2>&1";
   if (std::system(cmd.c_str()) == 0) return true;

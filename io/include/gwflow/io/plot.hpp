@@ -6,7 +6,8 @@
 
 namespace gwflow {
 
-// Run `python3 script args...`; false (after a warning naming `what`) if it fails.
+// Run `python3 tools/<script> args...` (the repository's tools/ folder); false (after a warning
+// naming `what`) if it fails.
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args, const std::string& what);
 
 }  // namespace gwflow

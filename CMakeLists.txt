@@ -20,6 +20,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(SUNDIALS 6 REQUIRED)      # IDA: the transient column (variable-order BDF, band Jacobian)
 find_package(MPI COMPONENTS CXX)      # parallel sweeps (Open MPI); optional
 
 # Warnings for project code only (third-party headers are included as SYSTEM).

@@ -8,10 +8,12 @@ add_library(gwflow_continuum
   src/case_file.cpp
   src/sweep.cpp
   src/steady_profiles.cpp
+  src/transient1d.cpp
+  src/stability.cpp
 )
 target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)
 target_link_libraries(gwflow_continuum
   PUBLIC gwflow_io Eigen3::Eigen Ceres::ceres fmt::fmt
-  PRIVATE tomlplusplus::tomlplusplus klu amd colamd btf suitesparseconfig
+  PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsolband_shared SUNDIALS::sunmatrixband_shared tomlplusplus::tomlplusplus klu amd colamd btf suitesparseconfig
   PRIVATE gwflow_warnings)

@@ -24,7 +24,7 @@ const std::vector<KeySpec>& case_schema() {
       text_key("scene.name", false, "", {}, "case name; default: the file name without .toml"),
       text_key("scene.bed", true, "", {"erodible", "rigid"}, "bed type: no slip (erodible) or Johnson–Jackson walls (rigid, Eqs. 20–21)"),
       text_key("scene.fluid", true, "", {"water", "none"}, "`none` is a dry scene: no fluid equation, drag, buoyancy; e = e_d"),
-      number_key("scene.slope_deg", true, "", 0, true, 90, true, "θ, bed inclination [°]"),
+      number_key("scene.slope_deg", true, "", 0, false, 90, true, "θ, bed inclination [°] (0: a column at rest, for gwflow run)"),
       number_key("scene.depth", true, "", 0, true, kInf, true, "h, flow (water) depth = domain height [m]"),
       number_key("scene.channel_width", true, "", 0, true, kInf, false, "W, channel width for sidewall friction [m]; inf removes the term"),
       number_key("scene.mean_solid_fraction", true, "", 0, true, 1, true, "α0: ∫₀ʰ αs dz = α0 h (Table 1)"),
@@ -58,6 +58,13 @@ const std::vector<KeySpec>& case_schema() {
       number_key("numerics.tolerance", false, "1e-10", 0, true, 1, true, "Newton: max scaled residual"),
       KeySpec{"numerics.max_iterations", KeySpec::integer, false, "200", 1, 1e6, false, false, {}, "Newton iterations per solve", ""},
       KeySpec{"numerics.continuation", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts follow the homotopy from the easy scene", ""},
+      number_key("transient.until", false, "10", 0, true, kInf, false, "gwflow run: end time [s]"),
+      number_key("transient.output_interval", false, "0.1", 0, true, kInf, false, "gwflow run: profiles and history every … [s]"),
+      number_key("transient.tolerance", false, "1e-6", 0, true, 1, true, "gwflow run: IDA's relative tolerance (absolute: × h, √(g h), 1 for V, velocities, ln Θ)"),
+      number_key("transient.steady_tolerance", false, "0", 0, false, 1, true, "gwflow run: stop once max |∂y/∂t|·√(h/g)/scale < this; 0 runs to `until`"),
+      number_key("transient.initial_temperature", false, "", 0, true, kInf, false, "gwflow run: Θ of the column at rest [m²/s²]; default 1e-4 g ds"),
+      number_key("transient.strain_rate_regularisation", false, "0.1", 0, true, kInf, true, "gwflow run / stability: Ŝ_r of Eq. 18 [1/s] (the steady default 1e-3 makes IDA's steps tiny; README)"),
+      text_key("transient.changes", false, "", {}, "gwflow run: parameter changes during the run, \"T: key=value; T2: key=value\" (T in s)"),
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
   };
   return schema;
@@ -134,6 +141,13 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.max_iterations = in.integer("numerics.max_iterations");
   s.numerics.continuation = in.boolean("numerics.continuation");
   s.numerics.grid_sequencing = in.boolean("numerics.grid_sequencing");
+  s.transient.until = in.number("transient.until");
+  s.transient.output_interval = in.number("transient.output_interval");
+  s.transient.tolerance = in.number("transient.tolerance");
+  s.transient.steady_tolerance = in.number("transient.steady_tolerance");
+  s.transient.initial_temperature = in.number("transient.initial_temperature");
+  s.transient.strain_rate_regularisation = in.number("transient.strain_rate_regularisation");
+  s.transient.changes = in.text("transient.changes");
   return s;
 }
 
@@ -194,6 +208,13 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.max_iterations", std::to_string(s.numerics.max_iterations)},
       {"numerics.continuation", s.numerics.continuation ? "true" : "false"},
       {"numerics.grid_sequencing", s.numerics.grid_sequencing ? "true" : "false"},
+      {"transient.until", g(s.transient.until)},
+      {"transient.output_interval", g(s.transient.output_interval)},
+      {"transient.tolerance", g(s.transient.tolerance)},
+      {"transient.steady_tolerance", g(s.transient.steady_tolerance)},
+      {"transient.initial_temperature", std::isnan(s.transient.initial_temperature) ? "" : g(s.transient.initial_temperature)},
+      {"transient.strain_rate_regularisation", g(s.transient.strain_rate_regularisation)},
+      {"transient.changes", s.transient.changes},
   };
 }
 

@@ -126,6 +126,11 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   }
 }
 
+void SteadyProblem::cell_rows(int i, const BlockVars<double>& v, const CellState<double>* below,
+                              const CellState<double>& cell, const CellState<double>* above, double out[6]) const {
+  cell_block(i, v, below, cell, above, out);
+}
+
 void SteadyProblem::residual(const Vector& x, Vector& r) const {
   r.resize(n_);
   const std::vector<CellState<double>> states = cell_states(x);

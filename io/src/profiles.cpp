@@ -80,9 +80,10 @@ namespace {
 void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: " + what);
 }
-void write_dataset(hid_t file, const std::string& name, const std::vector<double>& v) {
-  hsize_t dims[1] = {v.size()};
-  hid_t space = H5Screate_simple(1, dims, nullptr);
+void write_dataset(hid_t file, const std::string& name, const std::vector<double>& v, hsize_t rows = 0) {
+  hsize_t dims[2] = {rows, rows > 0 ? v.size() / rows : 0};
+  if (rows == 0) dims[0] = v.size();
+  hid_t space = H5Screate_simple(rows > 0 ? 2 : 1, dims, nullptr);
   hid_t set = H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (set < 0) throw std::runtime_error("HDF5: cannot create " + name);
   check(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "write " + name);
@@ -103,11 +104,8 @@ std::vector<double> read_dataset(hid_t file, const std::string& name) {
 }
 }  // namespace
 
-void Profiles::write_h5(const std::string& path) const {
-  hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error(path + ": cannot create HDF5 file");
-  write_dataset(file, "z", z);
-  for (const auto& c : columns) write_dataset(file, c.first, c.second);
+namespace {
+void write_attributes(hid_t file, const std::vector<std::pair<std::string, std::string>>& attributes) {
   hid_t space = H5Screate(H5S_SCALAR);
   for (const auto& [key, value] : attributes) {
     hid_t type = H5Tcopy(H5T_C_S1);
@@ -118,6 +116,33 @@ void Profiles::write_h5(const std::string& path) const {
     H5Tclose(type);
   }
   H5Sclose(space);
+}
+}  // namespace
+
+void Profiles::write_h5(const std::string& path) const {
+  hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error(path + ": cannot create HDF5 file");
+  write_dataset(file, "z", z);
+  for (const auto& c : columns) write_dataset(file, c.first, c.second);
+  write_attributes(file, attributes);
+  H5Fclose(file);
+}
+
+void write_profile_series_h5(const std::string& path, const std::vector<double>& times,
+                             const std::vector<Profiles>& frames) {
+  if (frames.empty() || frames.size() != times.size())
+    throw std::invalid_argument(path + ": a profile series needs one time per frame");
+  hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error(path + ": cannot create HDF5 file");
+  write_dataset(file, "time", times);
+  write_dataset(file, "z", frames.front().z);
+  for (size_t k = 0; k < frames.front().columns.size(); ++k) {
+    std::vector<double> all;
+    all.reserve(frames.size() * frames.front().z.size());
+    for (const auto& f : frames) all.insert(all.end(), f.columns[k].second.begin(), f.columns[k].second.end());
+    write_dataset(file, frames.front().columns[k].first, all, frames.size());
+  }
+  write_attributes(file, frames.front().attributes);
   H5Fclose(file);
 }
 

@@ -86,25 +86,17 @@ struct CellState {
   T gamma;                   // Γ [W/m³]
 };
 
+// The rest of a cell's state once αs, Θ, e and the velocities are in: the closures of Eqs. 5–7,
+// 13, 14, 16 and 19 at the cell.
 template <class T>
-CellState<T> cell_state(const Scene& s, const Terms& terms, const ClosureParams& cp, const T& log_pressure,
-                        const T& us, const T& uf, const T& log_theta) {
-  using std::exp;
-  CellState<T> c;
-  c.log_pressure = log_pressure;
-  c.pressure = exp(log_pressure);
-  c.theta = exp(log_theta);
-  c.restitution = restitution_of(s, cp, c.theta);
-  c.eta = closures::eta_collision(c.restitution);
-  c.alpha = solid_fraction(s, log_pressure, c.theta, c.eta);
+void complete_cell_state(const Scene& s, const Terms& terms, const ClosureParams& cp, CellState<T>& c) {
   c.alpha_f = 1.0 - c.alpha;
   const double rho = s.grains.density, d = s.grains.diameter;
   c.mu_c = closures::collisional_viscosity(c.alpha, c.theta, c.eta, rho, d);
   c.kappa = closures::fluctuation_conductivity(c.alpha, c.theta, c.eta, rho, d);
   c.p_f = closures::frictional_pressure(s.closures.frictional_stress, c.alpha, s.friction, rho, s.gravity, d);
-  c.us = us;
-  c.uf = terms.fluid_phase ? uf : T(0.0);
-  c.slip = terms.fluid_phase ? T(uf - us) : T(0.0);
+  if (!terms.fluid_phase) c.uf = T(0.0);
+  c.slip = terms.fluid_phase ? T(c.uf - c.us) : T(0.0);
   c.dissipation = c.alpha * rho * closures::collisional_dissipation(c.alpha, c.theta, c.eta, d);
   if (terms.drag) {
     const T k_model = closures::drag_function(s.closures.drag, c.alpha, c.slip, cp.drag);
@@ -120,6 +112,42 @@ CellState<T> cell_state(const Scene& s, const Terms& terms, const ClosureParams&
                 ? closures::fluid_fluctuation_exchange(s.closures.fluid_fluctuation, c.alpha, c.theta,
                                                        c.drag_K, c.slip, cp.fluid_fluctuation)
                 : T(0.0);
+}
+
+// A cell's state from its granular pressure (the steady solver's unknown): αs by inverting p_s.
+template <class T>
+CellState<T> cell_state(const Scene& s, const Terms& terms, const ClosureParams& cp, const T& log_pressure,
+                        const T& us, const T& uf, const T& log_theta) {
+  using std::exp;
+  CellState<T> c;
+  c.log_pressure = log_pressure;
+  c.pressure = exp(log_pressure);
+  c.theta = exp(log_theta);
+  c.restitution = restitution_of(s, cp, c.theta);
+  c.eta = closures::eta_collision(c.restitution);
+  c.alpha = solid_fraction(s, log_pressure, c.theta, c.eta);
+  c.us = us;
+  c.uf = uf;
+  complete_cell_state(s, terms, cp, c);
+  return c;
+}
+
+// A cell's state from its solid fraction (the transient solver's unknown): p_s of Eqs. 10 + 19.
+template <class T>
+CellState<T> cell_state_from_solid_fraction(const Scene& s, const Terms& terms, const ClosureParams& cp,
+                                            const T& alpha, const T& us, const T& uf, const T& log_theta) {
+  using std::exp;
+  using std::log;
+  CellState<T> c;
+  c.theta = exp(log_theta);
+  c.restitution = restitution_of(s, cp, c.theta);
+  c.eta = closures::eta_collision(c.restitution);
+  c.alpha = alpha;
+  c.pressure = granular_pressure(s, alpha, c.theta, c.eta);
+  c.log_pressure = log(c.pressure);
+  c.us = us;
+  c.uf = uf;
+  complete_cell_state(s, terms, cp, c);
   return c;
 }
 

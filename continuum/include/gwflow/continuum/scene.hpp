@@ -56,6 +56,17 @@ struct Numerics {
   bool grid_sequencing = true;               // cold starts: solve on a coarse grid first, then refine
 };
 
+// `gwflow run` (the transient column) and `gwflow stability`.
+struct TransientSettings {
+  double until = 10.0;                      // end time [s]
+  double output_interval = 0.1;             // profiles and history every … [s]
+  double tolerance = 1e-6;                  // IDA's relative tolerance (absolute: × each unknown's scale)
+  double steady_tolerance = 0.0;            // stop once max |∂y/∂t| √(h/g) / scale < this; 0: never
+  double initial_temperature = NAN;         // Θ of the column at rest [m²/s²]; NaN: 1e-4 g ds
+  double strain_rate_regularisation = 0.1;  // Ŝ_r of Eq. 18 in the transient and stability runs [1/s]
+  std::string changes;                      // "T: key=value; …" parameter changes during the run
+};
+
 // Weights that the continuation moves from 0 (easy scene) to 1 (the scene as given).
 struct Homotopy {
   double restitution_weight = 1.0;  // e = (1−w) e_d + w e_model(Θ)
@@ -79,6 +90,7 @@ struct Scene {
   ClosureChoice closures{};
   Numerics numerics{};
   Homotopy homotopy{};
+  TransientSettings transient{};
 
   bool has_fluid() const { return fluid == FluidType::water; }
   bool has_sidewall() const {

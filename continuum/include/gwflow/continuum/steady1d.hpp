@@ -71,6 +71,13 @@ class SteadyProblem : public NonlinearProblem {
   // Johnson–Jackson conditions (Eqs. 20–21) are to miss by.
   void set_manufactured_wall_sources(std::array<double, 2> s) { wall_sources_ = s; }
 
+  // The balances of cell i (rows: normal, solid x, fluid x, Θ, and at i = 0 the two bed
+  // conditions), each as the steady residual writes it: −(net flux + sources) over a scale. The
+  // transient solver adds its storage and advection to these rows, so that its equilibria are
+  // this problem's solutions to round-off.
+  void cell_rows(int i, const BlockVars<double>& v, const CellState<double>* below, const CellState<double>& cell,
+                 const CellState<double>* above, double out[6]) const;
+
   // The state of every cell (for output and diagnostics).
   std::vector<CellState<double>> cell_states(const Vector& x) const;
 

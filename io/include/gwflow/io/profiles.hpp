@@ -26,6 +26,11 @@ struct Profiles {
   static Profiles read_h5(const std::string& path);
 };
 
+// A series of profiles on one z axis (a transient run): datasets /time (T), /z (Z) and one
+// /<field> of T × Z per column, the first frame's attributes on the root group.
+void write_profile_series_h5(const std::string& path, const std::vector<double>& times,
+                             const std::vector<Profiles>& frames);
+
 }  // namespace gwflow
 
 namespace gwflow {

@@ -1,0 +1,263 @@
+// Thin front ends of the transient column (`gwflow run`) and of the linear stability of its
+// steady state (`gwflow stability`).
+#include "run.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/stability.hpp"
+#include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/io/plot.hpp"
+#include "gwflow/io/progress.hpp"
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunArgs {
+  std::string case_path, out_dir;
+  int cells = 0;
+  double until = NAN;
+  std::vector<std::string> sets;
+  bool from_steady = false;
+  bool plot = true;
+  int modes = 6;
+};
+
+// The case with --set and --cells, and the transient's regularisation of the yield stress put in.
+struct LoadedCase {
+  std::string text;
+  std::vector<std::string> sets;
+  Scene scene;
+};
+
+LoadedCase load(const RunArgs& a) {
+  LoadedCase c;
+  c.text = read_case_text(a.case_path);
+  c.sets = a.sets;
+  if (a.cells != 0) c.sets.push_back(fmt::format("numerics.cells={}", a.cells));
+  c.scene = parse_case(c.text, a.case_path, c.sets);
+  c.sets.push_back(fmt::format("numerics.strain_rate_regularisation={:.17g}", c.scene.transient.strain_rate_regularisation));
+  c.scene = parse_case(c.text, a.case_path, c.sets);
+  return c;
+}
+
+Grid grid_of(const Scene& s) { return Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement); }
+
+// The steady solver's solution of the scene (same grid), as the transient's state.
+bool steady_state(const Scene& scene, const TransientProblem& tp, Vector& y, std::string& message) {
+  SteadyProblem sp(scene, tp.grid());
+  Vector x;
+  const SolveReport r = solve_steady(sp, x);
+  if (!r.converged) {
+    message = r.message;
+    return false;
+  }
+  y = tp.from_steady(sp, x);
+  return true;
+}
+
+int run_transient(const RunArgs& args) {
+  LoadedCase lc;
+  std::vector<ParameterChange> changes;
+  try {
+    lc = load(args);
+    changes = parse_changes(lc.scene.transient.changes, args.case_path);
+    for (const auto& ch : changes) {  // refuse a bad change now, not minutes into the run
+      auto s = lc.sets;
+      s.push_back(ch.set);
+      parse_case(lc.text, args.case_path, s);
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  Scene& scene = lc.scene;
+  const TransientSettings& ts = scene.transient;
+  const double until = std::isnan(args.until) ? ts.until : args.until;
+  if (!(until > 0.0)) {
+    fmt::print(stderr, "error: --until must be > 0 s\n");
+    return 2;
+  }
+  const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_run") : fs::path(args.out_dir);
+  fs::create_directories(out);
+  TransientProblem problem(scene, grid_of(scene));
+  Vector y;
+  if (args.from_steady) {
+    std::string msg;
+    if (!steady_state(scene, problem, y, msg)) {
+      fmt::print(stderr, "error: --from-steady: the steady solver did not converge: {}\n", msg);
+      return 1;
+    }
+  } else {
+    const double theta0 = std::isnan(ts.initial_temperature) ? 1e-4 * scene.gravity * scene.grains.diameter
+                                                             : ts.initial_temperature;
+    y = problem.state_at_rest(theta0);
+  }
+
+  std::vector<double> times;
+  std::vector<Profiles> frames;
+  auto history = fmt::output_file((out / "history.csv").string());
+  history.print("time,mean_solid_velocity,surface_velocity,solid_discharge,fluid_discharge,kinetic_energy,"
+                "fluctuation_energy,max_normal_velocity,solid_volume\n");
+  ProgressBar bar(scene.name, until, "s simulated");
+  TransientOptions opt;
+  opt.until = until;
+  opt.output_interval = ts.output_interval;
+  opt.tolerance = ts.tolerance;
+  opt.steady_tolerance = ts.steady_tolerance;
+  opt.changes = changes;
+  std::vector<std::string> applied = lc.sets;
+  opt.apply_change = [&](const std::string& set, const Scene&) {
+    applied.push_back(set);
+    fmt::print(stderr, "  change: {}\n", set);
+    return parse_case(lc.text, args.case_path, applied);
+  };
+  opt.on_output = [&](double t, const double* yy) {
+    const TransientHistory h = history_of(problem, t, yy);
+    history.print("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.17g}\n", h.time, h.mean_solid_velocity,
+                  h.surface_velocity, h.solid_discharge, h.fluid_discharge, h.kinetic_energy, h.fluctuation_energy,
+                  h.max_normal_velocity, h.solid_volume);
+    times.push_back(t);
+    frames.push_back(problem.profiles(yy));
+  };
+  opt.on_progress = [&](double t) { bar.update(t); };
+  const TransientReport rep = integrate_transient(problem, y, opt);
+  bar.finish();
+  history.close();
+
+  for (const auto& kv : resolved_parameters(problem.scene())) frames.front().attributes.push_back(kv);
+  write_profile_series_h5((out / "profiles.h5").string(), times, frames);
+  Profiles last = frames.back();
+  last.columns.resize(5);  // the steady profiles.csv columns: alpha_s, u_s, u_f, theta, p_s
+  last.write_csv((out / "profiles.csv").string());
+  nlohmann::json j;
+  j["case"] = scene.name;
+  j["completed"] = rep.completed;
+  j["reached_steady"] = rep.reached_steady;
+  j["steady_time_s"] = std::isnan(rep.steady_time) ? nlohmann::json(nullptr) : nlohmann::json(rep.steady_time);
+  j["end_time_s"] = rep.end_time;
+  j["steps"] = rep.steps;
+  j["residual_evaluations"] = rep.residual_evaluations;
+  j["jacobian_evaluations"] = rep.jacobian_evaluations;
+  j["nonlinear_iterations"] = rep.nonlinear_iterations;
+  j["error_test_failures"] = rep.error_test_failures;
+  j["convergence_failures"] = rep.convergence_failures;
+  j["wall_time_s"] = rep.wall_seconds;
+  j["cells"] = problem.grid().cells();
+  j["message"] = rep.message;
+  nlohmann::json params;
+  for (const auto& [k, v] : resolved_parameters(scene)) params[k] = v;
+  j["parameters"] = params;
+  std::ofstream(out / "summary.json") << j.dump(2) << "\n";
+  if (args.plot)
+    run_plot_script("plot_history.py", {(out / "history.csv").string(), (out / "history.png").string(), scene.name},
+                    (out / "history.png").string());
+  const TransientHistory h = history_of(problem, rep.end_time, y.data());
+  fmt::print("{}: t = {:.4g} s in {} steps ({} residuals, {} Jacobians), {:.2f} s wall{}\n", scene.name, rep.end_time,
+             rep.steps, rep.residual_evaluations, rep.jacobian_evaluations, rep.wall_seconds,
+             rep.reached_steady ? fmt::format(", steady at {:.4g} s", rep.steady_time) : "");
+  fmt::print("  mean u_s {:.4f} m/s, surface u_s {:.4f} m/s, solid discharge {:.4e} m²/s, max |w_s| {:.2e} m/s\n",
+             h.mean_solid_velocity, h.surface_velocity, h.solid_discharge, h.max_normal_velocity);
+  fmt::print("  wrote {}/{{history.csv,profiles.h5,profiles.csv,summary.json{}}}\n", out.string(),
+             args.plot ? ",history.png" : "");
+  if (!rep.completed) {
+    fmt::print(stderr, "error: {}\n", rep.message);
+    return 1;
+  }
+  return 0;
+}
+
+int run_stability(const RunArgs& args) {
+  LoadedCase lc;
+  try {
+    lc = load(args);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  const Scene& scene = lc.scene;
+  const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_stability") : fs::path(args.out_dir);
+  fs::create_directories(out);
+  TransientProblem problem(scene, grid_of(scene));
+  Vector y;
+  std::string msg;
+  if (!steady_state(scene, problem, y, msg)) {
+    fmt::print(stderr, "error: the steady solver did not converge: {}\n", msg);
+    return 1;
+  }
+  StabilityResult r;
+  try {
+    r = linear_stability(problem, y, args.modes);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  {
+    auto f = fmt::output_file((out / "spectrum.csv").string());
+    f.print("growth_rate,angular_frequency\n");
+    for (const auto& l : r.eigenvalues) f.print("{:.12g},{:.12g}\n", l.real(), l.imag());
+  }
+  Profiles modes;
+  modes.z = problem.grid().centres;
+  nlohmann::json j;
+  j["case"] = scene.name;
+  j["cells"] = problem.grid().cells();
+  j["strain_rate_regularisation"] = scene.numerics.strain_rate_regularisation;
+  j["equilibrium_residual"] = r.equilibrium_residual;
+  j["polished_residual"] = r.polished_residual;
+  j["unstable_modes"] = r.unstable;
+  j["finite_eigenvalues"] = r.eigenvalues.size();
+  j["leading_growth_rate_1_s"] = r.eigenvalues.empty() ? 0.0 : r.eigenvalues.front().real();
+  j["leading_angular_frequency_1_s"] = r.eigenvalues.empty() ? 0.0 : r.eigenvalues.front().imag();
+  for (size_t m = 0; m < r.modes.size(); ++m) {
+    for (const auto& [name, v] : r.modes[m].shape.columns) modes.add(fmt::format("mode{}_{}", m, name), v);
+    j["modes"].push_back({{"growth_rate_1_s", r.modes[m].rate.real()}, {"angular_frequency_1_s", r.modes[m].rate.imag()}});
+  }
+  modes.write_csv((out / "modes.csv").string());
+  std::ofstream(out / "stability.json") << j.dump(2) << "\n";
+  if (args.plot)
+    run_plot_script("plot_stability.py", {out.string(), scene.name}, (out / "stability.png").string());
+  fmt::print("{}: {} finite eigenvalues, {} unstable; leading λ = {:.5g} {:+.5g}i 1/s (equilibrium residual {:.1e})\n",
+             scene.name, r.eigenvalues.size(), r.unstable, j["leading_growth_rate_1_s"].get<double>(),
+             j["leading_angular_frequency_1_s"].get<double>(), r.equilibrium_residual);
+  fmt::print("  wrote {}/{{spectrum.csv,modes.csv,stability.json{}}}\n", out.string(), args.plot ? ",stability.png" : "");
+  return 0;
+}
+
+void common_options(CLI::App* cmd, RunArgs& a) {
+  cmd->add_option("case", a.case_path, "case file (TOML)")->required();
+  cmd->add_option("--out", a.out_dir, "output folder");
+  cmd->add_option("--cells", a.cells, "number of cells (overrides numerics.cells)");
+  cmd->add_option("--set", a.sets, "override a case key: dotted.key=value (repeatable)");
+  cmd->add_flag("!--no-plot", a.plot, "do not draw the figure");
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "transient column from rest (or from the steady state): history and profiles in time");
+  common_options(cmd, *args);
+  cmd->add_option("--until", args->until, "end time [s] (overrides transient.until)");
+  cmd->add_flag("--from-steady", args->from_steady, "start from the steady solver's solution instead of rest");
+  cmd->callback([args]() { throw CLI::RuntimeError(run_transient(*args)); });
+}
+
+void add_stability_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow (depth-only perturbations)");
+  common_options(cmd, *args);
+  cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv");
+  cmd->callback([args]() { throw CLI::RuntimeError(run_stability(*args)); });
+}
+
+}  // namespace gwflow::cli

@@ -1,0 +1,473 @@
+#include "gwflow/continuum/transient1d.hpp"
+
+#include <fmt/core.h>
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunmatrix/sunmatrix_band.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+namespace gwflow {
+
+TransientProblem::TransientProblem(const Scene& scene, Grid grid)
+    : scene_(scene), grid_(std::move(grid)), steady_(scene, grid_) {
+  cells_ = grid_.cells();
+  set_scene(scene);
+}
+
+void TransientProblem::set_scene(const Scene& scene) {
+  scene_ = scene;
+  terms_ = Terms::of(scene_);
+  params_ = ClosureParams::of(scene_);
+  steady_.set_scene(scene_);
+  nv_ = terms_.fluid_phase ? 5 : 4;
+  n_ = cells_ * nv_;
+}
+
+namespace {
+// The face pressures a cell implies: P_below − P_above = w (its buoyant weight per unit area) and
+// P_below P_above = p² (the steady problem's geometric mean), both positive.
+struct FacePressures {
+  double below, above;
+};
+FacePressures face_pressures(double p, double w) {
+  const double root = std::sqrt(0.25 * w * w + p * p);
+  const double below = 0.5 * w + root;
+  return {below, p * p / below};
+}
+
+// A cell that the grains leave (the top of a settling column) empties exponentially; IDA's
+// predictor overshoots it to αs ≤ 0, well inside the tolerance on V (~1e-5 in αs). So the
+// closures and the storage coefficients see a C¹ floor of αs at the residual fraction (as
+// OpenFOAM's residualAlpha), while the fluxes, which conserve the grains, see αs itself.
+constexpr double kResidualFraction = 1e-6;
+constexpr double kRefusedFraction = -1e-3;  // below this the step is refused (the predictor went wild)
+struct Effective {
+  double value, slope;  // α_eff and dα_eff/dαs
+};
+Effective effective_fraction(double a) {
+  const double r = std::sqrt(a * a + 4.0 * kResidualFraction * kResidualFraction);
+  return {0.5 * (a + r), 0.5 * (1.0 + a / r)};
+}
+}  // namespace
+
+std::vector<double> TransientProblem::solid_fractions(const double* y) const {
+  std::vector<double> a(cells_);
+  const double total = scene_.mean_solid_fraction * scene_.depth;
+  for (int i = 0; i < cells_; ++i) {
+    const double lo = i == 0 ? 0.0 : y[index_volume(i)];
+    const double hi = i == cells_ - 1 ? total : y[index_volume(i + 1)];
+    a[i] = (hi - lo) / grid_.widths[i];
+  }
+  return a;
+}
+
+std::vector<CellState<double>> TransientProblem::cell_states(const double* y) const {
+  const std::vector<double> a = solid_fractions(y);
+  std::vector<CellState<double>> c(cells_);
+  for (int i = 0; i < cells_; ++i)
+    c[i] = cell_state_from_solid_fraction(scene_, terms_, params_, effective_fraction(a[i]).value, y[index_us(i)],
+                                          terms_.fluid_phase ? y[index_uf(i)] : 0.0, y[index_log_theta(i)]);
+  return c;
+}
+
+bool TransientProblem::residual(const double* y, const double* yp, double* F) const {
+  const Scene& s = scene_;
+  const int N = cells_;
+  const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
+  const double rho_f = terms_.fluid_phase ? s.fluid_properties.density : 0.0;
+  const double gw = s.normal_buoyant_weight();
+  const double alpha_max = s.friction.alpha_max;
+  const double total = s.mean_solid_fraction * s.depth;
+  const double u_scale = std::sqrt(g * s.depth);
+  const double x_scale = rho_s * g, theta_scale = rho_s * g * std::sqrt(g * d);
+  const double w_eps = s.numerics.sign_velocity;
+
+  thread_local std::vector<CellState<double>> c;
+  // alpha: αs itself (fluxes, weight); a_eff, a_eff_dot: the floored one and its rate (closures, storage).
+  thread_local std::vector<double> alpha, a_eff, a_eff_dot, ws, P_below, P_above, sigma_zz, divergence;
+  c.resize(N);
+  alpha.resize(N);
+  a_eff.resize(N);
+  a_eff_dot.resize(N);
+  ws.assign(N + 1, 0.0);
+  P_below.resize(N);
+  P_above.resize(N);
+  sigma_zz.resize(N);
+  divergence.resize(N);
+  for (int i = 0; i < N; ++i) {
+    const double lo = i == 0 ? 0.0 : y[index_volume(i)];
+    const double hi = i == N - 1 ? total : y[index_volume(i + 1)];
+    const double lo_dot = i == 0 ? 0.0 : yp[index_volume(i)];
+    const double hi_dot = i == N - 1 ? 0.0 : yp[index_volume(i + 1)];
+    alpha[i] = (hi - lo) / grid_.widths[i];
+    if (!(alpha[i] > kRefusedFraction && alpha[i] < alpha_max)) return false;
+    const Effective e = effective_fraction(alpha[i]);
+    a_eff[i] = e.value;
+    a_eff_dot[i] = e.slope * (hi_dot - lo_dot) / grid_.widths[i];
+    if (i > 0) ws[i] = y[index_ws(i)];
+  }
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(y[index_log_theta(i)]) || !std::isfinite(y[index_us(i)])) return false;
+    c[i] = cell_state_from_solid_fraction(s, terms_, params_, a_eff[i], y[index_us(i)],
+                                          terms_.fluid_phase ? y[index_uf(i)] : 0.0, y[index_log_theta(i)]);
+    if (!std::isfinite(c[i].pressure) || !std::isfinite(c[i].kappa)) return false;
+    const FacePressures P = face_pressures(c[i].pressure, gw * alpha[i] * grid_.widths[i]);
+    P_below[i] = P.below;
+    P_above[i] = P.above;
+    divergence[i] = (ws[i + 1] - ws[i]) / grid_.widths[i];
+    sigma_zz[i] = 4.0 / 3.0 * c[i].mu_c * divergence[i];
+  }
+  // Face quantities: the grains' volume flux (a smooth upwind αs, so a cell that empties stops
+  // losing grains), and the advected u_s, u_f, Θ (face means).
+  auto face_alpha = [&](int f) {
+    const double up = std::tanh(ws[f] / w_eps);
+    return 0.5 * (alpha[f - 1] + alpha[f]) + 0.5 * up * (alpha[f - 1] - alpha[f]);
+  };
+  thread_local std::vector<double> flux;  // (αs w_s) at faces
+  flux.assign(N + 1, 0.0);
+  for (int f = 1; f < N; ++f) flux[f] = face_alpha(f) * ws[f];
+
+  double out[6];
+  for (int i = 0; i < N; ++i) {
+    const BlockVars<double> v{std::log(P_below[i]), std::log(P_above[i]), y[index_log_theta(i)],
+                              y[index_wall_slip()], y[index_wall_log_theta()]};
+    steady_.cell_rows(i, v, i > 0 ? &c[i - 1] : nullptr, c[i], i + 1 < N ? &c[i + 1] : nullptr, out);
+    const double dz = grid_.widths[i];
+    auto face_mean = [&](int f, auto get) { return 0.5 * (get(c[f - 1]) + get(c[f])); };
+    auto advected = [&](auto get) {
+      const double top = i + 1 < N ? flux[i + 1] * face_mean(i + 1, get) : 0.0;
+      const double bottom = i > 0 ? flux[i] * face_mean(i, get) : 0.0;
+      return (top - bottom) / dz;
+    };
+    // Solid x-momentum (Eq. 4): ρs ∂(αs u_s)/∂t + ∂(ρs αs w_s u_s)/∂z = the steady balance.
+    const double solid_storage = rho_s * (a_eff_dot[i] * c[i].us + a_eff[i] * yp[index_us(i)]);
+    F[index_us(i)] = out[1] + (solid_storage + rho_s * advected([](const auto& q) { return q.us; })) / x_scale;
+    if (terms_.fluid_phase) {
+      // Fluid x-momentum (Eq. 3), with αf w_f = −αs w_s.
+      const double fluid_storage = rho_f * (-a_eff_dot[i] * c[i].uf + c[i].alpha_f * yp[index_uf(i)]);
+      F[index_uf(i)] = out[2] + (fluid_storage - rho_f * advected([](const auto& q) { return q.uf; })) / x_scale;
+    }
+    // Fluctuation energy (Eq. 12), with the normal compression work −p_s^c ∂w_s/∂z and the
+    // deviatoric normal production (4/3) μs^c (∂w_s/∂z)².
+    const double theta_storage =
+        1.5 * rho_s * (a_eff_dot[i] * c[i].theta + a_eff[i] * c[i].theta * yp[index_log_theta(i)]);
+    // Floor of Θ: where nothing produces fluctuations (a bed at rest) Θ decays without end —
+    // exponentially under the fluid's damping 3KΘ — and ln Θ would chase it to −∞ with ever
+    // smaller steps. A source that balances both sinks at Θ_min = 1e-10 g ds (√Θ ~ µm/s: at rest)
+    // stops it there; at the Θ ≥ 1e-8 m²/s² of a sheared or conducting layer it is < 1e-4 of them.
+    const double theta_min = 1e-10 * g * d;
+    const double floor_source = (c[i].dissipation + 3.0 * c[i].drag_K * c[i].theta) * theta_min / c[i].theta;
+    const double collisional_pressure = c[i].pressure - c[i].p_f;
+    const double normal_work = collisional_pressure * divergence[i] - sigma_zz[i] * divergence[i];
+    F[index_log_theta(i)] =
+        out[3] + (theta_storage + 1.5 * rho_s * advected([](const auto& q) { return q.theta; }) + normal_work -
+                  floor_source) / theta_scale;
+    if (i == 0) {
+      F[index_wall_slip()] = out[4];
+      F[index_wall_log_theta()] = out[5];
+    }
+  }
+  for (int f = 1; f < N; ++f) {
+    // Continuity of the grains (Eq. 2) for the volume below face f.
+    F[index_volume(f)] = (yp[index_volume(f)] + flux[f]) / u_scale;
+    // Normal momentum of the grains with the fluid's pressure eliminated (see the header).
+    const double a = 0.5 * (a_eff[f - 1] + a_eff[f]);
+    const double af = 1.0 - a;
+    const double mass = rho_s * a + rho_f * a * a / af;
+    const double K = 0.5 * (c[f - 1].drag_K + c[f].drag_K);
+    const double delta = grid_.face_spacing[f];
+    const double up_force = (P_above[f - 1] - P_below[f]) / delta + (sigma_zz[f] - sigma_zz[f - 1]) / delta;
+    F[index_ws(f)] = (mass * yp[index_ws(f)] - up_force + K * ws[f] / (af * af)) / x_scale;
+  }
+  for (int k = 0; k < n_; ++k)
+    if (!std::isfinite(F[k])) return false;
+  return true;
+}
+
+std::vector<double> TransientProblem::differential() const {
+  std::vector<double> id(n_, 1.0);
+  id[index_wall_slip()] = 0.0;
+  id[index_wall_log_theta()] = 0.0;
+  return id;
+}
+
+std::vector<double> TransientProblem::scales() const {
+  std::vector<double> sc(n_, 1.0);
+  const double u = std::sqrt(scene_.gravity * scene_.depth);
+  for (int i = 0; i < cells_; ++i) {
+    if (i > 0) {
+      sc[index_volume(i)] = scene_.depth;
+      sc[index_ws(i)] = u;
+    }
+    sc[index_us(i)] = u;
+    if (terms_.fluid_phase) sc[index_uf(i)] = u;
+  }
+  sc[index_wall_slip()] = u;
+  return sc;
+}
+
+Vector TransientProblem::state_at_rest(double theta0) const {
+  Vector y = Vector::Zero(n_);
+  for (int f = 1; f < cells_; ++f) y[index_volume(f)] = scene_.mean_solid_fraction * grid_.faces[f];
+  for (int i = 0; i < cells_; ++i) y[index_log_theta(i)] = std::log(theta0);
+  y[index_wall_log_theta()] = std::log(theta0);
+  return y;
+}
+
+Vector TransientProblem::from_steady(const SteadyProblem& steady, const Vector& x) const {
+  if (steady.grid().cells() != cells_) throw std::invalid_argument("from_steady: the grids differ");
+  const auto states = steady.cell_states(x);
+  Vector y = Vector::Zero(n_);
+  double volume = 0.0;
+  for (int i = 0; i < cells_; ++i) {
+    if (i > 0) y[index_volume(i)] = volume;
+    volume += states[i].alpha * grid_.widths[i];
+    y[index_us(i)] = states[i].us;
+    if (terms_.fluid_phase) y[index_uf(i)] = states[i].uf;
+    y[index_log_theta(i)] = std::log(states[i].theta);
+  }
+  y[index_wall_slip()] = x[steady.index_wall_slip()];
+  y[index_wall_log_theta()] = x[steady.index_wall_log_theta()];
+  return y;
+}
+
+Profiles TransientProblem::profiles(const double* y) const {
+  const auto c = cell_states(y);
+  Profiles p;
+  p.z = grid_.centres;
+  auto col = [&](auto get) {
+    std::vector<double> v(cells_);
+    for (int i = 0; i < cells_; ++i) v[i] = get(i);
+    return v;
+  };
+  p.add("alpha_s", col([&](int i) { return c[i].alpha; }));
+  p.add("u_s", col([&](int i) { return c[i].us; }));
+  p.add("u_f", col([&](int i) { return terms_.fluid_phase ? c[i].uf : NAN; }));
+  p.add("theta", col([&](int i) { return c[i].theta; }));
+  p.add("p_s", col([&](int i) { return c[i].pressure; }));
+  p.add("w_s", col([&](int i) {
+          const double lo = i > 0 ? y[index_ws(i)] : 0.0, hi = i + 1 < cells_ ? y[index_ws(i + 1)] : 0.0;
+          return 0.5 * (lo + hi);
+        }));
+  return p;
+}
+
+TransientHistory history_of(const TransientProblem& problem, double t, const double* y) {
+  const auto c = problem.cell_states(y);
+  const Grid& g = problem.grid();
+  const Scene& s = problem.scene();
+  const int N = g.cells();
+  const double rho_s = s.grains.density, rho_f = problem.terms().fluid_phase ? s.fluid_properties.density : 0.0;
+  TransientHistory h{};
+  h.time = t;
+  const std::vector<double> raw = problem.solid_fractions(y);  // the conserved αs (cell states are floored)
+  double mass = 0.0;
+  int top = 0;
+  for (int i = 0; i < N; ++i) {
+    const double dz = g.widths[i];
+    const double wlo = i > 0 ? y[problem.index_ws(i)] : 0.0, whi = i + 1 < N ? y[problem.index_ws(i + 1)] : 0.0;
+    const double w = 0.5 * (wlo + whi);
+    const double wf = -c[i].alpha * w / c[i].alpha_f;
+    mass += raw[i] * dz;
+    h.solid_discharge += c[i].alpha * c[i].us * dz;
+    h.fluid_discharge += c[i].alpha_f * c[i].uf * dz;
+    h.kinetic_energy += 0.5 * (rho_s * c[i].alpha * (c[i].us * c[i].us + w * w) +
+                               rho_f * c[i].alpha_f * (c[i].uf * c[i].uf + wf * wf)) * dz;
+    h.fluctuation_energy += 1.5 * rho_s * c[i].alpha * c[i].theta * dz;
+    h.max_normal_velocity = std::max(h.max_normal_velocity, std::max(std::abs(wlo), std::abs(whi)));
+    if (c[i].alpha >= 0.01) top = i;
+  }
+  h.solid_volume = mass;
+  h.mean_solid_velocity = mass > 0 ? h.solid_discharge / mass : 0.0;
+  h.surface_velocity = c[top].us;
+  return h;
+}
+
+std::vector<ParameterChange> parse_changes(const std::string& text, const std::string& source) {
+  std::vector<ParameterChange> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ';')) {
+    const auto first = item.find_first_not_of(" \t");
+    if (first == std::string::npos) continue;
+    const auto colon = item.find(':');
+    const auto eq = item.find('=');
+    if (colon == std::string::npos || eq == std::string::npos || eq < colon)
+      throw std::invalid_argument(fmt::format("{}: transient.changes item '{}' is not 'TIME: key=value'", source, item));
+    double t = NAN;
+    try {
+      size_t used = 0;
+      t = std::stod(item.substr(0, colon), &used);
+    } catch (const std::exception&) {
+    }
+    if (!(t >= 0.0))
+      throw std::invalid_argument(fmt::format("{}: transient.changes item '{}': the time must be a number ≥ 0 [s]", source, item));
+    std::string set = item.substr(colon + 1);
+    set.erase(0, set.find_first_not_of(" \t"));
+    set.erase(set.find_last_not_of(" \t") + 1);
+    out.push_back({t, set});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+  return out;
+}
+
+namespace {
+int ida_residual(sunrealtype /*t*/, N_Vector yy, N_Vector yp, N_Vector rr, void* user) {
+  const auto* p = static_cast<const TransientProblem*>(user);
+  return p->residual(N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr)) ? 0 : 1;
+}
+
+void check_ida(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(fmt::format("IDA: {} failed (flag {}: {})", what, flag, IDAGetReturnFlagName(flag)));
+}
+}  // namespace
+
+TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const TransientOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const int n = problem.size();
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNDIALS: no context");
+  N_Vector yy = N_VNew_Serial(n, ctx), yp = N_VNew_Serial(n, ctx), id = N_VNew_Serial(n, ctx),
+           atol = N_VNew_Serial(n, ctx);
+  std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(yy));
+  N_VConst(0.0, yp);
+  const std::vector<double> diff = problem.differential(), sc = problem.scales();
+  for (int k = 0; k < n; ++k) {
+    N_VGetArrayPointer(id)[k] = diff[k];
+    N_VGetArrayPointer(atol)[k] = opt.tolerance * sc[k];
+  }
+  SUNMatrix A = SUNBandMatrix(n, problem.bandwidth(), problem.bandwidth(), ctx);
+  SUNLinearSolver LS = SUNLinSol_Band(yy, A, ctx);
+  void* mem = IDACreate(ctx);
+  TransientReport rep;
+  auto cleanup = [&]() {
+    IDAFree(&mem);
+    SUNLinSolFree(LS);
+    SUNMatDestroy(A);
+    N_VDestroy(yy);
+    N_VDestroy(yp);
+    N_VDestroy(id);
+    N_VDestroy(atol);
+    SUNContext_Free(&ctx);
+  };
+  try {
+    check_ida(IDAInit(mem, ida_residual, 0.0, yy, yp), "IDAInit");
+    check_ida(IDASetUserData(mem, &problem), "IDASetUserData");
+    check_ida(IDASVtolerances(mem, opt.tolerance, atol), "IDASVtolerances");
+    check_ida(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
+    check_ida(IDASetId(mem, id), "IDASetId");
+    check_ida(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
+    check_ida(IDASetMaxNumSteps(mem, 1000000), "IDASetMaxNumSteps");
+    const double first_out = std::max(opt.output_interval, 1e-12);
+    auto consistent = [&](double t) {
+      check_ida(IDACalcIC(mem, IDA_YA_YDP_INIT, t + 1e-3 * first_out), "IDACalcIC (consistent initial values)");
+      check_ida(IDAGetConsistentIC(mem, yy, yp), "IDAGetConsistentIC");
+    };
+    consistent(0.0);
+    if (opt.on_output) opt.on_output(0.0, N_VGetArrayPointer(yy));
+    const double T = std::sqrt(problem.scene().depth / problem.scene().gravity);
+    size_t next_change = 0;
+    int out_k = 1;
+    double t = 0.0;
+    while (t < opt.until) {
+      double next_out = std::min(opt.until, out_k * opt.output_interval);
+      double stop = next_out;
+      if (next_change < opt.changes.size() && opt.changes[next_change].time < stop)
+        stop = std::max(t, opt.changes[next_change].time);
+      if (stop > t) {
+        check_ida(IDASetStopTime(mem, stop), "IDASetStopTime");
+        const int flag = IDASolve(mem, stop, &t, yy, yp, IDA_ONE_STEP);
+        if (flag < 0) {
+          rep.message = fmt::format("IDA stopped at t = {:.6g} s: {}", t, IDAGetReturnFlagName(flag));
+          break;
+        }
+        if (++rep.steps > opt.max_steps) {
+          rep.message = fmt::format("stopped after {} steps at t = {:.6g} s (transient.max_steps)", opt.max_steps, t);
+          break;
+        }
+        if (opt.on_progress) opt.on_progress(t);
+        if (std::getenv("GWFLOW_IDA_DEBUG") && rep.steps % 2000 == 0) {
+          N_Vector ele = N_VClone(yy), ewt = N_VClone(yy);
+          IDAGetEstLocalErrors(mem, ele);
+          IDAGetErrWeights(mem, ewt);
+          int kmax = 0;
+          double emax = 0.0;
+          for (int k = 0; k < n; ++k) {
+            const double e = std::abs(N_VGetArrayPointer(ele)[k] * N_VGetArrayPointer(ewt)[k]);
+            if (e > emax) emax = e, kmax = k;
+          }
+          double hlast = 0.0;
+          IDAGetLastStep(mem, &hlast);
+          int q = 0;
+          IDAGetLastOrder(mem, &q);
+          fmt::print(stderr, "t {:.5g} h {:.3e} q {} worst local error at unknown {} (cell {}, slot {}) y {:.4g}\n", t, hlast, q, kmax,
+                     kmax / problem.vars_per_cell(), kmax % problem.vars_per_cell(), N_VGetArrayPointer(yy)[kmax]);
+          N_VDestroy(ele);
+          N_VDestroy(ewt);
+        }
+        if (opt.steady_tolerance > 0.0) {
+          double worst = 0.0;
+          const double* ypd = N_VGetArrayPointer(yp);
+          for (int k = 0; k < n; ++k)
+            if (diff[k] > 0) worst = std::max(worst, std::abs(ypd[k]) * T / sc[k]);
+          if (worst < opt.steady_tolerance) {
+            rep.reached_steady = true;
+            rep.steady_time = t;
+            if (opt.on_output) opt.on_output(t, N_VGetArrayPointer(yy));
+            break;
+          }
+        }
+        if (t < stop) continue;
+      }
+      if (next_change < opt.changes.size() && opt.changes[next_change].time <= t) {
+        while (next_change < opt.changes.size() && opt.changes[next_change].time <= t) {
+          if (!opt.apply_change) throw std::invalid_argument("transient changes need apply_change");
+          problem.set_scene(opt.apply_change(opt.changes[next_change].set, problem.scene()));
+          ++next_change;
+        }
+        check_ida(IDAReInit(mem, t, yy, yp), "IDAReInit");
+        consistent(t);
+      }
+      if (t >= next_out) {
+        if (opt.on_output) opt.on_output(t, N_VGetArrayPointer(yy));
+        ++out_k;
+      }
+    }
+    rep.end_time = t;
+    rep.completed = rep.message.empty();
+    long v = 0;
+    IDAGetNumResEvals(mem, &v);
+    rep.residual_evaluations = v;
+    IDAGetNumJacEvals(mem, &v);
+    rep.jacobian_evaluations = v;
+    long lr = 0;
+    IDAGetNumLinResEvals(mem, &lr);
+    rep.residual_evaluations += lr;
+    IDAGetNumNonlinSolvIters(mem, &v);
+    rep.nonlinear_iterations = v;
+    IDAGetNumErrTestFails(mem, &v);
+    rep.error_test_failures = v;
+    IDAGetNumNonlinSolvConvFails(mem, &v);
+    rep.convergence_failures = v;
+  } catch (const std::runtime_error& e) {
+    rep.message = e.what();
+    rep.completed = false;
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  std::copy(N_VGetArrayPointer(yy), N_VGetArrayPointer(yy) + n, y0.data());
+  cleanup();
+  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return rep;
+}
+
+}  // namespace gwflow

@@ -1,0 +1,212 @@
+// The transient column (issue 3): its equilibria are the steady solver's solutions, it conserves
+// the grains, settles to hydrostatic equilibrium, reproduces Haff's cooling law at the order of
+// its tolerance, reaches a stable steady state from rest, and departs from an unstable one at the
+// growth rate the linear stability analysis predicts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/stability.hpp"
+#include "gwflow/continuum/transient1d.hpp"
+
+namespace gwflow {
+namespace {
+
+Scene table1(const std::string& file, int cells, std::vector<std::string> sets = {}) {
+  sets.push_back("numerics.cells=" + std::to_string(cells));
+  sets.push_back("numerics.strain_rate_regularisation=0.1");  // the transient's default Ŝ_r
+  return load_case(std::string(GWFLOW_CASES_DIR) + "/" + file, sets);
+}
+
+Grid grid_of(const Scene& s) { return Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement); }
+
+struct Equilibrium {
+  Scene scene;
+  Grid grid;
+  Vector x, y;  // steady and transient unknowns
+};
+
+Equilibrium steady_equilibrium(const Scene& s) {
+  Equilibrium e{s, grid_of(s), {}, {}};
+  SteadyProblem sp(s, e.grid);
+  const SolveReport r = solve_steady(sp, e.x);
+  EXPECT_TRUE(r.converged) << r.message;
+  TransientProblem tp(s, e.grid);
+  e.y = tp.from_steady(sp, e.x);
+  return e;
+}
+
+// The steady solution is an equilibrium of the transient DAE to round-off: both share the x and Θ
+// rows, and the normal balance is written on the same face pressures.
+TEST(Transient, SteadySolutionIsAnEquilibrium) {
+  for (const char* file : {"erodible_bed.toml", "rigid_bed.toml"}) {
+    for (bool dry : {false, true}) {
+      if (dry && std::string(file) == "erodible_bed.toml") continue;  // no dry steady state at 8° (φ = 20°)
+      const Scene s = table1(file, 50, dry ? std::vector<std::string>{"scene.fluid=none", "scene.channel_width=inf"}
+                                           : std::vector<std::string>{});
+      const Equilibrium e = steady_equilibrium(s);
+      TransientProblem tp(s, e.grid);
+      Vector F(tp.size()), yp = Vector::Zero(tp.size());
+      ASSERT_TRUE(tp.residual(e.y.data(), yp.data(), F.data()));
+      EXPECT_LT(F.cwiseAbs().maxCoeff(), 1e-8) << file << (dry ? " dry" : " wet");
+    }
+  }
+}
+
+// A column at θ = 0 from a uniform start settles to hydrostatic equilibrium: the grains' weight
+// carried by the granular pressure gradient, no velocity left, the inventory exact.
+TEST(Transient, ColumnAtRestSettlesToHydrostaticEquilibrium) {
+  for (bool dry : {false, true}) {
+    std::vector<std::string> sets{"scene.slope_deg=0"};
+    if (dry) sets.push_back("scene.fluid=none");
+    const Scene s = table1("erodible_bed.toml", 30, sets);
+    TransientProblem tp(s, grid_of(s));
+    Vector y = tp.state_at_rest(1e-4 * s.gravity * s.grains.diameter);
+    const double inventory = s.mean_solid_fraction * s.depth;
+    double worst_mass = 0.0;
+    TransientOptions o;
+    o.until = 5.0;
+    o.output_interval = 0.5;
+    o.on_output = [&](double t, const double* yy) {
+      worst_mass = std::max(worst_mass, std::abs(history_of(tp, t, yy).solid_volume - inventory) / inventory);
+    };
+    const TransientReport r = integrate_transient(tp, y, o);
+    ASSERT_TRUE(r.completed) << r.message;
+    EXPECT_LT(worst_mass, 1e-12) << (dry ? "dry" : "wet");
+    const TransientHistory h = history_of(tp, o.until, y.data());
+    std::printf("%s: settled in %ld steps, %.2f s; kinetic energy %.3e J/m², max |w_s| %.2e m/s\n", dry ? "dry" : "wet",
+                r.steps, r.wall_seconds, h.kinetic_energy, h.max_normal_velocity);
+    EXPECT_LT(std::abs(h.solid_discharge), 1e-15);  // no downslope motion at θ = 0
+    // Normal balance at each interior face, as a force: the z-momentum rows with ∂/∂t = 0, times
+    // their scale and the face spacing, against the column's weight.
+    Vector F(tp.size()), yp = Vector::Zero(tp.size());
+    ASSERT_TRUE(tp.residual(y.data(), yp.data(), F.data()));
+    const double weight = s.normal_buoyant_weight() * inventory;
+    double worst = 0.0;
+    for (int f = 1; f < tp.grid().cells(); ++f)
+      worst = std::max(worst, std::abs(F[tp.index_ws(f)]) * s.grains.density * s.gravity * tp.grid().face_spacing[f]);
+    std::printf("  worst face imbalance / weight %.2e\n", worst / weight);
+    EXPECT_LT(worst / weight, 1e-6) << (dry ? "dry" : "wet");
+    // The settled bed sits above α_min (where the frictional pressure carries it).
+    const auto a = tp.solid_fractions(y.data());
+    EXPECT_GT(a.front(), s.friction.alpha_min);
+  }
+}
+
+// Homogeneous cooling (Haff's law): a uniform granular gas at rest (no gravity to speak of) cools
+// by inelastic collisions alone, (3/2) αs ρs dΘ/dt = −αs ρs J_s (Eqs. 12, 14), so with e = e_d
+// and J_s = c Θ^{3/2}, Θ(t) = Θ0 / (1 + c √Θ0 t / 3)². IDA controls the local error per step of
+// a BDF of order q ≤ 5: steps h ∝ tol^{1/(q+1)}, global error ∝ h^q ∝ tol^{q/(q+1)}, so the error
+// must fall at between tol^0.5 (q = 1) and tol^0.83 (q = 5) as the tolerance tightens.
+TEST(Transient, HomogeneousCoolingFollowsHaffsLaw) {
+  const Scene s = table1("rigid_bed.toml", 8,
+                         {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=0", "scene.gravity=1e-9",
+                          "scene.mean_solid_fraction=0.3", "scene.bed=erodible"});
+  const double theta0 = 1e-2, a = 0.3, eta = 0.5 * (1.0 + s.grains.restitution_dry);
+  const double R = (2.0 - a) / (2.0 * std::pow(1.0 - a, 3));  // Carnahan–Starling as in Eq. 10
+  const double c = 48.0 / std::sqrt(M_PI) * eta * (1.0 - eta) * a * R / s.grains.diameter;
+  const double t_end = 10.0 * 3.0 / (c * std::sqrt(theta0));  // Θ falls by ~100×
+  auto haff = [&](double t) { return theta0 / std::pow(1.0 + c * std::sqrt(theta0) * t / 3.0, 2); };
+  std::vector<double> errors;
+  for (double tol : {1e-4, 1e-6, 1e-8}) {
+    TransientProblem tp(s, grid_of(s));
+    Vector y = tp.state_at_rest(theta0);
+    TransientOptions o;
+    o.until = t_end;
+    o.output_interval = t_end / 20;
+    o.tolerance = tol;
+    double err = 0.0;
+    o.on_output = [&](double t, const double* yy) {
+      for (int i = 0; i < tp.grid().cells(); ++i)
+        err = std::max(err, std::abs(std::exp(yy[tp.index_log_theta(i)]) / haff(t) - 1.0));
+    };
+    const TransientReport r = integrate_transient(tp, y, o);
+    ASSERT_TRUE(r.completed) << r.message;
+    errors.push_back(err);
+    std::printf("Haff: tolerance %g: max relative error %.3e (%ld steps)\n", tol, err, r.steps);
+  }
+  EXPECT_LT(errors[2], 1e-6);
+  for (int k = 0; k + 1 < 3; ++k) EXPECT_LT(errors[k + 1], errors[k]);
+  const double exponent = std::log10(errors[0] / errors[2]) / 4.0;  // per decade of tolerance, 1e-4 → 1e-8
+  EXPECT_GT(exponent, 0.5 - 0.1);
+  EXPECT_LT(exponent, 0.83 + 0.1);
+}
+
+// From rest, the rigid-bed case (stable: every eigenvalue in the left half plane) reaches the
+// steady solver's solution.
+TEST(Transient, RigidBedFromRestReachesTheSteadySolution) {
+  const Scene s = table1("rigid_bed.toml", 50);
+  const Equilibrium e = steady_equilibrium(s);
+  TransientProblem tp(s, e.grid);
+  const StabilityResult st = linear_stability(tp, e.y, 1);
+  ASSERT_EQ(st.unstable, 0);
+  Vector y = tp.state_at_rest(1e-4 * s.gravity * s.grains.diameter);
+  TransientOptions o;
+  o.until = 30.0;
+  o.output_interval = 1.0;
+  o.steady_tolerance = 1e-8;
+  const TransientReport r = integrate_transient(tp, y, o);
+  ASSERT_TRUE(r.reached_steady) << r.message;
+  const auto a = tp.cell_states(y.data()), b = tp.cell_states(e.y.data());
+  double worst = 0.0, us_max = 0.0, theta_max = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    us_max = std::max(us_max, std::abs(b[i].us));
+    theta_max = std::max(theta_max, b[i].theta);
+  }
+  for (size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, std::abs(a[i].alpha - b[i].alpha) / s.friction.alpha_max);
+    worst = std::max(worst, std::abs(a[i].us - b[i].us) / us_max);
+    worst = std::max(worst, std::abs(a[i].theta - b[i].theta) / theta_max);
+  }
+  EXPECT_LT(worst, 1e-4);
+}
+
+// The erodible case is unstable (NOTES.md suspected it): started on its steady state plus a small
+// multiple of the leading (oscillatory) mode, the departure grows by e^{σ P} over one period
+// P = 2π/ω of that mode.
+TEST(Transient, ErodibleBedDepartsAtThePredictedGrowthRate) {
+  const Scene s = table1("erodible_bed.toml", 40);
+  const Equilibrium e = steady_equilibrium(s);
+  TransientProblem tp(s, e.grid);
+  const StabilityResult st = linear_stability(tp, e.y, 1);
+  ASSERT_GE(st.unstable, 1);
+  const std::complex<double> lambda = st.modes[0].rate;
+  ASSERT_GT(lambda.real(), 0.0);
+  ASSERT_GT(std::abs(lambda.imag()), 0.0);
+  const std::vector<double> sc = tp.scales();
+  Vector dy = st.modes[0].vector.real();
+  double norm = 0.0;
+  for (int k = 0; k < tp.size(); ++k) norm = std::max(norm, std::abs(dy[k]) / sc[k]);
+  const double eps = 1e-5;
+  dy *= eps / norm;
+  auto scaled_norm = [&](const Vector& d) {
+    double s2 = 0.0;
+    for (int k = 0; k < tp.size(); ++k) s2 += std::pow(d[k] / sc[k], 2);
+    return std::sqrt(s2);
+  };
+  Vector y = st.equilibrium + dy;
+  const double period = 2.0 * M_PI / std::abs(lambda.imag());
+  TransientOptions o;
+  o.until = period;
+  o.output_interval = period;
+  o.tolerance = 1e-9;
+  const TransientReport r = integrate_transient(tp, y, o);
+  ASSERT_TRUE(r.completed) << r.message;
+  const double growth = scaled_norm(y - st.equilibrium) / scaled_norm(dy);
+  EXPECT_NEAR(std::log(growth), lambda.real() * period, 0.05 * lambda.real() * period)
+      << "predicted e^{σP} = " << std::exp(lambda.real() * period) << ", measured " << growth;
+}
+
+TEST(Transient, ParameterChangesParse) {
+  const auto c = parse_changes("5: scene.slope_deg=25; 2.5 : numerics.cells=10", "case.toml");
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].time, 2.5);
+  EXPECT_EQ(c[0].set, "numerics.cells=10");
+  EXPECT_EQ(c[1].set, "scene.slope_deg=25");
+  EXPECT_THROW(parse_changes("scene.slope_deg=25", "case.toml"), std::invalid_argument);
+  EXPECT_THROW(parse_changes("-1: scene.slope_deg=25", "case.toml"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gwflow

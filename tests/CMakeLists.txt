@@ -12,6 +12,8 @@ add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_inp
 add_test(NAME cli.solve_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_solve_outputs.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 add_test(NAME cli.sweep_small COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(cli.sweep_small PROPERTIES TIMEOUT 300)
+# gwflow run (the transient case with its slope change) and gwflow stability on both Table 1 cases.
+add_test(NAME cli.run_stability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 # The full stress test (1,000 cases, minutes): ctest -L long
 add_test(NAME long.sweep_full COMMAND $<TARGET_FILE:gwflow> sweep ${PROJECT_SOURCE_DIR}/cases/sweeps/stress.toml --out ${CMAKE_BINARY_DIR}/sweep_full)
 set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 3600)

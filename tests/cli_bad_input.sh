@@ -50,5 +50,11 @@ check_dem "prime" "$dem_case" --set run.seed=20000
 check_dem "contact time" "$dem_case" --set run.timestep=1e-3
 check_dem "cannot open" "$tmp/missing.toml"
 check_dem "--np must be" "$dem_case" --np 0
+# gwflow run / stability: the case is checked, and every parameter change, before time stepping.
+refused run "transient.changes" "$cases/rigid_bed_transient.toml" --set 'transient.changes="6 scene.slope_deg=24"' --no-plot
+refused run "slope_deg" "$cases/rigid_bed_transient.toml" --set 'transient.changes="6: scene.slope_deg=95"' --no-plot
+refused run "valid keys in \[transient\]" "$cases/rigid_bed_transient.toml" --set transient.untill=3 --no-plot
+refused run "--until must be" "$cases/rigid_bed_transient.toml" --until -1 --no-plot
+refused stability "scene.slop_deg" "$cases/erodible_bed.toml" --set scene.slop_deg=8 --no-plot
 [ $fail -eq 0 ] && echo "all bad inputs refused with status 2"
 exit $fail

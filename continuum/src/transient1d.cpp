@@ -374,6 +374,21 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
     consistent(0.0);
     if (opt.on_output) opt.on_output(0.0, N_VGetArrayPointer(yy));
     const double T = std::sqrt(problem.scene().depth / problem.scene().gravity);
+    // IDAReInit zeroes IDA's counters: add them up before each one.
+    auto add_counters = [&]() {
+      long v = 0, lr = 0;
+      IDAGetNumResEvals(mem, &v);
+      IDAGetNumLinResEvals(mem, &lr);
+      rep.residual_evaluations += v + lr;
+      IDAGetNumJacEvals(mem, &v);
+      rep.jacobian_evaluations += v;
+      IDAGetNumNonlinSolvIters(mem, &v);
+      rep.nonlinear_iterations += v;
+      IDAGetNumErrTestFails(mem, &v);
+      rep.error_test_failures += v;
+      IDAGetNumNonlinSolvConvFails(mem, &v);
+      rep.convergence_failures += v;
+    };
     size_t next_change = 0;
     int out_k = 1;
     double t = 0.0;
@@ -433,6 +448,7 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
           problem.set_scene(opt.apply_change(opt.changes[next_change].set, problem.scene()));
           ++next_change;
         }
+        add_counters();
         check_ida(IDAReInit(mem, t, yy, yp), "IDAReInit");
         consistent(t);
       }
@@ -443,20 +459,7 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
     }
     rep.end_time = t;
     rep.completed = rep.message.empty();
-    long v = 0;
-    IDAGetNumResEvals(mem, &v);
-    rep.residual_evaluations = v;
-    IDAGetNumJacEvals(mem, &v);
-    rep.jacobian_evaluations = v;
-    long lr = 0;
-    IDAGetNumLinResEvals(mem, &lr);
-    rep.residual_evaluations += lr;
-    IDAGetNumNonlinSolvIters(mem, &v);
-    rep.nonlinear_iterations = v;
-    IDAGetNumErrTestFails(mem, &v);
-    rep.error_test_failures = v;
-    IDAGetNumNonlinSolvConvFails(mem, &v);
-    rep.convergence_failures = v;
+    add_counters();
   } catch (const std::runtime_error& e) {
     rep.message = e.what();
     rep.completed = false;

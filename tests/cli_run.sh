@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# gwflow run and gwflow stability as a user runs them: the transient case from rest with its slope
+# change writes every output, keeps the grains' inventory, reaches a steady state before the change
+# and a faster one after it; the stability analysis finds the erodible case unstable and the rigid
+# one stable (the transient tests in test_transient.cpp check the rates themselves).
+set -eu
+gwflow=$1; cases=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+"$gwflow" run "$cases/rigid_bed_transient.toml" --cells 50 --until 9 --out "$tmp/run" --no-plot
+for f in history.csv profiles.h5 profiles.csv summary.json; do [ -s "$tmp/run/$f" ] || { echo "FAIL: no $f"; exit 1; }; done
+/usr/bin/python3 - "$tmp/run" <<'PY'
+import csv, json, sys
+out = sys.argv[1]
+rows = list(csv.DictReader(open(f"{out}/history.csv")))
+t = [float(r["time"]) for r in rows]
+assert abs(t[-1] - 9.0) < 1e-9 and len(rows) == 91, (len(rows), t[-1])
+vol = [float(r["solid_volume"]) for r in rows]
+assert max(abs(v - vol[0]) for v in vol) <= 1e-12 * vol[0], "inventory drifted"
+u = {round(float(r["time"]), 3): float(r["mean_solid_velocity"]) for r in rows}
+assert abs(u[6.0] - u[5.0]) < 1e-4 * u[5.0], ("not steady before the change", u[5.0], u[6.0])
+assert u[9.0] > u[6.0] * 1.02, ("the steeper slope did not speed the flow up", u[6.0], u[9.0])
+prof = list(csv.DictReader(open(f"{out}/profiles.csv")))
+assert list(prof[0].keys()) == ["z", "alpha_s", "u_s", "u_f", "theta", "p_s"] and len(prof) == 50
+s = json.load(open(f"{out}/summary.json"))
+assert s["completed"] and s["steps"] > 0
+print(f"run: mean u_s {u[5.0]:.4f} m/s at 22°, {u[9.0]:.4f} m/s after the change to 24°; inventory exact")
+PY
+"$gwflow" stability "$cases/erodible_bed.toml" --cells 40 --out "$tmp/se" --no-plot
+"$gwflow" stability "$cases/rigid_bed.toml" --cells 50 --out "$tmp/sr" --no-plot
+/usr/bin/python3 - "$tmp" <<'PY'
+import json, sys
+e = json.load(open(f"{sys.argv[1]}/se/stability.json")); r = json.load(open(f"{sys.argv[1]}/sr/stability.json"))
+assert e["unstable_modes"] >= 1 and e["leading_growth_rate_1_s"] > 0, e
+assert r["unstable_modes"] == 0 and r["leading_growth_rate_1_s"] < 0, r
+assert e["polished_residual"] < 1e-10 and r["polished_residual"] < 1e-10
+print("stability: erodible unstable, rigid stable")
+PY

@@ -196,6 +196,8 @@ TEST(Transient, ErodibleBedDepartsAtThePredictedGrowthRate) {
   const double growth = scaled_norm(y - st.equilibrium) / scaled_norm(dy);
   EXPECT_NEAR(std::log(growth), lambda.real() * period, 0.05 * lambda.real() * period)
       << "predicted e^{σP} = " << std::exp(lambda.real() * period) << ", measured " << growth;
+  std::printf("growth over one period %.4f, predicted e^{σP} = %.4f (λ = %.4f %+.4fi 1/s)\n", growth,
+              std::exp(lambda.real() * period), lambda.real(), lambda.imag());
 }
 
 TEST(Transient, ParameterChangesParse) {

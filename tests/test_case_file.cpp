@@ -64,7 +64,7 @@ TEST(CaseFile, RefusesUnknownMissingMistypedAndUnphysical) {
   refused({"grain.diameter=1"}, "valid sections");
   refused({"scene.slope_deg=\"steep\""}, "scene.slope_deg");
   refused({"numerics.cells=1.5"}, "numerics.cells");
-  refused({"scene.slope_deg=0"}, "scene.slope_deg");
+  refused({"scene.slope_deg=-1"}, "scene.slope_deg");  // θ = 0 is accepted: a column at rest (gwflow run)
   refused({"scene.slope_deg=90"}, "scene.slope_deg");
   refused({"scene.depth=-0.1"}, "scene.depth");
   refused({"grains.density=0"}, "grains.density");

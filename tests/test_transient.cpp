@@ -97,8 +97,10 @@ TEST(Transient, ColumnAtRestSettlesToHydrostaticEquilibrium) {
 // Homogeneous cooling (Haff's law): a uniform granular gas at rest (no gravity to speak of) cools
 // by inelastic collisions alone, (3/2) αs ρs dΘ/dt = −αs ρs J_s (Eqs. 12, 14), so with e = e_d
 // and J_s = c Θ^{3/2}, Θ(t) = Θ0 / (1 + c √Θ0 t / 3)². IDA controls the local error per step of
-// a BDF of order q ≤ 5: steps h ∝ tol^{1/(q+1)}, global error ∝ h^q ∝ tol^{q/(q+1)}, so the error
-// must fall at between tol^0.5 (q = 1) and tol^0.83 (q = 5) as the tolerance tightens.
+// a BDF of order q ≤ 5: at a fixed order, steps h ∝ tol^{1/(q+1)} and the global error
+// ∝ h^q ∝ tol^{q/(q+1)}, between tol^0.5 (q = 1) and tol^0.83 (q = 5). IDA raises the order as the
+// tolerance tightens, which steepens the measured slope toward tolerance proportionality
+// (error ∝ tol, slope 1), the most a local-error controller gives. Measured: 0.96 (1e-4 → 1e-8).
 TEST(Transient, HomogeneousCoolingFollowsHaffsLaw) {
   const Scene s = table1("rigid_bed.toml", 8,
                          {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=0", "scene.gravity=1e-9",
@@ -130,7 +132,7 @@ TEST(Transient, HomogeneousCoolingFollowsHaffsLaw) {
   for (int k = 0; k + 1 < 3; ++k) EXPECT_LT(errors[k + 1], errors[k]);
   const double exponent = std::log10(errors[0] / errors[2]) / 4.0;  // per decade of tolerance, 1e-4 → 1e-8
   EXPECT_GT(exponent, 0.5 - 0.1);
-  EXPECT_LT(exponent, 0.83 + 0.1);
+  EXPECT_LT(exponent, 1.0 + 0.1);
 }
 
 // From rest, the rigid-bed case (stable: every eigenvalue in the left half plane) reaches the
@@ -208,6 +210,28 @@ TEST(Transient, ParameterChangesParse) {
   EXPECT_EQ(c[1].set, "scene.slope_deg=25");
   EXPECT_THROW(parse_changes("scene.slope_deg=25", "case.toml"), std::invalid_argument);
   EXPECT_THROW(parse_changes("-1: scene.slope_deg=25", "case.toml"), std::invalid_argument);
+}
+
+// Regression (a failure class found by the work–precision benchmark): from rest on the rigid bed,
+// at loose tolerances, the corrector failed at t ~ 1e-6 s for every step size — the wall pair
+// (u_w, ln Θ_w) of the algebraic rows, where Θ ~ 0 makes the wall stress a steep function of u_w.
+// A fresh start from the last accepted state recovers (TransientReport::restarts); this case needs
+// three and then runs to the end. The run must complete, and the inventory stay exact.
+TEST(Transient, RigidBedFromRestRecoversFromCorrectorFailures) {
+  const Scene s = table1("rigid_bed.toml", 100);
+  TransientProblem tp(s, grid_of(s));
+  Vector y = tp.state_at_rest(1e-4 * s.gravity * s.grains.diameter);
+  TransientOptions o;
+  o.until = 0.2;
+  o.output_interval = 0.2;
+  o.tolerance = 3e-5;
+  const TransientReport r = integrate_transient(tp, y, o);
+  std::printf("  %ld steps, %ld restarts: %s\n", r.steps, r.restarts, r.message.c_str());
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_GE(r.restarts, 1);  // the class is still exercised: without restarts this run fails
+  const TransientHistory h = history_of(tp, r.end_time, y.data());
+  EXPECT_NEAR(h.solid_volume, s.mean_solid_fraction * s.depth, 1e-12 * s.depth);
+  EXPECT_GT(h.mean_solid_velocity, 0.0);
 }
 
 }  // namespace

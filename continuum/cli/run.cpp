@@ -134,6 +134,12 @@ int run_transient(const RunArgs& args) {
   bar.finish();
   history.close();
 
+  // A run that stopped between output times (or before the first: no consistent start) still
+  // leaves its last accepted state in the files, for a look at what went wrong.
+  if (times.empty() || rep.end_time > times.back()) {
+    times.push_back(rep.end_time);
+    frames.push_back(problem.profiles(y.data()));
+  }
   for (const auto& kv : resolved_parameters(problem.scene())) frames.front().attributes.push_back(kv);
   write_profile_series_h5((out / "profiles.h5").string(), times, frames);
   Profiles last = frames.back();
@@ -151,6 +157,7 @@ int run_transient(const RunArgs& args) {
   j["nonlinear_iterations"] = rep.nonlinear_iterations;
   j["error_test_failures"] = rep.error_test_failures;
   j["convergence_failures"] = rep.convergence_failures;
+  j["restarts"] = rep.restarts;
   j["wall_time_s"] = rep.wall_seconds;
   j["cells"] = problem.grid().cells();
   j["message"] = rep.message;
@@ -162,8 +169,9 @@ int run_transient(const RunArgs& args) {
     run_plot_script("plot_history.py", {(out / "history.csv").string(), (out / "history.png").string(), scene.name},
                     (out / "history.png").string());
   const TransientHistory h = history_of(problem, rep.end_time, y.data());
-  fmt::print("{}: t = {:.4g} s in {} steps ({} residuals, {} Jacobians), {:.2f} s wall{}\n", scene.name, rep.end_time,
-             rep.steps, rep.residual_evaluations, rep.jacobian_evaluations, rep.wall_seconds,
+  fmt::print("{}: t = {:.4g} s in {} steps ({} residuals, {} Jacobians{}), {:.2f} s wall{}\n", scene.name, rep.end_time,
+             rep.steps, rep.residual_evaluations, rep.jacobian_evaluations,
+             rep.restarts ? fmt::format(", {} restarts", rep.restarts) : "", rep.wall_seconds,
              rep.reached_steady ? fmt::format(", steady at {:.4g} s", rep.steady_time) : "");
   fmt::print("  mean u_s {:.4f} m/s, surface u_s {:.4f} m/s, solid discharge {:.4e} m²/s, max |w_s| {:.2e} m/s\n",
              h.mean_solid_velocity, h.surface_velocity, h.solid_discharge, h.max_normal_velocity);

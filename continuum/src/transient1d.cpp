@@ -320,10 +320,64 @@ std::vector<ParameterChange> parse_changes(const std::string& text, const std::s
 }
 
 namespace {
+// The band Jacobian J = ∂F/∂y + c_j ∂F/∂y' by grouped difference quotients (columns 2·band+1 apart
+// share a residual evaluation). IDA's own difference quotients floor each increment at the error
+// weight's reciprocal, rtol |y| + atol: at tolerances ≥ 1e-4 that moves αs by ~1e-2 in a cell near
+// α_max, and the Newton iteration fails from the first steps (measured). Here the increment is
+// √ε max(|y_j|, 1e-6 scale_j), independent of the tolerance.
+struct JacobianData {
+  const TransientProblem* problem;
+  std::vector<double> scales;
+  long residual_evaluations = 0;
+};
+
 int ida_residual(sunrealtype /*t*/, N_Vector yy, N_Vector yp, N_Vector rr, void* user) {
-  const auto* p = static_cast<const TransientProblem*>(user);
+  const auto* p = static_cast<const JacobianData*>(user)->problem;
   return p->residual(N_VGetArrayPointer(yy), N_VGetArrayPointer(yp), N_VGetArrayPointer(rr)) ? 0 : 1;
 }
+
+int ida_band_jacobian(sunrealtype /*t*/, sunrealtype cj, N_Vector yy, N_Vector yp, N_Vector rr, SUNMatrix J,
+                      void* user, N_Vector t1, N_Vector t2, N_Vector t3) {
+  auto* d = static_cast<JacobianData*>(user);
+  const TransientProblem& p = *d->problem;
+  const int n = p.size(), band = p.bandwidth(), width = 2 * band + 1;
+  const double* y = N_VGetArrayPointer(yy);
+  const double* ypd = N_VGetArrayPointer(yp);
+  const double* F0 = N_VGetArrayPointer(rr);
+  double* y1 = N_VGetArrayPointer(t1);
+  double* yp1 = N_VGetArrayPointer(t2);
+  double* F1 = N_VGetArrayPointer(t3);
+  std::vector<double> inc(n);
+  // The increment follows |y|, down to a floor far below the unknown's scale: near rest the
+  // velocities are ~1e-8 m/s and the regularised stresses turn over within δ Ŝ_r of the bed's
+  // shear (a smooth sign of width ~1e-8 m/s); an increment of 1.5e-8 √(g h) would straddle it.
+  for (int j = 0; j < n; ++j) inc[j] = 1.5e-8 * std::max(std::abs(y[j]), 1e-6 * d->scales[j]);
+  SUNMatZero(J);
+  for (int g = 0; g < width; ++g) {
+    for (double sign : {1.0, -1.0}) {
+      std::copy(y, y + n, y1);
+      std::copy(ypd, ypd + n, yp1);
+      for (int j = g; j < n; j += width) {
+        y1[j] += sign * inc[j];
+        yp1[j] += sign * cj * inc[j];
+      }
+      ++d->residual_evaluations;
+      if (!p.residual(y1, yp1, F1)) {
+        if (sign < 0) return 1;  // neither side admissible: let IDA cut the step
+        continue;
+      }
+      for (int j = g; j < n; j += width) {
+        sunrealtype* col = SUNBandMatrix_Column(J, j);
+        for (int i = std::max(0, j - band); i <= std::min(n - 1, j + band); ++i)
+          SM_COLUMN_ELEMENT_B(col, i, j) = (F1[i] - F0[i]) / (sign * inc[j]);
+      }
+      break;
+    }
+  }
+  return 0;
+}
+
+constexpr long kMaxRestarts = 50;
 
 void check_ida(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(fmt::format("IDA: {} failed (flag {}: {})", what, flag, IDAGetReturnFlagName(flag)));
@@ -348,6 +402,7 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
   SUNLinearSolver LS = SUNLinSol_Band(yy, A, ctx);
   void* mem = IDACreate(ctx);
   TransientReport rep;
+  JacobianData jac_data{&problem, sc};
   auto cleanup = [&]() {
     IDAFree(&mem);
     SUNLinSolFree(LS);
@@ -360,12 +415,21 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
   };
   try {
     check_ida(IDAInit(mem, ida_residual, 0.0, yy, yp), "IDAInit");
-    check_ida(IDASetUserData(mem, &problem), "IDASetUserData");
+    check_ida(IDASetUserData(mem, &jac_data), "IDASetUserData");
+    // IDA's own messages would print to stderr even for failures that a restart recovers; the
+    // report's message carries the one that ends a run.
+    check_ida(IDASetErrHandlerFn(mem, [](int, const char*, const char*, char*, void*) {}, nullptr), "IDASetErrHandlerFn");
     check_ida(IDASVtolerances(mem, opt.tolerance, atol), "IDASVtolerances");
     check_ida(IDASetLinearSolver(mem, LS, A), "IDASetLinearSolver");
+    check_ida(IDASetJacFn(mem, ida_band_jacobian), "IDASetJacFn");
     check_ida(IDASetId(mem, id), "IDASetId");
     check_ida(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
     check_ida(IDASetMaxNumSteps(mem, 1000000), "IDASetMaxNumSteps");
+    // IDACalcIC's defaults (10 Newton iterations, 4 Jacobians, 5 step reductions) are sized for a
+    // nearly consistent guess; the wall pair at Θ → 0 needs more of its damped iterations.
+    check_ida(IDASetMaxNumItersIC(mem, 50), "IDASetMaxNumItersIC");
+    check_ida(IDASetMaxNumJacsIC(mem, 20), "IDASetMaxNumJacsIC");
+    check_ida(IDASetMaxNumStepsIC(mem, 20), "IDASetMaxNumStepsIC");
     const double first_out = std::max(opt.output_interval, 1e-12);
     auto consistent = [&](double t) {
       check_ida(IDACalcIC(mem, IDA_YA_YDP_INIT, t + 1e-3 * first_out), "IDACalcIC (consistent initial values)");
@@ -391,6 +455,7 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
     };
     size_t next_change = 0;
     int out_k = 1;
+    double last_restart_time = -1.0;
     double t = 0.0;
     while (t < opt.until) {
       double next_out = std::min(opt.until, out_k * opt.output_interval);
@@ -400,6 +465,27 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
       if (stop > t) {
         check_ida(IDASetStopTime(mem, stop), "IDASetStopTime");
         const int flag = IDASolve(mem, stop, &t, yy, yp, IDA_ONE_STEP);
+        // A restart that made no progress is not tried again at the same time.
+        if (flag == IDA_CONV_FAIL && rep.restarts < kMaxRestarts && t > last_restart_time) {
+          last_restart_time = t;
+          // The corrector starts from IDA's polynomial predictor. The wall's algebraic unknowns
+          // (u_w, ln Θ_w) are a stiff nonlinear pair where Θ is near zero (the wall stress grows
+          // with √Θ_w u_w): an extrapolated guess can leave Newton's basin at any step size. A
+          // fresh start from the last accepted state — IDACalcIC's damped Newton for the
+          // algebraic unknowns, order 1 — is the standard remedy (as after a discontinuity).
+          ++rep.restarts;
+          add_counters();
+          std::vector<double> accepted(N_VGetArrayPointer(yy), N_VGetArrayPointer(yy) + n);
+          check_ida(IDAReInit(mem, t, yy, yp), "IDAReInit");
+          try {
+            consistent(t);
+          } catch (const std::runtime_error& e) {
+            std::copy(accepted.begin(), accepted.end(), N_VGetArrayPointer(yy));  // report the last accepted state
+            rep.message = fmt::format("IDA stopped at t = {:.6g} s: {} (after {} restarts)", t, e.what(), rep.restarts);
+            break;
+          }
+          continue;
+        }
         if (flag < 0) {
           rep.message = fmt::format("IDA stopped at t = {:.6g} s: {}", t, IDAGetReturnFlagName(flag));
           break;
@@ -460,8 +546,10 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
     rep.end_time = t;
     rep.completed = rep.message.empty();
     add_counters();
+    rep.residual_evaluations += jac_data.residual_evaluations;
   } catch (const std::runtime_error& e) {
     rep.message = e.what();
+    IDAGetCurrentTime(mem, &rep.end_time);
     rep.completed = false;
   } catch (...) {
     cleanup();

@@ -122,6 +122,9 @@ struct TransientReport {
   double steady_time = NAN;    // when the steady criterion was first met
   long steps = 0, residual_evaluations = 0, jacobian_evaluations = 0, nonlinear_iterations = 0;
   long error_test_failures = 0, convergence_failures = 0;
+  // Fresh starts after a corrector failure (see integrate_transient): each one re-solves the
+  // algebraic unknowns from the last accepted state and drops IDA's history.
+  long restarts = 0;
   double wall_seconds = 0.0;
   std::string message;
 };

@@ -7,3 +7,6 @@ target_compile_definitions(work_precision PRIVATE GWFLOW_CASES_DIR="${PROJECT_SO
 target_link_libraries(work_precision PRIVATE gwflow_continuum gwflow_warnings)
 add_executable(cg_throughput cg_throughput.cpp)
 target_link_libraries(cg_throughput PRIVATE gwflow_coarsegrain gwflow_warnings)
+add_executable(transient_precision transient_precision.cpp)
+target_compile_definitions(transient_precision PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
+target_link_libraries(transient_precision PRIVATE gwflow_continuum gwflow_warnings)

@@ -1,12 +1,14 @@
 // Speed of the steady solver: each Table 1 case at N = 100 … 800 from a cold start (uniform α0,
 // linear velocity) and from a warm start (the solution at a slope 0.1° lower), and the cost of
 // one Jacobian for a wet scene against the same scene dry (the fluid unknowns, drag and Γ are not
-// assembled). Run: build/bench/bench_steady [--benchmark_filter=...]
+// assembled); the same comparison for the transient column: one residual, and a run from rest
+// (0.5 s simulated, tolerance 1e-6). Run: build/bench/bench_steady [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/transient1d.hpp"
 
 using namespace gwflow;
 
@@ -67,9 +69,47 @@ void BM_Jacobian(benchmark::State& st) {
   }
   st.counters["unknowns"] = p.size();
 }
+
+// The transient column of the rigid case at N = 200, wet or dry (W = ∞ both, so the only
+// difference is the fluid: its x-momentum row, drag, buoyancy and Γ).
+TransientProblem transient_of(bool dry) {
+  std::vector<std::string> sets = {"scene.channel_width=inf", "numerics.strain_rate_regularisation=0.1"};
+  if (dry) sets.push_back("scene.fluid=none");
+  const Scene s = scene(1, 200, sets);
+  return TransientProblem(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+}
+
+void BM_TransientResidual(benchmark::State& st) {
+  const TransientProblem p = transient_of(st.range(0) == 1);
+  const Vector y = p.state_at_rest(1e-3);
+  Vector yp = Vector::Zero(p.size()), F(p.size());
+  for (auto _ : st) {
+    p.residual(y.data(), yp.data(), F.data());
+    benchmark::DoNotOptimize(F.data());
+  }
+  st.counters["unknowns"] = p.size();
+}
+
+void BM_TransientRun(benchmark::State& st) {
+  TransientProblem p = transient_of(st.range(0) == 1);
+  long steps = 0;
+  for (auto _ : st) {
+    Vector y = p.state_at_rest(1e-4 * p.scene().gravity * p.scene().grains.diameter);
+    TransientOptions o;
+    o.until = 0.5;
+    o.output_interval = 0.5;
+    const TransientReport r = integrate_transient(p, y, o);
+    if (!r.completed) st.SkipWithError(r.message.c_str());
+    steps = r.steps;
+  }
+  st.counters["steps"] = steps;
+  st.counters["unknowns"] = p.size();
+}
 }  // namespace
 
 BENCHMARK(BM_ColdStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_WarmStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Jacobian)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TransientResidual)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TransientRun)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -5,10 +5,15 @@
 set -eu
 gwflow=$1; cases=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 24 --out "$tmp"
-test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq 24
-awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++ }
-         END { if (bad > 0 || ok < 3) { print "invalid rows:", bad, "steady:", ok; exit 1 } }' "$tmp/sweep.csv"
+# 100 cases (the default suite's share of the 1,000-case sweep, long.sweep_full), the first 8 also
+# through the transient column from rest for 1 s. A transient row must have a known outcome and
+# never `invalid` (a broken inventory or αs out of range in an accepted state).
+"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --transient-samples 8 --transient-until 1 --out "$tmp"
+test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq 100
+awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++
+                if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
+                else if ($22 != "") bad++ }
+         END { if (bad > 0 || ok < 10 || moved < 2) { print "invalid rows:", bad, "steady:", ok, "transients run:", moved; exit 1 } }' "$tmp/sweep.csv"
 # A bad spec is refused with status 2.
 printf '[sweep]\nsamples = 10\nbogus = 1\n' > "$tmp/bad.toml"
 set +e; "$gwflow" sweep "$tmp/bad.toml" --out "$tmp/x" 2>/dev/null; rc=$?; set -e

@@ -71,6 +71,31 @@ void expect_exact_budgets(const Solved& s) {
   EXPECT_LT(std::abs(theta) / (b.theta_production + b.theta_dissipation), 1e-8);
 }
 
+
+// The dry column's yield criterion (dry_column_stands): tan θ ≤ sin φ inside (Eq. 18), tan θ ≤ tan φ_w
+// at a rigid bed (Eq. 20); expected values by hand from the case's φ = 20° (sin φ = 0.342, i.e.
+// θ ≤ 18.88°); a wet scene never stands; and a scene below yield has no steady flow to find.
+TEST(SteadyErodible, DryColumnBelowYieldStandsAndHasNoSteadyFlow) {
+  auto scene = [](std::vector<std::string> sets) {
+    sets.push_back("numerics.cells=50");
+    return load_case(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml", sets);
+  };
+  ASSERT_NEAR(scene({}).friction.friction_angle, 20.0 * M_PI / 180.0, 1e-12);
+  EXPECT_TRUE(dry_column_stands(scene({"scene.fluid=none", "scene.slope_deg=18.8"})));
+  EXPECT_FALSE(dry_column_stands(scene({"scene.fluid=none", "scene.slope_deg=18.95"})));
+  EXPECT_FALSE(dry_column_stands(scene({"scene.slope_deg=5"})));  // wet
+  const Scene rigid = load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml",
+                                {"scene.fluid=none", "scene.slope_deg=10", "wall.friction_angle_deg=9"});
+  EXPECT_FALSE(dry_column_stands(rigid));  // slides on the wall: tan 10° > tan 9°
+  const Scene below = scene({"scene.fluid=none", "scene.slope_deg=10"});
+  ASSERT_TRUE(dry_column_stands(below));
+  SteadyProblem p(below, Grid::make(below.depth, below.numerics.cells, below.numerics.grid, below.numerics.bed_refinement));
+  Vector x;
+  const SolveReport r = solve_steady(p, x);
+  // Either no flowing state is found, or what is found only creeps (the regularised law's creep).
+  EXPECT_TRUE(!r.converged || summarize(p, x).jammed) << r.message;
+}
+
 }  // namespace
 
 TEST(SteadyErodible, ConvergesFromColdStartWithExactBudgets) {

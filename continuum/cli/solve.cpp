@@ -153,6 +153,9 @@ int run_solve(const SolveArgs& args) {
   }
   if (!rep.converged) {
     fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name, rep.message);
+    if (dry_column_stands(scene))
+      fmt::print(stderr, "  note: this dry column is below yield (tan θ = {:.3f} ≤ sin φ = {:.3f}): it can stand at rest, and "
+                 "no steady flow need exist\n", std::tan(scene.slope), std::sin(scene.friction.friction_angle));
     return 1;
   }
   Profiles profiles = steady_profiles(problem, x, true);

@@ -27,6 +27,8 @@ struct SweepArgs {
   std::string spec_path;
   std::string out_dir = "out/sweep";
   int samples = 0;
+  int transient_samples = -1;
+  double transient_until = -1.0;
 };
 
 int run_sweep(const SweepArgs& args) {
@@ -48,6 +50,8 @@ int run_sweep(const SweepArgs& args) {
   try {
     SweepSpec spec = load_sweep_spec(args.spec_path);
     if (args.samples > 0) spec.samples = args.samples;
+    if (args.transient_samples >= 0) spec.transient_samples = args.transient_samples;
+    if (args.transient_until > 0.0) spec.transient_until = args.transient_until;
     cases = latin_hypercube(spec);
   } catch (const CaseError& e) {
     if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
@@ -81,7 +85,7 @@ int run_sweep(const SweepArgs& args) {
       fs::remove(p);
     }
     std::sort(rows.begin(), rows.end());
-    std::map<std::string, int> counts;
+    std::map<std::string, int> counts, transient_counts;
     double seconds = 0;
     {
       auto out = fmt::output_file((fs::path(args.out_dir) / "sweep.csv").string());
@@ -95,10 +99,14 @@ int run_sweep(const SweepArgs& args) {
         std::getline(ss, cell, ',');  // iterations
         std::getline(ss, cell, ',');
         seconds += std::stod(cell);
+        for (int k = 14; k <= 21 && std::getline(ss, cell, ','); ++k)  // to transient_outcome (column 21)
+          if (k == 21 && !cell.empty()) ++transient_counts[cell];
       }
     }
     fmt::print("sweep: {} cases on {} rank(s), {:.1f} s of solver time\n", rows.size(), size, seconds);
     for (const auto& [k, v] : counts) fmt::print("  {:>13}: {}\n", k, v);
+    if (!transient_counts.empty()) fmt::print("  transient from rest:\n");
+    for (const auto& [k, v] : transient_counts) fmt::print("  {:>13}: {}\n", k, v);
     fmt::print("  wrote {}\n", (fs::path(args.out_dir) / "sweep.csv").string());
   }
   return finish(0);
@@ -111,6 +119,10 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("spec", args->spec_path, "sweep specification (TOML)")->required();
   cmd->add_option("--out", args->out_dir, "output folder (default out/sweep)");
   cmd->add_option("--samples", args->samples, "override sweep.samples");
+  cmd->add_option("--transient-samples", args->transient_samples,
+                  "override sweep.transient_samples: the first N cases also run the transient column from rest");
+  cmd->add_option("--transient-until", args->transient_until, "override sweep.transient_until [s]")
+      ->check(CLI::PositiveNumber);
   cmd->callback([args]() { throw CLI::RuntimeError(run_sweep(*args)); });
 }
 

@@ -369,6 +369,13 @@ std::vector<CellState<double>> SteadyProblem::cell_states(const Vector& x) const
   return out;
 }
 
+bool dry_column_stands(const Scene& s) {
+  if (s.has_fluid() || s.closures.frictional_stress == closures::FrictionalStressModel::johnson_jackson) return false;
+  const double t = std::tan(s.slope);
+  if (t > std::sin(s.friction.friction_angle)) return false;
+  return s.bed == BedType::erodible || t <= std::tan(s.wall.friction_angle);
+}
+
 SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
   const Scene& s = problem.scene();
   const Grid& g = problem.grid();

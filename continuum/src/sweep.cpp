@@ -12,6 +12,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/transient1d.hpp"
 
 namespace gwflow {
 
@@ -62,10 +63,56 @@ std::vector<SweepCase> latin_hypercube(const SweepSpec& spec) {
     s.fluid = u[9][i] < 0.5 ? FluidType::water : FluidType::none;
     if (s.has_fluid() && !(s.fluid_properties.density < s.grains.density)) s.fluid = FluidType::none;
     s.numerics.cells = spec.cells;
-    out.push_back({i, s});
+    out.push_back({i, s, i < spec.transient_samples, spec.transient_until});
   }
   return out;
 }
+
+namespace {
+// The transient column from rest, at the transient's own yield regularisation.
+void run_transient_case(const SweepCase& c, SweepRow& row) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    Scene s = c.scene;
+    s.numerics.strain_rate_regularisation = s.transient.strain_rate_regularisation;
+    TransientProblem tp(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+    Vector y = tp.state_at_rest(1e-4 * s.gravity * s.grains.diameter);
+    TransientOptions o;
+    o.until = c.transient_until;
+    o.output_interval = 0.1 * c.transient_until;
+    o.steady_tolerance = 1e-6;
+    // A case that needs more steps than this is reported as failed (a stiff stretch the sweep
+    // should not wait out: measured, 200,000 steps took 200 s and reached t < 0.1 s).
+    o.max_steps = 20000;
+    std::vector<TransientHistory> hist;
+    o.on_output = [&](double t, const double* yy) { hist.push_back(history_of(tp, t, yy)); };
+    const TransientReport r = integrate_transient(tp, y, o);
+    row.transient_steps = r.steps;
+    row.transient_end_time = r.end_time;
+    const TransientHistory h = history_of(tp, r.end_time, y.data());
+    row.transient_surface_velocity = h.surface_velocity;
+    const double inventory = s.mean_solid_fraction * s.depth;
+    row.transient_inventory_error = std::abs(h.solid_volume - inventory) / inventory;
+    bool ok = y.allFinite() && row.transient_inventory_error < 1e-10;
+    for (double a : tp.solid_fractions(y.data())) ok = ok && a > -1e-3 && a < s.friction.alpha_max;
+    if (!ok) row.transient_outcome = "invalid";
+    else if (!r.completed) row.transient_outcome = "failed";
+    else if (r.reached_steady) row.transient_outcome = "settled";
+    else {
+      // Kinetic energy over the last fifth of the run (outputs every tenth).
+      const double ke_end = hist.back().kinetic_energy;
+      const double ke_before = hist.size() >= 3 ? hist[hist.size() - 3].kinetic_energy : 0.0;
+      row.transient_outcome = ke_end > 1.01 * ke_before ? "accelerating" : "unsteady";
+    }
+    if (!r.completed && row.message.find("transient") == std::string::npos)
+      row.message += " | transient: " + r.message;
+  } catch (const std::exception& e) {
+    row.transient_outcome = "failed";
+    row.message += std::string(" | transient: exception: ") + e.what();
+  }
+  row.transient_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
 
 SweepRow run_sweep_case(const SweepCase& c) {
   SweepRow row{};
@@ -113,7 +160,11 @@ SweepRow run_sweep_case(const SweepCase& c) {
       // The yield regularisation of the scene where the path stopped.
       const double reg = homotopy_scene(s, rep.path_parameter).numerics.strain_rate_regularisation;
       const bool physics_in = finite && rep.path_parameter >= 1.0;
-      if (physics_in && sum.surface_solid_velocity > 5.0 * scale) row.outcome = SweepOutcome::accelerating;
+      if (dry_column_stands(s)) {
+        // No flowing state was found, and the column can stand: below yield, a physical answer.
+        row.outcome = SweepOutcome::static_bed;
+        row.message = "below yield (tan θ ≤ sin φ: the dry column stands); the solver: " + row.message;
+      } else if (physics_in && sum.surface_solid_velocity > 5.0 * scale) row.outcome = SweepOutcome::accelerating;
       else if (physics_in && std::abs(sum.surface_solid_velocity) < 100.0 * reg * s.depth)
         row.outcome = SweepOutcome::jammed_on_path;
       else row.outcome = SweepOutcome::failed;
@@ -123,13 +174,15 @@ SweepRow run_sweep_case(const SweepCase& c) {
     row.message = std::string("exception: ") + e.what();
   }
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (c.transient) run_transient_case(c, row);
   return row;
 }
 
 std::string sweep_csv_header() {
   return "index,bed,fluid,slope_deg,depth,diameter,density,mean_solid_fraction,restitution_dry,friction_angle_deg,"
          "channel_width,outcome,iterations,seconds,path_parameter,alpha_min,alpha_max,theta_min,budget_residual,"
-         "invariants_hold,surface_velocity,message";
+         "invariants_hold,surface_velocity,transient_outcome,transient_seconds,transient_steps,transient_end_time,"
+         "transient_surface_velocity,transient_inventory_error,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -137,13 +190,15 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
                      std::isinf(s.channel_width) ? std::string("inf") : fmt::format("{:.6g}", s.channel_width),
                      to_string(r.outcome), r.iterations, r.seconds, r.path_parameter, r.alpha_min, r.alpha_max,
-                     r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, msg);
+                     r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, r.transient_outcome,
+                     r.transient_seconds, r.transient_steps, r.transient_end_time, r.transient_surface_velocity,
+                     r.transient_inventory_error, msg);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {
@@ -166,12 +221,13 @@ SweepSpec load_sweep_spec(const std::string& path) {
   };
   const toml::table* sw = need_table("sweep");
   if (!sw) throw CaseError(fmt::format("{}: missing section [sweep]", path));
-  const char* sweep_keys[] = {"samples", "seed", "cells", "erodible_case", "rigid_case"};
+  const char* sweep_keys[] = {"samples", "seed", "cells", "erodible_case", "rigid_case", "transient_samples",
+                              "transient_until"};
   for (const auto& [k, v] : *sw) {
     if (std::find_if(std::begin(sweep_keys), std::end(sweep_keys), [&](const char* s) { return k.str() == s; }) ==
         std::end(sweep_keys))
       throw CaseError(fmt::format("{}: unknown key 'sweep.{}'; valid keys in [sweep]: samples, seed, cells, "
-                                  "erodible_case, rigid_case", path, k.str()));
+                                  "erodible_case, rigid_case, transient_samples, transient_until", path, k.str()));
   }
   auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t fallback) {
     const auto n = (*sw)[key];
@@ -184,6 +240,12 @@ SweepSpec load_sweep_spec(const std::string& path) {
   spec.samples = static_cast<int>(integer("samples", 1, 10000000, 1000));
   spec.seed = static_cast<std::uint64_t>(integer("seed", 0, INT64_MAX, 1));
   spec.cells = static_cast<int>(integer("cells", 4, 100000, 100));
+  spec.transient_samples = static_cast<int>(integer("transient_samples", 0, 10000000, 0));
+  if (const auto n = (*sw)["transient_until"]) {
+    const auto v = n.value<double>();
+    if (!v || !(*v > 0.0)) throw CaseError(fmt::format("{}: 'sweep.transient_until' must be a number > 0 [s]", path));
+    spec.transient_until = *v;
+  }
   auto file = [&](const char* key) {
     const auto v = (*sw)[key].value<std::string>();
     if (!v) throw CaseError(fmt::format("{}: missing key 'sweep.{}' (a base case file)", path, key));

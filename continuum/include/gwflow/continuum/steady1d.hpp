@@ -116,6 +116,17 @@ struct SteadySummary {
 
 SteadySummary summarize(const SteadyProblem& problem, const Vector& x);
 
+// Whether a dry column can stand at rest on its slope: at rest Θ = 0, so the grains carry the
+// weight by the frictional pressure alone, and the largest shear stress they can hold is
+// p_s^f sin φ (Eq. 18 in simple shear: μs^f Ŝ = p_s^f sin φ) inside, p_s^f tan φ_w at a rigid bed
+// (Eq. 20). In a uniform column τ/p_s = tan θ at every depth (the sidewall term, ∝ p_s, adds
+// resistance that vanishes at the free surface, where the column yields first), so it stands iff
+// tan θ ≤ sin φ, and tan θ ≤ tan φ_w on a rigid bed. A wet column has no such state in the model:
+// the grains settle below a layer of clear water whose shear the bed's surface (p_s → 0) cannot
+// hold. False for a wet scene and for a frictional model with no yield stress (Johnson–Jackson's
+// is a viscosity). Sweeps use it to tell a scene below yield from a numerical failure.
+bool dry_column_stands(const Scene& scene);
+
 // Depth-integrated budgets of a solution, per unit bed area, each term from the same discrete
 // operators the residual uses (for conservation checks and reports).
 struct SteadyBudgets {

@@ -28,6 +28,8 @@ struct SweepSpec {
   int cells = 100;
   std::string erodible_case;  // base case files (closures, friction constants, wall, fluid)
   std::string rigid_case;
+  int transient_samples = 0;   // the first … cases also run the transient column from rest
+  double transient_until = 5.0;  // … for this long [s] (or until steady)
   SweepRanges ranges;
 };
 
@@ -35,6 +37,8 @@ struct SweepSpec {
 struct SweepCase {
   int index;
   Scene scene;
+  bool transient = false;  // also run the transient column from rest
+  double transient_until = 5.0;
 };
 
 std::vector<SweepCase> latin_hypercube(const SweepSpec& spec);
@@ -56,6 +60,14 @@ struct SweepRow {
   double budget_residual;    // worst relative residual of the momentum and Θ budgets
   bool invariants_hold;      // 0 ≤ αs < α_max, Θ > 0, all finite, budgets closed (< 1e-6)
   double surface_velocity;
+  // The transient column from rest (empty outcome: not run). settled: the steady criterion was met;
+  // accelerating: kinetic energy still growing over the last fifth of the run; unsteady: moving but
+  // not growing (oscillating or creeping); failed: IDA stopped; invalid: an invariant broke (the
+  // grain inventory off by > 1e-10, αs outside [0, α_max) beyond the floor, Θ ≤ 0, not finite).
+  std::string transient_outcome;
+  double transient_seconds = NAN, transient_end_time = NAN, transient_surface_velocity = NAN;
+  long transient_steps = 0;
+  double transient_inventory_error = NAN;  // relative
   std::string message;
 };
 

@@ -234,5 +234,34 @@ TEST(Transient, RigidBedFromRestRecoversFromCorrectorFailures) {
   EXPECT_GT(h.mean_solid_velocity, 0.0);
 }
 
+
+// Regression (sweep case 3 of the stress test): a dry column from rest, α0 = 0.641 near α_max,
+// below yield, compacts and leaves a plug sliding on a shear band whose Θ is ~0. With face means
+// for the advected Θ the band exported more fluctuation energy than it held: ln Θ ran to −600 and
+// IDA stopped at t = 0.035 s (IDA_REP_RES_ERR). Upwind face values keep Θ at or above the floor
+// source's Θ_min = 1e-10 g ds (up to the tolerance).
+TEST(Transient, DryPlugOverAShearBandKeepsItsTemperaturePositive) {
+  const Scene s = table1("erodible_bed.toml", 100,
+                         {"scene.fluid=none", "scene.slope_deg=20.0605", "scene.depth=0.164325", "grains.diameter=0.0010591",
+                          "grains.density=2195.68", "scene.mean_solid_fraction=0.641425", "grains.restitution_dry=0.64047",
+                          "grains.friction_angle_deg=37.7892", "scene.channel_width=0.0807029"});
+  TransientProblem tp(s, grid_of(s));
+  Vector y = tp.state_at_rest(1e-4 * s.gravity * s.grains.diameter);
+  TransientOptions o;
+  o.until = 0.06;
+  o.output_interval = 0.01;
+  double log_theta_min = INFINITY;
+  o.on_output = [&](double, const double* yy) {
+    for (int i = 0; i < tp.grid().cells(); ++i) log_theta_min = std::min(log_theta_min, yy[tp.index_log_theta(i)]);
+  };
+  const TransientReport r = integrate_transient(tp, y, o);
+  std::printf("  %ld steps; min ln Θ %.2f (floor ln Θ_min = %.2f)\n", r.steps, log_theta_min,
+              std::log(1e-10 * s.gravity * s.grains.diameter));
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_GT(log_theta_min, std::log(1e-10 * s.gravity * s.grains.diameter) - 1.0);
+  const TransientHistory h = history_of(tp, r.end_time, y.data());
+  EXPECT_NEAR(h.solid_volume, s.mean_solid_fraction * s.depth, 1e-12 * s.depth);
+}
+
 }  // namespace
 }  // namespace gwflow

@@ -126,7 +126,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     sigma_zz[i] = 4.0 / 3.0 * c[i].mu_c * divergence[i];
   }
   // Face quantities: the grains' volume flux (a smooth upwind αs, so a cell that empties stops
-  // losing grains), and the advected u_s, u_f, Θ (face means).
+  // losing grains), and the advected u_s, u_f, Θ (smooth upwind too).
   auto face_alpha = [&](int f) {
     const double up = std::tanh(ws[f] / w_eps);
     return 0.5 * (alpha[f - 1] + alpha[f]) + 0.5 * up * (alpha[f - 1] - alpha[f]);
@@ -141,10 +141,17 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
                               y[index_wall_slip()], y[index_wall_log_theta()]};
     steady_.cell_rows(i, v, i > 0 ? &c[i - 1] : nullptr, c[i], i + 1 < N ? &c[i + 1] : nullptr, out);
     const double dz = grid_.widths[i];
-    auto face_mean = [&](int f, auto get) { return 0.5 * (get(c[f - 1]) + get(c[f])); };
+    // Advected face values upwind, as αs's: a face mean lets a cell with Θ ≪ its neighbour's
+    // export more fluctuation energy than it holds, and ln Θ ran to −600 in the shear band under a
+    // sliding plug (measured, a dry column from rest). At an equilibrium the flux is zero, so
+    // neither the steady states nor their linearisation change.
+    auto face_value = [&](int f, auto get) {
+      const double up = std::tanh(ws[f] / w_eps);
+      return 0.5 * (get(c[f - 1]) + get(c[f])) + 0.5 * up * (get(c[f - 1]) - get(c[f]));
+    };
     auto advected = [&](auto get) {
-      const double top = i + 1 < N ? flux[i + 1] * face_mean(i + 1, get) : 0.0;
-      const double bottom = i > 0 ? flux[i] * face_mean(i, get) : 0.0;
+      const double top = i + 1 < N ? flux[i + 1] * face_value(i + 1, get) : 0.0;
+      const double bottom = i > 0 ? flux[i] * face_value(i, get) : 0.0;
       return (top - bottom) / dz;
     };
     // Solid x-momentum (Eq. 4): ρs ∂(αs u_s)/∂t + ∂(ρs αs w_s u_s)/∂z = the steady balance.

@@ -70,6 +70,48 @@ void BM_Jacobian(benchmark::State& st) {
   st.counters["unknowns"] = p.size();
 }
 
+// A dilute scene (rigid case, wet, α0 = 0.1 at 30°, e_d = 0.95: αs ≤ 0.37 < α_min = 0.5 at every
+// depth) from a warm start 0.1° lower, with and without the solver's choice to leave the
+// frictional closure (Eqs. 18–19) out; and one Jacobian with it in and out.
+Scene dilute(int cells, double slope_deg, bool frictional = true) {
+  std::vector<std::string> sets = {"scene.mean_solid_fraction=0.1", "grains.restitution_dry=0.95",
+                                   fmt::format("scene.slope_deg={}", slope_deg)};
+  if (!frictional) sets.push_back("closures.frictional_stress=none");
+  return scene(1, cells, sets);
+}
+
+void BM_WarmStartDilute(benchmark::State& st) {
+  const bool skip = st.range(0) == 1;
+  SteadyProblem p0 = problem_of(dilute(200, 29.9));
+  Vector x0;
+  solve_steady(p0, x0);
+  const Scene s = dilute(200, 30.0);
+  bool skipped = false;
+  for (auto _ : st) {
+    SteadyProblem p = problem_of(s);
+    Vector x;
+    SolveOptions o;
+    o.initial = x0;
+    o.skip_unneeded_closures = skip;
+    const SolveReport r = solve_steady(p, x, o);
+    if (!r.converged) st.SkipWithError(r.message.c_str());
+    skipped = r.frictional_skipped;
+  }
+  st.counters["frictional_skipped"] = skipped;
+}
+
+void BM_JacobianDilute(benchmark::State& st) {
+  SteadyProblem p = problem_of(dilute(200, 30.0));
+  Vector x, r;
+  solve_steady(p, x);
+  if (st.range(0) == 0) p.set_scene(dilute(200, 30.0, false));
+  SparseMatrix J;
+  for (auto _ : st) {
+    p.jacobian(x, r, J);
+    benchmark::DoNotOptimize(J.valuePtr());
+  }
+}
+
 // The transient column of the rigid case at N = 200, wet or dry (W = ∞ both, so the only
 // difference is the fluid: its x-momentum row, drag, buoyancy and Γ).
 TransientProblem transient_of(bool dry) {
@@ -110,6 +152,8 @@ void BM_TransientRun(benchmark::State& st) {
 BENCHMARK(BM_ColdStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_WarmStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Jacobian)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WarmStartDilute)->Arg(0)->Arg(1)->ArgName("skip")->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_JacobianDilute)->Arg(1)->Arg(0)->ArgName("frictional")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientResidual)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientRun)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -47,7 +47,7 @@ const std::vector<KeySpec>& case_schema() {
       number_key("wall.friction_angle_deg", false, "", 0, false, 90, true, "φ_w, wall friction angle [°]; default φ (the paper's tan φ in Eq. 20)"),
       text_key("closures.drag", false, "paper", {"paper", "gidaspow1994", "blended"}, "Eq. 6: as printed | textbook Gidaspow | paper's branches blended smoothly at αs = 0.2"),
       text_key("closures.restitution", false, "stokes", {"stokes", "constant"}, "Eq. 11 e(St) clipped to [0, e_d] | e = e_d"),
-      text_key("closures.frictional_stress", false, "paper", {"paper", "johnson_jackson"}, "Eqs. 18–19 | OpenFOAM's JohnsonJackson (μ = 0.5 s · p_f sin φ)"),
+      text_key("closures.frictional_stress", false, "paper", {"paper", "johnson_jackson", "none"}, "Eqs. 18–19 | OpenFOAM's JohnsonJackson (μ = 0.5 s · p_f sin φ) | none (kinetic theory alone)"),
       text_key("closures.fluid_fluctuation", false, "koch_sangani", {"koch_sangani", "paper_printed"}, "Γ of Eq. 14 with √(πΘ) | as printed (√π Θ)"),
       KeySpec{"numerics.cells", KeySpec::integer, false, "200", 4, 1e6, false, false, {}, "N, cells over the depth", ""},
       text_key("numerics.grid", false, "uniform", {"uniform", "bed_refined"}, "cell sizes: uniform, or growing geometrically from the bed"),
@@ -126,8 +126,10 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   const std::string drag = in.text("closures.drag");
   s.closures.drag = drag == "paper" ? DragModel::paper : drag == "gidaspow1994" ? DragModel::gidaspow1994 : DragModel::blended;
   s.closures.restitution = in.text("closures.restitution") == "stokes" ? RestitutionModel::stokes : RestitutionModel::constant;
-  s.closures.frictional_stress = in.text("closures.frictional_stress") == "paper" ? FrictionalStressModel::paper
-                                                                                     : FrictionalStressModel::johnson_jackson;
+  const std::string frictional = in.text("closures.frictional_stress");
+  s.closures.frictional_stress = frictional == "paper"             ? FrictionalStressModel::paper
+                                 : frictional == "johnson_jackson" ? FrictionalStressModel::johnson_jackson
+                                                                   : FrictionalStressModel::none;
   s.closures.fluid_fluctuation = in.text("closures.fluid_fluctuation") == "koch_sangani"
                                      ? FluidFluctuationModel::koch_sangani : FluidFluctuationModel::paper_printed;
 
@@ -196,7 +198,9 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"wall.friction_angle_deg", g(radians_to_degrees(s.wall.friction_angle))},
       {"closures.drag", drag[static_cast<int>(s.closures.drag)]},
       {"closures.restitution", s.closures.restitution == RestitutionModel::stokes ? "stokes" : "constant"},
-      {"closures.frictional_stress", s.closures.frictional_stress == FrictionalStressModel::paper ? "paper" : "johnson_jackson"},
+      {"closures.frictional_stress", s.closures.frictional_stress == FrictionalStressModel::paper             ? "paper"
+                                 : s.closures.frictional_stress == FrictionalStressModel::johnson_jackson ? "johnson_jackson"
+                                                                                                          : "none"},
       {"closures.fluid_fluctuation", s.closures.fluid_fluctuation == FluidFluctuationModel::koch_sangani ? "koch_sangani" : "paper_printed"},
       {"numerics.cells", std::to_string(s.numerics.cells)},
       {"numerics.grid", s.numerics.grid == GridKind::uniform ? "uniform" : "bed_refined"},

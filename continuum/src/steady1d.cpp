@@ -370,7 +370,7 @@ std::vector<CellState<double>> SteadyProblem::cell_states(const Vector& x) const
 }
 
 bool dry_column_stands(const Scene& s) {
-  if (s.has_fluid() || s.closures.frictional_stress == closures::FrictionalStressModel::johnson_jackson) return false;
+  if (s.has_fluid() || s.closures.frictional_stress != closures::FrictionalStressModel::paper) return false;
   const double t = std::tan(s.slope);
   if (t > std::sin(s.friction.friction_angle)) return false;
   return s.bed == BedType::erodible || t <= std::tan(s.wall.friction_angle);
@@ -521,14 +521,40 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
                                   // iterations at N = 100…800 for a 0.1° change, both cases; plain
                                   // Newton took 9, 14, 23 and failed at N = 800 on the erodible case)
     warm.max_iterations = 40;
-    const NewtonReport r = newton_solve(problem, trial, warm);
+    // Skip what the scene does not need: where the warm start is dilute everywhere (αs below
+    // α_min by a margin), Eqs. 18–19 contribute nothing, and the solve runs without them
+    // (FrictionalStressModel::none). Exact by verification: the result must satisfy the full
+    // scene's residual to the tolerance, else Newton goes on with the frictional terms in.
+    double alpha_peak = 0.0;
+    for (const auto& c : problem.cell_states(trial)) alpha_peak = std::max(alpha_peak, c.alpha);
+    const bool skip = options.skip_unneeded_closures &&
+                      target.closures.frictional_stress != closures::FrictionalStressModel::none &&
+                      alpha_peak < target.friction.alpha_min - 0.01;
+    if (skip) {
+      Scene kinetic = target;
+      kinetic.closures.frictional_stress = closures::FrictionalStressModel::none;
+      problem.set_scene(kinetic);
+    }
+    NewtonReport r = newton_solve(problem, trial, warm);
     report.newton_iterations += r.iterations;
+    if (skip) {
+      problem.set_scene(target);
+      Vector full;
+      problem.residual(trial, full);
+      report.frictional_skipped = r.converged && full.allFinite() && full.cwiseAbs().maxCoeff() < target.numerics.tolerance;
+      if (r.converged && !report.frictional_skipped) {
+        r = newton_solve(problem, trial, warm);
+        report.newton_iterations += r.iterations;
+      }
+      if (report.frictional_skipped) r.residual_norm = full.cwiseAbs().maxCoeff();
+    }
     if (r.converged) {
       x = trial;
       report.converged = true;
       report.warm_start = true;
       report.residual_norm = r.residual_norm;
-      report.message = "converged from the warm start";
+      report.message = report.frictional_skipped ? "converged from the warm start (dilute: no frictional closure)"
+                                                 : "converged from the warm start";
       return finish(report);
     }
   }

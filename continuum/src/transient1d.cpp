@@ -123,7 +123,19 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     P_below[i] = P.below;
     P_above[i] = P.above;
     divergence[i] = (ws[i + 1] - ws[i]) / grid_.widths[i];
-    sigma_zz[i] = 4.0 / 3.0 * c[i].mu_c * divergence[i];
+  }
+  // The normal deviatoric stress of Eq. 15 with the whole viscosity μs = μs^c + μs^f: Eq. 18's
+  // frictional part, at the cell's strain rate Ŝ = √(2 S:S) = √((∂u_s/∂z)² + 2 (∂w_s/∂z)²), is
+  // what damps the compaction of a dense column (with μs^c alone a dry column rings — its normal
+  // waves have no other damping at Θ ~ 0 — and IDA crawls through them).
+  for (int i = 0; i < N; ++i) {
+    const int lo = i > 0 ? i - 1 : i, hi = i + 1 < N ? i + 1 : i;
+    const double shear = hi > lo ? (c[hi].us - c[lo].us) / (grid_.centres[hi] - grid_.centres[lo]) : 0.0;
+    const double rate = std::sqrt(shear * shear + 2.0 * divergence[i] * divergence[i]);
+    const double mu_f = s.homotopy.yield_weight *
+                        closures::frictional_viscosity(s.closures.frictional_stress, c[i].p_f, rate, divergence[i],
+                                                       s.friction, s.numerics.strain_rate_regularisation);
+    sigma_zz[i] = 4.0 / 3.0 * (c[i].mu_c + mu_f) * divergence[i];
   }
   // Face quantities: the grains' volume flux (a smooth upwind αs, so a cell that empties stops
   // losing grains), and the advected u_s, u_f, Θ (smooth upwind too).
@@ -173,7 +185,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     const double theta_min = 1e-10 * g * d;
     const double floor_source = (c[i].dissipation + 3.0 * c[i].drag_K * c[i].theta) * theta_min / c[i].theta;
     const double collisional_pressure = c[i].pressure - c[i].p_f;
-    const double normal_work = collisional_pressure * divergence[i] - sigma_zz[i] * divergence[i];
+    const double normal_work = (collisional_pressure - 4.0 / 3.0 * c[i].mu_c * divergence[i]) * divergence[i];
     F[index_log_theta(i)] =
         out[3] + (theta_storage + 1.5 * rho_s * advected([](const auto& q) { return q.theta; }) + normal_work -
                   floor_source) / theta_scale;

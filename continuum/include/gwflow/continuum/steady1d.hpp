@@ -148,6 +148,7 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x);
 struct SolveOptions {
   bool verbose = false;
   std::optional<Vector> initial;  // warm start on the same grid
+  bool skip_unneeded_closures = true;  // warm start: no frictional closure where αs < α_min throughout
 };
 
 struct SolveReport {
@@ -158,6 +159,7 @@ struct SolveReport {
   double residual_norm = 0.0;
   double wall_seconds = 0.0;
   bool warm_start = false;
+  bool frictional_skipped = false;  // warm start solved without Eqs. 18–19 (αs < α_min throughout; verified)
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   std::string message;
 };

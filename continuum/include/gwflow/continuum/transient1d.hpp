@@ -15,7 +15,8 @@
 // αf w_f = −αs w_s. Its pressure is eliminated between the two normal momentum balances, which
 // leaves, per unit volume at a face,
 //   (ρs αs + ρf αs²/αf) ∂w_s/∂t = −∂p_s/∂z − (ρs − ρf) g cosθ αs − K w_s/αf² + ∂σ_zz/∂z,
-// with σ_zz = (4/3) μs^c ∂w_s/∂z (Eq. 15's deviatoric normal stress, collisional part). Terms
+// with σ_zz = (4/3) (μs^c + μs^f) ∂w_s/∂z (Eq. 15's deviatoric normal stress, Eq. 18's μs^f at
+// Ŝ = √((∂u_s/∂z)² + 2 (∂w_s/∂z)²); only μs^c's part produces Θ, as in the steady rows). Terms
 // quadratic in the normal velocities (w ∂w/∂z, the normal slip in |U_f − U_s| of Eqs. 6, 14) are
 // left out; they vanish at every equilibrium and in the linearisation about one.
 //

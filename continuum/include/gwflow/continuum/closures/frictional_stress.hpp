@@ -6,13 +6,16 @@
 //  - `johnson_jackson`: OpenFOAM's JohnsonJackson frictionalStressModel — the same pressure with
 //    Fr = η ρs g ds and the denominator floored at alphaDeltaMin, and a viscosity
 //    μs^f = (0.5 s) p_s^f sin φ with no shear rate in it (OpenFOAM's form, kept as is).
+//  - `none`: no enduring contacts (kinetic theory alone). A user's choice for dilute flows, and
+//    what the steady solver selects by itself where the solid fraction stays below α_min, so
+//    that a dilute scene spends no time in these closures (solve_steady; exact: p_s^f ≡ 0 there).
 #include <cmath>
 
 #include "gwflow/continuum/closures/smooth.hpp"
 
 namespace gwflow::closures {
 
-enum class FrictionalStressModel { paper, johnson_jackson };
+enum class FrictionalStressModel { paper, johnson_jackson, none };
 
 struct FrictionalParams {
   double alpha_min;            // α_min, loose packing: no frictional pressure below it
@@ -30,7 +33,7 @@ template <class T>
 T frictional_pressure(FrictionalStressModel model, const T& solid_fraction, const FrictionalParams& f,
                       double grain_density, double gravity, double grain_diameter) {
   using std::pow;
-  if (!(solid_fraction > f.alpha_min)) return T(0.0);
+  if (model == FrictionalStressModel::none || !(solid_fraction > f.alpha_min)) return T(0.0);
   const double floor = model == FrictionalStressModel::johnson_jackson ? f.alpha_delta_min : 1e-12;
   T gap = f.alpha_max - solid_fraction;
   if (gap < floor) gap = T(floor);
@@ -47,6 +50,7 @@ T frictional_viscosity(FrictionalStressModel model, const T& frictional_pressure
   using std::cos;
   using std::sin;
   using std::sqrt;
+  if (model == FrictionalStressModel::none) return T(0.0);
   const double s = std::sin(f.friction_angle);
   if (model == FrictionalStressModel::johnson_jackson) return 0.5 * frictional_pressure_value * s;
   const double c2 = std::cos(f.friction_angle) * std::cos(f.friction_angle);

@@ -70,8 +70,8 @@ void BM_Jacobian(benchmark::State& st) {
   st.counters["unknowns"] = p.size();
 }
 
-// A dilute scene (rigid case, wet, α0 = 0.1 at 30°, e_d = 0.95: αs ≤ 0.37 < α_min = 0.5 at every
-// depth) from a warm start 0.1° lower, with and without the solver's choice to leave the
+// A dilute scene (rigid case, wet, α0 = 0.1 at 30.1°, e_d = 0.95: αs ≤ 0.37 < α_min = 0.5 at every
+// depth) from a warm start 0.1° lower (30°: the cold path fails at 29.9° — the sweep's main failure class), with and without the solver's choice to leave the
 // frictional closure (Eqs. 18–19) out; and one Jacobian with it in and out.
 Scene dilute(int cells, double slope_deg, bool frictional = true) {
   std::vector<std::string> sets = {"scene.mean_solid_fraction=0.1", "grains.restitution_dry=0.95",
@@ -82,10 +82,10 @@ Scene dilute(int cells, double slope_deg, bool frictional = true) {
 
 void BM_WarmStartDilute(benchmark::State& st) {
   const bool skip = st.range(0) == 1;
-  SteadyProblem p0 = problem_of(dilute(200, 29.9));
+  SteadyProblem p0 = problem_of(dilute(200, 30.0));
   Vector x0;
   solve_steady(p0, x0);
-  const Scene s = dilute(200, 30.0);
+  const Scene s = dilute(200, 30.1);
   bool skipped = false;
   for (auto _ : st) {
     SteadyProblem p = problem_of(s);

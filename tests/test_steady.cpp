@@ -2,6 +2,7 @@
 // conservation (inventory, normal balance, momentum of each phase and of the mixture, Θ energy),
 // grid convergence with the observed order, independence from the regularisation widths, and
 // the profile features of the paper's Fig. 2 as NOTES.md reads them.
+#include <fmt/core.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -94,6 +95,42 @@ TEST(SteadyErodible, DryColumnBelowYieldStandsAndHasNoSteadyFlow) {
   const SolveReport r = solve_steady(p, x);
   // Either no flowing state is found, or what is found only creeps (the regularised law's creep).
   EXPECT_TRUE(!r.converged || summarize(p, x).jammed) << r.message;
+}
+
+
+// Skip what a scene does not need: a dilute scene (rigid case, α0 = 0.1 at 30°, e_d = 0.95: αs ≤ 0.37
+// < α_min = 0.5) warm-started at 30.1° from 30° is solved without the frictional closure, and the result
+// is the one with it in (the verification against the full residual, and an independent solve
+// with the skip turned off, agree to the Newton tolerance). A dense scene (Table 1 rigid) keeps it.
+TEST(SteadyRigid, DiluteWarmStartSkipsTheFrictionalClosureExactly) {
+  auto solve = [](const std::string& file, std::vector<std::string> sets, double slope, const Vector* warm, bool skip,
+                  SolveReport* rep) {
+    sets.push_back("numerics.cells=50");
+    sets.push_back(fmt::format("scene.slope_deg={}", slope));
+    const Scene s = load_case(std::string(GWFLOW_CASES_DIR) + "/" + file, sets);
+    SteadyProblem p(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+    Vector x;
+    SolveOptions o;
+    if (warm) o.initial = *warm;
+    o.skip_unneeded_closures = skip;
+    *rep = solve_steady(p, x, o);
+    return x;
+  };
+  const std::vector<std::string> dilute = {"scene.mean_solid_fraction=0.1", "grains.restitution_dry=0.95"};
+  SolveReport r0, r1, r2;
+  const Vector x0 = solve("rigid_bed.toml", dilute, 30.0, nullptr, true, &r0);
+  ASSERT_TRUE(r0.converged) << r0.message;
+  const Vector skipped = solve("rigid_bed.toml", dilute, 30.1, &x0, true, &r1);
+  const Vector full = solve("rigid_bed.toml", dilute, 30.1, &x0, false, &r2);
+  ASSERT_TRUE(r1.converged && r2.converged) << r1.message << " / " << r2.message;
+  EXPECT_TRUE(r1.frictional_skipped);
+  EXPECT_FALSE(r2.frictional_skipped);
+  EXPECT_LT((skipped - full).cwiseAbs().maxCoeff(), 1e-7 * full.cwiseAbs().maxCoeff());
+  const Vector d0 = solve("rigid_bed.toml", {}, 22.0, nullptr, true, &r0);
+  ASSERT_TRUE(r0.converged) << r0.message;
+  solve("rigid_bed.toml", {}, 22.1, &d0, true, &r1);
+  EXPECT_TRUE(r1.converged);
+  EXPECT_FALSE(r1.frictional_skipped);  // its bed is above α_min
 }
 
 }  // namespace

@@ -317,8 +317,11 @@ Vector SteadyProblem::initial_guess() const {
   const double p_surface = 1e-3 * gw * a0 * h;
   for (int face = 0; face <= cells_; ++face) {
     const double z = grid_.faces[face];
+    // The atmosphere's pressure falls by e per scale height, ~0.02 ds: over a deep clear layer
+    // it underflowed (e^-2500 in the stress sweep: 131 cases whose initial residual was not
+    // finite); capped at 500 e-folds (a ratio of 1e-217: empty, and still a normal double).
     x[index_log_pressure(face)] = z < h_settled ? std::log(gw * a_settled * (h_settled - z) + p_surface)
-                                                : std::log(p_surface) - (z - h_settled) / scale_height;
+                                                : std::log(p_surface) - std::min((z - h_settled) / scale_height, 500.0);
   }
   for (int i = 0; i < cells_; ++i) {
     x[index_us(i)] = u0 * grid_.centres[i] / h;
@@ -541,7 +544,10 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
       problem.set_scene(target);
       Vector full;
       problem.residual(trial, full);
-      report.frictional_skipped = r.converged && full.allFinite() && full.cwiseAbs().maxCoeff() < target.numerics.tolerance;
+      // Newton's own acceptance (≤ its tolerance, or its square root after stagnation) is the bar:
+      // the full scene's residual must be no larger than what Newton reached without the terms.
+      report.frictional_skipped = r.converged && full.allFinite() &&
+                                  full.cwiseAbs().maxCoeff() <= std::max(target.numerics.tolerance, r.residual_norm);
       if (r.converged && !report.frictional_skipped) {
         r = newton_solve(problem, trial, warm);
         report.newton_iterations += r.iterations;

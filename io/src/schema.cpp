@@ -217,9 +217,12 @@ std::string schema_markdown(const std::vector<KeySpec>& schema) {
   for (const auto& k : schema) {
     std::string def = k.required ? (k.required_when.empty() ? "required" : "required when " + k.required_when)
                                  : (k.fallback.empty() ? "—" : "`" + k.fallback + "`");
-    std::string allowed = range_text(k);  // a choice's "|" would split the table's column
-    for (std::size_t at = allowed.find('|'); at != std::string::npos; at = allowed.find('|', at + 2)) allowed.replace(at, 1, "\\|");
-    out += fmt::format("| `{}` | {} | {} | {} |\n", k.path, allowed, def, k.meaning);
+    // A "|" in a choice or a meaning would split the table's columns.
+    auto escaped = [](std::string t) {
+      for (std::size_t at = t.find('|'); at != std::string::npos; at = t.find('|', at + 2)) t.replace(at, 1, "\\|");
+      return t;
+    };
+    out += fmt::format("| `{}` | {} | {} | {} |\n", k.path, escaped(range_text(k)), def, escaped(k.meaning));
   }
   return out;
 }

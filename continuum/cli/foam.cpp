@@ -1,0 +1,168 @@
+// Thin front end of the OpenFOAM twin (issue 7): writes the case (foam_case.hpp), runs blockMesh
+// and twoPhaseEulerFoam in chunks — resetting the p_rgh jump from the current αs between them —
+// until the solid velocity stops changing, logs each chunk, and writes the last time's fields in
+// the steady profiles.csv format. OpenFOAM's environment is set here (WM_PROJECT_DIR), not by the
+// user.
+#include "foam.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/foam_case.hpp"
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+struct FoamArgs {
+  std::string case_path, out_dir;
+  std::vector<std::string> sets;
+  FoamOptions options;
+  bool write_only = false;
+};
+
+constexpr const char* kFoamEtc = "/usr/share/openfoam";  // Debian's openfoam package
+
+// Runs an OpenFOAM utility in the case folder with its log; true on exit status 0.
+bool run_foam(const fs::path& dir, const std::string& utility, const std::string& log) {
+  const std::string cmd = fmt::format("cd '{}' && WM_PROJECT_DIR={} {} > {} 2>&1", dir.string(), kFoamEtc, utility, log);
+  return std::system(cmd.c_str()) == 0;
+}
+
+// The latest time folder (a number other than 0), or "" if none.
+std::string latest_time(const fs::path& dir) {
+  double best = 0.0;
+  std::string name;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_directory()) continue;
+    const std::string n = e.path().filename().string();
+    char* end = nullptr;
+    const double t = std::strtod(n.c_str(), &end);
+    if (end && *end == '\0' && t > best) best = t, name = n;
+  }
+  return name;
+}
+
+void set_end_time(const fs::path& control, double end) {
+  std::ifstream f(control);
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const auto at = text.find("endTime ");
+  const auto semi = text.find(';', at);
+  text.replace(at, semi - at, fmt::format("endTime {:.9g}", end));
+  std::ofstream(control) << text;
+}
+
+int run_foam_case(const FoamArgs& a) {
+  Scene scene;
+  try {
+    scene = load_case(a.case_path, a.sets);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  const FoamOptions& o = a.options;
+  const fs::path out = a.out_dir.empty() ? fs::path("out") / (scene.name + "_foam") : fs::path(a.out_dir);
+  const fs::path dir = out / "case";
+  fs::remove_all(dir);
+  try {
+    write_foam_case(scene, dir.string(), o);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  fmt::print("{}: wrote the OpenFOAM case {} ({} cells, Δt = {:g} s)\n", scene.name, dir.string(), o.cells, o.time_step);
+  if (a.write_only) return 0;
+  if (!fs::exists("/usr/bin/twoPhaseEulerFoam")) {
+    fmt::print(stderr, "error: twoPhaseEulerFoam not found: install Debian's openfoam package (./setup.sh --openfoam)\n");
+    return 1;
+  }
+  if (!run_foam(dir, "blockMesh", "log.blockMesh")) {
+    fmt::print(stderr, "error: blockMesh failed: see {}\n", (dir / "log.blockMesh").string());
+    return 1;
+  }
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto steady_log = fmt::output_file((out / "steady.csv").string());
+  steady_log.print("time,max_us,max_change_us,wall_s\n");
+  std::vector<double> previous;
+  bool steady = false;
+  double t = 0.0, change = NAN;
+  int chunk = 0;
+  while (t < o.until - 1e-12) {
+    const double end = std::min(o.until, t + o.chunk);
+    set_end_time(dir / "system/controlDict", end);
+    if (!run_foam(dir, "twoPhaseEulerFoam", fmt::format("log.twoPhaseEulerFoam.{}", chunk))) {
+      fmt::print(stderr, "error: twoPhaseEulerFoam failed in the chunk ending at {:g} s: see {}\n", end,
+                 (dir / fmt::format("log.twoPhaseEulerFoam.{}", chunk)).string());
+      return 1;
+    }
+    const std::string last = latest_time(dir);
+    t = std::strtod(last.c_str(), nullptr);
+    const Profiles p = foam_profiles(scene, (dir / last).string(), o.cells);
+    const auto& us = p.get("u_s");
+    double umax = 0.0, dmax = 0.0;
+    for (size_t i = 0; i < us.size(); ++i) {
+      umax = std::max(umax, std::abs(us[i]));
+      if (!previous.empty()) dmax = std::max(dmax, std::abs(us[i] - previous[i]));
+    }
+    change = previous.empty() ? NAN : dmax / std::max(umax, 1e-300);
+    previous = us;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    steady_log.print("{:.9g},{:.9g},{:.9g},{:.3f}\n", t, umax, change, wall);
+    steady_log.flush();
+    fmt::print("  t = {:g} s: max u_s {:.4f} m/s, change over the chunk {:.2e} ({:.0f} s wall)\n", t, umax, change, wall);
+    std::fflush(stdout);
+    // The jump from the current αs, for the next chunk.
+    update_pressure_jump((dir / last / "p_rgh").string(), pressure_jump(scene, p.get("alpha_s")));
+    ++chunk;
+    if (std::isfinite(change) && change < o.steady_tolerance) {
+      steady = true;
+      break;
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const std::string last = latest_time(dir);
+  foam_profiles(scene, (dir / last).string(), o.cells).write_csv((out / "profiles.csv").string());
+  nlohmann::json j;
+  j["case"] = scene.name;
+  j["steady"] = steady;
+  j["steady_criterion"] = fmt::format("max |Δu_s| over a chunk of {:g} s < {:g} × max |u_s|", o.chunk, o.steady_tolerance);
+  j["end_time_s"] = t;
+  j["last_change"] = std::isfinite(change) ? nlohmann::json(change) : nlohmann::json(nullptr);
+  j["cells"] = o.cells;
+  j["time_step_s"] = o.time_step;
+  j["wall_time_s"] = wall;
+  std::ofstream(out / "foam.json") << j.dump(2) << "\n";
+  fmt::print("{}: {} at t = {:g} s, {:.0f} s wall; wrote {}/{{profiles.csv,steady.csv,foam.json}}\n", scene.name,
+             steady ? "steady" : "NOT steady", t, wall, out.string());
+  return steady ? 0 : 1;
+}
+}  // namespace
+
+void add_foam_command(CLI::App& app) {
+  auto args = std::make_shared<FoamArgs>();
+  auto* cmd = app.add_subcommand("foam", "write and run the OpenFOAM (twoPhaseEulerFoam) twin of a case");
+  cmd->add_option("case", args->case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out_dir, "output folder (default out/<case>_foam)");
+  cmd->add_option("--set", args->sets, "override a case key: dotted.key=value");
+  cmd->add_option("--cells", args->options.cells, "cells over the depth (default 62)")->check(CLI::Range(4, 100000));
+  cmd->add_option("--until", args->options.until, "stop at this time at the latest [s] (default 60)")->check(CLI::PositiveNumber);
+  cmd->add_option("--chunk", args->options.chunk, "simulated time between resets of the p_rgh jump [s] (default 0.5)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--time-step", args->options.time_step, "fixed time step [s] (default 2e-4)")->check(CLI::PositiveNumber);
+  cmd->add_option("--steady-tolerance", args->options.steady_tolerance,
+                  "steady once max |Δu_s| over a chunk < this × max |u_s| (default 1e-3)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--write-only", args->write_only, "only write the case");
+  cmd->callback([args]() { throw CLI::RuntimeError(run_foam_case(*args)); });
+}
+
+}  // namespace gwflow::cli

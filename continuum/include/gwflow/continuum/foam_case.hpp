@@ -1,0 +1,51 @@
+#pragma once
+// The OpenFOAM twin of a gwflow case (issue 7): a twoPhaseEulerFoam (v1912) case of the same depth
+// column, its run to a steady state, and its fields read back as profiles.
+//
+// The column: one cell down the slope (cyclic), one across (empty), N cells over the depth
+// (uniform), gravity tilted by the slope, g = g (sin θ, 0, −cos θ). With tilted gravity a plain
+// cyclic p_rgh leaves the mixture no net downslope drive (p_rgh = p − ρ g·x is not periodic);
+// a fixedJump on the cyclic with J(z) = −ρ_mix(z) g_x L_x restores it. OpenFOAM cannot update J
+// itself, so the run goes in chunks and J is reset from the current αs between them (exact once
+// αs is steady).
+//
+// Closures, the nearest OpenFOAM has to the paper's: kineticTheory with granularPressure Lun,
+// radial CarnahanStarling, viscosity and conductivity Gidaspow (Lun et al.'s forms at η = 1; the
+// paper's Eqs. 13, 16 keep η = (1+e)/2), frictional JohnsonJackson with Fr = η ρs g ds and the
+// case's γ1, γ2, α_min, α_max, φ, constant e = e_d, drag GidaspowErgunWenYu. At a rigid bed
+// JohnsonJacksonParticleSlip and JohnsonJacksonParticleTheta with ψ and e_w; at an erodible bed
+// no slip for both phases; a slip lid at the top. Not carried: the sidewall friction (Eq. 4) and
+// the fluid's fluctuation exchange Γ — twoPhaseEulerFoam has neither.
+#include <string>
+#include <vector>
+
+#include "gwflow/continuum/scene.hpp"
+#include "gwflow/io/profiles.hpp"
+
+namespace gwflow {
+
+struct FoamOptions {
+  int cells = 62;
+  double time_step = 2e-4;      // [s] fixed (the stable step shrinks with the cell size)
+  double chunk = 0.5;           // [s] between resets of the p_rgh jump
+  double until = 60.0;          // [s] at most
+  double steady_tolerance = 1e-3;  // stop once max |Δu_s| over a chunk < this × max |u_s|
+};
+
+// Writes the case under `dir` (system/, constant/, 0/). Throws CaseError for a scene the twin
+// cannot represent: a dry one (twoPhaseEulerFoam needs its second phase; not done yet).
+void write_foam_case(const Scene& scene, const std::string& dir, const FoamOptions& options);
+
+// The internal field of a volScalarField or volVectorField file (components in order).
+std::vector<std::vector<double>> read_foam_field(const std::string& path);
+
+// The p_rgh jump from the current αs: J_i = −(ρs αs,i + ρf (1 − αs,i)) g_x L_x.
+std::vector<double> pressure_jump(const Scene& scene, const std::vector<double>& solid_fraction);
+// Replaces the jump of the inlet patch in a p_rgh file written by OpenFOAM (the field is kept).
+void update_pressure_jump(const std::string& path, const std::vector<double>& jump);
+
+// The fields of time directory `time_dir` as the steady profiles.csv columns (alpha_s, u_s, u_f,
+// theta, p_s — p_s is left out: OpenFOAM does not write it).
+Profiles foam_profiles(const Scene& scene, const std::string& time_dir, int cells);
+
+}  // namespace gwflow

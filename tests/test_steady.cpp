@@ -133,6 +133,27 @@ TEST(SteadyRigid, DiluteWarmStartSkipsTheFrictionalClosureExactly) {
   EXPECT_FALSE(r1.frictional_skipped);  // its bed is above α_min
 }
 
+
+// Regression (stress sweep case 402): dilute grains settled under ~8 cm of clear laminar water at 5°.
+// From the water's own viscosity no easy scene converges (the film runs at m/s, no guess is near);
+// the cold path's fallback starts from water 1000× more viscous and brings it down on the way. The
+// solution must be a converged one whose momentum budgets close (as the sweep checks them).
+TEST(SteadyErodible, ClearWaterOverSettledGrainsNeedsTheViscousStart) {
+  const Scene s = load_case(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml",
+                            {"numerics.cells=100", "scene.slope_deg=4.98496", "scene.depth=0.1086", "grains.diameter=0.00434392",
+                             "grains.density=2106.49", "scene.mean_solid_fraction=0.227438", "grains.restitution_dry=0.565891",
+                             "grains.friction_angle_deg=21.2484", "scene.channel_width=0.118759"});
+  SteadyProblem p(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+  Vector x;
+  const SolveReport r = solve_steady(p, x);
+  ASSERT_TRUE(r.converged) << r.message;
+  EXPECT_TRUE(r.viscous_start) << r.message;
+  const SteadyBudgets b = budgets(p, x);
+  const double drive = b.solid_gravity + b.fluid_gravity;
+  EXPECT_LT(std::abs(b.solid_gravity + b.drag_on_solid - b.sidewall - b.solid_bed_stress) / drive, 1e-6);
+  EXPECT_LT(std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive, 1e-6);
+}
+
 }  // namespace
 
 TEST(SteadyErodible, ConvergesFromColdStartWithExactBudgets) {

@@ -484,7 +484,7 @@ namespace {
 constexpr int kCoarsestSequencedGrid = 50;
 }  // namespace
 
-Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield) {
+Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool viscous_start) {
   // λ ∈ [0, 1]: the physics moves from the easy scene (constant e = e_d, blended drag, no
   // sidewall, no Coulomb yield stress) to the target, with a smooth yield regularisation;
   // λ ∈ [1, 2]: the regularisation sharpens to the target's (NOTES.md: large to small). Moving
@@ -500,6 +500,12 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield) {
   if (target.has_sidewall() && !keep_yield) s.channel_width = w > 0 ? target.channel_width / w : INFINITY;
   s.numerics.strain_rate_regularisation =
       target.numerics.strain_rate_regularisation * std::pow(kEasyRegularisationFactor, 1.0 - sharpening);
+  // A clear layer of laminar water over settled grains runs at g sinθ h_w²/(2ν): km/s for a few
+  // cm at 10–30° (the model has no turbulence). No initial guess is near that; water 1000× more
+  // viscous runs at m/s, and the physics half of the path brings the viscosity down geometrically.
+  constexpr double kEasyViscosityFactor = 1e3;
+  if (viscous_start && target.has_fluid())
+    s.fluid_properties.viscosity = target.fluid_properties.viscosity * std::pow(kEasyViscosityFactor, 1.0 - w);
   return s;
 }
 
@@ -580,10 +586,10 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     ContinuationOptions copt;
     copt.final_tolerance = target.numerics.tolerance;
     copt.verbose = options.verbose;
-    bool keep_yield = false;
+    bool keep_yield = false, viscous = false;
     // Follow the path on problem p from λ = from to λ = to; false (with the message) on failure.
     auto follow = [&](SteadyProblem& p, Vector& xp, double from, double to) {
-      ParameterFamily family{&p, [&](double l) { p.set_scene(homotopy_scene(target, l, keep_yield)); }};
+      ParameterFamily family{&p, [&](double l) { p.set_scene(homotopy_scene(target, l, keep_yield, viscous)); }};
       const ContinuationReport c = arclength_continuation(family, xp, from, to, copt);
       report.newton_iterations += c.total_corrector_iterations;
       report.continuation_steps += c.steps;
@@ -597,17 +603,25 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     };
     auto easy_start = [&](SteadyProblem& p, Vector& xp) {
       NewtonReport r;
-      for (bool yield : {false, true}) {  // without the yield stress first; with it if that fails
-        keep_yield = yield;
-        xp = p.initial_guess();
-        p.set_scene(homotopy_scene(target, 0.0, keep_yield));
-        r = newton_solve(p, xp, newton);
-        report.newton_iterations += r.iterations;
+      // Without the yield stress first; with it if that fails; then both again with a viscous water
+      // (a wet scene only: the same scene otherwise).
+      for (bool thick : {false, true}) {
+        if (thick && !target.has_fluid()) break;
+        for (bool yield : {false, true}) {
+          keep_yield = yield;
+          viscous = thick;
+          xp = p.initial_guess();
+          p.set_scene(homotopy_scene(target, 0.0, keep_yield, viscous));
+          r = newton_solve(p, xp, newton);
+          report.newton_iterations += r.iterations;
+          if (r.converged) break;
+        }
         if (r.converged) break;
       }
+      report.viscous_start = r.converged && viscous;
       if (!r.converged) {
-        report.message = "the easy scene (constant e, blended drag, no sidewall; with and without the yield stress) "
-                         "did not converge: " +
+        report.message = "the easy scene (constant e, blended drag, no sidewall; with and without the yield stress; "
+                         "with the water's viscosity and 1000× it) did not converge: " +
                          r.message;
         report.residual_norm = r.residual_norm;
       }
@@ -642,7 +656,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
         const bool last = k + 1 == levels.size();
         auto owned = last ? nullptr : level_problem(levels[k]);
         SteadyProblem& pk = last ? problem : *owned;
-        pk.set_scene(homotopy_scene(target, handoff, keep_yield));
+        pk.set_scene(homotopy_scene(target, handoff, keep_yield, viscous));
         Vector xk = pk.interpolate_from(*coarse, xc);
         const NewtonReport r = newton_solve(pk, xk, carry);
         report.newton_iterations += r.iterations;
@@ -669,6 +683,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
   report.residual_norm = r.cwiseAbs().maxCoeff();
   report.converged = (report.residual_norm < target.numerics.tolerance ||
                       report.residual_norm < std::sqrt(target.numerics.tolerance)) && r.allFinite();
+  if (report.viscous_start) report.message += report.message.empty() ? "from a viscous start" : "; from a viscous start";
   report.message = report.converged ? (report.message.empty() ? "converged" : "converged (" + report.message + ")")
                                     : "final residual above tolerance";
   return finish(report);

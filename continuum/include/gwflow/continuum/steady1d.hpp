@@ -160,6 +160,7 @@ struct SolveReport {
   double wall_seconds = 0.0;
   bool warm_start = false;
   bool frictional_skipped = false;  // warm start solved without Eqs. 18–19 (αs < α_min throughout; verified)
+  bool viscous_start = false;       // cold path: the easy scene needed the 1000× viscous water
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   std::string message;
 };
@@ -174,7 +175,8 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
 // The family of scenes the cold path follows: λ = 0 easy, λ = 2 the target. `keep_yield`: the
 // easy scene keeps the (smoothly regularised) Coulomb yield stress and the sidewall friction —
 // the fallback for scenes whose easy member has no steady state without them (deep or steep
-// columns accelerate).
-Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield = false);
+// columns accelerate). `viscous_start`: the easy scene's water is 1000× more viscous, and λ ∈ [0, 1]
+// brings it to the target's — the fallback for wet scenes whose easy member has no guess near it.
+Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield = false, bool viscous_start = false);
 
 }  // namespace gwflow

@@ -82,7 +82,7 @@ int run_foam_case(const FoamArgs& a) {
   fmt::print("{}: wrote the OpenFOAM case {} ({} cells, Δt = {:g} s)\n", scene.name, dir.string(), o.cells, o.time_step);
   if (a.write_only) return 0;
   if (!fs::exists("/usr/bin/twoPhaseEulerFoam")) {
-    fmt::print(stderr, "error: twoPhaseEulerFoam not found: install Debian's openfoam package (./setup.sh --openfoam)\n");
+    fmt::print(stderr, "error: twoPhaseEulerFoam not found: install Debian's openfoam package (./setup.sh does)\n");
     return 1;
   }
   if (!run_foam(dir, "blockMesh", "log.blockMesh")) {

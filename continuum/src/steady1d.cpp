@@ -534,11 +534,13 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     // α_min by a margin), Eqs. 18–19 contribute nothing, and the solve runs without them
     // (FrictionalStressModel::none). Exact by verification: the result must satisfy the full
     // scene's residual to the tolerance, else Newton goes on with the frictional terms in.
-    double alpha_peak = 0.0;
-    for (const auto& c : problem.cell_states(trial)) alpha_peak = std::max(alpha_peak, c.alpha);
+    auto dilute = [&]() {
+      for (const auto& c : problem.cell_states(trial))
+        if (!(c.alpha < target.friction.alpha_min - 0.01)) return false;
+      return true;
+    };
     const bool skip = options.skip_unneeded_closures &&
-                      target.closures.frictional_stress != closures::FrictionalStressModel::none &&
-                      alpha_peak < target.friction.alpha_min - 0.01;
+                      target.closures.frictional_stress != closures::FrictionalStressModel::none && dilute();
     if (skip) {
       Scene kinetic = target;
       kinetic.closures.frictional_stress = closures::FrictionalStressModel::none;

@@ -104,8 +104,7 @@ void run_transient_case(const SweepCase& c, SweepRow& row) {
       const double ke_before = hist.size() >= 3 ? hist[hist.size() - 3].kinetic_energy : 0.0;
       row.transient_outcome = ke_end > 1.01 * ke_before ? "accelerating" : "unsteady";
     }
-    if (!r.completed && row.message.find("transient") == std::string::npos)
-      row.message += " | transient: " + r.message;
+    if (!r.completed) row.message += " | transient: " + r.message;
   } catch (const std::exception& e) {
     row.transient_outcome = "failed";
     row.message += std::string(" | transient: exception: ") + e.what();

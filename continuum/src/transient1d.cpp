@@ -139,13 +139,17 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
   }
   // Face quantities: the grains' volume flux (a smooth upwind αs, so a cell that empties stops
   // losing grains), and the advected u_s, u_f, Θ (smooth upwind too).
-  auto face_alpha = [&](int f) {
-    const double up = std::tanh(ws[f] / w_eps);
-    return 0.5 * (alpha[f - 1] + alpha[f]) + 0.5 * up * (alpha[f - 1] - alpha[f]);
-  };
-  thread_local std::vector<double> flux;  // (αs w_s) at faces
+  // One smooth upwind weight per face, tanh(w_s/w_eps), for αs and for the advected fields.
+  thread_local std::vector<double> flux, upwind;  // (αs w_s) at faces
   flux.assign(N + 1, 0.0);
-  for (int f = 1; f < N; ++f) flux[f] = face_alpha(f) * ws[f];
+  upwind.assign(N + 1, 0.0);
+  auto face_value = [&](int f, double below, double above) {
+    return 0.5 * (below + above) + 0.5 * upwind[f] * (below - above);
+  };
+  for (int f = 1; f < N; ++f) {
+    upwind[f] = std::tanh(ws[f] / w_eps);
+    flux[f] = face_value(f, alpha[f - 1], alpha[f]) * ws[f];
+  }
 
   double out[6];
   for (int i = 0; i < N; ++i) {
@@ -157,13 +161,9 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     // export more fluctuation energy than it holds, and ln Θ ran to −600 in the shear band under a
     // sliding plug (measured, a dry column from rest). At an equilibrium the flux is zero, so
     // neither the steady states nor their linearisation change.
-    auto face_value = [&](int f, auto get) {
-      const double up = std::tanh(ws[f] / w_eps);
-      return 0.5 * (get(c[f - 1]) + get(c[f])) + 0.5 * up * (get(c[f - 1]) - get(c[f]));
-    };
     auto advected = [&](auto get) {
-      const double top = i + 1 < N ? flux[i + 1] * face_value(i + 1, get) : 0.0;
-      const double bottom = i > 0 ? flux[i] * face_value(i, get) : 0.0;
+      const double top = i + 1 < N ? flux[i + 1] * face_value(i + 1, get(c[i]), get(c[i + 1])) : 0.0;
+      const double bottom = i > 0 ? flux[i] * face_value(i, get(c[i - 1]), get(c[i])) : 0.0;
       return (top - bottom) / dz;
     };
     // Solid x-momentum (Eq. 4): ρs ∂(αs u_s)/∂t + ∂(ρs αs w_s u_s)/∂z = the steady balance.

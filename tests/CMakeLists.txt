@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp test_transient.cpp test_foam.cpp)
+add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp test_transient.cpp test_foam.cpp test_openfoam_preset.cpp)
 target_compile_definitions(gwflow_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_dem gwflow_io GTest::gtest_main gwflow_warnings)
 gtest_discover_tests(gwflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -18,6 +18,12 @@ add_test(NAME cli.run_stability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run
 add_test(NAME cli.foam_write COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 add_test(NAME long.foam_rigid COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases run)
 set_tests_properties(long.foam_rigid PROPERTIES LABELS long TIMEOUT 3600)
+# OpenFOAM and closures.preset = openfoam agree (issue 7): the rigid case on 16 cells in the default
+# suite (~40 s); both Table 1 cases on 62 cells as a long test (~20 min).
+add_test(NAME cli.foam_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam_agree.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(cli.foam_agree PROPERTIES TIMEOUT 600)
+add_test(NAME long.foam_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam_agree.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases long)
+set_tests_properties(long.foam_agree PROPERTIES LABELS long TIMEOUT 3600)
 # The full stress test (1,000 cases, minutes): ctest -L long
 add_test(NAME long.sweep_full COMMAND $<TARGET_FILE:gwflow> sweep ${PROJECT_SOURCE_DIR}/cases/sweeps/stress.toml --out ${CMAKE_BINARY_DIR}/sweep_full)
 set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 3600)

@@ -114,7 +114,7 @@ TEST(FrictionalStress, PressureAndCoulombLimit) {
 }
 
 TEST(FluidFluctuation, KochSanganiAndPrintedForm) {
-  FluidFluctuationParams p{1e-3, 6e-3, 2210};
+  FluidFluctuationParams p{1e-3, 6e-3, 2210, 0.0};
   const double a = 0.5, th = 0.01, K = 5000, slip = 0.02;
   const double R = radial_distribution_carnahan_starling(a);
   const double source = 81 * a * 1e-6 * slip * slip / (R * 216e-9 * 2210 * std::sqrt(M_PI * th));
@@ -147,4 +147,68 @@ TEST(SolidFractionInversion, RoundTripsFromDiluteToNearPacking) {
       const double lnp = std::log(granular_pressure(s, a, theta, eta));
       EXPECT_NEAR(solid_fraction_from_log_pressure(s, lnp, theta, eta) / a, 1.0, 1e-10) << "a=" << a << " Θ=" << theta;
     }
+}
+
+// closures.preset = "openfoam": each model against its form in OpenFOAM v1912's source, written
+// here in OpenFOAM's variables (e, not η = (1+e)/2; g0 for R), so the e ↔ η conversion is checked too.
+TEST(OpenFoamClosures, GidaspowViscosityAndConductivity) {
+  const double rho = 1540, d = 3.7e-3, th = 0.01, e = 0.9, eta = eta_collision(e), sp = std::sqrt(M_PI);
+  // αs → 0, g0 = 1: nu = d √Θ · 10√π/(96 (1+e)); kappa = ρ d √Θ · 25√π/(64 (1+e)).
+  EXPECT_NEAR(collisional_viscosity_gidaspow(0.0, th, eta, rho, d), rho * d * 0.1 * 10 * sp / (96 * 1.9), 1e-15);
+  EXPECT_NEAR(fluctuation_conductivity_gidaspow(0.0, th, eta, rho, d), rho * d * 0.1 * 25 * sp / (64 * 1.9), 1e-14);
+  // αs = 0.5, g0 = 6 (CarnahanStarling: 2 + 3 + 1, OpenFOAM's three-term form).
+  const double a = 0.5, g0 = 1 / (1 - a) + 3 * a / (2 * (1 - a) * (1 - a)) + a * a / (2 * std::pow(1 - a, 3));
+  EXPECT_DOUBLE_EQ(g0, 6.0);
+  const double nu = d * 0.1 * (0.8 * a * a * g0 * (1 + e) / sp + sp / 15 * g0 * (1 + e) * a * a + sp / 6 * a +
+                               10 * sp / (96 * (1 + e) * g0));
+  const double kappa = rho * d * 0.1 * (2 * a * a * g0 * (1 + e) / sp + 9.0 / 8 * sp * g0 * 0.5 * (1 + e) * a * a +
+                                        15.0 / 16 * sp * a + 25 * sp / (64 * (1 + e) * g0));
+  EXPECT_NEAR(collisional_viscosity(ViscosityModel::gidaspow, a, th, eta, rho, d), rho * nu, 1e-12 * rho * nu);
+  EXPECT_NEAR(fluctuation_conductivity(ConductivityModel::gidaspow, a, th, eta, rho, d), kappa, 1e-12 * kappa);
+  // The `lun` selection is Eq. 16 / Eq. 13 unchanged.
+  EXPECT_DOUBLE_EQ(collisional_viscosity(ViscosityModel::lun, a, th, eta, rho, d), collisional_viscosity(a, th, eta, rho, d));
+}
+
+TEST(OpenFoamClosures, DissipationResidualFloor) {
+  const double rho = 1540, d = 3.7e-3, th = 0.01, eta = 0.95;
+  // Above the floor (αs² = 0.25 > 1e-4) it is αs ρs J_s; below it (αs = 1e-3, αs² = 1e-6) OpenFOAM's
+  // max(αs², 1e-4) makes it 100× the paper's.
+  EXPECT_NEAR(collisional_dissipation_rate(0.5, th, eta, rho, d, 1e-4), 0.5 * rho * collisional_dissipation(0.5, th, eta, d),
+              1e-12 * 0.5 * rho * collisional_dissipation(0.5, th, eta, d));
+  const double paper = 1e-3 * rho * collisional_dissipation(1e-3, th, eta, d);
+  EXPECT_NEAR(collisional_dissipation_rate(1e-3, th, eta, rho, d, 1e-4), 100 * paper, 1e-9 * paper);
+  EXPECT_DOUBLE_EQ(collisional_dissipation_rate(1e-3, th, eta, rho, d, 0.0), paper);
+}
+
+TEST(OpenFoamClosures, GidaspowErgunWenYuDrag) {
+  const DragParams p{1000.0, 1e-3, 3.7e-3};
+  // αs = 0.1, |ΔU| = 0.01 m/s: Re = 37, αf Re = 33.3; Wen & Yu with αf^−2.65:
+  // K = 18·1e-3·0.1/3.7e-3² (1 + 0.15·33.3^0.687) 0.9^−2.65.
+  const double Res = 0.9 * 37.0;
+  const double K = 18e-3 * 0.1 / (3.7e-3 * 3.7e-3) * (1 + 0.15 * std::pow(Res, 0.687)) * std::pow(0.9, -2.65);
+  EXPECT_NEAR(drag_function(DragModel::gidaspow_ergun_wen_yu, 0.1, 0.01, p), K, 1e-9 * K);
+  // Dense (αf < 0.8): Ergun as in Gidaspow's book, the `gidaspow1994` branch.
+  EXPECT_DOUBLE_EQ(drag_function(DragModel::gidaspow_ergun_wen_yu, 0.5, 0.01, p),
+                   drag_function(DragModel::gidaspow1994, 0.5, 0.01, p));
+  // K = max(αs, 1e-6) Ki: finite at αs = 0, 1e-6 of the unit-fraction coefficient.
+  EXPECT_GT(drag_function(DragModel::gidaspow_ergun_wen_yu, 0.0, 0.01, p), 0.0);
+}
+
+TEST(OpenFoamClosures, J1MinusJ2) {
+  FluidFluctuationParams p{1e-3, 3.7e-3, 1540, 1e-4};
+  const double a = 0.4, th = 0.004, K = 2e4, slip = 0.02;
+  // J2 = 0.25 K² d |ΔU|²/(αs ρs √π (√Θ + 1e-3)), applied as J2 Θ/(Θ + 1e-6); J1 = 3K.
+  const double j2 = 0.25 * K * K * 3.7e-3 * slip * slip / (a * 1540 * std::sqrt(M_PI) * (std::sqrt(th) + 1e-3));
+  EXPECT_NEAR(fluid_fluctuation_exchange(FluidFluctuationModel::gidaspow, a, th, K, slip, p),
+              -3 * K * th + j2 * th / (th + 1e-6), 1e-9 * 3 * K * th);
+}
+
+TEST(OpenFoamClosures, WallConditionsAsCoded) {
+  WallParams w{0.9, 0.7, 35 * M_PI / 180, 0.7, 1540};
+  const double a = 0.55, th = 0.01, u = 0.3;
+  // The slip condition with μ_total = μ_c and no frictional pressure is Johnson–Jackson's.
+  EXPECT_NEAR(wall_shear_stress_openfoam(a, th, u, 1.0, w), wall_shear_stress(a, th, u, 0.0, w, 1e-4), 1e-12);
+  EXPECT_NEAR(wall_shear_stress_openfoam(a, th, u, 3.0, w), 3 * wall_shear_stress(a, th, u, 0.0, w, 1e-4), 1e-11);
+  // The Θ condition is Eq. 21's flux without ρs (at Θ_cell = Θ_wall): ρs times smaller.
+  EXPECT_NEAR(wall_fluctuation_flux(a, th, u, w) / wall_fluctuation_flux_openfoam(a, th, th, u, w), 1540.0, 1e-9);
 }

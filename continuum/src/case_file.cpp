@@ -45,16 +45,23 @@ const std::vector<KeySpec>& case_schema() {
       number_key("wall.specularity", true, "", 0, false, 1, false, "ψ, wall roughness / specularity (Eqs. 20–21)", "scene.bed = rigid"),
       number_key("wall.restitution", true, "", 0, false, 1, false, "e_w, particle–wall restitution (Eq. 21)", "scene.bed = rigid"),
       number_key("wall.friction_angle_deg", false, "", 0, false, 90, true, "φ_w, wall friction angle [°]; default φ (the paper's tan φ in Eq. 20)"),
-      text_key("closures.drag", false, "paper", {"paper", "gidaspow1994", "blended"}, "Eq. 6: as printed | textbook Gidaspow | paper's branches blended smoothly at αs = 0.2"),
+      text_key("closures.preset", false, "paper", {"paper", "openfoam"}, "closure set: each closure by its key below | twoPhaseEulerFoam's, term by term, as gwflow foam writes them (sets every key below; README)"),
+      text_key("closures.drag", false, "paper", {"paper", "gidaspow1994", "blended", "gidaspow_ergun_wen_yu"}, "Eq. 6: as printed | textbook Gidaspow | paper's branches blended smoothly at αs = 0.2 | OpenFOAM's GidaspowErgunWenYu"),
       text_key("closures.restitution", false, "stokes", {"stokes", "constant"}, "Eq. 11 e(St) clipped to [0, e_d] | e = e_d"),
       text_key("closures.frictional_stress", false, "paper", {"paper", "johnson_jackson", "none"}, "Eqs. 18–19 | OpenFOAM's JohnsonJackson (μ = 0.5 s · p_f sin φ) | none (kinetic theory alone)"),
-      text_key("closures.fluid_fluctuation", false, "koch_sangani", {"koch_sangani", "paper_printed"}, "Γ of Eq. 14 with √(πΘ) | as printed (√π Θ)"),
+      text_key("closures.fluid_fluctuation", false, "koch_sangani", {"koch_sangani", "paper_printed", "gidaspow"}, "Γ of Eq. 14 with √(πΘ) | as printed (√π Θ) | OpenFOAM's J1 − J2 (Gidaspow 1994)"),
+      text_key("closures.viscosity", false, "lun", {"lun", "gidaspow"}, "μs^c: Eq. 16 (Lun et al. 1984) | OpenFOAM's Gidaspow"),
+      text_key("closures.conductivity", false, "lun", {"lun", "gidaspow"}, "κs: Eq. 13 (Lun et al. 1984) | OpenFOAM's Gidaspow"),
+      text_key("closures.granular_pressure_gradient", false, "full", {"full", "alpha_only"}, "normal balance: ∂p_s/∂z (Eq. 4) | (∂p_s/∂αs) ∂αs/∂z only (OpenFOAM's pPrime; no ∂Θ/∂z part)"),
+      text_key("closures.wall", false, "johnson_jackson", {"johnson_jackson", "openfoam"}, "rigid bed: Eqs. 20–21 | OpenFOAM's JohnsonJacksonParticleSlip/Theta as coded (no ρs in the Θ flux, no p_s^f tan φ_w)"),
+      number_key("closures.residual_alpha", false, "0", 0, false, 1, true, "floor of αs² in the dissipation and of αs in J2 (OpenFOAM's residualAlpha)"),
       KeySpec{"numerics.cells", KeySpec::integer, false, "200", 4, 1e6, false, false, {}, "N, cells over the depth", ""},
       text_key("numerics.grid", false, "uniform", {"uniform", "bed_refined"}, "cell sizes: uniform, or growing geometrically from the bed"),
       number_key("numerics.bed_refinement", false, "4", 1, false, 1e3, false, "bed_refined: top-cell / bed-cell size ratio"),
       number_key("numerics.strain_rate_regularisation", false, "1e-3", 0, true, kInf, true, "Ŝ_r: Ŝ → √(Ŝ² + Ŝ_r²) in Eq. 18 [1/s]"),
       number_key("numerics.sign_velocity", false, "1e-4", 0, true, kInf, true, "width of the smooth sign(u) of wall friction [m/s]"),
       number_key("numerics.restitution_clip_width", false, "0.02", 0, false, 1, true, "width of the C¹ clip of Eq. 11 (units of e)"),
+      number_key("numerics.drag_switch_width", false, "1e-3", 0, false, 0.1, true, "half-width in αs of the C¹ switch between the drag's branches at αs = 0.2 (0: sharp)"),
       number_key("numerics.tolerance", false, "1e-10", 0, true, 1, true, "Newton: max scaled residual"),
       KeySpec{"numerics.max_iterations", KeySpec::integer, false, "200", 1, 1e6, false, false, {}, "Newton iterations per solve", ""},
       KeySpec{"numerics.continuation", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts follow the homotopy from the easy scene", ""},
@@ -123,15 +130,38 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.wall.friction_angle = std::isnan(wall_angle) ? s.grains.friction_angle : degrees_to_radians(wall_angle);
 
   using namespace closures;
-  const std::string drag = in.text("closures.drag");
-  s.closures.drag = drag == "paper" ? DragModel::paper : drag == "gidaspow1994" ? DragModel::gidaspow1994 : DragModel::blended;
-  s.closures.restitution = in.text("closures.restitution") == "stokes" ? RestitutionModel::stokes : RestitutionModel::constant;
-  const std::string frictional = in.text("closures.frictional_stress");
-  s.closures.frictional_stress = frictional == "paper"             ? FrictionalStressModel::paper
-                                 : frictional == "johnson_jackson" ? FrictionalStressModel::johnson_jackson
-                                                                   : FrictionalStressModel::none;
-  s.closures.fluid_fluctuation = in.text("closures.fluid_fluctuation") == "koch_sangani"
-                                     ? FluidFluctuationModel::koch_sangani : FluidFluctuationModel::paper_printed;
+  if (in.text("closures.preset") == "openfoam") {
+    for (const char* key : {"closures.drag", "closures.restitution", "closures.frictional_stress",
+                            "closures.fluid_fluctuation", "closures.viscosity", "closures.conductivity",
+                            "closures.granular_pressure_gradient", "closures.wall", "closures.residual_alpha"})
+      if (root.at_path(key))
+        throw CaseError(fmt::format("{}: 'closures.preset' = \"openfoam\" sets '{}' itself; remove one of the two",
+                                    source, key));
+    s.closures = openfoam_closures();
+    // The twin is a one-cell-wide column with empty sides: no sidewall friction.
+    s.channel_width = INFINITY;
+  } else {
+    const std::string drag = in.text("closures.drag");
+    s.closures.drag = drag == "paper"          ? DragModel::paper
+                      : drag == "gidaspow1994" ? DragModel::gidaspow1994
+                      : drag == "blended"      ? DragModel::blended
+                                               : DragModel::gidaspow_ergun_wen_yu;
+    s.closures.restitution = in.text("closures.restitution") == "stokes" ? RestitutionModel::stokes : RestitutionModel::constant;
+    const std::string frictional = in.text("closures.frictional_stress");
+    s.closures.frictional_stress = frictional == "paper"             ? FrictionalStressModel::paper
+                                   : frictional == "johnson_jackson" ? FrictionalStressModel::johnson_jackson
+                                                                     : FrictionalStressModel::none;
+    const std::string ff = in.text("closures.fluid_fluctuation");
+    s.closures.fluid_fluctuation = ff == "koch_sangani"    ? FluidFluctuationModel::koch_sangani
+                                   : ff == "paper_printed" ? FluidFluctuationModel::paper_printed
+                                                           : FluidFluctuationModel::gidaspow;
+    s.closures.viscosity = in.text("closures.viscosity") == "lun" ? ViscosityModel::lun : ViscosityModel::gidaspow;
+    s.closures.conductivity = in.text("closures.conductivity") == "lun" ? ConductivityModel::lun : ConductivityModel::gidaspow;
+    s.closures.pressure_gradient = in.text("closures.granular_pressure_gradient") == "full"
+                                       ? PressureGradientModel::full : PressureGradientModel::alpha_only;
+    s.closures.wall = in.text("closures.wall") == "johnson_jackson" ? WallModel::johnson_jackson : WallModel::openfoam;
+    s.closures.residual_alpha = in.number("closures.residual_alpha");
+  }
 
   s.numerics.cells = in.integer("numerics.cells");
   s.numerics.grid = in.text("numerics.grid") == "uniform" ? GridKind::uniform : GridKind::bed_refined;
@@ -139,6 +169,8 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.strain_rate_regularisation = in.number("numerics.strain_rate_regularisation");
   s.numerics.sign_velocity = in.number("numerics.sign_velocity");
   s.numerics.restitution_clip_width = in.number("numerics.restitution_clip_width");
+  s.numerics.drag_switch_width = in.number("numerics.drag_switch_width");
+  s.homotopy.drag_switch_width = s.numerics.drag_switch_width;
   s.numerics.tolerance = in.number("numerics.tolerance");
   s.numerics.max_iterations = in.integer("numerics.max_iterations");
   s.numerics.continuation = in.boolean("numerics.continuation");
@@ -170,7 +202,8 @@ Scene load_case(const std::string& path, const std::vector<std::string>& overrid
 std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene& s) {
   using namespace closures;
   auto g = [](double v) { return std::isinf(v) ? std::string("inf") : fmt::format("{}", v); };
-  const char* drag[] = {"paper", "gidaspow1994", "blended"};
+  const char* drag[] = {"paper", "gidaspow1994", "blended", "gidaspow_ergun_wen_yu"};
+  const char* fluid_fluctuation[] = {"koch_sangani", "paper_printed", "gidaspow"};
   return {
       {"scene.name", s.name},
       {"scene.bed", s.bed == BedType::rigid ? "rigid" : "erodible"},
@@ -196,18 +229,25 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"wall.specularity", s.bed == BedType::rigid ? g(s.wall.specularity) : ""},
       {"wall.restitution", s.bed == BedType::rigid ? g(s.wall.restitution) : ""},
       {"wall.friction_angle_deg", g(radians_to_degrees(s.wall.friction_angle))},
+      {"closures.preset", s.closures.preset == ClosurePreset::openfoam ? "openfoam" : "paper"},
       {"closures.drag", drag[static_cast<int>(s.closures.drag)]},
       {"closures.restitution", s.closures.restitution == RestitutionModel::stokes ? "stokes" : "constant"},
       {"closures.frictional_stress", s.closures.frictional_stress == FrictionalStressModel::paper             ? "paper"
                                  : s.closures.frictional_stress == FrictionalStressModel::johnson_jackson ? "johnson_jackson"
                                                                                                           : "none"},
-      {"closures.fluid_fluctuation", s.closures.fluid_fluctuation == FluidFluctuationModel::koch_sangani ? "koch_sangani" : "paper_printed"},
+      {"closures.fluid_fluctuation", fluid_fluctuation[static_cast<int>(s.closures.fluid_fluctuation)]},
+      {"closures.viscosity", s.closures.viscosity == ViscosityModel::lun ? "lun" : "gidaspow"},
+      {"closures.conductivity", s.closures.conductivity == ConductivityModel::lun ? "lun" : "gidaspow"},
+      {"closures.granular_pressure_gradient", s.closures.pressure_gradient == PressureGradientModel::full ? "full" : "alpha_only"},
+      {"closures.wall", s.closures.wall == WallModel::johnson_jackson ? "johnson_jackson" : "openfoam"},
+      {"closures.residual_alpha", g(s.closures.residual_alpha)},
       {"numerics.cells", std::to_string(s.numerics.cells)},
       {"numerics.grid", s.numerics.grid == GridKind::uniform ? "uniform" : "bed_refined"},
       {"numerics.bed_refinement", g(s.numerics.bed_refinement)},
       {"numerics.strain_rate_regularisation", g(s.numerics.strain_rate_regularisation)},
       {"numerics.sign_velocity", g(s.numerics.sign_velocity)},
       {"numerics.restitution_clip_width", g(s.numerics.restitution_clip_width)},
+      {"numerics.drag_switch_width", g(s.numerics.drag_switch_width)},
       {"numerics.tolerance", g(s.numerics.tolerance)},
       {"numerics.max_iterations", std::to_string(s.numerics.max_iterations)},
       {"numerics.continuation", s.numerics.continuation ? "true" : "false"},

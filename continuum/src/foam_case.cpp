@@ -129,24 +129,24 @@ void write_foam_case(const Scene& s, const std::string& dir_name, const FoamOpti
   write(dir / "constant/turbulenceProperties.particles", "dictionary",
         fmt::format("simulationType RAS;\nRAS\n{{\n    RASModel kineticTheory;\n    turbulence on;\n    printCoeffs on;\n"
                     "    kineticTheoryCoeffs\n    {{\n        equilibrium off;\n        e {:.9g};\n        alphaMax {:.9g};\n"
-                    "        alphaMinFriction {:.9g};\n        residualAlpha 1e-4;\n        viscosityModel Gidaspow;\n"
+                    "        alphaMinFriction {:.9g};\n        residualAlpha {:.9g};\n        viscosityModel Gidaspow;\n"
                     "        conductivityModel Gidaspow;\n        granularPressureModel Lun;\n"
                     "        frictionalStressModel JohnsonJackson;\n        radialModel CarnahanStarling;\n"
                     "        JohnsonJacksonCoeffs {{ Fr {:.9g}; eta {:.9g}; p {:.9g}; phi {:.9g}; alphaDeltaMin {:.9g}; }}\n"
                     "    }}\n}}\n",
-                    s.grains.restitution_dry, s.friction.alpha_max, s.friction.alpha_min, fr, s.friction.exponent_1,
+                    s.grains.restitution_dry, s.friction.alpha_max, s.friction.alpha_min, openfoam_closures().residual_alpha, fr, s.friction.exponent_1,
                     s.friction.exponent_2, s.friction.friction_angle * 180.0 / M_PI, s.friction.alpha_delta_min));
   write(dir / "constant/turbulenceProperties.water", "dictionary", "simulationType laminar;\n");
   write(dir / "constant/phaseProperties", "dictionary",
         fmt::format("phases (particles water);\n"
-                    "particles {{ diameterModel constant; constantCoeffs {{ d {:.9g}; }} alphaMax {:.9g}; residualAlpha 1e-6; }}\n"
+                    "particles {{ diameterModel constant; constantCoeffs {{ d {:.9g}; }} alphaMax {:.9g}; residualAlpha {:.9g}; }}\n"
                     "water {{ diameterModel constant; constantCoeffs {{ d 1; }} residualAlpha 0; }}\n"
                     "blending {{ default {{ type none; continuousPhase water; }} }}\n"
                     "sigma ( (particles and water) 0 );\naspectRatio ();\n"
                     "drag ( (particles in water) {{ type GidaspowErgunWenYu; residualRe 1e-3; swarmCorrection {{ type none; }} }} );\n"
                     "virtualMass ();\nheatTransfer ( (particles in water) {{ type RanzMarshall; residualAlpha 1e-3; }} );\n"
                     "lift ();\nphaseTransfer ();\nwallLubrication ();\nturbulentDispersion ();\npMin 1000;\n",
-                    d, s.friction.alpha_max));
+                    d, s.friction.alpha_max, closures::kOpenFoamDragResidualAlpha));
 
   const std::string zg = "{ type zeroGradient; }", calc = "{ type calculated; value $internalField; }";
   const bool rigid = s.bed == BedType::rigid;

@@ -11,7 +11,7 @@ ClosureParams ClosureParams::of(const Scene& s) {
   p.restitution = {s.grains.restitution_dry, s.grains.density, s.grains.diameter, mu_f,
                    s.numerics.restitution_clip_width};
   p.drag = {s.has_fluid() ? s.fluid_properties.density : 0.0, mu_f, s.grains.diameter};
-  p.fluid_fluctuation = {mu_f, s.grains.diameter, s.grains.density};
+  p.fluid_fluctuation = {mu_f, s.grains.diameter, s.grains.density, s.closures.residual_alpha};
   p.wall = {s.wall.specularity, s.wall.restitution, s.wall.friction_angle, s.friction.alpha_max,
             s.grains.density};
   return p;

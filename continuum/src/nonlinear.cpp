@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 #include <limits>
 
 namespace gwflow {
@@ -205,6 +206,12 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   double ds = options.initial_step * span;
   if (on_point) on_point({lambda, x, 0});
   double last_dl = direction;
+  // A path that creeps — accepted steps that move λ by less than 1e-3 of the span over the last
+  // 200 — has met a state it cannot pass as surely as one whose step shrinks below min_step; it
+  // only takes longer to say so (measured: three of the stress sweep's first 100 cases spent
+  // 100 s each on 2,000 such steps once the drag switch was smoothed).
+  constexpr int kCreepWindow = 200;
+  std::vector<double> history;
   while (report.steps < options.max_steps) {
     // Predictor along the tangent; clip the last step so it lands near λ_to.
     double step = ds;
@@ -270,12 +277,28 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     x = xc;
     lambda = lc;
     report.last_parameter = lambda;
+    history.push_back(lambda);
+    if (history.size() > static_cast<size_t>(kCreepWindow) &&
+        std::abs(lambda - history[history.size() - 1 - kCreepWindow]) < 1e-3 * span) {
+      family.set_parameter(lambda);
+      report.message = fmt::format("continuation creeps at parameter {:.6g} (λ moved < {:.1e} in {} steps)", lambda,
+                                   1e-3 * span, kCreepWindow);
+      return report;
+    }
     if (on_point) on_point({lambda, x, iters});
     if (options.verbose) fmt::print(stderr, "arclength: λ={:.6g} ({} corrector iterations, ds {:.3g})\n", lambda, iters, ds);
     if (std::abs(lambda - to) <= 1e-12 * std::max(1.0, span) || (lambda - to) * direction > 0) break;
     if (iters <= 3) ds = std::min(ds * 2.0, options.max_step * span);
     else if (iters <= 5) ds = std::min(ds * 1.3, options.max_step * span);
     else ds *= 0.7;
+  }
+  if (report.steps >= options.max_steps && (lambda - to) * direction < 0 &&
+      std::abs(lambda - to) > options.max_step * span) {
+    // Ran out of steps far from the target: a Newton solve there from here would only fail with a
+    // message about the target, which is not where the path stopped.
+    family.set_parameter(lambda);
+    report.message = fmt::format("continuation ran out of steps ({}) at parameter {:.6g}", options.max_steps, lambda);
+    return report;
   }
   // Land exactly on λ_to.
   family.set_parameter(to);

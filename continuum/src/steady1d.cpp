@@ -31,8 +31,8 @@ BedHalfCell<T> bed_half_cell(const Scene& s, const ClosureParams& cp, const Cell
   const T eta_w = closures::eta_collision(restitution_of(s, cp, b.theta_w));
   b.alpha_w = solid_fraction(s, log_p0, b.theta_w, eta_w);
   b.pf_w = closures::frictional_pressure(s.closures.frictional_stress, b.alpha_w, s.friction, rho, s.gravity, d);
-  const T mu_w = closures::collisional_viscosity(b.alpha_w, b.theta_w, eta_w, rho, d);
-  const T kappa_w = closures::fluctuation_conductivity(b.alpha_w, b.theta_w, eta_w, rho, d);
+  const T mu_w = closures::collisional_viscosity(s.closures.viscosity, b.alpha_w, b.theta_w, eta_w, rho, d);
+  const T kappa_w = closures::fluctuation_conductivity(s.closures.conductivity, b.alpha_w, b.theta_w, eta_w, rho, d);
   b.flux = face_flux(s, T((c.us - u_w) / delta), T(0.5 * (c.mu_c + mu_w)), T(0.5 * (c.p_f + b.pf_w)),
                      T(0.5 * (c.alpha_f + 1.0 - b.alpha_w)), T(c.uf / delta), T(0.5 * (c.kappa + kappa_w)),
                      T((c.theta - b.theta_w) / delta));
@@ -57,6 +57,7 @@ template <class T>
 void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>* b, const CellState<T>& c,
                                const CellState<T>* a, T* out) const {
   using std::exp;
+  using std::log;
   using std::sinh;
   const Scene& s = scene_;
   const int N = cells_;
@@ -90,7 +91,15 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
 
   const double sin_t = std::sin(s.slope);
   // Normal balance of the grains in cell i, divided by the cell pressure √(P_i P_{i+1}).
-  out[0] = 2.0 * sinh(0.5 * (v.log_p_lo - v.log_p_hi)) - s.normal_buoyant_weight() * dz * c.alpha * exp(-c.log_pressure);
+  T weight = s.normal_buoyant_weight() * dz * c.alpha;
+  if (s.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+    // (∂p_s/∂αs)|_Θ ∂αs/∂z = ∂p_s/∂z − (p_s^c/Θ) ∂Θ/∂z (p_s^c ∝ Θ at fixed αs): over the cell,
+    // P_i − P_{i+1} = W αs Δz − (p_s^c/Θ)_i (Θ_{i+1/2} − Θ_{i−1/2}), Θ on faces by geometric means.
+    const T theta_lo = has_prev ? T(exp(0.5 * (v.log_theta + log(b->theta)))) : T(exp(v.wall_log_theta));
+    const T theta_hi = has_next ? T(exp(0.5 * (v.log_theta + log(a->theta)))) : c.theta;
+    weight -= (c.pressure - c.p_f) / c.theta * (theta_hi - theta_lo);
+  }
+  out[0] = 2.0 * sinh(0.5 * (v.log_p_lo - v.log_p_hi)) - weight * exp(-c.log_pressure);
   const std::array<double, 4> added = sources_.empty() ? std::array<double, 4>{} : sources_[i];
   if (!sources_.empty()) out[0] -= added[0] * exp(-c.log_pressure);
   // Solid x-momentum (Eq. 4): sidewall friction opposes the motion (NOTES.md: the printed + is a typo).
@@ -117,9 +126,22 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
       out[4] = v.wall_slip / std::sqrt(g * d);  // no slip
       out[5] = v.wall_log_theta - v.log_theta;  // zero flux of Θ
     } else {
-      const T tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, v.wall_slip, T(s.homotopy.yield_weight * bed.pf_w),
-                                                  params_.wall, s.numerics.sign_velocity);
-      const T q_w = closures::wall_fluctuation_flux(bed.alpha_w, bed.theta_w, v.wall_slip, params_.wall);
+      T tau_w, q_w;
+      if (s.closures.wall == WallModel::johnson_jackson) {
+        tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, v.wall_slip, T(s.homotopy.yield_weight * bed.pf_w),
+                                            params_.wall, s.numerics.sign_velocity);
+        q_w = closures::wall_fluctuation_flux(bed.alpha_w, bed.theta_w, v.wall_slip, params_.wall);
+      } else {
+        // OpenFOAM evaluates its wall patch with αs of the cell next to it (zeroGradient) and Θ_w.
+        const T mu_c_w = closures::collisional_viscosity(s.closures.viscosity, c.alpha, bed.theta_w, c.eta, rho_s, d);
+        const T mu_f_w = s.homotopy.yield_weight *
+                         closures::frictional_viscosity(s.closures.frictional_stress, c.p_f,
+                                                        T((c.us - v.wall_slip) / grid_.face_spacing[0]), T(0.0),
+                                                        s.friction, s.numerics.strain_rate_regularisation);
+        tau_w = closures::wall_shear_stress_openfoam(c.alpha, bed.theta_w, v.wall_slip, T((mu_c_w + mu_f_w) / mu_c_w),
+                                                     params_.wall);
+        q_w = closures::wall_fluctuation_flux_openfoam(c.alpha, c.theta, bed.theta_w, v.wall_slip, params_.wall);
+      }
       out[4] = (lower.solid_stress - tau_w - wall_sources_[0]) / stress_scale;
       out[5] = (lower.conduction + q_w - wall_sources_[1]) / flux_scale;
     }
@@ -147,6 +169,13 @@ void SteadyProblem::residual(const Vector& x, Vector& r) const {
       r[cells_ * nv_ + 1] = out[4];
       r[cells_ * nv_ + 2] = out[5];
     }
+  }
+  if (scene_.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+    // The normal rows no longer sum to P_0 − P_N = W α0 h: the inventory is summed as it is.
+    double mass = 0.0;
+    for (int i = 0; i < cells_; ++i) mass += states[i].alpha * grid_.widths[i];
+    r[cells_ * nv_] = mass / (scene_.mean_solid_fraction * scene_.depth) - 1.0;
+    return;
   }
   const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
   r[cells_ * nv_] = (std::exp(x[index_log_pressure(0)]) - std::exp(x[index_log_pressure(cells_)])) / load - 1.0;
@@ -270,12 +299,26 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
       put(cells_ * nv_ + 2, out[5]);
     }
   }
-  const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
-  const double p0 = std::exp(x[index_log_pressure(0)]), pN = std::exp(x[index_log_pressure(cells_)]);
   const int row = cells_ * nv_;
-  r[row] = (p0 - pN) / load - 1.0;
-  trip.emplace_back(row, index_log_pressure(0), p0 / load);
-  trip.emplace_back(row, index_log_pressure(cells_), -pN / load);
+  if (scene_.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+    // A dense row: every cell's αs (of its two face pressures and its Θ).
+    const double inventory = scene_.mean_solid_fraction * scene_.depth;
+    double mass = 0.0;
+    for (int i = 0; i < cells_; ++i) {
+      const double w = grid_.widths[i] / inventory;
+      mass += states[i].alpha.a * grid_.widths[i];
+      trip.emplace_back(row, index_log_pressure(i), w * states[i].alpha.v[0]);
+      trip.emplace_back(row, index_log_pressure(i + 1), w * states[i].alpha.v[1]);
+      trip.emplace_back(row, index_log_theta(i), w * states[i].alpha.v[C - 1]);
+    }
+    r[row] = mass / inventory - 1.0;
+  } else {
+    const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
+    const double p0 = std::exp(x[index_log_pressure(0)]), pN = std::exp(x[index_log_pressure(cells_)]);
+    r[row] = (p0 - pN) / load - 1.0;
+    trip.emplace_back(row, index_log_pressure(0), p0 / load);
+    trip.emplace_back(row, index_log_pressure(cells_), -pN / load);
+  }
   J.resize(n_, n_);
   J.setFromTriplets(trip.begin(), trip.end());
 }
@@ -500,6 +543,11 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool v
   if (target.has_sidewall() && !keep_yield) s.channel_width = w > 0 ? target.channel_width / w : INFINITY;
   s.numerics.strain_rate_regularisation =
       target.numerics.strain_rate_regularisation * std::pow(kEasyRegularisationFactor, 1.0 - sharpening);
+  // The drag's switch at αs = 0.2 (Eq. 6, and OpenFOAM's GidaspowErgunWenYu) is smoothed over
+  // ±0.05 in αs on the physics half and sharpened to the target's width with the yield regularisation.
+  constexpr double kEasyDragSwitchWidth = 0.05;
+  const double target_width = target.numerics.drag_switch_width;
+  s.homotopy.drag_switch_width = target_width + (std::max(kEasyDragSwitchWidth, target_width) - target_width) * (1.0 - sharpening);
   // A clear layer of laminar water over settled grains runs at g sinθ h_w²/(2ν): km/s for a few
   // cm at 10–30° (the model has no turbulence). No initial guess is near that; water 1000× more
   // viscous runs at m/s, and the physics half of the path brings the viscosity down geometrically.

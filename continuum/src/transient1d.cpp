@@ -52,6 +52,13 @@ constexpr double kRefusedFraction = -1e-3;  // below this the step is refused (t
 struct Effective {
   double value, slope;  // α_eff and dα_eff/dαs
 };
+// Lun's bulk viscosity as OpenFOAM's kineticTheoryModel computes it (lambda, times ρs) [Pa s].
+double bulk_viscosity_of(const CellState<double>& c, double grain_density, double grain_diameter) {
+  const double R = closures::radial_distribution_carnahan_starling(c.alpha);
+  return grain_density * 4.0 / 3.0 * c.alpha * c.alpha * grain_diameter * R * 2.0 * c.eta * std::sqrt(c.theta) /
+         std::sqrt(M_PI);
+}
+
 Effective effective_fraction(double a) {
   const double r = std::sqrt(a * a + 4.0 * kResidualFraction * kResidualFraction);
   return {0.5 * (a + r), 0.5 * (1.0 + a / r)};
@@ -82,6 +89,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
   const Scene& s = scene_;
   const int N = cells_;
   const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
+  auto bulk_viscosity = [&](const CellState<double>& q) { return bulk_viscosity_of(q, rho_s, d); };
   const double rho_f = terms_.fluid_phase ? s.fluid_properties.density : 0.0;
   const double gw = s.normal_buoyant_weight();
   const double alpha_max = s.friction.alpha_max;
@@ -119,10 +127,20 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     c[i] = cell_state_from_solid_fraction(s, terms_, params_, a_eff[i], y[index_us(i)],
                                           terms_.fluid_phase ? y[index_uf(i)] : 0.0, y[index_log_theta(i)]);
     if (!std::isfinite(c[i].pressure) || !std::isfinite(c[i].kappa)) return false;
-    const FacePressures P = face_pressures(c[i].pressure, gw * alpha[i] * grid_.widths[i]);
+    divergence[i] = (ws[i + 1] - ws[i]) / grid_.widths[i];
+  }
+  for (int i = 0; i < N; ++i) {
+    double weight = gw * alpha[i] * grid_.widths[i];
+    if (s.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+      // The pressure change over the cell that (∂p_s/∂αs)|_Θ ∂αs/∂z leaves: the steady normal row's
+      // (steady1d.cpp), so that the equilibria of both are the same.
+      const double theta_lo = i > 0 ? std::sqrt(c[i].theta * c[i - 1].theta) : std::exp(y[index_wall_log_theta()]);
+      const double theta_hi = i + 1 < N ? std::sqrt(c[i].theta * c[i + 1].theta) : c[i].theta;
+      weight -= (c[i].pressure - c[i].p_f) / c[i].theta * (theta_hi - theta_lo);
+    }
+    const FacePressures P = face_pressures(c[i].pressure, weight);
     P_below[i] = P.below;
     P_above[i] = P.above;
-    divergence[i] = (ws[i + 1] - ws[i]) / grid_.widths[i];
   }
   // The normal deviatoric stress of Eq. 15 with the whole viscosity μs = μs^c + μs^f: Eq. 18's
   // frictional part, at the cell's strain rate Ŝ = √(2 S:S) = √((∂u_s/∂z)² + 2 (∂w_s/∂z)²), is
@@ -136,6 +154,9 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
                         closures::frictional_viscosity(s.closures.frictional_stress, c[i].p_f, rate, divergence[i],
                                                        s.friction, s.numerics.strain_rate_regularisation);
     sigma_zz[i] = 4.0 / 3.0 * (c[i].mu_c + mu_f) * divergence[i];
+    // OpenFOAM's kinetic theory adds Lun's bulk viscosity λ = (4/3) αs² ds R (1+e) √Θ/√π (times ρs)
+    // to the normal stress (divDevRhoReff) and to the production of Θ (tau && gradU).
+    if (s.closures.preset == ClosurePreset::openfoam) sigma_zz[i] += bulk_viscosity(c[i]) * divergence[i];
   }
   // Face quantities: the grains' volume flux (a smooth upwind αs, so a cell that empties stops
   // losing grains), and the advected u_s, u_f, Θ (smooth upwind too).
@@ -185,7 +206,8 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     const double theta_min = 1e-10 * g * d;
     const double floor_source = (c[i].dissipation + 3.0 * c[i].drag_K * c[i].theta) * theta_min / c[i].theta;
     const double collisional_pressure = c[i].pressure - c[i].p_f;
-    const double normal_work = (collisional_pressure - 4.0 / 3.0 * c[i].mu_c * divergence[i]) * divergence[i];
+    double normal_work = (collisional_pressure - 4.0 / 3.0 * c[i].mu_c * divergence[i]) * divergence[i];
+    if (s.closures.preset == ClosurePreset::openfoam) normal_work -= bulk_viscosity(c[i]) * divergence[i] * divergence[i];
     F[index_log_theta(i)] =
         out[3] + (theta_storage + 1.5 * rho_s * advected([](const auto& q) { return q.theta; }) + normal_work -
                   floor_source) / theta_scale;

@@ -9,13 +9,13 @@
 // itself, so the run goes in chunks and J is reset from the current αs between them (exact once
 // αs is steady).
 //
-// Closures, the nearest OpenFOAM has to the paper's: kineticTheory with granularPressure Lun,
-// radial CarnahanStarling, viscosity and conductivity Gidaspow (Lun et al.'s forms at η = 1; the
-// paper's Eqs. 13, 16 keep η = (1+e)/2), frictional JohnsonJackson with Fr = η ρs g ds and the
-// case's γ1, γ2, α_min, α_max, φ, constant e = e_d, drag GidaspowErgunWenYu. At a rigid bed
+// Closures: kineticTheory with granularPressure Lun, radial CarnahanStarling, viscosity and
+// conductivity Gidaspow, frictional JohnsonJackson with Fr = η ρs g ds and the case's γ1, γ2,
+// α_min, α_max, φ, constant e = e_d, drag GidaspowErgunWenYu. At a rigid bed
 // JohnsonJacksonParticleSlip and JohnsonJacksonParticleTheta with ψ and e_w; at an erodible bed
-// no slip for both phases; a slip lid at the top. Not carried: the sidewall friction (Eq. 4) and
-// the fluid's fluctuation exchange Γ — twoPhaseEulerFoam has neither.
+// no slip for both phases; a slip lid at the top. No sidewall friction (Eq. 4): OpenFOAM has none.
+// gwflow's twin of these equations is closures.preset = "openfoam" (scene.hpp, closures/): the
+// same models in OpenFOAM's forms, OpenFOAM's pPrime normal balance and its wall conditions.
 #include <string>
 #include <vector>
 

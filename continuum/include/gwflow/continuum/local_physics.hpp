@@ -92,14 +92,14 @@ template <class T>
 void complete_cell_state(const Scene& s, const Terms& terms, const ClosureParams& cp, CellState<T>& c) {
   c.alpha_f = 1.0 - c.alpha;
   const double rho = s.grains.density, d = s.grains.diameter;
-  c.mu_c = closures::collisional_viscosity(c.alpha, c.theta, c.eta, rho, d);
-  c.kappa = closures::fluctuation_conductivity(c.alpha, c.theta, c.eta, rho, d);
+  c.mu_c = closures::collisional_viscosity(s.closures.viscosity, c.alpha, c.theta, c.eta, rho, d);
+  c.kappa = closures::fluctuation_conductivity(s.closures.conductivity, c.alpha, c.theta, c.eta, rho, d);
   c.p_f = closures::frictional_pressure(s.closures.frictional_stress, c.alpha, s.friction, rho, s.gravity, d);
   if (!terms.fluid_phase) c.uf = T(0.0);
   c.slip = terms.fluid_phase ? T(c.uf - c.us) : T(0.0);
-  c.dissipation = c.alpha * rho * closures::collisional_dissipation(c.alpha, c.theta, c.eta, d);
+  c.dissipation = closures::collisional_dissipation_rate(c.alpha, c.theta, c.eta, rho, d, s.closures.residual_alpha);
   if (terms.drag) {
-    const T k_model = closures::drag_function(s.closures.drag, c.alpha, c.slip, cp.drag);
+    const T k_model = closures::drag_function(s.closures.drag, c.alpha, c.slip, cp.drag, s.homotopy.drag_switch_width);
     const double w = s.homotopy.drag_weight;
     c.drag_K = w == 1.0 ? k_model
                         : T((1.0 - w) * closures::drag_function(closures::DragModel::blended, c.alpha,

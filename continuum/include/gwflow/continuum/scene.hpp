@@ -5,10 +5,12 @@
 #include <limits>
 #include <string>
 
+#include "gwflow/continuum/closures/conductivity.hpp"
 #include "gwflow/continuum/closures/drag.hpp"
 #include "gwflow/continuum/closures/fluid_fluctuation.hpp"
 #include "gwflow/continuum/closures/frictional_stress.hpp"
 #include "gwflow/continuum/closures/restitution.hpp"
+#include "gwflow/continuum/closures/viscosity.hpp"
 #include "gwflow/continuum/constants.hpp"
 
 namespace gwflow {
@@ -36,12 +38,47 @@ struct WallProperties {
   double friction_angle;  // φ_w [rad]
 };
 
+// How the normal momentum of the grains takes the granular pressure: `full`, ∂p_s/∂z as Eq. 4
+// has it; `alpha_only`, (∂p_s/∂αs)|_Θ ∂αs/∂z, the pPrime term that is all twoPhaseEulerFoam
+// applies (it drops (∂p_s/∂Θ) ∂Θ/∂z = (p_s^c/Θ) ∂Θ/∂z).
+enum class PressureGradientModel { full, alpha_only };
+enum class WallModel { johnson_jackson, openfoam };  // closures/wall.hpp
+// A closure set selected as a whole: `paper` (each closure by its own key) or `openfoam`, the
+// models gwflow foam writes for twoPhaseEulerFoam, term by term (README, "The OpenFOAM twin").
+enum class ClosurePreset { paper, openfoam };
+
 struct ClosureChoice {
+  ClosurePreset preset = ClosurePreset::paper;
   closures::DragModel drag = closures::DragModel::paper;
   closures::RestitutionModel restitution = closures::RestitutionModel::stokes;
   closures::FrictionalStressModel frictional_stress = closures::FrictionalStressModel::paper;
   closures::FluidFluctuationModel fluid_fluctuation = closures::FluidFluctuationModel::koch_sangani;
+  closures::ViscosityModel viscosity = closures::ViscosityModel::lun;
+  closures::ConductivityModel conductivity = closures::ConductivityModel::lun;
+  PressureGradientModel pressure_gradient = PressureGradientModel::full;
+  WallModel wall = WallModel::johnson_jackson;
+  double residual_alpha = 0.0;  // OpenFOAM's kinetic-theory residualAlpha (floors αs², αs in Eq. 12's sinks)
 };
+
+// `closures.preset = "openfoam"`: the models gwflow foam selects in twoPhaseEulerFoam (v1912),
+// each in OpenFOAM's form — Lun pressure and Carnahan–Starling R (the paper's own), Gidaspow
+// viscosity and conductivity, JohnsonJackson friction, constant e, GidaspowErgunWenYu drag,
+// J1 − J2, the pPrime normal balance, OpenFOAM's Johnson–Jackson wall conditions and its
+// residualAlpha 1e-4. The parser also removes the sidewall term (the twin has none).
+inline ClosureChoice openfoam_closures() {
+  ClosureChoice c;
+  c.preset = ClosurePreset::openfoam;
+  c.drag = closures::DragModel::gidaspow_ergun_wen_yu;
+  c.restitution = closures::RestitutionModel::constant;
+  c.frictional_stress = closures::FrictionalStressModel::johnson_jackson;
+  c.fluid_fluctuation = closures::FluidFluctuationModel::gidaspow;
+  c.viscosity = closures::ViscosityModel::gidaspow;
+  c.conductivity = closures::ConductivityModel::gidaspow;
+  c.pressure_gradient = PressureGradientModel::alpha_only;
+  c.wall = WallModel::openfoam;
+  c.residual_alpha = 1e-4;
+  return c;
+}
 
 struct Numerics {
   int cells = 200;
@@ -50,6 +87,10 @@ struct Numerics {
   double strain_rate_regularisation = 1e-3;  // Ŝ_r of the Coulomb yield stress [1/s]
   double sign_velocity = 1e-4;               // width of the smooth sign(u) of wall friction [m/s]
   double restitution_clip_width = 0.02;      // width of the C¹ clip of Eq. 11 (units of e)
+  // Half-width in αs of the C¹ switch between the drag's branches at αs = 0.2 (Eq. 6). Sharp, the
+  // discrete problem has no solution when a cell's αs falls on the jump (measured: the erodible
+  // case with closures.preset = openfoam at N = 100 stalls there); the width's effect is tested.
+  double drag_switch_width = 1e-3;
   double tolerance = 1e-10;                  // Newton: max scaled residual
   int max_iterations = 200;                  // Newton iterations per solve
   bool continuation = true;                  // reach the scene from an easy one (see steady1d)
@@ -72,6 +113,7 @@ struct Homotopy {
   double restitution_weight = 1.0;  // e = (1−w) e_d + w e_model(Θ)
   double drag_weight = 1.0;         // K = (1−w) K_blended + w K_model
   double yield_weight = 1.0;        // the Coulomb yield stress (Eq. 18) and wall friction scaled by w
+  double drag_switch_width = 1e-3;  // the drag's branch switch (numerics.drag_switch_width, widened on the path)
 };
 
 struct Scene {

@@ -5,6 +5,10 @@
 //  - `gidaspow1994`: the textbook form (Ergun 150 αs² μf/(αf ds²) + 1.75 ρf αs |ΔU|/ds).
 //  - `blended`: the paper's two branches joined by Huilin & Gidaspow's (2003) weight
 //    φ = 1/2 + arctan(262.5 (αs − 0.2))/π, which is smooth across αs = 0.2.
+//  - `gidaspow_ergun_wen_yu`: OpenFOAM's GidaspowErgunWenYu as twoPhaseEulerFoam codes it,
+//    K = max(αs, 1e-6) · 3/4 C_D Re ρf νf/ds²: for αf ≥ 0.8 Wen & Yu with the Reynolds number
+//    αf Re and αf^−2.65, 18 μf αs/ds² (1 + 0.15 (αf Re)^0.687) αf^−2.65 (0.44 above αf Re = 1000);
+//    below, Ergun as `gidaspow1994`. Eq. 6 carries αf^−1.65 and Re, not αf Re.
 // Eq. 7 (Schiller–Naumann, C_D = 0.44 above Re = 1000) is written as K_dilute =
 // 18 μf αs/ds² (1 + 0.15 Re^0.687) αf^−1.65 so that it has its finite Stokes limit as |ΔU| → 0.
 #include <cmath>
@@ -13,7 +17,10 @@
 
 namespace gwflow::closures {
 
-enum class DragModel { paper, gidaspow1994, blended };
+enum class DragModel { paper, gidaspow1994, blended, gidaspow_ergun_wen_yu };
+
+// OpenFOAM's residualAlpha of the dispersed phase in K = max(αs, residualAlpha) Ki; gwflow foam writes it.
+inline constexpr double kOpenFoamDragResidualAlpha = 1e-6;
 
 struct DragParams {
   double fluid_density;    // ρf [kg/m³]
@@ -58,23 +65,59 @@ T drag_dense(const T& solid_fraction, const T& slip_speed, const DragParams& p, 
   return as_printed ? T((viscous + inertial) / af) : T(viscous + inertial);
 }
 
+// Wen & Yu as OpenFOAM's WenYu::CdRe, in K form.
+template <class T>
+T drag_dilute_openfoam(const T& solid_fraction, const T& slip_speed, const DragParams& p) {
+  using std::pow;
+  const T af = 1.0 - solid_fraction;
+  const T Res = af * particle_reynolds_number(slip_speed, p);
+  T a = solid_fraction;
+  if (a < kOpenFoamDragResidualAlpha) a = T(kOpenFoamDragResidualAlpha);
+  const T wake = Res >= 1000.0 ? T(0.44 * Res / 24.0) : T(1.0 + 0.15 * pow(Res, 0.687));
+  return 18.0 * p.fluid_viscosity * a / (p.grain_diameter * p.grain_diameter) * wake * pow(af, -2.65);
+}
+
 template <class T>
 T huilin_gidaspow_weight(const T& solid_fraction) {
   using std::atan;
   return 0.5 + atan(262.5 * (solid_fraction - 0.2)) / M_PI;
 }
 
+// The switch at αs = 0.2 of the branched models: 0 (dilute) to 1 (dense). Sharp for width 0, as
+// the models are; the cold path's continuation passes a width that it brings to 0 (homotopy_scene):
+// a cell whose αs crosses 0.2 makes the residual jump, and Newton stalls on the jump (measured: the
+// erodible case with closures.preset = openfoam at N = 100).
+template <class T>
+T branch_switch(const T& solid_fraction, double width) {
+  if (!(width > 0.0)) return solid_fraction <= 0.2 ? T(0.0) : T(1.0);
+  const T t = (solid_fraction - 0.2 + width) / (2.0 * width);
+  if (t <= 0.0) return T(0.0);
+  if (t >= 1.0) return T(1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
 // K [kg/(m³ s)] of Eq. 5 for the slip speed |U_f − U_s|.
 template <class T>
-T drag_function(DragModel model, const T& solid_fraction, const T& slip, const DragParams& p) {
+T drag_function(DragModel model, const T& solid_fraction, const T& slip, const DragParams& p,
+                double switch_width = 0.0) {
   const T speed = smooth_abs(slip, kSlipFloor);
+  // Each branch is evaluated only where its weight is not 0 (the dilute one costs two pow).
+  auto branched = [&](auto dilute_k, auto dense_k) {
+    const T w = branch_switch(solid_fraction, switch_width);
+    if (w == 0.0) return T(dilute_k());
+    if (w == 1.0) return T(dense_k());
+    return T((1.0 - w) * dilute_k() + w * dense_k());
+  };
+  auto dense = [&](bool as_printed) { return [&, as_printed] { return drag_dense(solid_fraction, speed, p, as_printed); }; };
+  auto dilute = [&] { return drag_dilute(solid_fraction, speed, p); };
   switch (model) {
     case DragModel::paper:
-      return solid_fraction <= 0.2 ? drag_dilute(solid_fraction, speed, p)
-                                   : drag_dense(solid_fraction, speed, p, true);
+      return branched(dilute, dense(true));
     case DragModel::gidaspow1994:
-      return solid_fraction <= 0.2 ? drag_dilute(solid_fraction, speed, p)
-                                   : drag_dense(solid_fraction, speed, p, false);
+      return branched(dilute, dense(false));
+    case DragModel::gidaspow_ergun_wen_yu:
+      // OpenFOAM switches on αf ≥ 0.8 (pos0), the same point as αs ≤ 0.2.
+      return branched([&] { return drag_dilute_openfoam(solid_fraction, speed, p); }, dense(false));
     case DragModel::blended: {
       const T w = huilin_gidaspow_weight(solid_fraction);
       return (1.0 - w) * drag_dilute(solid_fraction, speed, p) +

@@ -8,6 +8,18 @@
 //   τ_wall = (π√3/6) ψ ρs αs R √Θ u_w / α_max + p_s^f tan φ_w sign(u_w)
 //   q_wall = (π√3/6) ψ ρs αs R √Θ u_w² / α_max − (π√3/4)(1 − e_w²) ρs αs R Θ^{3/2} / α_max
 // where q_wall is the flux of fluctuation energy from the wall into the flow.
+//
+// closures.wall = "openfoam": twoPhaseEulerFoam's JohnsonJacksonParticleSlip and
+// JohnsonJacksonParticleTheta as coded (v1912), written as the fluxes their mixed conditions
+// impose at steady state (face value u_w, Θ_w; αs, R, and the √Θ of the Θ condition from the cell
+// next to the wall, which is how the patch fields are evaluated there):
+//   τ_wall = (μ_total/μ_c) (π√3/6) ψ ρs αs R √Θ_w u_w / α_max
+//     the slip fraction divides by the collisional viscosity (nut − nuFric), the wall flux carries
+//     the total one; there is no p_s^f tan φ_w term.
+//   q_wall = [(π√3/6) ψ αs R √Θ u_w² − (π√3/4)(1 − e_w²) αs R √Θ Θ_w] / α_max
+//     no ρs: the condition's coefficient divides by κs, which includes ρs, while the flux it
+//     imposes is κs times it. In SI it is a flux ρs times smaller than Eq. 21's, so the wall is
+//     nearly adiabatic in OpenFOAM.
 #include <cmath>
 
 #include "gwflow/continuum/closures/radial_distribution.hpp"
@@ -44,6 +56,25 @@ T wall_fluctuation_flux(const T& solid_fraction, const T& granular_temperature, 
   const T dissipation =
       M_PI * std::sqrt(3.0) / 4.0 * (1.0 - w.restitution * w.restitution) * common * granular_temperature;
   return slip_work - dissipation;
+}
+
+template <class T>
+T wall_shear_stress_openfoam(const T& solid_fraction, const T& wall_temperature, const T& slip_velocity,
+                             const T& viscosity_ratio, const WallParams& w) {
+  using std::sqrt;
+  const T R = radial_distribution_carnahan_starling(solid_fraction);
+  return viscosity_ratio * M_PI * std::sqrt(3.0) / 6.0 * w.specularity * w.grain_density * solid_fraction * R *
+         sqrt(wall_temperature) * slip_velocity / w.alpha_max;
+}
+
+template <class T>
+T wall_fluctuation_flux_openfoam(const T& solid_fraction, const T& cell_temperature, const T& wall_temperature,
+                                 const T& slip_velocity, const WallParams& w) {
+  using std::sqrt;
+  const T R = radial_distribution_carnahan_starling(solid_fraction);
+  const T common = solid_fraction * R * sqrt(cell_temperature) / w.alpha_max;
+  return M_PI * std::sqrt(3.0) / 6.0 * w.specularity * common * slip_velocity * slip_velocity -
+         M_PI * std::sqrt(3.0) / 4.0 * (1.0 - w.restitution * w.restitution) * common * wall_temperature;
 }
 
 }  // namespace gwflow::closures

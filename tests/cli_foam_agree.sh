@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Issue 7: twoPhaseEulerFoam (gwflow foam) and gwflow's closures.preset = "openfoam" on the same
+# grid agree: RMS(αs) ≤ 0.005, RMS(u_s)/u_surface ≤ 1 %, RMS(Θ)/mean(Θ) ≤ 5 % (the issue's
+# targets). Why these hold with margin: both codes solve the same equations with second-order
+# finite volumes on the same cells, and their difference is a discretisation difference — it fell
+# 10–12× from 16 to 62 cells, (62/16)² = 15 (measured on the rigid case) — plus OpenFOAM's
+# unfinished transient, bounded by its steady criterion (max |Δu_s| over a 0.5 s chunk < 1e-3
+# max |u_s|). Measured: 16 cells 2.2e-3 / 0.61 % / 1.7 %; 62 cells 1.8e-4 / 0.065 % / 0.17 %.
+#   quick (default suite, ~40 s): the rigid case on 16 cells (Δt = 5e-4 s, stable there).
+#   long  (ctest -L long): both Table 1 cases on 62 cells. The erodible run is stopped at 20 s
+#         whether or not it meets the criterion: it keeps a ~1 % oscillation of u_s (README).
+set -eu
+gwflow=$1; cases=$2; mode=${3:-quick}
+command -v twoPhaseEulerFoam > /dev/null || { echo "twoPhaseEulerFoam missing: run setup.sh"; exit 1; }
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+agree() {  # name, gwflow case, cells, foam options...
+  local name=$1 file=$2 cells=$3; shift 3
+  "$gwflow" foam "$cases/$file" --cells "$cells" --out "$tmp/$name.foam" "$@" > "$tmp/$name.foam.log" 2>&1 ||
+    { cat "$tmp/$name.foam.log"; echo "$name: gwflow foam failed"; exit 1; }
+  "$gwflow" solve "$cases/$file" --set closures.preset=openfoam --set numerics.grid=uniform \
+    --set numerics.cells="$cells" --out "$tmp/$name.gw" > /dev/null
+  # Same cell centres in both files (uniform grid, same N): compare row by row.
+  paste -d, "$tmp/$name.foam/profiles.csv" "$tmp/$name.gw/profiles.csv" | awk -F, -v name="$name" '
+    NR == 1 { next }
+    { if ($1 != $6 && ($1 - $6 > 1e-9 || $6 - $1 > 1e-9)) { print name ": z differs", $1, $6; bad = 1 }
+      n++; da += ($2 - $7)^2; du += ($3 - $8)^2; dt += ($5 - $10)^2; st += $10; us = $8 }
+    END { ra = sqrt(da / n); ru = sqrt(du / n) / us; rt = sqrt(dt / n) / (st / n)
+          printf "%s: RMS(alpha_s) %.3g, RMS(u_s)/u_surface %.3g, RMS(theta)/mean(theta) %.3g\n", name, ra, ru, rt
+          exit (bad || ra > 0.005 || ru > 0.01 || rt > 0.05) }'
+}
+if [ "$mode" = long ]; then
+  agree rigid rigid_bed.toml 62 --until 60
+  agree erodible erodible_bed.toml 62 --until 20
+else
+  agree rigid16 rigid_bed.toml 16 --time-step 5e-4 --until 10
+fi
+echo "foam agreement ok"

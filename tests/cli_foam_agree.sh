@@ -33,5 +33,14 @@ if [ "$mode" = long ]; then
   agree erodible erodible_bed.toml 62 --until 20
 else
   agree rigid16 rigid_bed.toml 16 --time-step 5e-4 --until 10
+  # Stopping gwflow foam stops OpenFOAM too: no twoPhaseEulerFoam left working in the case folder.
+  "$gwflow" foam "$cases/rigid_bed.toml" --cells 16 --time-step 5e-4 --until 10 --out "$tmp/kill" > /dev/null 2>&1 &
+  parent=$!
+  in_case() { for p in $(pgrep -f '^twoPhaseEulerFoam'); do readlink "/proc/$p/cwd"; done 2>/dev/null | grep -c "^$tmp/kill" || true; }
+  for _ in $(seq 100); do [ "$(in_case)" -gt 0 ] && break; sleep 0.1; done
+  test "$(in_case)" -gt 0
+  kill -TERM "$parent"; wait "$parent" || true
+  for _ in $(seq 50); do [ "$(in_case)" -eq 0 ] && break; sleep 0.1; done
+  test "$(in_case)" -eq 0
 fi
 echo "foam agreement ok"

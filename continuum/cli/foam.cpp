@@ -13,6 +13,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -32,10 +39,29 @@ struct FoamArgs {
 
 constexpr const char* kFoamEtc = "/usr/share/openfoam";  // Debian's openfoam package
 
-// Runs an OpenFOAM utility in the case folder with its log; true on exit status 0.
+// Runs an OpenFOAM utility in the case folder with its log; true on exit status 0. A child of its
+// own (not std::system's shell) that the kernel stops when gwflow dies, so that stopping gwflow foam
+// (kill, Ctrl-C) never leaves twoPhaseEulerFoam running on its own.
 bool run_foam(const fs::path& dir, const std::string& utility, const std::string& log) {
-  const std::string cmd = fmt::format("cd '{}' && WM_PROJECT_DIR={} {} > {} 2>&1", dir.string(), kFoamEtc, utility, log);
-  return std::system(cmd.c_str()) == 0;
+  const pid_t pid = fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() == 1) _exit(127);  // the parent is already gone
+    if (chdir(dir.c_str()) != 0) _exit(127);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) _exit(127);
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    close(fd);
+    setenv("WM_PROJECT_DIR", kFoamEtc, 1);
+    execlp(utility.c_str(), utility.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return false;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
 // The latest time folder (a number other than 0), or "" if none.

@@ -123,3 +123,32 @@ TEST(OpenFoamPreset, TransientEquilibriumIsTheSteadySolution) {
   for (double f : F) worst = std::max(worst, std::abs(f));
   EXPECT_LT(worst, 1e-8);
 }
+
+// A failure class of the stress sweep with these closures: a dense dry column on a gentle slope
+// creeps under JohnsonJackson's frictional viscosity (no yield stress) with Θ ~ 3e-10 m²/s², so the
+// Θ budget's production and dissipation are ~4e-5 W/m² (a flowing Table 1 case: ~10² W/m²) and its
+// relative imbalance was the solver's round-off over them (2e-4: the sweep called the case
+// `invalid`). Closed means to 1e-6
+// relative or to the solver's tolerance absolute (budget_residual); the momentum budgets, over the
+// gravity drive, are closed to 1e-6 either way.
+TEST(OpenFoamPreset, CreepingDryColumnHasClosedBudgets) {
+  const Scene s = preset_case("rigid_bed.toml",
+                              {"scene.fluid=none", "scene.slope_deg=8.02723", "scene.depth=0.0237888",
+                               "grains.diameter=0.00529642", "grains.density=2757.15",
+                               "scene.mean_solid_fraction=0.639584", "grains.restitution_dry=0.510547",
+                               "grains.friction_angle_deg=16.9782", "wall.friction_angle_deg=16.9782",
+                               "numerics.cells=100"});
+  SteadyProblem problem(s, Grid::make(s.depth, 100, s.numerics.grid, s.numerics.bed_refinement));
+  Vector x;
+  ASSERT_TRUE(solve_steady(problem, x).converged);
+  const SteadyBudgets b = budgets(problem, x);
+  const double exchanged = b.theta_production + b.theta_dissipation;
+  EXPECT_LT(exchanged, 1e-3);  // the vanishing-Θ class
+  const double imbalance = std::abs(b.theta_production + b.theta_bed_flux - b.theta_dissipation);
+  // Closed to the solver's tolerance absolute (numerics.tolerance × ρs g √(g ds) h), not relative.
+  EXPECT_LT(imbalance, s.numerics.tolerance * s.grains.density * s.gravity * std::sqrt(s.gravity * s.grains.diameter) * s.depth);
+  EXPECT_GT(imbalance / exchanged, kBudgetTolerance);
+  EXPECT_LT(budget_residual(problem, x), kBudgetTolerance);
+  const double drive = b.solid_gravity;
+  EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / drive, kBudgetTolerance);
+}

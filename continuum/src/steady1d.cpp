@@ -415,6 +415,20 @@ std::vector<CellState<double>> SteadyProblem::cell_states(const Vector& x) const
   return out;
 }
 
+double budget_residual(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const SteadyBudgets b = budgets(problem, x);
+  const double drive = b.solid_gravity + b.fluid_gravity;
+  const double solid = std::abs(b.solid_gravity + b.drag_on_solid - b.sidewall - b.solid_bed_stress) / drive;
+  const double fluid = std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive;
+  const double g = s.gravity, rho = s.grains.density, d = s.grains.diameter;
+  // What a converged residual can leave unbalanced: each Θ row ≤ tolerance × ρs g √(g ds) Δz.
+  const double left_by_solver = s.numerics.tolerance * rho * g * std::sqrt(g * d) * s.depth;
+  const double theta = std::abs(b.theta_production + b.theta_fluid + b.theta_bed_flux - b.theta_dissipation) /
+                       std::max(b.theta_production + b.theta_dissipation, left_by_solver / kBudgetTolerance);
+  return std::max({solid, fluid, theta});
+}
+
 bool dry_column_stands(const Scene& s) {
   if (s.has_fluid() || s.closures.frictional_stress != closures::FrictionalStressModel::paper) return false;
   const double t = std::tan(s.slope);

@@ -139,15 +139,9 @@ SweepRow run_sweep_case(const SweepCase& c) {
     const SteadySummary sum = summarize(problem, x);
     row.surface_velocity = sum.surface_solid_velocity;
     if (rep.converged) {
-      const SteadyBudgets b = budgets(problem, x);
-      const double drive = b.solid_gravity + b.fluid_gravity;
-      const double solid = std::abs(b.solid_gravity + b.drag_on_solid - b.sidewall - b.solid_bed_stress) / drive;
-      const double fluid = std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive;
-      const double theta = std::abs(b.theta_production + b.theta_fluid + b.theta_bed_flux - b.theta_dissipation) /
-                           std::max(b.theta_production + b.theta_dissipation, 1e-300);
-      row.budget_residual = std::max({solid, fluid, b.theta_production + b.theta_dissipation > 0 ? theta : 0.0});
+      row.budget_residual = budget_residual(problem, x);
       row.invariants_hold = finite && row.alpha_min >= 0 && row.alpha_max < s.friction.alpha_max &&
-                            row.theta_min > 0 && row.budget_residual < 1e-6;
+                            row.theta_min > 0 && row.budget_residual < kBudgetTolerance;
       row.outcome = !row.invariants_hold ? SweepOutcome::invalid
                                          : (sum.jammed ? SweepOutcome::static_bed : SweepOutcome::steady);
     } else {

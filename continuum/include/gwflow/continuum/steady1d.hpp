@@ -145,6 +145,17 @@ struct SteadyBudgets {
 };
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x);
 
+// The worst of the three budgets (solid and fluid x-momentum over the gravity drive, fluctuation
+// energy over production + dissipation) as a fraction; closed means below kBudgetTolerance. The
+// energy budget's denominator is floored at what the converged residual can leave unbalanced
+// (numerics.tolerance × the Θ rows' scale ρs g √(g ds), over h) / kBudgetTolerance, so that
+// "closed" reads: to 1e-6 relative, or to the solver's tolerance absolute. Without the floor a
+// column whose Θ all but vanishes (a dry column creeping under a frictional viscosity, production
+// ~1e-10 W/m²) was called unbalanced for the solver's round-off (measured: a rigid dry case of the
+// stress sweep with the openfoam closures, 2e-4).
+inline constexpr double kBudgetTolerance = 1e-6;
+double budget_residual(const SteadyProblem& problem, const Vector& x);
+
 struct SolveOptions {
   bool verbose = false;
   std::optional<Vector> initial;  // warm start on the same grid

@@ -35,6 +35,7 @@ struct FoamArgs {
   std::vector<std::string> sets;
   FoamOptions options;
   bool write_only = false;
+  double average = 0.0;  // [s]
 };
 
 constexpr const char* kFoamEtc = "/usr/share/openfoam";  // Debian's openfoam package
@@ -156,7 +157,33 @@ int run_foam_case(const FoamArgs& a) {
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const std::string last = latest_time(dir);
-  foam_profiles(scene, (dir / last).string(), o.cells).write_csv((out / "profiles.csv").string());
+  // --average: the mean over the time folders of the last T seconds, for a run that keeps
+  // oscillating (the erodible case's OpenFOAM twin) — its last time is one phase of the cycle.
+  int averaged = 1;
+  Profiles profiles = foam_profiles(scene, (dir / last).string(), o.cells);
+  if (a.average > 0.0) {
+    const char* names[] = {"alpha_s", "u_s", "u_f", "theta"};
+    std::vector<std::vector<double>> sum;
+    for (const char* n : names) sum.push_back(profiles.get(n));
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string n = e.path().filename().string();
+      char* end = nullptr;
+      const double tk = std::strtod(n.c_str(), &end);
+      if (!e.is_directory() || !end || *end != '\0' || n == last || !(tk > 0) || tk < t - a.average - 1e-9) continue;
+      const Profiles pk = foam_profiles(scene, e.path().string(), o.cells);
+      for (size_t f = 0; f < sum.size(); ++f)
+        for (size_t i = 0; i < sum[f].size(); ++i) sum[f][i] += pk.get(names[f])[i];
+      ++averaged;
+    }
+    Profiles mean;
+    mean.z = profiles.z;
+    for (size_t f = 0; f < sum.size(); ++f) {
+      for (double& v : sum[f]) v /= averaged;
+      mean.add(names[f], sum[f]);
+    }
+    profiles = mean;
+  }
+  profiles.write_csv((out / "profiles.csv").string());
   nlohmann::json j;
   j["case"] = scene.name;
   j["steady"] = steady;
@@ -166,6 +193,7 @@ int run_foam_case(const FoamArgs& a) {
   j["cells"] = o.cells;
   j["time_step_s"] = o.time_step;
   j["wall_time_s"] = wall;
+  j["profiles_averaged_over_times"] = averaged;
   std::ofstream(out / "foam.json") << j.dump(2) << "\n";
   fmt::print("{}: {} at t = {:g} s, {:.0f} s wall; wrote {}/{{profiles.csv,steady.csv,foam.json}}\n", scene.name,
              steady ? "steady" : "NOT steady", t, wall, out.string());
@@ -187,6 +215,9 @@ void add_foam_command(CLI::App& app) {
   cmd->add_option("--steady-tolerance", args->options.steady_tolerance,
                   "steady once max |Δu_s| over a chunk < this × max |u_s| (default 1e-3)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--average", args->average,
+                  "profiles.csv as the mean over the time folders of the last T seconds [s] (default 0: the last time)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--write-only", args->write_only, "only write the case");
   cmd->callback([args]() { throw CLI::RuntimeError(run_foam_case(*args)); });
 }

@@ -170,7 +170,6 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.sign_velocity = in.number("numerics.sign_velocity");
   s.numerics.restitution_clip_width = in.number("numerics.restitution_clip_width");
   s.numerics.drag_switch_width = in.number("numerics.drag_switch_width");
-  s.homotopy.drag_switch_width = s.numerics.drag_switch_width;
   s.numerics.tolerance = in.number("numerics.tolerance");
   s.numerics.max_iterations = in.integer("numerics.max_iterations");
   s.numerics.continuation = in.boolean("numerics.continuation");

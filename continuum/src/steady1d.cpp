@@ -561,7 +561,7 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool v
   // ±0.05 in αs on the physics half and sharpened to the target's width with the yield regularisation.
   constexpr double kEasyDragSwitchWidth = 0.05;
   const double target_width = target.numerics.drag_switch_width;
-  s.homotopy.drag_switch_width = target_width + (std::max(kEasyDragSwitchWidth, target_width) - target_width) * (1.0 - sharpening);
+  s.numerics.drag_switch_width = target_width + (std::max(kEasyDragSwitchWidth, target_width) - target_width) * (1.0 - sharpening);
   // A clear layer of laminar water over settled grains runs at g sinθ h_w²/(2ν): km/s for a few
   // cm at 10–30° (the model has no turbulence). No initial guess is near that; water 1000× more
   // viscous runs at m/s, and the physics half of the path brings the viscosity down geometrically.

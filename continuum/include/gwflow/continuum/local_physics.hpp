@@ -99,7 +99,7 @@ void complete_cell_state(const Scene& s, const Terms& terms, const ClosureParams
   c.slip = terms.fluid_phase ? T(c.uf - c.us) : T(0.0);
   c.dissipation = closures::collisional_dissipation_rate(c.alpha, c.theta, c.eta, rho, d, s.closures.residual_alpha);
   if (terms.drag) {
-    const T k_model = closures::drag_function(s.closures.drag, c.alpha, c.slip, cp.drag, s.homotopy.drag_switch_width);
+    const T k_model = closures::drag_function(s.closures.drag, c.alpha, c.slip, cp.drag, s.numerics.drag_switch_width);
     const double w = s.homotopy.drag_weight;
     c.drag_K = w == 1.0 ? k_model
                         : T((1.0 - w) * closures::drag_function(closures::DragModel::blended, c.alpha,

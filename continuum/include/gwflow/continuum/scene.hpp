@@ -113,7 +113,6 @@ struct Homotopy {
   double restitution_weight = 1.0;  // e = (1−w) e_d + w e_model(Θ)
   double drag_weight = 1.0;         // K = (1−w) K_blended + w K_model
   double yield_weight = 1.0;        // the Coulomb yield stress (Eq. 18) and wall friction scaled by w
-  double drag_switch_width = 1e-3;  // the drag's branch switch (numerics.drag_switch_width, widened on the path)
 };
 
 struct Scene {

@@ -50,6 +50,45 @@ TEST(Calibration, SyntheticRoundTripRecoversRestitutionAndFrictionAngle) {
   EXPECT_NEAR(fitted.grains.restitution_dry, r.values[0], 1e-12);
 }
 
+TEST(Calibration, DataOutsideTheModelColumnDoNotEnterTheFit) {
+  // A coarse-grained profile reaches below the bed (into the rough base) and above the granular
+  // column (its dilute tail); the model has no value there. Rows added at z < 0 and z > h with
+  // values far from any model state must leave the fit exactly as it is without them (before
+  // the fix the end cells were extrapolated flat against them: in the DEM pipeline one tail point
+  // at 3e6 σ decided the fit).
+  const std::string text = read_case_text(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml");
+  const std::vector<std::string> fixed{"numerics.cells=100"};
+  const Scene truth = parse_case(text, "erodible_bed.toml", fixed);
+  SteadyProblem problem(truth, Grid::make(truth.depth, 100, truth.numerics.grid, truth.numerics.bed_refinement));
+  Vector x;
+  ASSERT_TRUE(solve_steady(problem, x).converged);
+  const Profiles inside = steady_profiles(problem, x);
+  Profiles outside;
+  outside.z.push_back(-0.002);
+  outside.z.insert(outside.z.end(), inside.z.begin(), inside.z.end());
+  outside.z.push_back(truth.depth + 0.002);
+  for (const auto& [name, values] : inside.columns) {
+    std::vector<double> v{0.3};  // the base's bumps
+    v.insert(v.end(), values.begin(), values.end());
+    v.push_back(1e-7);           // the dilute tail
+    outside.add(name, v);
+  }
+  const std::map<std::string, double> sigma{{"alpha_s", 0.005}, {"u_s", 0.005}, {"theta", 1e-4}};
+  const std::vector<FitParameter> params{{"grains.restitution_dry", 0.5, 0.98}};
+  const std::string start = case_text_with(text, "erodible_bed.toml", {"grains.restitution_dry=0.85"});
+  const CalibrationResult a = calibrate(start, "erodible_bed.toml", fixed, params, {inside, {"alpha_s", "u_s", "theta"}, sigma});
+  const CalibrationResult b = calibrate(start, "erodible_bed.toml", fixed, params, {outside, {"alpha_s", "u_s", "theta"}, sigma});
+  EXPECT_EQ(a.residuals, b.residuals);
+  EXPECT_EQ(a.residuals, 3 * static_cast<int>(inside.z.size()));
+  EXPECT_EQ(a.values[0], b.values[0]);
+  EXPECT_NEAR(a.values[0], 0.9, 1e-4);  // noise-free data: the truth (Table 1's e_d)
+  // Data wholly outside the column is an error that says so, not an empty fit.
+  Profiles above;
+  above.z = {truth.depth + 0.001, truth.depth + 0.002};
+  for (const auto& [name, values] : inside.columns) above.add(name, {values.back(), values.back()});
+  EXPECT_THROW(calibrate(start, "erodible_bed.toml", fixed, params, {above, {"alpha_s", "u_s", "theta"}, sigma}), CaseError);
+}
+
 TEST(Calibration, ThreeParametersAgainstThreeRunsAtDifferentSlopes) {
   // Issue 6's performance case: 3 parameters (e_d, φ, the Eq. 19 constant η) against 3 runs of
   // one material at 7.5°, 8° and 8.5°, synthetic with noise; target under a minute.

@@ -21,7 +21,11 @@ struct DataPoint {
   double z, value, sigma;
 };
 
-std::vector<DataPoint> data_points(const CalibrationTarget& t) {
+// Only depths inside the model's column enter: the centres of the case's grid, the range
+// `gwflow compare` uses. Outside it a profile has no model value; extrapolating the end cells flat
+// put the model's top cell against the DEM's dilute tail (αs ~ 1e-7 ± 1e-7: one point at 3e6 σ
+// decided the whole fit) and its bed cell against the rough base's bumps below z = 0.
+std::vector<DataPoint> data_points(const CalibrationTarget& t, double z_lo, double z_hi) {
   std::vector<DataPoint> pts;
   for (size_t f = 0; f < t.fields.size(); ++f) {
     const std::string& name = t.fields[f];
@@ -33,7 +37,8 @@ std::vector<DataPoint> data_points(const CalibrationTarget& t) {
       throw std::invalid_argument("no standard error for " + name + ": give a " + name + "_se column or a sigma");
     for (size_t i = 0; i < t.data.z.size(); ++i) {
       const double s = has_se ? t.data.get(name + "_se")[i] : it->second;
-      if (std::isfinite(v[i]) && std::isfinite(s) && s > 0) pts.push_back({f, t.data.z[i], v[i], s});
+      const double z = t.data.z[i];
+      if (std::isfinite(v[i]) && std::isfinite(s) && s > 0 && z >= z_lo && z <= z_hi) pts.push_back({f, z, v[i], s});
     }
   }
   return pts;
@@ -46,7 +51,15 @@ class ModelResiduals {
                  const std::vector<CalibrationRun>& runs)
       : text_(std::move(text)), name_(std::move(name)), fixed_(std::move(fixed)), params_(std::move(params)),
         runs_(runs), points_(runs.size()), last_(runs.size()) {
-    for (size_t r = 0; r < runs.size(); ++r) points_[r] = data_points(runs[r].target);
+    for (size_t r = 0; r < runs.size(); ++r) {
+      const Scene scene = scene_of(r, overrides(nullptr));
+      const Grid grid = Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement);
+      points_[r] = data_points(runs[r].target, grid.centres.front(), grid.centres.back());
+      if (points_[r].empty())
+        throw CaseError("calibrate: no data point of " + (runs[r].label.empty() ? std::string("the data") : runs[r].label) +
+                        fmt::format(" lies inside the model's column (z from {:.4g} to {:.4g} m)", grid.centres.front(),
+                                    grid.centres.back()));
+    }
   }
 
   int residual_count() const {
@@ -56,10 +69,17 @@ class ModelResiduals {
   }
   int evaluations() const { return evaluations_; }
 
+  // The fixed overrides plus the parameters at p (none when p is null: the case's own values).
   std::vector<std::string> overrides(const double* p) const {
     auto o = fixed_;
-    for (size_t k = 0; k < params_.size(); ++k) o.push_back(fmt::format("{}={:.17g}", params_[k].key, p[k]));
+    if (p)
+      for (size_t k = 0; k < params_.size(); ++k) o.push_back(fmt::format("{}={:.17g}", params_[k].key, p[k]));
     return o;
+  }
+
+  Scene scene_of(size_t run, std::vector<std::string> o) const {
+    o.insert(o.end(), runs_[run].overrides.begin(), runs_[run].overrides.end());
+    return parse_case(text_, name_, o);
   }
 
   bool operator()(double const* const* parameters, double* residuals) const {
@@ -67,11 +87,9 @@ class ModelResiduals {
     double* out = residuals;
     for (size_t r = 0; r < runs_.size(); ++r) {
       ++evaluations_;
-      auto o = fitted;
-      o.insert(o.end(), runs_[r].overrides.begin(), runs_[r].overrides.end());
       Scene scene;
       try {
-        scene = parse_case(text_, name_, o);
+        scene = scene_of(r, fitted);
       } catch (const CaseError&) {
         return false;
       }

@@ -6,6 +6,8 @@
 #   pipeline   cases/pipeline/dry_series.sh, with the acceptance of issue 6 (SedFoam's tolerances):
 #              RMS(αs) ≤ 0.03, RMS(u_s)/u_surface ≤ 0.05, RMS(Θ)/mean(Θ) ≤ 0.4 at every slope
 #              (not met on this commit: see the README)
+#   pipeline_saturated  cases/pipeline/saturated_chute.sh, the same acceptance on the saturated chute
+#              (not met on this commit either: see the README)
 set -eu
 gwflow=$1; cases=$2; what=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -36,6 +38,12 @@ pipeline)
   /usr/bin/python3 -c "
 import json, sys; rows = json.load(open('$tmp/pipe/acceptance.json'))
 sys.exit(0 if len(rows) == 3 and all(r['accepted'] for r in rows) else 1)"
+  ;;
+pipeline_saturated)
+  bash "$cases/pipeline/saturated_chute.sh" "$tmp/pipe"
+  /usr/bin/python3 -c "
+import json, sys; rows = json.load(open('$tmp/pipe/acceptance.json'))
+sys.exit(0 if len(rows) == 1 and rows[0]['accepted'] else 1)"
   ;;
 esac
 echo ok

@@ -48,6 +48,13 @@ TEST(Calibration, SyntheticRoundTripRecoversRestitutionAndFrictionAngle) {
   // The calibrated case loads as is and carries the fitted values.
   const Scene fitted = parse_case(r.calibrated_case, "fitted.toml");
   EXPECT_NEAR(fitted.grains.restitution_dry, r.values[0], 1e-12);
+  // The fit's own profiles come back, and a cold solve of the calibrated scene (what gwflow solve
+  // does) reproduces them: Table 1's erodible case has one steady state; 1e-6 is ~100× what the
+  // residual tolerance 1e-10 leaves in the profiles.
+  ASSERT_EQ(r.fitted_profiles.size(), 1u);
+  EXPECT_EQ(r.fitted_profiles[0].z.size(), data.z.size());
+  ASSERT_EQ(r.cold_start_difference.size(), 1u);
+  EXPECT_LT(r.cold_start_difference[0], 1e-6);
 }
 
 TEST(Calibration, DataOutsideTheModelColumnDoNotEnterTheFit) {

@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -29,6 +30,10 @@ const NamedParameter kNamedParameters[] = {
     {"alpha_max", "friction.alpha_max", 0.58, 0.74}, {"psi", "wall.specularity", 1e-4, 1.0},
     {"e_w", "wall.restitution", 0.3, 1.0},
 };
+
+// A cold solve this close to the fit's (max relative difference) is the same solution: the
+// solver's tolerance 1e-10 on the residual leaves ~1e-8 in the profiles.
+constexpr double kReproducedDifference = 1e-6;
 
 struct CalibrateArgs {
   std::string case_path, case_option, out_dir;
@@ -135,6 +140,7 @@ int run_calibrate(CalibrateArgs a) {
   j["converged"] = r.converged;
   j["message"] = r.message;
   j["evaluations"] = r.evaluations;
+  j["cold_starts"] = r.cold_starts;
   j["residuals"] = r.residuals;
   j["final_cost"] = r.final_cost;
   j["wall_time_s"] = r.seconds;
@@ -144,12 +150,32 @@ int run_calibrate(CalibrateArgs a) {
     for (size_t k = 0; k < r.keys.size(); ++k)
       j["correlation"][r.keys[i]][r.keys[k]] = r.correlation(static_cast<long>(i), static_cast<long>(k));
   for (const auto& [field, rms] : r.rms_normalised_residual) j["rms_residual_in_sigma"][field] = rms;
+  // The fit's own model profiles, one file per run in the order given (fitted.csv for one run).
+  // Where a cold solve lands elsewhere, `gwflow solve calibrated.toml` gives another steady state
+  // of the same scene, and these files are what the fit matched.
+  std::vector<std::string> warnings;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const std::string file = runs.size() == 1 ? "fitted.csv" : fmt::format("fitted_{}.csv", k + 1);
+    const bool have = k < r.fitted_profiles.size() && !r.fitted_profiles[k].z.empty();
+    if (have) r.fitted_profiles[k].write_csv((out / file).string());
+    const double d = k < r.cold_start_difference.size() ? r.cold_start_difference[k] : NAN;
+    nlohmann::json run{{"data", runs[k].label}, {"fitted_profiles", have ? file : ""}};
+    run["cold_start_difference"] = std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(nullptr);
+    j["runs"].push_back(run);
+    if (!(d < kReproducedDifference))
+      warnings.push_back(std::isfinite(d) ? fmt::format("{}: a cold solve of calibrated.toml finds another steady state "
+                                                        "(max relative difference {:.2g} in αs, u_s, Θ); {} holds the fit's",
+                                                        runs[k].label, d, file)
+                                          : fmt::format("{}: a cold solve of calibrated.toml does not converge; {} holds "
+                                                        "the fit's solution", runs[k].label, file));
+  }
   std::ofstream(out / "calibration.json") << j.dump(2) << "\n";
   for (size_t k = 0; k < r.keys.size(); ++k)
     fmt::print("{:>28} = {:.6g} ± {:.2g}   (from {:.6g})\n", r.keys[k], r.values[k], r.standard_errors[k], r.initial[k]);
   for (const auto& [field, rms] : r.rms_normalised_residual) fmt::print("  RMS residual {:>8}: {:.3f} σ\n", field, rms);
-  fmt::print("{} steady solves, {:.2f} s; {}\n  wrote {}/{{calibrated.toml,calibration.json}}\n", r.evaluations, r.seconds,
-             r.converged ? "converged" : "NOT converged: " + r.message, out.string());
+  fmt::print("{} steady solves ({} cold), {:.2f} s; {}\n  wrote {}/{{calibrated.toml,calibration.json,fitted*.csv}}\n",
+             r.evaluations, r.cold_starts, r.seconds, r.converged ? "converged" : "NOT converged: " + r.message, out.string());
+  for (const auto& w : warnings) fmt::print("  warning: {}\n", w);
   return r.converged ? 0 : 1;
 }
 }  // namespace

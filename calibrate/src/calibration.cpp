@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <optional>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
@@ -50,7 +49,7 @@ class ModelResiduals {
   ModelResiduals(std::string text, std::string name, std::vector<std::string> fixed, std::vector<FitParameter> params,
                  const std::vector<CalibrationRun>& runs)
       : text_(std::move(text)), name_(std::move(name)), fixed_(std::move(fixed)), params_(std::move(params)),
-        runs_(runs), points_(runs.size()), last_(runs.size()) {
+        runs_(runs), points_(runs.size()), solved_(runs.size()) {
     for (size_t r = 0; r < runs.size(); ++r) {
       const Scene scene = scene_of(r, overrides(nullptr));
       const Grid grid = Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement);
@@ -68,6 +67,7 @@ class ModelResiduals {
     return n;
   }
   int evaluations() const { return evaluations_; }
+  int cold_starts() const { return cold_starts_; }
 
   // The fixed overrides plus the parameters at p (none when p is null: the case's own values).
   std::vector<std::string> overrides(const double* p) const {
@@ -97,9 +97,12 @@ class ModelResiduals {
                                               scene.numerics.bed_refinement));
       Vector x;
       SolveOptions so;
-      if (last_[r] && last_[r]->size() == problem.size()) so.initial = *last_[r];
-      if (!solve_steady(problem, x, so).converged) return false;
-      last_[r] = x;
+      const Vector* start = nearest_solution(r, parameters[0]);
+      if (start && start->size() == problem.size()) so.initial = *start;
+      const SolveReport rep = solve_steady(problem, x, so);
+      if (!rep.warm_start) ++cold_starts_;
+      if (!rep.converged) return false;
+      remember(r, parameters[0], x);
       const Profiles model = steady_profiles(problem, x);
       for (const DataPoint& d : points_[r]) {
         const auto& v = model.get(runs_[r].target.fields[d.field]);
@@ -116,6 +119,36 @@ class ModelResiduals {
       }
     }
     return true;
+  }
+
+  // Each run's profiles at p from the fit's own (warm-started) solve, and how far a cold solve of
+  // the same scene — what `gwflow solve calibrated.toml` does — lands from them (max |a − b| over
+  // max |b| of αs, u_s, Θ; NaN where the cold path fails): a steady scene can have more than one
+  // solution, and the cold path need not find the fit's.
+  std::vector<Profiles> fitted_profiles(const double* p, std::vector<double>& cold_difference) const {
+    std::vector<Profiles> out;
+    cold_difference.clear();
+    for (size_t r = 0; r < runs_.size(); ++r) {
+      const Scene scene = scene_of(r, overrides(p));
+      SteadyProblem problem(scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid,
+                                              scene.numerics.bed_refinement));
+      Vector x, cold;
+      SolveOptions so;
+      if (const Vector* start = nearest_solution(r, p); start && start->size() == problem.size()) so.initial = *start;
+      if (!solve_steady(problem, x, so).converged) {
+        out.emplace_back();
+        cold_difference.push_back(NAN);
+        continue;
+      }
+      out.push_back(steady_profiles(problem, x));
+      if (!solve_steady(problem, cold).converged) {
+        cold_difference.push_back(NAN);
+        continue;
+      }
+      cold_difference.push_back(
+          relative_difference(steady_profiles(problem, cold), out.back(), {"alpha_s", "u_s", "theta"}, true).worst);
+    }
+    return out;
   }
 
   std::vector<std::pair<std::string, double>> rms_per_field(const double* p) const {
@@ -147,10 +180,40 @@ class ModelResiduals {
   std::vector<FitParameter> params_;
   const std::vector<CalibrationRun>& runs_;
   std::vector<std::vector<DataPoint>> points_;
-  // Ceres calls the functor as const; the warm starts and the count are bookkeeping, not state of
+  // Warm starts come from the solution nearest in parameter space (each parameter over its bound
+  // range), not the last one: after a rejected trust-region step far away, the last solution is
+  // that step's, and the next Jacobian, back at the accepted point, then started cold (measured on
+  // the dry DEM series: the slow iterations were those).
+  struct Solved {
+    std::vector<double> p;
+    Vector x;
+  };
+  static constexpr size_t kRemembered = 16;
+  const Vector* nearest_solution(size_t run, const double* p) const {
+    const Vector* best = nullptr;
+    double best_d = INFINITY;
+    for (const Solved& s : solved_[run]) {
+      double d = 0;
+      for (size_t k = 0; k < params_.size(); ++k) {
+        const double t = (p[k] - s.p[k]) / (params_[k].upper - params_[k].lower);
+        d += t * t;
+      }
+      if (d < best_d) {
+        best_d = d;
+        best = &s.x;
+      }
+    }
+    return best;
+  }
+  void remember(size_t run, const double* p, const Vector& x) const {
+    auto& list = solved_[run];
+    if (list.size() == kRemembered) list.erase(list.begin());
+    list.push_back({std::vector<double>(p, p + params_.size()), x});
+  }
+  // Ceres calls the functor as const; the warm starts and the counts are bookkeeping, not state of
   // the model.
-  mutable std::vector<std::optional<Vector>> last_;
-  mutable int evaluations_ = 0;
+  mutable std::vector<std::vector<Solved>> solved_;
+  mutable int evaluations_ = 0, cold_starts_ = 0;
 };
 
 }  // namespace
@@ -190,7 +253,7 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
   ModelResiduals& m = *model;
   ceres::NumericDiffOptions nd;
   nd.relative_step_size = 1e-4;  // well above the solver's tolerance-level noise
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<ModelResiduals, ceres::CENTRAL>(
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<ModelResiduals, ceres::FORWARD>(
       model, ceres::TAKE_OWNERSHIP, nd);
   cost->AddParameterBlock(static_cast<int>(p.size()));
   cost->SetNumResiduals(m.residual_count());
@@ -228,7 +291,9 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
       for (int j = 0; j < n; ++j) result.correlation(i, j) = c(i, j) / std::sqrt(c(i, i) * c(j, j));
   }
   result.rms_normalised_residual = m.rms_per_field(p.data());
+  result.fitted_profiles = m.fitted_profiles(p.data(), result.cold_start_difference);
   result.evaluations = m.evaluations();
+  result.cold_starts = m.cold_starts();
   result.calibrated_case = case_text_with(case_text, case_name, m.overrides(p.data()));
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

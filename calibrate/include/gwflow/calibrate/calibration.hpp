@@ -43,11 +43,18 @@ struct CalibrationResult {
   std::vector<std::pair<std::string, double>> rms_normalised_residual;  // per run and field ("run:field"; the field
                                                                         // alone for one run), in units of σ
   int evaluations = 0;  // steady solves
+  int cold_starts = 0;  // of them, solves whose warm start failed (the cold path ran)
   int residuals = 0;
   double final_cost = 0.0;  // ½ Σ r²
   double seconds = 0.0;
   std::string message;
   std::string calibrated_case;  // the case as TOML with the fitted values
+  // Per run: the model's profiles at the fitted values, as the fit solved them (empty if that
+  // solve failed), and the max relative difference (αs, u_s, Θ) of a cold solve of the same scene
+  // from them — 0 to the tolerance where `gwflow solve calibrated.toml` reproduces the fit, large
+  // where the scene has another steady state that the cold path finds; NaN where it fails.
+  std::vector<Profiles> fitted_profiles;
+  std::vector<double> cold_start_difference;
 };
 
 // The case (its text, plus fixed overrides, plus each run's overrides) is solved for every run at

@@ -27,6 +27,14 @@ check "missing key" "$tmp/short.toml"
 printf 'this is = = not toml\n' > "$tmp/bad.toml"
 check "not valid TOML" "$tmp/bad.toml"
 
+# gwflow calibrate: a fit's bounds and scale.
+printf 'z,alpha_s,u_s,theta\n0.01,0.5,0.1,1e-4\n0.02,0.5,0.2,1e-4\n' > "$tmp/data.csv"
+check_cal() { local want=$1; shift; refused calibrate "$want" "$cases/erodible_bed.toml" "$tmp/data.csv" --sigma alpha_s=0.01 \
+  --sigma u_s=0.01 --sigma theta=1e-5 "$@"; }
+check_cal "can only be 'log'" --fit grains.restitution_dry=0.3:0.95:linear
+check_cal "lower bound > 0" --fit grains.sidewall_friction=0:1:log
+check_cal "within its bounds" --fit grains.restitution_dry=0.3:0.5
+
 # gwflow cg: bad inputs are refused the same way.
 check_cg() { local want=$1; shift; refused cg "$want" "$@" --no-plot; }
 check_cg "no particle dump matches" --particles "$tmp/none.*"

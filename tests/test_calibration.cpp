@@ -12,15 +12,23 @@
 
 using namespace gwflow;
 
+namespace {
+// Table 1's erodible case at N = 100, solved: the truth the synthetic fits start from.
+Profiles table1_erodible_profiles(const std::string& text, const std::vector<std::string>& fixed) {
+  const Scene truth = parse_case(text, "erodible_bed.toml", fixed);
+  SteadyProblem problem(truth, Grid::make(truth.depth, 100, truth.numerics.grid, truth.numerics.bed_refinement));
+  Vector x;
+  EXPECT_TRUE(solve_steady(problem, x).converged);
+  return steady_profiles(problem, x);
+}
+}  // namespace
+
 TEST(Calibration, SyntheticRoundTripRecoversRestitutionAndFrictionAngle) {
   const std::string text = read_case_text(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml");
   const std::vector<std::string> fixed{"numerics.cells=100"};
   // Truth: Table 1 (e_d = 0.9, φ = 20°).
-  const Scene truth = parse_case(text, "erodible_bed.toml", fixed);
-  SteadyProblem problem(truth, Grid::make(truth.depth, 100, truth.numerics.grid, truth.numerics.bed_refinement));
-  Vector x;
-  ASSERT_TRUE(solve_steady(problem, x).converged);
-  Profiles data = steady_profiles(problem, x);
+  Profiles data = table1_erodible_profiles(text, fixed);
+  ASSERT_FALSE(data.z.empty());
   const std::map<std::string, double> sigma{{"alpha_s", 0.005}, {"u_s", 0.005}, {"theta", 1e-4}};
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 1.0);
@@ -66,10 +74,8 @@ TEST(Calibration, DataOutsideTheModelColumnDoNotEnterTheFit) {
   const std::string text = read_case_text(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml");
   const std::vector<std::string> fixed{"numerics.cells=100"};
   const Scene truth = parse_case(text, "erodible_bed.toml", fixed);
-  SteadyProblem problem(truth, Grid::make(truth.depth, 100, truth.numerics.grid, truth.numerics.bed_refinement));
-  Vector x;
-  ASSERT_TRUE(solve_steady(problem, x).converged);
-  const Profiles inside = steady_profiles(problem, x);
+  const Profiles inside = table1_erodible_profiles(text, fixed);
+  ASSERT_FALSE(inside.z.empty());
   Profiles outside;
   outside.z.push_back(-0.002);
   outside.z.insert(outside.z.end(), inside.z.begin(), inside.z.end());
@@ -119,9 +125,10 @@ TEST(Calibration, ThreeParametersAgainstThreeRunsAtDifferentSlopes) {
         for (double& v : values) v += sigma.at(name) * noise(rng);
     runs.push_back({std::string("slope ") + slope, o, {data, {"alpha_s", "u_s", "theta"}, sigma}});
   }
+  // η on a log scale, as the DEM pipelines fit it.
   const std::vector<FitParameter> params{{"grains.restitution_dry", 0.5, 0.98},
                                          {"grains.friction_angle_deg", 15.0, 30.0},
-                                         {"friction.coefficient", 1e-4, 1e-3}};
+                                         {"friction.coefficient", 1e-4, 1e-3, true}};
   const std::string start = case_text_with(
       text, "erodible_bed.toml", {"grains.restitution_dry=0.85", "grains.friction_angle_deg=22", "friction.coefficient=6e-4"});
   const CalibrationResult r = calibrate(start, "erodible_bed.toml", fixed, params, runs);

@@ -22,10 +22,11 @@ namespace {
 struct NamedParameter {
   const char *name, *key;
   double lower, upper;
+  bool log_scale = false;  // η spans six decades: fitted as ln η
 };
 const NamedParameter kNamedParameters[] = {
     {"e_d", "grains.restitution_dry", 0.3, 0.99},  {"phi", "grains.friction_angle_deg", 10.0, 45.0},
-    {"eta", "friction.coefficient", 1e-6, 1.0},    {"gamma1", "friction.exponent_1", 1.01, 5.0},
+    {"eta", "friction.coefficient", 1e-6, 1.0, true},    {"gamma1", "friction.exponent_1", 1.01, 5.0},
     {"gamma2", "friction.exponent_2", 1.0, 10.0},  {"alpha_min", "friction.alpha_min", 0.3, 0.6},
     {"alpha_max", "friction.alpha_max", 0.58, 0.74}, {"psi", "wall.specularity", 1e-4, 1.0},
     {"e_w", "wall.restitution", 0.3, 1.0},
@@ -65,7 +66,7 @@ int run_calibrate(CalibrateArgs a) {
       fmt::print(stderr, "error: --params: unknown parameter '{}' (known: {}; other keys via --fit key=lower:upper)\n", name, names);
       return 2;
     }
-    a.fits.push_back(fmt::format("{}={}:{}", found->key, found->lower, found->upper));
+    a.fits.push_back(fmt::format("{}={}:{}{}", found->key, found->lower, found->upper, found->log_scale ? ":log" : ""));
   }
   std::string text;
   try {
@@ -81,8 +82,16 @@ int run_calibrate(CalibrateArgs a) {
     for (const auto& s : a.fits) {
       const auto eq = s.find('='), colon = s.find(':');
       if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-        throw CaseError(fmt::format("--fit '{}': expected key=lower:upper, e.g. grains.restitution_dry=0.5:0.98", s));
-      params.push_back({s.substr(0, eq), std::stod(s.substr(eq + 1, colon - eq - 1)), std::stod(s.substr(colon + 1))});
+        throw CaseError(fmt::format("--fit '{}': expected key=lower:upper[:log], e.g. grains.restitution_dry=0.5:0.98", s));
+      std::string upper = s.substr(colon + 1);
+      bool log_scale = false;
+      if (const auto c2 = upper.find(':'); c2 != std::string::npos) {
+        if (upper.substr(c2 + 1) != "log")
+          throw CaseError(fmt::format("--fit '{}': the third field can only be 'log' (fit the logarithm)", s));
+        log_scale = true;
+        upper = upper.substr(0, c2);
+      }
+      params.push_back({s.substr(0, eq), std::stod(s.substr(eq + 1, colon - eq - 1)), std::stod(upper), log_scale});
     }
     if (params.empty()) throw CaseError("give the parameters to fit: --params e_d,phi,... or --fit key=lower:upper");
     for (const auto& s : a.sigmas) {
@@ -192,7 +201,7 @@ void add_calibrate_command(CLI::App& app) {
                                          "alpha_min, alpha_max, psi, e_w")
       ->delimiter(',')
       ->allow_extra_args(false);  // one token (comma-separated): the data files follow
-  cmd->add_option("--fit", a->fits, "a numeric case key and its bounds: key=lower:upper (repeatable)");
+  cmd->add_option("--fit", a->fits, "a numeric case key and its bounds: key=lower:upper, or key=lower:upper:log to fit its logarithm (repeatable)");
   cmd->add_option("--sigma", a->sigmas, "standard error of a field without an _se column: field=value (repeatable)");
   cmd->add_option("--fields", a->fields, "fields that enter the fit (default alpha_s,u_s,theta)")->delimiter(',')->allow_extra_args(false);
   cmd->add_option("--set", a->sets, "override a case key: dotted.key=value (repeatable)");

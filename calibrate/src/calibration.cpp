@@ -43,7 +43,12 @@ std::vector<DataPoint> data_points(const CalibrationTarget& t, double z_lo, doub
   return pts;
 }
 
-// One steady solve per run and evaluation, each warm-started from its last converged one.
+// The fit's coordinate of a parameter value, and back (the logarithm for log_scale).
+double internal_of(const FitParameter& f, double value) { return f.log_scale ? std::log(value) : value; }
+double value_of(const FitParameter& f, double internal) { return f.log_scale ? std::exp(internal) : internal; }
+
+// One steady solve per run and evaluation, each warm-started from the stored solution nearest in
+// parameter space.
 class ModelResiduals {
  public:
   ModelResiduals(std::string text, std::string name, std::vector<std::string> fixed, std::vector<FitParameter> params,
@@ -69,11 +74,13 @@ class ModelResiduals {
   int evaluations() const { return evaluations_; }
   int cold_starts() const { return cold_starts_; }
 
-  // The fixed overrides plus the parameters at p (none when p is null: the case's own values).
+  // The fixed overrides plus the parameters at p, in the fit's own coordinates (none when p is
+  // null: the case's own values).
   std::vector<std::string> overrides(const double* p) const {
     auto o = fixed_;
     if (p)
-      for (size_t k = 0; k < params_.size(); ++k) o.push_back(fmt::format("{}={:.17g}", params_[k].key, p[k]));
+      for (size_t k = 0; k < params_.size(); ++k)
+        o.push_back(fmt::format("{}={:.17g}", params_[k].key, value_of(params_[k], p[k])));
     return o;
   }
 
@@ -195,7 +202,7 @@ class ModelResiduals {
     for (const Solved& s : solved_[run]) {
       double d = 0;
       for (size_t k = 0; k < params_.size(); ++k) {
-        const double t = (p[k] - s.p[k]) / (params_[k].upper - params_[k].lower);
+        const double t = (p[k] - s.p[k]) / (internal_of(params_[k], params_[k].upper) - internal_of(params_[k], params_[k].lower));
         d += t * t;
       }
       if (d < best_d) {
@@ -245,9 +252,11 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
     }
     if (!(fp.lower < fp.upper) || v < fp.lower || v > fp.upper)
       throw CaseError(fmt::format("calibrate: '{}' = {} must lie within its bounds [{}, {}]", fp.key, v, fp.lower, fp.upper));
-    p.push_back(v);
+    if (fp.log_scale && !(fp.lower > 0))
+      throw CaseError(fmt::format("calibrate: '{}' on a log scale needs a lower bound > 0 (got {})", fp.key, fp.lower));
+    result.initial.push_back(v);
+    p.push_back(internal_of(fp, v));
   }
-  result.initial = p;
   if (runs.empty()) throw CaseError("calibrate: no data to fit");
   auto* model = new ModelResiduals(case_text, case_name, fixed_overrides, parameters, runs);
   ModelResiduals& m = *model;
@@ -261,8 +270,8 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
   ceres::Problem problem;
   problem.AddResidualBlock(cost, nullptr, p.data());
   for (size_t k = 0; k < parameters.size(); ++k) {
-    problem.SetParameterLowerBound(p.data(), static_cast<int>(k), parameters[k].lower);
-    problem.SetParameterUpperBound(p.data(), static_cast<int>(k), parameters[k].upper);
+    problem.SetParameterLowerBound(p.data(), static_cast<int>(k), internal_of(parameters[k], parameters[k].lower));
+    problem.SetParameterUpperBound(p.data(), static_cast<int>(k), internal_of(parameters[k], parameters[k].upper));
   }
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -275,7 +284,7 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
   result.converged = summary.IsSolutionUsable() && summary.termination_type == ceres::CONVERGENCE;
   result.final_cost = summary.final_cost;
   result.message = summary.BriefReport();
-  result.values = p;
+  for (size_t k = 0; k < parameters.size(); ++k) result.values.push_back(value_of(parameters[k], p[k]));
   // Uncertainties: residuals are in units of σ, so the covariance is (JᵀJ)⁻¹.
   ceres::Covariance::Options co;
   ceres::Covariance covariance(co);
@@ -286,7 +295,8 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
   if (covariance.Compute(blocks, &problem)) {
     Eigen::MatrixXd c(n, n);
     covariance.GetCovarianceBlock(p.data(), p.data(), c.data());
-    for (int i = 0; i < n; ++i) result.standard_errors[i] = std::sqrt(c(i, i));
+    for (int i = 0; i < n; ++i)  // of the value: σ_value = value σ_ln on a log scale (first order)
+      result.standard_errors[i] = std::sqrt(c(i, i)) * (parameters[i].log_scale ? result.values[i] : 1.0);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) result.correlation(i, j) = c(i, j) / std::sqrt(c(i, i) * c(j, j));
   }

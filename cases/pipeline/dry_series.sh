@@ -30,7 +30,7 @@ PY
   data+=("$out/cg_$s/profiles.csv@scene.slope_deg=$s,scene.depth=$h,scene.mean_solid_fraction=$a0")
 done
 "$g" calibrate "$root/cases/dem/small_chute_continuum.toml" "${data[@]}" --fit grains.restitution_dry=0.3:0.95 \
-  --fit grains.friction_angle_deg=15:40 --fit friction.coefficient=1e-5:0.1 --out "$out/calibrated" || echo "calibration did not converge"
+  --fit grains.friction_angle_deg=15:40 --fit friction.coefficient=1e-5:0.1:log --out "$out/calibrated" || echo "calibration did not converge"
 # What the fit matched is calibrate's fitted_<k>.csv; `gwflow solve calibrated.toml` from cold is
 # run too, as a user would, and where it lands on another steady state calibrate has warned.
 k=0

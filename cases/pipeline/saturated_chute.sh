@@ -28,7 +28,7 @@ PY
 )
 data="$out/cg_$s/profiles.csv@scene.depth=$h,scene.mean_solid_fraction=$a0"
 "$g" calibrate "$root/cases/dem/saturated_chute_continuum.toml" "$data" --fit grains.restitution_dry=0.3:0.95 \
-  --fit grains.friction_angle_deg=15:40 --fit friction.coefficient=1e-5:0.1 --out "$out/calibrated" || echo "calibration did not converge"
+  --fit grains.friction_angle_deg=15:40 --fit friction.coefficient=1e-5:0.1:log --out "$out/calibrated" || echo "calibration did not converge"
 # What the fit matched is calibrate's fitted.csv; a cold `gwflow solve calibrated.toml` runs too, as
 # a user would (calibrate warns where it lands on another steady state).
 "$g" solve "$out/calibrated/calibrated.toml" --set scene.depth=$h --set scene.mean_solid_fraction=$a0 --no-plot \

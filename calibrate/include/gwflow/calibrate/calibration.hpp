@@ -15,6 +15,10 @@ namespace gwflow {
 struct FitParameter {
   std::string key;       // a numeric case key, e.g. "grains.restitution_dry"
   double lower, upper;   // bounds
+  // Fitted as its logarithm (bounds > 0): for a constant known only to its order of magnitude,
+  // such as Eq. 19's η (1e-5 … 0.1), whose cost is far from quadratic in η itself. The standard
+  // error reported is of the value (σ_value = value · σ_ln).
+  bool log_scale = false;
 };
 
 struct CalibrationTarget {

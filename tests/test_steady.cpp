@@ -154,6 +154,38 @@ TEST(SteadyErodible, ClearWaterOverSettledGrainsNeedsTheViscousStart) {
   EXPECT_LT(std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive, 1e-6);
 }
 
+// Regression (stress sweep case 661): a dilute dry column (α0 = 0.22, 1 mm grains, 5 cm deep) on a
+// rigid bed at 24.7°. The settled start's atmosphere has a scale height of 0.02 ds (Θ0 / g cosθ),
+// 0.02 mm against cells of 0.5 mm: the discrete normal balance starts hundreds of e-folds from any
+// Newton step. The resolved atmosphere (scale height half a cell, at its own Θ) starts a million
+// times closer; the cold path tries it second and must converge from it with the momentum budget
+// closed.
+TEST(SteadyRigid, DiluteDryColumnNeedsTheResolvedAtmosphere) {
+  const Scene s = load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml",
+                            {"numerics.cells=100", "scene.slope_deg=24.6719", "scene.depth=0.0507309",
+                             "grains.diameter=0.000969612", "grains.density=1624.07", "scene.mean_solid_fraction=0.219129",
+                             "grains.restitution_dry=0.855678", "grains.friction_angle_deg=15.9178",
+                             "wall.friction_angle_deg=15.9178", "scene.channel_width=0.0699961", "scene.fluid=none"});
+  SteadyProblem p(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+  Vector r;
+  p.set_scene(homotopy_scene(s, 0.0, false, false));
+  p.residual(p.initial_guess(false), r);
+  const double settled = r.cwiseAbs().maxCoeff();
+  p.residual(p.initial_guess(true), r);
+  const double resolved = r.cwiseAbs().maxCoeff();
+  std::printf("initial max scaled residual: settled %.3g, resolved %.3g\n", settled, resolved);
+  // Measured 2.5e10 and 68: the settled start's rows carry e-folds per cell, the resolved one's the
+  // Θ step at the layer's top.
+  EXPECT_LT(resolved, 1e-6 * settled);
+  p.set_scene(s);
+  Vector x;
+  const SolveReport rep = solve_steady(p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.resolved_atmosphere) << rep.message;
+  const SteadyBudgets b = budgets(p, x);
+  EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
+}
+
 }  // namespace
 
 TEST(SteadyErodible, ConvergesFromColdStartWithExactBudgets) {

@@ -342,7 +342,7 @@ double SteadyProblem::step_limit(const Vector& /*x*/, const Vector& dx) const {
   return worst > 2.0 ? 2.0 / worst : 1.0;
 }
 
-Vector SteadyProblem::initial_guess() const {
+Vector SteadyProblem::initial_guess(bool resolved_atmosphere) const {
   const Scene& s = scene_;
   Vector x(n_);
   const double gw = s.normal_buoyant_weight(), h = s.depth, a0 = s.mean_solid_fraction;
@@ -356,7 +356,16 @@ Vector SteadyProblem::initial_guess() const {
   const double a_settled =
       a0 < s.friction.alpha_min ? 0.5 * (s.friction.alpha_min + s.friction.alpha_max) : a0;
   const double h_settled = a0 * h / a_settled;
-  const double scale_height = s.grains.density * theta0 / gw;
+  // The atmosphere's scale height at Θ0 is ~0.02 ds (3e-5 m for 1 mm grains in water): tens of
+  // e-folds per cell on any practical grid, a discrete normal balance far from any Newton step
+  // (stress sweep, case 0: initial residual 7e19). The resolved atmosphere has a scale height of
+  // at least half the widest cell and the Θ that makes it its own (p_s = ρs αs Θ when dilute:
+  // scale height ρs Θ / W); initial residual O(1). It is the second try, not the first: measured
+  // on 570 sweep cases as the only start, 45 failures became steady and 18 steady cases failed.
+  const double widest = *std::max_element(grid_.widths.begin(), grid_.widths.end());
+  const double scale_height =
+      std::max(s.grains.density * theta0 / gw, resolved_atmosphere ? 0.5 * widest : 0.0);
+  const double theta_atmosphere = gw * scale_height / s.grains.density;
   const double p_surface = 1e-3 * gw * a0 * h;
   for (int face = 0; face <= cells_; ++face) {
     const double z = grid_.faces[face];
@@ -369,7 +378,7 @@ Vector SteadyProblem::initial_guess() const {
   for (int i = 0; i < cells_; ++i) {
     x[index_us(i)] = u0 * grid_.centres[i] / h;
     if (terms_.fluid_phase) x[index_uf(i)] = x[index_us(i)];
-    x[index_log_theta(i)] = std::log(theta0);
+    x[index_log_theta(i)] = std::log(grid_.centres[i] > h_settled ? theta_atmosphere : theta0);
   }
   x[index_wall_slip()] = s.bed == BedType::rigid ? 0.2 * u0 : 0.0;
   x[index_wall_log_theta()] = std::log(theta0);
@@ -668,24 +677,34 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     auto easy_start = [&](SteadyProblem& p, Vector& xp) {
       NewtonReport r;
       // Without the yield stress first; with it if that fails; then both again with a viscous water
-      // (a wet scene only: the same scene otherwise).
-      for (bool thick : {false, true}) {
-        if (thick && !target.has_fluid()) break;
-        for (bool yield : {false, true}) {
-          keep_yield = yield;
-          viscous = thick;
-          xp = p.initial_guess();
-          p.set_scene(homotopy_scene(target, 0.0, keep_yield, viscous));
-          r = newton_solve(p, xp, newton);
-          report.newton_iterations += r.iterations;
+      // (a wet scene only: the same scene otherwise); all of it again from the resolved atmosphere
+      // (a dilute scene only: the same start otherwise).
+      const bool dilute = target.mean_solid_fraction < target.friction.alpha_min;
+      bool resolved_used = false;
+      for (bool resolved : {false, true}) {
+        resolved_used = resolved;
+        if (resolved && !dilute) break;
+        for (bool thick : {false, true}) {
+          if (thick && !target.has_fluid()) break;
+          for (bool yield : {false, true}) {
+            keep_yield = yield;
+            viscous = thick;
+            xp = p.initial_guess(resolved);
+            p.set_scene(homotopy_scene(target, 0.0, keep_yield, viscous));
+            r = newton_solve(p, xp, newton);
+            report.newton_iterations += r.iterations;
+            if (r.converged) break;
+          }
           if (r.converged) break;
         }
         if (r.converged) break;
       }
       report.viscous_start = r.converged && viscous;
+      report.resolved_atmosphere = r.converged && resolved_used;
       if (!r.converged) {
         report.message = "the easy scene (constant e, blended drag, no sidewall; with and without the yield stress; "
-                         "with the water's viscosity and 1000× it) did not converge: " +
+                         "with the water's viscosity and 1000× it; from a settled and a resolved atmosphere) did not "
+                         "converge: " +
                          r.message;
         report.residual_norm = r.residual_norm;
       }
@@ -748,6 +767,8 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
   report.converged = (report.residual_norm < target.numerics.tolerance ||
                       report.residual_norm < std::sqrt(target.numerics.tolerance)) && r.allFinite();
   if (report.viscous_start) report.message += report.message.empty() ? "from a viscous start" : "; from a viscous start";
+  if (report.resolved_atmosphere)
+    report.message += report.message.empty() ? "from a resolved atmosphere" : "; from a resolved atmosphere";
   report.message = report.converged ? (report.message.empty() ? "converged" : "converged (" + report.message + ")")
                                     : "final residual above tolerance";
   return finish(report);

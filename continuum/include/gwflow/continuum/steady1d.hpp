@@ -58,8 +58,11 @@ class SteadyProblem : public NonlinearProblem {
   int index_wall_slip() const { return cells_ * nv_ + 1; }
   int index_wall_log_theta() const { return cells_ * nv_ + 2; }
 
-  // A cold start: the pressure of a uniform α0 column, a uniform Θ and a linear velocity.
-  Vector initial_guess() const;
+  // A cold start: the pressure of a uniform α0 column (a settled layer under an atmosphere where
+  // α0 < α_min), a uniform Θ and a linear velocity. With `resolved_atmosphere` the atmosphere's
+  // scale height is at least half the widest cell and its Θ the one that makes it so (a second
+  // try of the cold path for dilute scenes; steady1d.cpp says why).
+  Vector initial_guess(bool resolved_atmosphere = false) const;
   // Carry a solution to this problem's grid (for refinement studies and warm starts).
   Vector interpolate_from(const SteadyProblem& other, const Vector& x_other) const;
 
@@ -172,6 +175,7 @@ struct SolveReport {
   bool warm_start = false;
   bool frictional_skipped = false;  // warm start solved without Eqs. 18–19 (αs < α_min throughout; verified)
   bool viscous_start = false;       // cold path: the easy scene needed the 1000× viscous water
+  bool resolved_atmosphere = false; // cold path: the easy scene needed the resolved atmosphere (initial_guess)
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   std::string message;
 };

@@ -16,6 +16,7 @@
 #include "gwflow/coarsegrain/coarse_grain.hpp"
 #include "gwflow/coarsegrain/dump.hpp"
 #include "gwflow/coarsegrain/fields.hpp"
+#include "gwflow/coarsegrain/kernel_view.hpp"
 #include "gwflow/coarsegrain/kernels.hpp"
 
 namespace cg = gwflow::cg;
@@ -636,4 +637,48 @@ TEST(BlockAverage, RatioErrorMatchesDeltaMethod) {
   const double delta = std::sqrt((1.0 / 25.0 + 100.0 * 0.25 / 625.0) / N);
   EXPECT_NEAR(e.error[0] / delta, 1.0, 0.15);
   EXPECT_NEAR(e.value[0], 2.0, 5 * delta);
+}
+
+// The continuum as the kernel sees it (kernel_view.hpp). Expected values from the kernel's
+// symmetry and normalisation alone, not from its formula: a uniform column reads its own value
+// wherever the kernel lies inside it; a step reads half its height at the step (any symmetric
+// kernel); a linear velocity in a uniform column reads itself (the mass-weighted mean of a
+// symmetric kernel about z is z); the bed and the surface read less (no grains outside [0, h]).
+TEST(KernelView, ReproducesSymmetryAndNormalisationOfEachKernel) {
+  const int n = 400;
+  const double h = 0.04, dz = h / n, w = 0.002;
+  gwflow::Profiles m;
+  std::vector<double> alpha(n), u(n), step(n), theta(n, 1e-3);
+  for (int i = 0; i < n; ++i) {
+    m.z.push_back((i + 0.5) * dz);
+    alpha[i] = 0.55;
+    u[i] = 25.0 * m.z[i];                   // shear rate 25 1/s
+    step[i] = m.z[i] < 0.02 ? 0.55 : 0.0;   // a sharp granular surface at a face, 10 w above the bed
+  }
+  m.add("alpha_s", alpha);
+  m.add("u_s", u);
+  m.add("theta", theta);
+  m.add("u_f", u);
+  for (const char* shape : {"gauss", "lucy", "heaviside"}) {
+    const cg::KernelSpec k = cg::parse_kernel_spec(std::string(shape) + ":0.002");
+    const gwflow::Profiles seen = cg::as_coarse_grained(m, k);
+    const int mid = n / 2;  // z = h/2, 10 w from both ends
+    EXPECT_NEAR(seen.get("alpha_s")[mid], 0.55, 1e-12) << shape;
+    EXPECT_NEAR(seen.get("u_s")[mid], u[mid], 1e-12) << shape;
+    EXPECT_NEAR(seen.get("theta")[mid], 1e-3, 1e-15) << shape;
+    EXPECT_EQ(seen.get("u_f")[mid], u[mid]) << shape;           // not a particle field: as is
+    EXPECT_LT(seen.get("alpha_s")[0], 0.55 * 0.75) << shape;     // half the kernel below the bed
+    EXPECT_LT(seen.get("alpha_s")[n - 1], 0.55 * 0.75) << shape;
+    gwflow::Profiles s;
+    s.z = m.z;
+    s.add("alpha_s", step);
+    const auto seen_step = cg::as_coarse_grained(s, k).get("alpha_s");
+    // The step lies on the face between cells n/2 − 1 and n/2: their mean reads half the step.
+    EXPECT_NEAR(0.5 * (seen_step[n / 2 - 1] + seen_step[n / 2]), 0.275, 1e-12) << shape;
+    EXPECT_NEAR(seen_step[n / 2 - 1 - 70], 0.55, 1e-12) << shape;  // 7 mm below: beyond every kernel's reach (3w)
+    EXPECT_LT(seen_step[n / 2 - 1 - 10], 0.55) << shape;           // 1 mm below: the surface is seen spread
+  }
+  EXPECT_THROW(cg::parse_kernel_spec("gauss"), std::invalid_argument);
+  EXPECT_THROW(cg::parse_kernel_spec("exact:0.002"), std::invalid_argument);
+  EXPECT_THROW(cg::parse_kernel_spec("gauss:-1"), std::invalid_argument);
 }

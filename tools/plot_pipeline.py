@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """DEM (coarse-grained, ±1 SE) against the calibrated continuum at each slope of a pipeline run:
-αs, u_s and Θ against the height above the bed. usage: plot_pipeline.py OUT slope..."""
+αs, u_s and Θ against the height above the bed — the continuum as the coarse-graining kernel sees
+it (dashed) and its point values (dotted). usage: plot_pipeline.py OUT slope..."""
 import csv
 import math
 import os
@@ -29,12 +30,15 @@ def main():
             hi = [v + e for v, e in zip(dem[f], dem[f + "_se"])]
             a.fill_betweenx(z, lo, hi, color=c, alpha=0.25, lw=0)
             a.plot(dem[f], z, "-", color=c, label=f"DEM {s}°")
-        sol = f"{out}/solve_{s}/profiles.csv"
-        if os.path.exists(sol):
-            cont = read(sol)
-            zc = [v * 1e3 for v in cont["z"]]
-            for a, f in zip(ax, ("alpha_s", "u_s", "theta")):
-                a.plot(cont[f], zc, "--", color=c, label=f"continuum {s}°")
+        # solve_<s>: the calibrated model as the fit compared it (through the cg kernel when the
+        # pipeline gives one); cold_<s>: gwflow solve of calibrated.toml, the model's point values.
+        for sub, style, what in (("solve", "--", "continuum"), ("cold", ":", "point values")):
+            sol = f"{out}/{sub}_{s}/profiles.csv"
+            if os.path.exists(sol):
+                cont = read(sol)
+                zc = [v * 1e3 for v in cont["z"]]
+                for a, f in zip(ax, ("alpha_s", "u_s", "theta")):
+                    a.plot(cont[f], zc, style, color=c, lw=1.5 if sub == "solve" else 1.0, label=f"{what} {s}°")
     for a, label in zip(ax, (r"$\alpha_s$", r"$u_s$ [m/s]", r"$\Theta$ [m$^2$/s$^2$]")):
         a.set_xlabel(label)
         a.grid(alpha=0.3)

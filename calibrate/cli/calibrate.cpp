@@ -42,6 +42,7 @@ struct CalibrateArgs {
   std::vector<std::string> data;  // FILE or FILE@key=value,key=value
   std::vector<std::string> fits, sigmas, sets;
   std::vector<std::string> fields{"alpha_s", "u_s", "theta"};
+  std::string kernel;  // shape:width of the data's coarse-graining kernel
   int max_iterations = 50;
   bool verbose = false;
 };
@@ -113,7 +114,8 @@ int run_calibrate(CalibrateArgs a) {
         std::string item;
         while (std::getline(ss, item, ',')) run.overrides.push_back(item);
       }
-      run.target = {Profiles::read_csv(file), a.fields, sigma};
+      run.target = {Profiles::read_csv(file), a.fields, sigma, {}};
+      if (!a.kernel.empty()) run.target.kernel = cg::parse_kernel_spec(a.kernel);
       auto sets = a.sets;
       sets.insert(sets.end(), run.overrides.begin(), run.overrides.end());
       parse_case(text, a.case_path, sets);  // refuse a bad case before any solve
@@ -201,6 +203,9 @@ void add_calibrate_command(CLI::App& app) {
                                          "alpha_min, alpha_max, psi, e_w")
       ->delimiter(',')
       ->allow_extra_args(false);  // one token (comma-separated): the data files follow
+  cmd->add_option("--kernel", a->kernel,
+                  "the data's coarse-graining kernel, shape:width [m] (e.g. gauss:0.002, as gwflow cg's summary.json "
+                  "gives it): the model is compared as that kernel sees it");
   cmd->add_option("--fit", a->fits, "a numeric case key and its bounds: key=lower:upper, or key=lower:upper:log to fit its logarithm (repeatable)");
   cmd->add_option("--sigma", a->sigmas, "standard error of a field without an _se column: field=value (repeatable)");
   cmd->add_option("--fields", a->fields, "fields that enter the fit (default alpha_s,u_s,theta)")->delimiter(',')->allow_extra_args(false);

@@ -84,6 +84,12 @@ class ModelResiduals {
     return o;
   }
 
+  // The model as run r's data see it: through its coarse-graining kernel, if it has one.
+  Profiles seen(size_t run, Profiles model) const {
+    const auto& k = runs_[run].target.kernel;
+    return k ? cg::as_coarse_grained(model, *k) : model;
+  }
+
   Scene scene_of(size_t run, std::vector<std::string> o) const {
     o.insert(o.end(), runs_[run].overrides.begin(), runs_[run].overrides.end());
     return parse_case(text_, name_, o);
@@ -110,7 +116,7 @@ class ModelResiduals {
       if (!rep.warm_start) ++cold_starts_;
       if (!rep.converged) return false;
       remember(r, parameters[0], x);
-      const Profiles model = steady_profiles(problem, x);
+      const Profiles model = seen(r, steady_profiles(problem, x));
       for (const DataPoint& d : points_[r]) {
         const auto& v = model.get(runs_[r].target.fields[d.field]);
         const auto& z = model.z;
@@ -147,13 +153,13 @@ class ModelResiduals {
         cold_difference.push_back(NAN);
         continue;
       }
-      out.push_back(steady_profiles(problem, x));
+      out.push_back(seen(r, steady_profiles(problem, x)));
       if (!solve_steady(problem, cold).converged) {
         cold_difference.push_back(NAN);
         continue;
       }
       cold_difference.push_back(
-          relative_difference(steady_profiles(problem, cold), out.back(), {"alpha_s", "u_s", "theta"}, true).worst);
+          relative_difference(seen(r, steady_profiles(problem, cold)), out.back(), {"alpha_s", "u_s", "theta"}, true).worst);
     }
     return out;
   }

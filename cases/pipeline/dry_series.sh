@@ -29,7 +29,11 @@ PY
   echo "slope $s°: granular column h = $h m, α0 = $a0"
   data+=("$out/cg_$s/profiles.csv@scene.slope_deg=$s,scene.depth=$h,scene.mean_solid_fraction=$a0")
 done
-"$g" calibrate "$root/cases/dem/small_chute_continuum.toml" "${data[@]}" --fit grains.restitution_dry=0.3:0.95 \
+# The model is compared as the coarse-graining kernel sees it (gwflow calibrate --kernel): the
+# kernel of the cg runs above, from their summary (the same for every run).
+kernel=$($py -c "import json, sys; m = json.load(open(sys.argv[1])); print(f\"{m['kernel']}:{m['kernel_width_m']}\")" \
+  "$out/cg_$s/summary.json")
+"$g" calibrate --kernel "$kernel" "$root/cases/dem/small_chute_continuum.toml" "${data[@]}" --fit grains.restitution_dry=0.3:0.95 \
   --fit grains.friction_angle_deg=15:40 --fit friction.coefficient=1e-5:0.1:log --out "$out/calibrated" || echo "calibration did not converge"
 # What the fit matched is calibrate's fitted_<k>.csv; `gwflow solve calibrated.toml` from cold is
 # run too, as a user would, and where it lands on another steady state calibrate has warned.
@@ -38,6 +42,7 @@ for d in "${data[@]}"; do
   k=$((k + 1))
   s=$(sed 's/.*slope_deg=\([0-9.]*\),.*/\1/' <<<"$d"); sets=$(sed 's/.*@//' <<<"$d" | tr ',' ' ')
   args=(); for kv in $sets; do args+=(--set "$kv"); done
+  rm -rf "$out/cold_$s" "$out/solve_$s" "$out/compare_$s"  # nothing stale from an earlier run
   "$g" solve "$out/calibrated/calibrated.toml" "${args[@]}" --no-plot --out "$out/cold_$s" > /dev/null || echo "slope $s: no steady solution from cold"
   mkdir -p "$out/solve_$s"; cp "$out/calibrated/fitted_$k.csv" "$out/solve_$s/profiles.csv" 2>/dev/null || echo "slope $s: the fit has no solution"
   "$g" compare "$out/solve_$s/profiles.csv" "$out/cg_$s/profiles.csv" --fields alpha_s,u_s,theta --no-plot --out "$out/compare_$s" > /dev/null || true

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The whole chain on the saturated chute (cases/dem/saturated_chute.toml, 12°): DEM coupled to its
-# water column → coarse-grain (z from the top of the frozen base) → calibrate e_d, φ and Eq. 19's η
-# → the calibrated model → compare, with issue 6's acceptance and a plot of DEM against
-# continuum. The continuum's column is the DEM's water column (its depth above the base); the
-# grains above the water surface (the DEM's flow dilates past it) are outside the model's column,
-# and the script says how many.
+# water column → coarse-grain (z from the top of the frozen base) → calibrate φ and Eq. 19's η →
+# the calibrated model → compare, with issue 6's acceptance and a plot of DEM against continuum.
+# The continuum's column is the DEM's water column (its depth above the base); the grains above
+# the water surface (the DEM's flow dilates past it) are outside the model's column, and the script
+# says how many.
 #   cases/pipeline/saturated_chute.sh [OUT]     (default out/pipeline_saturated; a DEM run in OUT is reused)
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -27,10 +27,18 @@ print(f"water column h = {h * 1e3:.2f} mm above the base; {100 * (1 - below / to
 PY
 )
 data="$out/cg_$s/profiles.csv@scene.depth=$h,scene.mean_solid_fraction=$a0"
-"$g" calibrate "$root/cases/dem/saturated_chute_continuum.toml" "$data" --fit grains.restitution_dry=0.3:0.95 \
+# The model is compared as the coarse-graining kernel sees it (gwflow calibrate --kernel): the
+# kernel of the cg runs above, from their summary (the same for every run).
+kernel=$($py -c "import json, sys; m = json.load(open(sys.argv[1])); print(f\"{m['kernel']}:{m['kernel_width_m']}\")" \
+  "$out/cg_$s/summary.json")
+# e_d is not fitted: at this chute's Θ ~ 1e-4 m²/s² the Stokes number is ~3 and Eq. 11 clips e to 0
+# over the whole column for any e_d ≤ 1, so the data cannot tell e_d (fitted, its standard error
+# came out at 4.5e7).
+"$g" calibrate --kernel "$kernel" "$root/cases/dem/saturated_chute_continuum.toml" "$data" \
   --fit grains.friction_angle_deg=15:40 --fit friction.coefficient=1e-5:0.1:log --out "$out/calibrated" || echo "calibration did not converge"
 # What the fit matched is calibrate's fitted.csv; a cold `gwflow solve calibrated.toml` runs too, as
 # a user would (calibrate warns where it lands on another steady state).
+rm -rf "$out/cold_$s" "$out/solve_$s" "$out/compare_$s"  # nothing stale from an earlier run
 "$g" solve "$out/calibrated/calibrated.toml" --set scene.depth=$h --set scene.mean_solid_fraction=$a0 --no-plot \
   --out "$out/cold_$s" > /dev/null || echo "no steady solution from cold"
 mkdir -p "$out/solve_$s"; cp "$out/calibrated/fitted.csv" "$out/solve_$s/profiles.csv" 2>/dev/null || echo "the fit has no solution"

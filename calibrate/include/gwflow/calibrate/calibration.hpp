@@ -5,9 +5,11 @@
 #include <Eigen/Dense>
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "gwflow/coarsegrain/kernel_view.hpp"
 #include "gwflow/io/profiles.hpp"
 
 namespace gwflow {
@@ -25,6 +27,9 @@ struct CalibrationTarget {
   Profiles data;                        // depths and fields to fit; "<field>_se" columns are used
   std::vector<std::string> fields;      // which fields enter the fit
   std::map<std::string, double> sigma;  // a field's standard error where the data has no _se column
+  // The kernel that coarse-grained the data: the model is then compared as that kernel sees it
+  // (cg::as_coarse_grained); none compares the model's point values.
+  std::optional<cg::KernelSpec> kernel;
 };
 
 // One measured run: its data and what sets it apart from the case (e.g. its slope).
@@ -53,8 +58,8 @@ struct CalibrationResult {
   double seconds = 0.0;
   std::string message;
   std::string calibrated_case;  // the case as TOML with the fitted values
-  // Per run: the model's profiles at the fitted values, as the fit solved them (empty if that
-  // solve failed), and the max relative difference (αs, u_s, Θ) of a cold solve of the same scene
+  // Per run: the model's profiles at the fitted values, as the fit solved them and compared them
+  // (seen through the run's kernel where it has one; empty if that solve failed), and the max relative difference (αs, u_s, Θ) of a cold solve of the same scene
   // from them — 0 to the tolerance where `gwflow solve calibrated.toml` reproduces the fit, large
   // where the scene has another steady state that the cold path finds; NaN where it fails.
   std::vector<Profiles> fitted_profiles;

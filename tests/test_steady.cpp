@@ -380,3 +380,36 @@ TEST(SteadyDry, RigidBedDryColumnJamsWithSidewalls) {
   EXPECT_TRUE(sum.jammed);
   EXPECT_LT(sum.surface_solid_velocity, 100 * s.scene.numerics.strain_rate_regularisation * s.scene.depth);
 }
+
+// Pseudo-arclength continuation on a branch that folds back: r(x, λ) = λ − x(1 − x) rises from
+// (0, 0) to its fold at (x, λ) = (½, ¼) and returns through λ = 0 at x = 1 — the target λ = 1 is
+// not on it. Before the stop at a tenth of the span past the start, such a path ran on to
+// λ → −∞ (in the homotopy, whose scene is clamped below λ = 0, to −1,900 after 2,000 steps).
+// Expected: the path passes the fold (one fold counted) and stops soon after crossing λ = −0.1.
+TEST(Continuation, StopsWhenTheBranchTurnsBackPastItsStart) {
+  struct Parabola : NonlinearProblem {
+    double lambda = 0.0;
+    int size() const override { return 1; }
+    void residual(const Vector& x, Vector& r) const override {
+      r.resize(1);
+      r[0] = lambda - x[0] * (1.0 - x[0]);
+    }
+    void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
+      residual(x, r);
+      J.resize(1, 1);
+      J.insert(0, 0) = 2.0 * x[0] - 1.0;
+    }
+  } p;
+  Vector x(1);
+  x[0] = 0.0;
+  ContinuationOptions o;
+  const ContinuationReport rep =
+      arclength_continuation(ParameterFamily{&p, [&](double l) { p.lambda = l; }}, x, 0.0, 1.0, o);
+  EXPECT_FALSE(rep.reached);
+  EXPECT_EQ(rep.folds, 1);
+  EXPECT_NE(rep.message.find("turned back"), std::string::npos) << rep.message;
+  EXPECT_LT(rep.last_parameter, -0.1);
+  EXPECT_GT(rep.last_parameter, -0.1 - o.max_step);  // one step past the line at most
+  EXPECT_LT(rep.steps, 200);
+  EXPECT_GT(x[0], 1.0);  // on the returning side of the fold
+}

@@ -278,6 +278,16 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     lambda = lc;
     report.last_parameter = lambda;
     history.push_back(lambda);
+    // Back past the start by a tenth of the span: the branch folded and returns, and beyond the
+    // start a homotopy's scene is its first (clamped), so nothing would stop the path running on
+    // (measured: 74 of the stress sweep's 269 failures ended below λ = −0.1, most of them near −1,900
+    // after 2,000 steps or a creep, 5–10 s each).
+    if ((lambda - from) * direction < -0.1 * span) {
+      family.set_parameter(lambda);
+      report.message = fmt::format("continuation turned back past its start, at parameter {:.6g} after {} fold(s): the "
+                                   "branch from the start does not reach the target", lambda, report.folds);
+      return report;
+    }
     if (history.size() > static_cast<size_t>(kCreepWindow) &&
         std::abs(lambda - history[history.size() - 1 - kCreepWindow]) < 1e-3 * span) {
       family.set_parameter(lambda);

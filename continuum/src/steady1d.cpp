@@ -674,41 +674,49 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
                          "stays static — no Θ, no shear — is the usual cause)";
       return c.reached;
     };
-    auto easy_start = [&](SteadyProblem& p, Vector& xp) {
+    // The easy scene's starts, in the order tried: without the yield stress, then with it; then
+    // both with a viscous water (a wet scene only: the same scene otherwise); all of it again from
+    // the resolved atmosphere (a dilute scene only: the same start otherwise). A start whose path
+    // then fails makes way for the next one (the path differs with the yield weight and the
+    // viscosity). Before, a failed path ended the solve: all 161 path failures of the stress sweep
+    // stopped on the path of the first start that converged, and 74 of them had folded back past λ = 0.
+    struct Start {
+      bool resolved, thick, yield;
+    };
+    std::vector<Start> starts;
+    const bool dilute = target.mean_solid_fraction < target.friction.alpha_min;
+    for (bool resolved : {false, true})
+      for (bool thick : {false, true})
+        for (bool yield : {false, true})
+          if ((!resolved || dilute) && (!thick || target.has_fluid())) starts.push_back({resolved, thick, yield});
+    std::string path_failure;  // the furthest path that failed, said when no later start gets further
+    // Newton on the easy scene from starts[first…]; the index that converged, or −1.
+    auto easy_start = [&](SteadyProblem& p, Vector& xp, size_t first) -> int {
       NewtonReport r;
-      // Without the yield stress first; with it if that fails; then both again with a viscous water
-      // (a wet scene only: the same scene otherwise); all of it again from the resolved atmosphere
-      // (a dilute scene only: the same start otherwise).
-      const bool dilute = target.mean_solid_fraction < target.friction.alpha_min;
-      bool resolved_used = false;
-      for (bool resolved : {false, true}) {
-        resolved_used = resolved;
-        if (resolved && !dilute) break;
-        for (bool thick : {false, true}) {
-          if (thick && !target.has_fluid()) break;
-          for (bool yield : {false, true}) {
-            keep_yield = yield;
-            viscous = thick;
-            xp = p.initial_guess(resolved);
-            p.set_scene(homotopy_scene(target, 0.0, keep_yield, viscous));
-            r = newton_solve(p, xp, newton);
-            report.newton_iterations += r.iterations;
-            if (r.converged) break;
-          }
-          if (r.converged) break;
+      for (size_t k = first; k < starts.size(); ++k) {
+        keep_yield = starts[k].yield;
+        viscous = starts[k].thick;
+        xp = p.initial_guess(starts[k].resolved);
+        p.set_scene(homotopy_scene(target, 0.0, keep_yield, viscous));
+        r = newton_solve(p, xp, newton);
+        report.newton_iterations += r.iterations;
+        if (r.converged) {
+          report.viscous_start = viscous;
+          report.resolved_atmosphere = starts[k].resolved;
+          return static_cast<int>(k);
         }
-        if (r.converged) break;
       }
-      report.viscous_start = r.converged && viscous;
-      report.resolved_atmosphere = r.converged && resolved_used;
-      if (!r.converged) {
+      report.viscous_start = report.resolved_atmosphere = false;
+      if (!path_failure.empty()) {
+        report.message = path_failure;
+      } else {
         report.message = "the easy scene (constant e, blended drag, no sidewall; with and without the yield stress; "
                          "with the water's viscosity and 1000× it; from a settled and a resolved atmosphere) did not "
                          "converge: " +
                          r.message;
         report.residual_norm = r.residual_norm;
       }
-      return r.converged;
+      return -1;
     };
     // Grid sequencing: the physics half of the path on a coarse grid (its cost per step is
     // what N sets), carried to finer grids while the yield regularisation is still smooth —
@@ -731,7 +739,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
       // (erodible), 190 / 560 ms (rigid); at λ = 1.0 210 / 840 and 220 / 770; from 1.5 on, the
       // carried front no longer converges on the rigid case and the direct path runs after it.
       constexpr double handoff = 1.3;
-      bool ok = easy_start(*coarse, xc) && follow(*coarse, xc, 0.0, handoff);
+      bool ok = easy_start(*coarse, xc, 0) >= 0 && follow(*coarse, xc, 0.0, handoff);
       NewtonOptions carry = newton;
       carry.initial_pseudo_time = 1e4;
       carry.max_iterations = 40;
@@ -756,8 +764,29 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     }
     if (!done) {
       report.path_parameter = NAN;  // the direct path starts over: where the sequence stopped no longer applies
-      if (!easy_start(problem, x)) return finish(report);
-      if (!follow(problem, x, 0.0, 2.0)) return finish(report);
+      // A failure reports the path that got furthest (its state, λ and message): the sweep tells
+      // an accelerating or jammed flow from a numerical failure by them, and the furthest path has
+      // the most of the scene's physics in.
+      Vector x_failed;
+      double lambda_failed = -INFINITY;
+      for (size_t first = 0;;) {
+        const int used = easy_start(problem, x, first);
+        if (used < 0) {
+          if (!path_failure.empty()) {
+            x = x_failed;
+            report.path_parameter = lambda_failed;
+            report.message = path_failure;
+          }
+          return finish(report);
+        }
+        if (follow(problem, x, 0.0, 2.0)) break;
+        if (report.path_parameter >= lambda_failed) {
+          path_failure = report.message;
+          x_failed = x;
+          lambda_failed = report.path_parameter;
+        }
+        first = static_cast<size_t>(used) + 1;
+      }
     }
   }
   problem.set_scene(target);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
@@ -54,7 +55,7 @@ class ModelResiduals {
   ModelResiduals(std::string text, std::string name, std::vector<std::string> fixed, std::vector<FitParameter> params,
                  const std::vector<CalibrationRun>& runs)
       : text_(std::move(text)), name_(std::move(name)), fixed_(std::move(fixed)), params_(std::move(params)),
-        runs_(runs), points_(runs.size()), solved_(runs.size()) {
+        runs_(runs), points_(runs.size()), solved_(runs.size()), views_(runs.size()) {
     for (size_t r = 0; r < runs.size(); ++r) {
       const Scene scene = scene_of(r, overrides(nullptr));
       const Grid grid = Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement);
@@ -84,10 +85,14 @@ class ModelResiduals {
     return o;
   }
 
-  // The model as run r's data see it: through its coarse-graining kernel, if it has one.
+  // The model as run r's data see it: through its coarse-graining kernel, if it has one (its
+  // weights kept while the grid stays: a fitted depth would change it).
   Profiles seen(size_t run, Profiles model) const {
     const auto& k = runs_[run].target.kernel;
-    return k ? cg::as_coarse_grained(model, *k) : model;
+    if (!k) return model;
+    auto& view = views_[run];
+    if (!view || view->z() != model.z) view.emplace(model.z, *k);
+    return view->apply(model);
   }
 
   Scene scene_of(size_t run, std::vector<std::string> o) const {
@@ -226,6 +231,7 @@ class ModelResiduals {
   // Ceres calls the functor as const; the warm starts and the counts are bookkeeping, not state of
   // the model.
   mutable std::vector<std::vector<Solved>> solved_;
+  mutable std::vector<std::optional<cg::KernelView>> views_;
   mutable int evaluations_ = 0, cold_starts_ = 0;
 };
 

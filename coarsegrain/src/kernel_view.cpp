@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -28,36 +29,41 @@ KernelSpec parse_kernel_spec(const std::string& text) {
   return k;
 }
 
-Profiles as_coarse_grained(const Profiles& model, const KernelSpec& kernel) {
+KernelView::KernelView(std::vector<double> z, const KernelSpec& kernel) : z_(std::move(z)) {
   std::function<double(double)> cdf;
   switch (kernel.shape) {
     case KernelShape::gauss: cdf = [k = GaussKernel{kernel.width}](double s) { return k.cdf(s); }; break;
     case KernelShape::lucy: cdf = [k = LucyKernel{kernel.width}](double s) { return k.cdf(s); }; break;
     case KernelShape::heaviside: cdf = [k = HeavisideKernel{kernel.width}](double s) { return k.cdf(s); }; break;
-    case KernelShape::exact: throw std::invalid_argument("as_coarse_grained: the exact kernel has no width");
+    case KernelShape::exact: throw std::invalid_argument("kernel view: the exact kernel has no width");
   }
-  const std::vector<double>& z = model.z;
-  const size_t n = z.size();
-  if (n == 0 || !model.has("alpha_s")) throw std::invalid_argument("as_coarse_grained: the profiles have no alpha_s");
+  const size_t n = z_.size();
+  if (n == 0) throw std::invalid_argument("kernel view: no depths");
   // Faces from the centres, the bed at z = 0 (each centre is the midpoint of its cell).
   std::vector<double> face(n + 1, 0.0);
-  for (size_t i = 0; i < n; ++i) face[i + 1] = 2.0 * z[i] - face[i];
-  // w[j][i]: the kernel's weight at depth z_j of cell i, ∫ over the cell of φ(z_j − z') dz'.
-  std::vector<std::vector<double>> w(n, std::vector<double>(n));
+  for (size_t i = 0; i < n; ++i) face[i + 1] = 2.0 * z_[i] - face[i];
+  weights_.assign(n, std::vector<double>(n));
   for (size_t j = 0; j < n; ++j)
-    for (size_t i = 0; i < n; ++i) w[j][i] = cdf(z[j] - face[i]) - cdf(z[j] - face[i + 1]);
+    for (size_t i = 0; i < n; ++i) weights_[j][i] = cdf(z_[j] - face[i]) - cdf(z_[j] - face[i + 1]);
+  label_ = fmt::format("{}:{}", kernel_name(kernel.shape), kernel.width);
+}
+
+Profiles KernelView::apply(const Profiles& model) const {
+  const size_t n = z_.size();
+  if (model.z != z_) throw std::invalid_argument("kernel view: the profiles are on other depths than the view's");
+  if (!model.has("alpha_s")) throw std::invalid_argument("kernel view: the profiles have no alpha_s");
   auto convolve = [&](const std::vector<double>& f) {
     std::vector<double> out(n, 0.0);
     for (size_t j = 0; j < n; ++j)
-      for (size_t i = 0; i < n; ++i) out[j] += w[j][i] * f[i];
+      for (size_t i = 0; i < n; ++i) out[j] += weights_[j][i] * f[i];
     return out;
   };
   const std::vector<double>& alpha = model.get("alpha_s");
   const std::vector<double> alpha_seen = convolve(alpha);
   Profiles out;
-  out.z = z;
+  out.z = z_;
   out.attributes = model.attributes;
-  out.attributes.emplace_back("kernel_view", fmt::format("{}:{}", kernel_name(kernel.shape), kernel.width));
+  out.attributes.emplace_back("kernel_view", label_);
   for (const auto& [name, values] : model.columns) {
     if (name == "alpha_s") {
       out.add(name, alpha_seen);
@@ -74,6 +80,10 @@ Profiles as_coarse_grained(const Profiles& model, const KernelSpec& kernel) {
     }
   }
   return out;
+}
+
+Profiles as_coarse_grained(const Profiles& model, const KernelSpec& kernel) {
+  return KernelView(model.z, kernel).apply(model);
 }
 
 }  // namespace gwflow::cg

@@ -15,6 +15,7 @@
 // The model's values are cell averages: the convolution of each cell is exact, a difference of
 // the kernel's cumulative Φ. The cg's own cell averaging (cells of ~ds/4) is not repeated.
 #include <string>
+#include <vector>
 
 #include "gwflow/coarsegrain/kernels.hpp"
 #include "gwflow/io/profiles.hpp"
@@ -28,7 +29,21 @@ struct KernelSpec {
 // "gauss:0.002" (shape:width in m); the shapes that have a width (gauss, lucy, heaviside).
 KernelSpec parse_kernel_spec(const std::string& text);
 
-// `model` on cell centres over [0, h] (the solver's profiles); returns the same depths.
+// The kernel's weights for profiles on cell centres `z` over [0, h] (the solver's profiles),
+// built once: a fit applies them at every evaluation on the same grid.
+class KernelView {
+ public:
+  KernelView(std::vector<double> z, const KernelSpec& kernel);
+  const std::vector<double>& z() const { return z_; }
+  Profiles apply(const Profiles& model) const;  // model.z must be z()
+
+ private:
+  std::vector<double> z_;
+  std::vector<std::vector<double>> weights_;  // [j][i]: ∫ over cell i of φ(z_j − z') dz'
+  std::string label_;
+};
+
+// One-off: `model` on cell centres over [0, h]; returns the same depths.
 Profiles as_coarse_grained(const Profiles& model, const KernelSpec& kernel);
 
 }  // namespace gwflow::cg

@@ -100,28 +100,40 @@ class ModelResiduals {
     return parse_case(text_, name_, o);
   }
 
+  // Run r's scene at p, solved from the stored solution nearest to p (cold if none fits); not
+  // converged where the parameters make no valid case.
+  struct RunSolve {
+    std::unique_ptr<SteadyProblem> problem;
+    Vector x;
+    bool converged = false, warm = false;
+  };
+  RunSolve solve_run(size_t r, const double* p) const {
+    RunSolve out;
+    Scene scene;
+    try {
+      scene = scene_of(r, overrides(p));
+    } catch (const CaseError&) {
+      return out;
+    }
+    out.problem = std::make_unique<SteadyProblem>(
+        scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement));
+    SolveOptions so;
+    if (const Vector* start = nearest_solution(r, p); start && start->size() == out.problem->size()) so.initial = *start;
+    const SolveReport rep = solve_steady(*out.problem, out.x, so);
+    out.converged = rep.converged;
+    out.warm = rep.warm_start;
+    return out;
+  }
+
   bool operator()(double const* const* parameters, double* residuals) const {
-    const auto fitted = overrides(parameters[0]);
     double* out = residuals;
     for (size_t r = 0; r < runs_.size(); ++r) {
       ++evaluations_;
-      Scene scene;
-      try {
-        scene = scene_of(r, fitted);
-      } catch (const CaseError&) {
-        return false;
-      }
-      SteadyProblem problem(scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid,
-                                              scene.numerics.bed_refinement));
-      Vector x;
-      SolveOptions so;
-      const Vector* start = nearest_solution(r, parameters[0]);
-      if (start && start->size() == problem.size()) so.initial = *start;
-      const SolveReport rep = solve_steady(problem, x, so);
-      if (!rep.warm_start) ++cold_starts_;
-      if (!rep.converged) return false;
-      remember(r, parameters[0], x);
-      const Profiles model = seen(r, steady_profiles(problem, x));
+      const RunSolve solved = solve_run(r, parameters[0]);
+      if (!solved.warm) ++cold_starts_;
+      if (!solved.converged) return false;
+      remember(r, parameters[0], solved.x);
+      const Profiles model = seen(r, steady_profiles(*solved.problem, solved.x));
       for (const DataPoint& d : points_[r]) {
         const auto& v = model.get(runs_[r].target.fields[d.field]);
         const auto& z = model.z;
@@ -147,24 +159,21 @@ class ModelResiduals {
     std::vector<Profiles> out;
     cold_difference.clear();
     for (size_t r = 0; r < runs_.size(); ++r) {
-      const Scene scene = scene_of(r, overrides(p));
-      SteadyProblem problem(scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid,
-                                              scene.numerics.bed_refinement));
-      Vector x, cold;
-      SolveOptions so;
-      if (const Vector* start = nearest_solution(r, p); start && start->size() == problem.size()) so.initial = *start;
-      if (!solve_steady(problem, x, so).converged) {
+      const RunSolve solved = solve_run(r, p);
+      if (!solved.converged) {
         out.emplace_back();
         cold_difference.push_back(NAN);
         continue;
       }
-      out.push_back(seen(r, steady_profiles(problem, x)));
-      if (!solve_steady(problem, cold).converged) {
+      out.push_back(seen(r, steady_profiles(*solved.problem, solved.x)));
+      Vector cold;
+      if (!solve_steady(*solved.problem, cold).converged) {
         cold_difference.push_back(NAN);
         continue;
       }
-      cold_difference.push_back(
-          relative_difference(seen(r, steady_profiles(problem, cold)), out.back(), {"alpha_s", "u_s", "theta"}, true).worst);
+      cold_difference.push_back(relative_difference(seen(r, steady_profiles(*solved.problem, cold)), out.back(),
+                                                    {"alpha_s", "u_s", "theta"}, true)
+                                    .worst);
     }
     return out;
   }

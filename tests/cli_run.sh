@@ -2,7 +2,8 @@
 # gwflow run and gwflow stability as a user runs them: the transient case from rest with its slope
 # change writes every output, keeps the grains' inventory, reaches a steady state before the change
 # and a faster one after it; the stability analysis finds the erodible case unstable and the rigid
-# one stable (the transient tests in test_transient.cpp check the rates themselves).
+# one stable (the transient tests in test_transient.cpp check the rates themselves), and writes the
+# long-wave reduction's dispersion relation (test_long_wave.cpp checks its numbers).
 set -eu
 gwflow=$1; cases=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -34,4 +35,21 @@ assert e["unstable_modes"] >= 1 and e["leading_growth_rate_1_s"] > 0, e
 assert r["unstable_modes"] == 0 and r["leading_growth_rate_1_s"] < 0, r
 assert e["polished_residual"] < 1e-10 and r["polished_residual"] < 1e-10
 print("stability: erodible unstable, rigid stable")
+# Long downslope waves (the depth-averaged reduction, long_wave.hpp): each has a verdict, "ill-posed"
+# exactly when the reduction is not hyperbolic; a failed subcharacteristic condition (Whitham) is
+# never called stable; at the smallest k the neutral branches travel at the kinematic speeds.
+import csv
+for name, j in (("se", e), ("sr", r)):
+    lw = j["long_wave"]
+    assert lw["verdict"] in ("stable", "unstable", "ill-posed"), lw
+    assert (lw["verdict"] == "ill-posed") == (not lw["hyperbolic"]), lw
+    assert lw["subcharacteristic"] or lw["verdict"] != "stable", lw
+    rows = list(csv.DictReader(open(f"{sys.argv[1]}/{name}/long_wave.csv")))
+    assert len(rows) == lw["wavenumbers"] == 61, len(rows)
+    if lw["hyperbolic"]:
+        first = rows[0]
+        speeds = sorted(float(first[k]) for k in first if k.startswith("phase_speed_"))
+        for c in lw["kinematic_speeds_m_s"]:
+            assert min(abs(c - v) for v in speeds) < 1e-3 * abs(c) + 1e-9, (c, speeds)
+print(f"long waves: erodible {e['long_wave']['verdict']}, rigid {r['long_wave']['verdict']} (Fr = {r['long_wave']['froude']:.2f})")
 PY

@@ -23,7 +23,9 @@ def main():
     modes = {k: [float(r[k]) if r[k] != "" else math.nan for r in rows] for k in rows[0]}
     info = json.load(open(os.path.join(out, "stability.json")))
     z = [v * 1e3 for v in modes["z"]]
-    fig, ax = plt.subplots(1, 4, figsize=(15, 4))
+    long_wave = os.path.join(out, "long_wave.csv")
+    has_long = os.path.exists(long_wave) and "error" not in info.get("long_wave", {"error": 1})
+    fig, ax = plt.subplots(1, 5 if has_long else 4, figsize=(19 if has_long else 15, 4))
     lead = [s for s in spec[:60]]
     ax[0].scatter([s[0] for s in lead], [s[1] for s in lead], s=12)
     ax[0].axvline(0, color="k", lw=0.6)
@@ -40,6 +42,22 @@ def main():
         a.set_xlabel("shape (each field scaled to max 1)")
         a.set_ylabel("z [mm]")
         a.legend(fontsize=7)
+    if has_long:
+        with open(long_wave) as f:
+            lw = list(csv.DictReader(f))
+        kh = [float(r["kh"]) for r in lw]
+        branches = sorted({k.split("_")[2] for k in lw[0] if k.startswith("growth_rate_")})
+        for b in branches:
+            ax[4].plot(kh, [float(r[f"growth_rate_{b}_1_s"]) for r in lw], label=f"branch {b}")
+        ax[4].set_xscale("log")
+        ax[4].set_yscale("symlog", linthresh=1e-3)
+        ax[4].axhline(0, color="k", lw=0.6)
+        lwi = info["long_wave"]
+        verdict = lwi.get("verdict", "unstable" if lwi["unstable"] else "stable")
+        ax[4].set_title(f"long waves (depth-averaged): Fr = {lwi['froude']:.2f}, {verdict}")
+        ax[4].set_xlabel("k h")
+        ax[4].set_ylabel("Re λ [1/s]")
+        ax[4].legend(fontsize=7)
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stability.png"), dpi=110)

@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/long_wave.hpp"
 #include "gwflow/continuum/stability.hpp"
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/transient1d.hpp"
@@ -52,8 +53,10 @@ LoadedCase load(const RunArgs& a) {
 
 Grid grid_of(const Scene& s) { return Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement); }
 
-// The steady solver's solution of the scene (same grid), as the transient's state.
-bool steady_state(const Scene& scene, const TransientProblem& tp, Vector& y, std::string& message) {
+// The steady solver's solution of the scene (same grid), as the transient's state; `x_steady`,
+// when given, receives it in the steady problem's unknowns.
+bool steady_state(const Scene& scene, const TransientProblem& tp, Vector& y, std::string& message,
+                  Vector* x_steady = nullptr) {
   SteadyProblem sp(scene, tp.grid());
   Vector x;
   const SolveReport r = solve_steady(sp, x);
@@ -62,7 +65,46 @@ bool steady_state(const Scene& scene, const TransientProblem& tp, Vector& y, std
     return false;
   }
   y = tp.from_steady(sp, x);
+  if (x_steady) *x_steady = x;
   return true;
+}
+
+// The long-wave reduction's outputs: long_wave.csv (each branch's growth rate and phase speed per
+// wavenumber) and its summary for stability.json.
+nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, const fs::path& out) {
+  auto f = fmt::output_file((out / "long_wave.csv").string());
+  const size_t n = lw.rates.empty() ? 0 : lw.rates.front().size();
+  f.print("wavenumber_1_m,kh");
+  for (size_t j = 0; j < n; ++j) f.print(",growth_rate_{0}_1_s,phase_speed_{0}_m_s", j);
+  f.print("\n");
+  for (size_t w = 0; w < lw.wavenumbers.size(); ++w) {
+    const double k = lw.wavenumbers[w];
+    f.print("{:.12g},{:.12g}", k, k * scene.depth);
+    for (const auto& l : lw.rates[w]) f.print(",{:.12g},{:.12g}", l.real(), -l.imag() / k);
+    f.print("\n");
+  }
+  auto reals = [](const std::vector<std::complex<double>>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& z : v) a.push_back(std::abs(z.imag()) > 1e-9 * std::abs(z) ? nlohmann::json(fmt::format("{:.9g}{:+.9g}i", z.real(), z.imag())) : nlohmann::json(z.real()));
+    return a;
+  };
+  nlohmann::json j;
+  j["model"] = "depth-averaged reduction with the steady family's resistance (long_wave.hpp)";
+  j["froude"] = lw.froude;
+  j["mean_velocity_m_s"] = lw.mean_velocity;
+  j["kinematic_speeds_m_s"] = reals(lw.kinematic);
+  j["characteristic_speeds_m_s"] = reals(lw.characteristic);
+  j["hyperbolic"] = lw.hyperbolic;
+  j["subcharacteristic"] = lw.subcharacteristic;
+  j["verdict"] = lw.verdict();
+  j["unstable"] = lw.unstable_wavenumbers > 0;
+  j["unstable_wavenumbers"] = lw.unstable_wavenumbers;
+  j["wavenumbers"] = lw.wavenumbers.size();
+  j["max_growth_rate_1_s"] = lw.max_growth_rate;
+  j["relaxation_rate_1_s"] = -lw.system.source_jacobian(lw.system.source_jacobian.rows() - 1, lw.system.source_jacobian.cols() - 1);
+  j["steady_solves"] = lw.steady_solves;
+  j["wall_time_s"] = lw.wall_seconds;
+  return j;
 }
 
 int run_transient(const RunArgs& args) {
@@ -196,9 +238,9 @@ int run_stability(const RunArgs& args) {
   const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_stability") : fs::path(args.out_dir);
   fs::create_directories(out);
   TransientProblem problem(scene, grid_of(scene));
-  Vector y;
+  Vector y, x_steady;
   std::string msg;
-  if (!steady_state(scene, problem, y, msg)) {
+  if (!steady_state(scene, problem, y, msg, &x_steady)) {
     fmt::print(stderr, "error: the steady solver did not converge: {}\n", msg);
     return 1;
   }
@@ -231,13 +273,41 @@ int run_stability(const RunArgs& args) {
     j["modes"].push_back({{"growth_rate_1_s", r.modes[m].rate.real()}, {"angular_frequency_1_s", r.modes[m].rate.imag()}});
   }
   modes.write_csv((out / "modes.csv").string());
+  // Downslope wavenumbers k > 0: the long-wave reduction on the same steady flow.
+  std::string long_wave_error;
+  LongWaveResult lw;
+  try {
+    lw = long_wave_stability(SteadyProblem(scene, problem.grid()), x_steady);
+    j["long_wave"] = write_long_wave(lw, scene, out);
+  } catch (const std::exception& e) {
+    long_wave_error = e.what();
+    j["long_wave"] = {{"error", long_wave_error}};
+  }
   std::ofstream(out / "stability.json") << j.dump(2) << "\n";
   if (args.plot)
     run_plot_script("plot_stability.py", {out.string(), scene.name}, (out / "stability.png").string());
   fmt::print("{}: {} finite eigenvalues, {} unstable; leading λ = {:.5g} {:+.5g}i 1/s (equilibrium residual {:.1e})\n",
              scene.name, r.eigenvalues.size(), r.unstable, j["leading_growth_rate_1_s"].get<double>(),
              j["leading_angular_frequency_1_s"].get<double>(), r.equilibrium_residual);
-  fmt::print("  wrote {}/{{spectrum.csv,modes.csv,stability.json{}}}\n", out.string(), args.plot ? ",stability.png" : "");
+  if (long_wave_error.empty()) {
+    auto speeds = [](const std::vector<std::complex<double>>& v) {
+      std::string t;
+      for (const auto& z : v) t += fmt::format("{}{:.4g}", t.empty() ? "" : ", ", z.real());
+      return t;
+    };
+    const std::string verdict = lw.verdict();
+    fmt::print("  long waves (depth-averaged, k h = 1e-3 … 1e3): Fr = {:.3g}; kinematic speed {} m/s, characteristic {} m/s: {}\n",
+               lw.froude, speeds(lw.kinematic), speeds(lw.characteristic),
+               verdict == "unstable" ? fmt::format("unstable (growth up to {:.4g} 1/s)", lw.max_growth_rate)
+               : verdict == "stable" ? std::string("stable")
+                                     : std::string("no answer — the reduction is not hyperbolic at this flow (complex characteristic speeds)"));
+  }
+  fmt::print("  wrote {}/{{spectrum.csv,modes.csv,{}stability.json{}}}\n", out.string(), long_wave_error.empty() ? "long_wave.csv," : "",
+             args.plot ? ",stability.png" : "");
+  if (!long_wave_error.empty()) {
+    fmt::print(stderr, "error: {}\n", long_wave_error);
+    return 1;
+  }
   return 0;
 }
 
@@ -262,7 +332,7 @@ void add_run_command(CLI::App& app) {
 
 void add_stability_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
-  auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow (depth-only perturbations)");
+  auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow: depth-only modes, and long downslope waves (depth-averaged)");
   common_options(cmd, *args);
   cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv");
   cmd->callback([args]() { throw CLI::RuntimeError(run_stability(*args)); });

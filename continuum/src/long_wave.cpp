@@ -1,0 +1,229 @@
+#include "gwflow/continuum/long_wave.hpp"
+
+#include <fmt/core.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace gwflow {
+
+DepthIntegrals depth_integrals(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const Grid& g = problem.grid();
+  const auto c = problem.cell_states(x);
+  const bool wet = problem.terms().fluid_phase;
+  const double rho_s = s.grains.density, rho_f = wet ? s.fluid_properties.density : 0.0;
+  DepthIntegrals d;
+  for (int i = 0; i < g.cells(); ++i) {
+    const double dz = g.widths[i];
+    const double af = wet ? c[i].alpha_f : 0.0;
+    d.solid_volume += c[i].alpha * dz;
+    d.fluid_volume += af * dz;
+    d.solid_discharge += c[i].alpha * c[i].us * dz;
+    d.fluid_discharge += af * c[i].uf * dz;
+    d.momentum += (rho_s * c[i].alpha * c[i].us + rho_f * af * c[i].uf) * dz;
+    d.momentum_flux += (rho_s * c[i].alpha * c[i].us * c[i].us + rho_f * af * c[i].uf * c[i].uf) * dz;
+    // ∫₀ʰ ∫_z^h ρ_m dz' dz = ∫₀ʰ ρ_m z dz, cell by cell exactly for a piecewise-constant ρ_m.
+    const double z0 = g.faces[i], z1 = g.faces[i + 1];
+    d.pressure_integral += (rho_s * c[i].alpha + rho_f * af) * 0.5 * (z1 * z1 - z0 * z0);
+  }
+  d.pressure_integral *= s.gravity * std::cos(s.slope);
+  d.mass = rho_s * d.solid_volume + rho_f * d.fluid_volume;
+  return d;
+}
+
+namespace {
+std::vector<std::complex<double>> sorted_eigenvalues(const Eigen::MatrixXcd& m, bool by_real_descending) {
+  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(m, false);
+  if (es.info() != Eigen::Success) throw std::runtime_error("long-wave stability: the eigenvalue iteration did not converge");
+  std::vector<std::complex<double>> v(es.eigenvalues().data(), es.eigenvalues().data() + es.eigenvalues().size());
+  std::sort(v.begin(), v.end(), [&](const auto& a, const auto& b) {
+    return by_real_descending ? a.real() > b.real() : a.real() < b.real();
+  });
+  return v;
+}
+
+bool real_enough(const std::complex<double>& z, double scale) { return std::abs(z.imag()) <= 1e-9 * scale; }
+}  // namespace
+
+std::vector<std::complex<double>> long_wave_rates(const LongWaveSystem& sys, double k) {
+  const std::complex<double> ik(0.0, k);
+  return sorted_eigenvalues(sys.source_jacobian.cast<std::complex<double>>() - ik * sys.flux_jacobian.cast<std::complex<double>>(), true);
+}
+
+std::vector<std::complex<double>> characteristic_speeds(const LongWaveSystem& sys) {
+  return sorted_eigenvalues(sys.flux_jacobian.cast<std::complex<double>>(), false);
+}
+
+std::vector<std::complex<double>> kinematic_speeds(const LongWaveSystem& sys) {
+  return sorted_eigenvalues(sys.kinematic_jacobian.cast<std::complex<double>>(), false);
+}
+
+bool subcharacteristic(const LongWaveSystem& sys) {
+  const auto c = characteristic_speeds(sys);
+  const auto kin = kinematic_speeds(sys);
+  double scale = 0.0;
+  for (const auto& z : c) scale = std::max(scale, std::abs(z));
+  for (const auto& z : c)
+    if (!real_enough(z, scale)) return false;
+  for (const auto& z : kin)
+    if (!real_enough(z, scale)) return false;
+  for (size_t j = 0; j < kin.size(); ++j)
+    if (kin[j].real() < c[j].real() || kin[j].real() > c[j + 1].real()) return false;
+  return true;
+}
+
+namespace {
+// One member of the steady family: the scene at masses (S, F) and slope tan θ' = t, solved from
+// the base solution. Wet scenes change the water depth h = S + F and α0 = S/h; dry ones change h at
+// the same α0 — the domain's top is the column's free surface (a dense dry column fills it: at
+// fixed h, more grains would compact under the lid, and Table 1's rigid bed dry then has
+// ∂q_s/∂S < 0).
+struct Member {
+  double S, F, t;
+};
+
+DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, const Member& m, int& solves) {
+  Scene s = base.scene();
+  const bool wet = base.terms().fluid_phase;
+  if (wet) {
+    s.depth = m.S + m.F;
+    s.mean_solid_fraction = m.S / s.depth;
+  } else {
+    s.depth *= m.S / (s.mean_solid_fraction * s.depth);
+  }
+  s.slope = std::atan(m.t);
+  SteadyProblem p(s, Grid::make(s.depth, base.grid().cells(), s.numerics.grid, s.numerics.bed_refinement));
+  SolveOptions opt;
+  opt.initial = p.interpolate_from(base, x_base);
+  Vector x;
+  const SolveReport r = solve_steady(p, x, opt);
+  ++solves;
+  if (!r.converged)
+    throw std::runtime_error(fmt::format(
+        "long-wave stability: the neighbouring steady flow (S = {:.6g} m, F = {:.6g} m, slope {:.6g}°) did not converge: {}",
+        m.S, m.F, std::atan(m.t) * 180.0 / M_PI, r.message));
+  return depth_integrals(p, x);
+}
+}  // namespace
+
+LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scene& s = problem.scene();
+  const bool wet = problem.terms().fluid_phase;
+  const double g = s.gravity, cos_t = std::cos(s.slope), tan_t = std::tan(s.slope);
+  if (!(options.relative_step > 0.0 && options.relative_step < 0.1))
+    throw std::invalid_argument(fmt::format("long-wave stability: relative_step = {} must lie in (0, 0.1)", options.relative_step));
+  if (!(tan_t > 0.0)) throw std::invalid_argument("long-wave stability: the slope must be positive (no downslope drive at θ = 0)");
+  LongWaveResult out;
+  out.base = depth_integrals(problem, x);
+  const DepthIntegrals& b = out.base;
+  // A column that stands creeps under the regularised yield stress at u ~ Ŝ_r h; its "waves" would
+  // be the regularisation's.
+  const double creep = s.numerics.strain_rate_regularisation * s.depth;
+  if (!(b.momentum > 0.0) || !(summarize(problem, x).surface_solid_velocity > 10.0 * creep))
+    throw std::runtime_error(fmt::format(
+        "long-wave stability: the column does not flow (surface u_s ≤ 10 Ŝ_r h = {:.3g} m/s: it stands, and creeps only "
+        "under the regularised yield stress)", 10.0 * creep));
+
+  const int nm = wet ? 2 : 1;  // masses
+  const int n = nm + 1;
+  const double masses[2] = {b.solid_volume, b.fluid_volume};
+  // The family's quantities as functions of the masses: Q_eq, q_j, φ = ∫ρu²/Q², Π.
+  struct Derived {
+    double Q, q[2], phi, Pi;
+  };
+  auto derived = [&](const DepthIntegrals& d) {
+    return Derived{d.momentum, {d.solid_discharge, d.fluid_discharge}, d.momentum_flux / (d.momentum * d.momentum), d.pressure_integral};
+  };
+  const Derived d0 = derived(b);
+  // A member off the base branch shows as a one-sided jump: the second difference comparable to
+  // the first.
+  auto check_branch = [&](double minus, double zero, double plus, const char* what) {
+    const double first = std::abs(plus - minus), second = std::abs(plus - 2.0 * zero + minus);
+    if (!(second <= 0.5 * first + 1e-12 * std::abs(zero)))
+      throw std::runtime_error(fmt::format(
+          "long-wave stability: the steady family is not smooth in {} at this flow (Q at −δ, 0, +δ: {:.9g}, {:.9g}, {:.9g}): "
+          "a neighbouring flow left the branch, or the flow sits at a jump of a closure",
+          what, minus, zero, plus));
+  };
+  Eigen::MatrixXd dQ_dm(1, nm), dq_dm(nm, nm), dr_dm(nm, nm), dphi_dm(1, nm), dPi_dm(1, nm);
+  for (int i = 0; i < nm; ++i) {
+    const double h = options.relative_step * masses[i];
+    Member mp{b.solid_volume, b.fluid_volume, tan_t}, mm = mp;
+    (i == 0 ? mp.S : mp.F) += h;
+    (i == 0 ? mm.S : mm.F) -= h;
+    const Derived p = derived(solve_member(problem, x, mp, out.steady_solves));
+    const Derived m = derived(solve_member(problem, x, mm, out.steady_solves));
+    check_branch(m.Q, d0.Q, p.Q, i == 0 ? "the grains' volume" : "the water's volume");
+    dQ_dm(0, i) = (p.Q - m.Q) / (2 * h);
+    for (int j = 0; j < nm; ++j) {
+      dq_dm(j, i) = (p.q[j] - m.q[j]) / (2 * h);
+      dr_dm(j, i) = (p.q[j] / p.Q - m.q[j] / m.Q) / (2 * h);
+    }
+    dphi_dm(0, i) = (p.phi - m.phi) / (2 * h);
+    dPi_dm(0, i) = (p.Pi - m.Pi) / (2 * h);
+  }
+  double dQ_dt;
+  {
+    const double h = options.relative_step * tan_t;
+    const Derived p = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t + h}, out.steady_solves));
+    const Derived m = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t - h}, out.steady_solves));
+    check_branch(m.Q, d0.Q, p.Q, "the slope");
+    dQ_dt = (p.Q - m.Q) / (2 * h);
+  }
+  if (!(dQ_dt > 0.0))
+    throw std::runtime_error(fmt::format(
+        "long-wave stability: the steady flow's momentum does not grow with the slope (∂Q/∂tanθ = {:.3g} kg/(m s)): "
+        "the reduction's resistance law is not invertible here",
+        dQ_dt));
+
+  LongWaveSystem& sys = out.system;
+  sys.flux_jacobian = Eigen::MatrixXd::Zero(n, n);
+  sys.source_jacobian = Eigen::MatrixXd::Zero(n, n);
+  sys.kinematic_jacobian = dq_dm;
+  const double Q0 = d0.Q, M0 = b.mass;
+  for (int j = 0; j < nm; ++j) {
+    for (int i = 0; i < nm; ++i) sys.flux_jacobian(j, i) = Q0 * dr_dm(j, i);
+    sys.flux_jacobian(j, nm) = d0.q[j] / Q0;
+  }
+  for (int i = 0; i < nm; ++i) sys.flux_jacobian(nm, i) = Q0 * Q0 * dphi_dm(0, i) + dPi_dm(0, i);
+  sys.flux_jacobian(nm, nm) = 2.0 * d0.phi * Q0;
+  // G = g cosθ M (tanθ − t'(m, Q)), t' the slope of the member with momentum Q: at the base
+  // t' = tanθ, so only t's derivatives enter: ∂t'/∂Q = 1/∂Q_eq/∂t, ∂t'/∂m = −∂Q_eq/∂m / ∂Q_eq/∂t.
+  const double load = g * cos_t * M0;
+  for (int i = 0; i < nm; ++i) sys.source_jacobian(nm, i) = load * dQ_dm(0, i) / dQ_dt;
+  sys.source_jacobian(nm, nm) = -load / dQ_dt;
+
+  out.mean_velocity = Q0 / M0;
+  out.froude = out.mean_velocity / std::sqrt(g * cos_t * s.depth);
+  out.kinematic = kinematic_speeds(sys);
+  out.characteristic = characteristic_speeds(sys);
+  double cscale = 0.0;
+  for (const auto& z : out.characteristic) cscale = std::max(cscale, std::abs(z));
+  out.hyperbolic = std::all_of(out.characteristic.begin(), out.characteristic.end(),
+                               [&](const auto& z) { return real_enough(z, cscale); });
+  out.subcharacteristic = subcharacteristic(sys);
+
+  out.wavenumbers = options.wavenumbers;
+  if (out.wavenumbers.empty())
+    for (int j = 0; j <= 60; ++j) out.wavenumbers.push_back(std::pow(10.0, -3.0 + 0.1 * j) / s.depth);
+  const double relax = std::abs(sys.source_jacobian(nm, nm));
+  for (double k : out.wavenumbers) {
+    if (!(k > 0.0) || !std::isfinite(k))
+      throw std::invalid_argument(fmt::format("long-wave stability: wavenumber {} 1/m must be positive and finite", k));
+    auto r = long_wave_rates(sys, k);
+    // Round-off of a neutral mass mode is ~1e-13 of the spectrum's scale (|H| + k |A|).
+    const double scale = relax + k * cscale;
+    if (r.front().real() > 1e-10 * scale) ++out.unstable_wavenumbers;
+    out.max_growth_rate = std::max(out.max_growth_rate, r.front().real());
+    out.rates.push_back(std::move(r));
+  }
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace gwflow

@@ -1,0 +1,173 @@
+// Long downslope waves (issue 3's roll-wave question) in the depth-averaged reduction
+// (long_wave.hpp). The dispersion core is checked against the closed-form thresholds of the two
+// classical resistance laws (Jeffreys' Fr = 2 for Chezy water, the Saint-Venant film's Re = cot θ),
+// and the reduction built from the model's steady family against what it must reproduce at k → 0:
+// neutral mass modes travelling at the kinematic wave speeds ∂q/∂m of independent steady solves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/long_wave.hpp"
+
+namespace gwflow {
+namespace {
+
+// One mass (unit density): h_t + q_x = 0, q_t + (β q²/h + g cosθ h²/2)_x = g h sinθ − R(h, q),
+// linearised by hand about (h, u). `exponent_h`, `exponent_q`: R ∝ h^a q^b, so that the uniform
+// flow has q ∝ h^{(1−a)/b}.
+LongWaveSystem saint_venant(double h, double u, double beta, double g_cos, double g_sin, double a, double b) {
+  LongWaveSystem s;
+  const double q = h * u;
+  s.flux_jacobian.resize(2, 2);
+  s.flux_jacobian << 0.0, 1.0, -beta * u * u + g_cos * h, 2.0 * beta * u;
+  const double R = g_sin * h;  // the resistance balances the drive
+  s.source_jacobian.resize(2, 2);
+  s.source_jacobian << 0.0, 0.0, g_sin - a * R / h, -b * R / q;
+  s.kinematic_jacobian.resize(1, 1);
+  s.kinematic_jacobian << (1.0 - a) / b * u;  // dq/dh for q ∝ h^{(1−a)/b}
+  return s;
+}
+
+double max_growth(const LongWaveSystem& s, double h) {
+  double m = -INFINITY;
+  for (int j = 0; j <= 60; ++j) m = std::max(m, long_wave_rates(s, std::pow(10.0, -3.0 + 0.1 * j) / h).front().real());
+  return m;
+}
+
+// Chezy resistance R = c q²/h² (a = −2, b = 2: u ∝ √h, kinematic speed 3u/2) with β = 1: roll waves
+// for Fr > 2 (Jeffreys 1925), at every wavenumber.
+TEST(LongWave, ChezyWaterRollsAboveFroudeTwo) {
+  const double g = 9.81, theta = 0.05, h = 0.02;
+  for (double fr : {1.9, 1.99, 2.01, 2.1, 3.0}) {
+    const double u = fr * std::sqrt(g * std::cos(theta) * h);
+    const auto s = saint_venant(h, u, 1.0, g * std::cos(theta), g * std::sin(theta), -2.0, 2.0);
+    EXPECT_EQ(max_growth(s, h) > 1e-9, fr > 2.0) << "Fr = " << fr;
+    EXPECT_EQ(subcharacteristic(s), fr < 2.0) << "Fr = " << fr;
+    // k → 0: the mass mode is neutral and travels at the kinematic speed 3u/2.
+    const double k = 1e-5 / h;
+    const auto r = long_wave_rates(s, k);
+    const auto& neutral = std::abs(r[0].real()) < std::abs(r[1].real()) ? r[0] : r[1];
+    EXPECT_NEAR(-neutral.imag() / k, 1.5 * u, 1e-6 * u);
+    // Neutral to first order in k; to second, it grows (Re λ ∝ k²) exactly when Fr > 2.
+    EXPECT_LT(std::abs(neutral.real()), 1e-3 * u * k);
+    EXPECT_EQ(neutral.real() > 0.0, fr > 2.0) << "Fr = " << fr;
+  }
+}
+
+// A laminar film: R = 3ν q/h² (a = −2, b = 1: u ∝ h², kinematic speed 3u), β = 6/5. The reduction
+// goes unstable at Re = u h/ν = cot θ — not at Benjamin–Yih's (5/6) cot θ of the full problem: the
+// known 20 % error of the plain depth-averaged model, which this checks the core reproduces.
+TEST(LongWave, SaintVenantFilmThresholdIsCotTheta) {
+  const double g = 9.81, theta = 0.2, nu = 1e-4;
+  for (double ratio : {0.9, 0.97, 1.03, 1.1}) {
+    const double re = ratio / std::tan(theta);
+    // u = g sinθ h²/(3ν) and Re = u h/ν give h.
+    const double h = std::cbrt(3.0 * nu * nu * re / (g * std::sin(theta)));
+    const double u = re * nu / h;
+    const auto s = saint_venant(h, u, 1.2, g * std::cos(theta), g * std::sin(theta), -2.0, 1.0);
+    EXPECT_EQ(max_growth(s, h) > 1e-9, ratio > 1.0) << "Re / cot θ = " << ratio;
+  }
+}
+
+// For one mass Whitham's condition is necessary and sufficient: the computed spectrum's verdict
+// must agree with it on systems with any resistance exponents and shape factors.
+TEST(LongWave, VerdictAgreesWithWhithamForOneMass) {
+  int disagreements = 0, unstable = 0;
+  for (double beta : {1.0, 1.1, 1.25, 1.5})
+    for (double a : {-3.0, -2.0, -1.0, 0.0})
+      for (double b : {0.5, 1.0, 2.0})
+        for (double fr : {0.2, 0.5, 1.0, 1.5, 2.5, 4.0}) {
+          const double g = 9.81, h = 0.05, u = fr * std::sqrt(g * h);
+          const auto s = saint_venant(h, u, beta, g, 0.3 * g, a, b);
+          const bool grows = max_growth(s, h) > 1e-9 * (std::abs(s.source_jacobian(1, 1)) + u / h);
+          unstable += grows;
+          disagreements += grows == subcharacteristic(s);
+        }
+  EXPECT_EQ(disagreements, 0);
+  EXPECT_GT(unstable, 20);  // both verdicts occur
+}
+
+Scene table1(const std::string& file, std::vector<std::string> sets) {
+  sets.push_back("numerics.cells=50");
+  return load_case(std::string(GWFLOW_CASES_DIR) + "/" + file, sets);
+}
+
+struct Solved {
+  Scene scene;
+  SteadyProblem problem;
+  Vector x;
+};
+
+Solved solve(const Scene& s) {
+  Solved out{s, SteadyProblem(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement)), {}};
+  const SolveReport r = solve_steady(out.problem, out.x);
+  EXPECT_TRUE(r.converged) << r.message;
+  return out;
+}
+
+// The dry rigid case (Table 1's rigid bed without water or sidewalls): at k → 0 the mass mode is
+// neutral and travels at dq_s/dS, measured here by two cold steady solves at ±0.5 % of the depth —
+// independent of the reduction's own warm-started ±0.1 % differences and of its assembly of A and H.
+// (At +2 % the cold path lands on another branch: the whole column flows at twice the speed.)
+TEST(LongWave, DryFlowLongWavesTravelAtTheKinematicSpeed) {
+  const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf"}));
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  ASSERT_EQ(lw.rates.front().size(), 2u);
+  const double S = lw.base.solid_volume;
+  double q[2];
+  for (int side = 0; side < 2; ++side) {
+    Scene s = b.scene;
+    s.depth *= side ? 1.005 : 0.995;  // the dry column's top is its free surface (long_wave.hpp)
+    Solved m = solve(s);
+    q[side] = depth_integrals(m.problem, m.x).solid_discharge;
+  }
+  const double kinematic = (q[1] - q[0]) / (0.01 * S);
+  const double k = 1e-4 / b.scene.depth;
+  const auto r = long_wave_rates(lw.system, k);
+  const auto& neutral = std::abs(r[0].real()) < std::abs(r[1].real()) ? r[0] : r[1];
+  EXPECT_NEAR(-neutral.imag() / k, kinematic, 2e-3 * kinematic);  // the ±0.5 % difference's truncation
+  EXPECT_LT(std::abs(neutral.real()), 1e-3 * k * kinematic);
+  EXPECT_NEAR(lw.kinematic.front().real(), kinematic, 2e-3 * kinematic);
+  EXPECT_GT(lw.froude, 0.0);
+  EXPECT_EQ(lw.steady_solves, 4);
+  // The family's differences are converged in their step: ×4 moves the kinematic speed < 1e-3.
+  LongWaveOptions coarse;
+  coarse.relative_step = 4e-3;
+  const LongWaveResult lw4 = long_wave_stability(b.problem, b.x, coarse);
+  EXPECT_NEAR(lw4.kinematic.front().real(), lw.kinematic.front().real(), 1e-3 * kinematic);
+  EXPECT_EQ(lw4.unstable_wavenumbers > 0, lw.unstable_wavenumbers > 0);
+}
+
+// Wet (Table 1's rigid bed): two masses, so two kinematic speeds; at k → 0 the two neutral modes of
+// H − ikA travel at the eigenvalues of the family's ∂(q_s, q_f)/∂(S, F) only if A's mass rows and H
+// are consistent with the family (r_j Q_eq = q_j along it).
+TEST(LongWave, WetFlowHasTwoKinematicSpeeds) {
+  const Solved b = solve(table1("rigid_bed.toml", {}));
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  ASSERT_EQ(lw.rates.front().size(), 3u);
+  ASSERT_EQ(lw.kinematic.size(), 2u);
+  const double k = 1e-5 / b.scene.depth;
+  auto r = long_wave_rates(lw.system, k);
+  std::sort(r.begin(), r.end(), [](const auto& a, const auto& c) { return std::abs(a.real()) < std::abs(c.real()); });
+  std::vector<double> speeds{-r[0].imag() / k, -r[1].imag() / k};
+  std::sort(speeds.begin(), speeds.end());
+  for (int j = 0; j < 2; ++j) {
+    const double c = lw.kinematic[j].real();
+    EXPECT_NEAR(speeds[j], c, 1e-5 * std::abs(lw.kinematic[1].real())) << j;
+  }
+  EXPECT_EQ(lw.steady_solves, 6);
+}
+
+TEST(LongWave, RefusesAStaticColumnAndAFlatBed) {
+  // Table 1's rigid bed dry at 10°, below tan θ = sin φ: the column stands.
+  const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=10"}));
+  EXPECT_THROW(long_wave_stability(b.problem, b.x), std::runtime_error);
+  LongWaveOptions bad;
+  bad.relative_step = 0.5;
+  const Solved f = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf"}));
+  EXPECT_THROW(long_wave_stability(f.problem, f.x, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gwflow

@@ -10,6 +10,10 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # never `invalid` (a broken inventory or αs out of range in an accepted state).
 "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --transient-samples 8 --transient-until 1 --out "$tmp"
 test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq 100
+# Every steady row carries a long-wave verdict (long_wave.hpp), no other row does.
+awk -F, 'NR>1 { if ($12 == "steady" && $28 !~ /^(stable|unstable|ill-posed|error)$/) bad++; if ($12 != "steady" && $28 != "") bad++
+                if ($28 == "error") err++; if ($28 == "stable" || $28 == "unstable") answered++ }
+         END { if (bad > 0 || answered < 5 || err > 0.1 * NR) { print "long-wave rows wrong:", bad, "answered:", answered, "errors:", err; exit 1 } }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++
                 if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }

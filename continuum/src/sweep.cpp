@@ -12,6 +12,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/long_wave.hpp"
 #include "gwflow/continuum/transient1d.hpp"
 
 namespace gwflow {
@@ -111,6 +112,20 @@ void run_transient_case(const SweepCase& c, SweepRow& row) {
   }
   row.transient_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+// The roll-wave question on a steady outcome, timed apart from the steady solve.
+void run_long_wave_case(const SteadyProblem& problem, const Vector& x, SweepRow& row) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const LongWaveResult lw = long_wave_stability(problem, x);
+    row.long_wave_verdict = lw.verdict();
+    row.froude = lw.froude;
+    row.long_wave_max_growth_rate = lw.max_growth_rate;
+  } catch (const std::exception& e) {
+    row.long_wave_verdict = "error";
+    row.message += std::string(" | long waves: ") + e.what();
+  }
+  row.long_wave_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 }  // namespace
 
 SweepRow run_sweep_case(const SweepCase& c) {
@@ -144,6 +159,7 @@ SweepRow run_sweep_case(const SweepCase& c) {
                             row.theta_min > 0 && row.budget_residual < kBudgetTolerance;
       row.outcome = !row.invariants_hold ? SweepOutcome::invalid
                                          : (sum.jammed ? SweepOutcome::static_bed : SweepOutcome::steady);
+      if (row.outcome == SweepOutcome::steady) run_long_wave_case(problem, x, row);
     } else {
       row.budget_residual = NAN;
       row.invariants_hold = finite;
@@ -175,7 +191,8 @@ std::string sweep_csv_header() {
   return "index,bed,fluid,slope_deg,depth,diameter,density,mean_solid_fraction,restitution_dry,friction_angle_deg,"
          "channel_width,outcome,iterations,seconds,path_parameter,alpha_min,alpha_max,theta_min,budget_residual,"
          "invariants_hold,surface_velocity,transient_outcome,transient_seconds,transient_steps,transient_end_time,"
-         "transient_surface_velocity,transient_inventory_error,message";
+         "transient_surface_velocity,transient_inventory_error,long_wave_verdict,froude,long_wave_max_growth_rate,"
+         "long_wave_seconds,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -183,7 +200,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
@@ -191,7 +208,8 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      to_string(r.outcome), r.iterations, r.seconds, r.path_parameter, r.alpha_min, r.alpha_max,
                      r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, r.transient_outcome,
                      r.transient_seconds, r.transient_steps, r.transient_end_time, r.transient_surface_velocity,
-                     r.transient_inventory_error, msg);
+                     r.transient_inventory_error, r.long_wave_verdict, r.froude, r.long_wave_max_growth_rate,
+                     r.long_wave_seconds, msg);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {

@@ -68,6 +68,10 @@ struct SweepRow {
   double transient_seconds = NAN, transient_end_time = NAN, transient_surface_velocity = NAN;
   long transient_steps = 0;
   double transient_inventory_error = NAN;  // relative
+  // Long downslope waves on a steady outcome (long_wave.hpp): stable, unstable, ill-posed, or
+  // error (a neighbouring member of the family did not converge); empty for other outcomes.
+  std::string long_wave_verdict;
+  double froude = NAN, long_wave_max_growth_rate = NAN, long_wave_seconds = NAN;
   std::string message;
 };
 

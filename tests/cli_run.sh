@@ -28,6 +28,7 @@ print(f"run: mean u_s {u[5.0]:.4f} m/s at 22°, {u[9.0]:.4f} m/s after the chang
 PY
 "$gwflow" stability "$cases/erodible_bed.toml" --cells 40 --out "$tmp/se" --no-plot
 "$gwflow" stability "$cases/rigid_bed.toml" --cells 50 --out "$tmp/sr" --no-plot
+r_froude=$(/usr/bin/python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["long_wave"]["froude"]))' "$tmp/sr/stability.json")
 /usr/bin/python3 - "$tmp" <<'PY'
 import json, sys
 e = json.load(open(f"{sys.argv[1]}/se/stability.json")); r = json.load(open(f"{sys.argv[1]}/sr/stability.json"))
@@ -52,4 +53,13 @@ for name, j in (("se", e), ("sr", r)):
         for c in lw["kinematic_speeds_m_s"]:
             assert min(abs(c - v) for v in speeds) < 1e-3 * abs(c) + 1e-9, (c, speeds)
 print(f"long waves: erodible {e['long_wave']['verdict']}, rigid {r['long_wave']['verdict']} (Fr = {r['long_wave']['froude']:.2f})")
+PY
+# --long-waves-only into the same folder: the same long waves, and no stale depth spectrum left.
+"$gwflow" stability "$cases/rigid_bed.toml" --cells 50 --out "$tmp/sr" --no-plot --long-waves-only
+[ ! -e "$tmp/sr/spectrum.csv" ] && [ ! -e "$tmp/sr/modes.csv" ] || { echo "FAIL: a stale depth spectrum"; exit 1; }
+/usr/bin/python3 - "$tmp/sr/stability.json" "$r_froude" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert "unstable_modes" not in j and abs(j["long_wave"]["froude"] - float(sys.argv[2])) < 1e-9 * float(sys.argv[2]), j
+print("long waves only:", j["long_wave"]["verdict"])
 PY

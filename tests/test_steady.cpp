@@ -186,6 +186,33 @@ TEST(SteadyRigid, DiluteDryColumnNeedsTheResolvedAtmosphere) {
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
 }
 
+// Stress-sweep case 808 (a failure class: no easy scene converges from any start): a dry column
+// 155 mm deep of 7.7 mm grains on a rigid bed at 28.3°, steeper than its φ = 25.6°, between walls
+// 36 mm apart. The cold path's last start runs the transient column from rest; it settles to a
+// sidewall-held flow, and Newton and the sharpening of the regularisation finish from there.
+// Without that start the solve fails. The solution must close the momentum budget (an exact
+// balance: gravity = sidewall + bed stress) and be an equilibrium of the transient to round-off.
+TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
+  std::vector<std::string> sets{"numerics.cells=100", "scene.slope_deg=28.2929", "scene.depth=0.155342",
+                                "grains.diameter=0.00771452", "grains.density=2494.72", "scene.mean_solid_fraction=0.542404",
+                                "grains.restitution_dry=0.735111", "grains.friction_angle_deg=25.602",
+                                "wall.friction_angle_deg=25.602", "scene.channel_width=0.0355709", "scene.fluid=none"};
+  const Scene s = load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml", sets);
+  SteadyProblem p(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+  Vector x;
+  const SolveReport rep = solve_steady(p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.transient_start) << rep.message;
+  const SteadyBudgets b = budgets(p, x);
+  EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
+  EXPECT_LT(budget_residual(p, x), kBudgetTolerance);
+  sets.push_back("numerics.transient_start=false");
+  const Scene off = load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml", sets);
+  SteadyProblem q(off, Grid::make(off.depth, off.numerics.cells, off.numerics.grid, off.numerics.bed_refinement));
+  Vector y;
+  EXPECT_FALSE(solve_steady(q, y).converged);
+}
+
 }  // namespace
 
 TEST(SteadyErodible, ConvergesFromColdStartWithExactBudgets) {

@@ -29,6 +29,7 @@ struct RunArgs {
   double until = NAN;
   std::vector<std::string> sets;
   bool from_steady = false;
+  bool long_waves_only = false;
   bool plot = true;
   int modes = 6;
 };
@@ -67,6 +68,28 @@ bool steady_state(const Scene& scene, const TransientProblem& tp, Vector& y, std
   y = tp.from_steady(sp, x);
   if (x_steady) *x_steady = x;
   return true;
+}
+
+// The depth-only spectrum's outputs: spectrum.csv, modes.csv and its part of stability.json.
+void write_depth_modes(const StabilityResult& r, const TransientProblem& problem, const fs::path& out, nlohmann::json& j) {
+  {
+    auto f = fmt::output_file((out / "spectrum.csv").string());
+    f.print("growth_rate,angular_frequency\n");
+    for (const auto& l : r.eigenvalues) f.print("{:.12g},{:.12g}\n", l.real(), l.imag());
+  }
+  Profiles modes;
+  modes.z = problem.grid().centres;
+  j["equilibrium_residual"] = r.equilibrium_residual;
+  j["polished_residual"] = r.polished_residual;
+  j["unstable_modes"] = r.unstable;
+  j["finite_eigenvalues"] = r.eigenvalues.size();
+  j["leading_growth_rate_1_s"] = r.eigenvalues.empty() ? 0.0 : r.eigenvalues.front().real();
+  j["leading_angular_frequency_1_s"] = r.eigenvalues.empty() ? 0.0 : r.eigenvalues.front().imag();
+  for (size_t m = 0; m < r.modes.size(); ++m) {
+    for (const auto& [name, v] : r.modes[m].shape.columns) modes.add(fmt::format("mode{}_{}", m, name), v);
+    j["modes"].push_back({{"growth_rate_1_s", r.modes[m].rate.real()}, {"angular_frequency_1_s", r.modes[m].rate.imag()}});
+  }
+  modes.write_csv((out / "modes.csv").string());
 }
 
 // The long-wave reduction's outputs: long_wave.csv (each branch's growth rate and phase speed per
@@ -244,35 +267,23 @@ int run_stability(const RunArgs& args) {
     fmt::print(stderr, "error: the steady solver did not converge: {}\n", msg);
     return 1;
   }
-  StabilityResult r;
-  try {
-    r = linear_stability(problem, y, args.modes);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
-  }
-  {
-    auto f = fmt::output_file((out / "spectrum.csv").string());
-    f.print("growth_rate,angular_frequency\n");
-    for (const auto& l : r.eigenvalues) f.print("{:.12g},{:.12g}\n", l.real(), l.imag());
-  }
-  Profiles modes;
-  modes.z = problem.grid().centres;
   nlohmann::json j;
   j["case"] = scene.name;
   j["cells"] = problem.grid().cells();
   j["strain_rate_regularisation"] = scene.numerics.strain_rate_regularisation;
-  j["equilibrium_residual"] = r.equilibrium_residual;
-  j["polished_residual"] = r.polished_residual;
-  j["unstable_modes"] = r.unstable;
-  j["finite_eigenvalues"] = r.eigenvalues.size();
-  j["leading_growth_rate_1_s"] = r.eigenvalues.empty() ? 0.0 : r.eigenvalues.front().real();
-  j["leading_angular_frequency_1_s"] = r.eigenvalues.empty() ? 0.0 : r.eigenvalues.front().imag();
-  for (size_t m = 0; m < r.modes.size(); ++m) {
-    for (const auto& [name, v] : r.modes[m].shape.columns) modes.add(fmt::format("mode{}_{}", m, name), v);
-    j["modes"].push_back({{"growth_rate_1_s", r.modes[m].rate.real()}, {"angular_frequency_1_s", r.modes[m].rate.imag()}});
+  StabilityResult r;
+  if (!args.long_waves_only) {
+    try {
+      r = linear_stability(problem, y, args.modes);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      return 1;
+    }
+    write_depth_modes(r, problem, out, j);
+  } else {
+    // A stale depth spectrum beside this run's long waves would be read as this run's.
+    for (const char* f : {"spectrum.csv", "modes.csv", "stability.png"}) fs::remove(out / f);
   }
-  modes.write_csv((out / "modes.csv").string());
   // Downslope wavenumbers k > 0: the long-wave reduction on the same steady flow.
   std::string long_wave_error;
   LongWaveResult lw;
@@ -286,9 +297,12 @@ int run_stability(const RunArgs& args) {
   std::ofstream(out / "stability.json") << j.dump(2) << "\n";
   if (args.plot)
     run_plot_script("plot_stability.py", {out.string(), scene.name}, (out / "stability.png").string());
-  fmt::print("{}: {} finite eigenvalues, {} unstable; leading λ = {:.5g} {:+.5g}i 1/s (equilibrium residual {:.1e})\n",
-             scene.name, r.eigenvalues.size(), r.unstable, j["leading_growth_rate_1_s"].get<double>(),
-             j["leading_angular_frequency_1_s"].get<double>(), r.equilibrium_residual);
+  if (!args.long_waves_only)
+    fmt::print("{}: {} finite eigenvalues, {} unstable; leading λ = {:.5g} {:+.5g}i 1/s (equilibrium residual {:.1e})\n",
+               scene.name, r.eigenvalues.size(), r.unstable, j["leading_growth_rate_1_s"].get<double>(),
+               j["leading_angular_frequency_1_s"].get<double>(), r.equilibrium_residual);
+  else
+    fmt::print("{}: long waves only (no depth-only spectrum)\n", scene.name);
   if (long_wave_error.empty()) {
     auto speeds = [](const std::vector<std::complex<double>>& v) {
       std::string t;
@@ -302,8 +316,8 @@ int run_stability(const RunArgs& args) {
                : verdict == "stable" ? std::string("stable")
                                      : std::string("no answer — the reduction is not hyperbolic at this flow (complex characteristic speeds)"));
   }
-  fmt::print("  wrote {}/{{spectrum.csv,modes.csv,{}stability.json{}}}\n", out.string(), long_wave_error.empty() ? "long_wave.csv," : "",
-             args.plot ? ",stability.png" : "");
+  fmt::print("  wrote {}/{{{}{}stability.json{}}}\n", out.string(), args.long_waves_only ? "" : "spectrum.csv,modes.csv,",
+             long_wave_error.empty() ? "long_wave.csv," : "", args.plot ? ",stability.png" : "");
   if (!long_wave_error.empty()) {
     fmt::print(stderr, "error: {}\n", long_wave_error);
     return 1;
@@ -335,6 +349,8 @@ void add_stability_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow: depth-only modes, and long downslope waves (depth-averaged)");
   common_options(cmd, *args);
   cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv");
+  cmd->add_flag("--long-waves-only", args->long_waves_only,
+                "only the long downslope waves (0.02–0.04 s: no depth-only spectrum), e.g. for a slope scan");
   cmd->callback([args]() { throw CLI::RuntimeError(run_stability(*args)); });
 }
 

@@ -73,6 +73,7 @@ const std::vector<KeySpec>& case_schema() {
       number_key("transient.strain_rate_regularisation", false, "0.1", 0, true, kInf, true, "gwflow run / stability: Ŝ_r of Eq. 18 [1/s] (the steady default 1e-3 makes IDA's steps tiny; README)"),
       text_key("transient.changes", false, "", {}, "gwflow run: parameter changes during the run, \"T: key=value; T2: key=value\" (T in s)"),
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
+      KeySpec{"numerics.transient_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every easy start fails: run the transient column from rest and solve from where it settles", ""},
   };
   return schema;
 }
@@ -174,6 +175,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.max_iterations = in.integer("numerics.max_iterations");
   s.numerics.continuation = in.boolean("numerics.continuation");
   s.numerics.grid_sequencing = in.boolean("numerics.grid_sequencing");
+  s.numerics.transient_start = in.boolean("numerics.transient_start");
   s.transient.until = in.number("transient.until");
   s.transient.output_interval = in.number("transient.output_interval");
   s.transient.tolerance = in.number("transient.tolerance");
@@ -251,6 +253,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.max_iterations", std::to_string(s.numerics.max_iterations)},
       {"numerics.continuation", s.numerics.continuation ? "true" : "false"},
       {"numerics.grid_sequencing", s.numerics.grid_sequencing ? "true" : "false"},
+      {"numerics.transient_start", s.numerics.transient_start ? "true" : "false"},
       {"transient.until", g(s.transient.until)},
       {"transient.output_interval", g(s.transient.output_interval)},
       {"transient.tolerance", g(s.transient.tolerance)},

@@ -1,4 +1,5 @@
 #include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/transient1d.hpp"
 
 #include <ceres/jet.h>
 #include <fmt/core.h>
@@ -580,6 +581,67 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool v
   return s;
 }
 
+namespace {
+// The cold path's last start, once no easy scene converges or every path from one fails: the
+// physical path. The transient column from rest (at the transient's yield regularisation, where
+// IDA takes sensible steps) runs until it settles, or for 200 √(h/g) within 10,000 steps; its last
+// state, carried to the steady unknowns, is solved by Newton at that regularisation, which
+// continuation then sharpens to the scene's. A flow that still accelerates leaves Newton far from
+// any steady state, and the start fails (with why).
+bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                     const NewtonOptions& newton, const ContinuationOptions& copt, std::string& why) {
+  Scene soft = target;
+  soft.numerics.strain_rate_regularisation =
+      std::max(target.numerics.strain_rate_regularisation, target.transient.strain_rate_regularisation);
+  try {
+    TransientProblem tp(soft, problem.grid());
+    const double theta0 = std::isnan(target.transient.initial_temperature) ? 1e-4 * target.gravity * target.grains.diameter
+                                                                           : target.transient.initial_temperature;
+    Vector y = tp.state_at_rest(theta0);
+    TransientOptions o;
+    o.until = 200.0 * std::sqrt(target.depth / target.gravity);
+    o.output_interval = o.until;
+    o.tolerance = 1e-6;
+    o.steady_tolerance = 1e-6;
+    o.max_steps = 10000;
+    const TransientReport tr = integrate_transient(tp, y, o);
+    report.transient_time = tr.end_time;
+    if (!y.allFinite()) {
+      why = "the column's state is not finite: " + tr.message;
+      return false;
+    }
+    x = tp.to_steady(problem, y.data());
+  } catch (const std::exception& e) {
+    why = std::string("the transient column failed: ") + e.what();
+    return false;
+  }
+  problem.set_scene(soft);
+  const NewtonReport r = newton_solve(problem, x, newton);
+  report.newton_iterations += r.iterations;
+  if (!r.converged) {
+    why = fmt::format("Newton from its state at t = {:.3g} s did not converge ({})", report.transient_time, r.message);
+    return false;
+  }
+  const double soft_rate = soft.numerics.strain_rate_regularisation, rate = target.numerics.strain_rate_regularisation;
+  if (soft_rate > rate) {
+    ParameterFamily family{&problem, [&](double m) {
+                             Scene s = target;
+                             s.numerics.strain_rate_regularisation = soft_rate * std::pow(rate / soft_rate, m);
+                             problem.set_scene(s);
+                           }};
+    const ContinuationReport c = arclength_continuation(family, x, 0.0, 1.0, copt);
+    report.newton_iterations += c.total_corrector_iterations;
+    report.continuation_steps += c.steps;
+    report.folds += c.folds;
+    if (!c.reached) {
+      why = "sharpening the yield regularisation from its state failed: " + c.message;
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Scene target = problem.scene();
@@ -772,11 +834,27 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
       for (size_t first = 0;;) {
         const int used = easy_start(problem, x, first);
         if (used < 0) {
+          std::string why;
+          // A dry column that can stand is answered by standing (the sweep calls it static): from
+          // rest it creeps under the regularised yield stress, and measured on the stress sweep its
+          // transient start cost 10–12 s a case for 2 flowing states in 25.
+          if (target.numerics.transient_start && !dry_column_stands(target)) {
+            Vector xt;
+            if (transient_start(problem, target, xt, report, newton, copt, why)) {
+              x = xt;
+              report.transient_start = true;
+              report.path_parameter = 2.0;
+              report.viscous_start = report.resolved_atmosphere = false;
+              report.message = fmt::format("from the transient column from rest, run for {:.3g} s", report.transient_time);
+              break;
+            }
+          }
           if (!path_failure.empty()) {
             x = x_failed;
             report.path_parameter = lambda_failed;
             report.message = path_failure;
           }
+          if (!why.empty()) report.message += "; the transient start: " + why;
           return finish(report);
         }
         if (follow(problem, x, 0.0, 2.0)) break;

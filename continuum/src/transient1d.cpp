@@ -280,6 +280,27 @@ Vector TransientProblem::from_steady(const SteadyProblem& steady, const Vector& 
   return y;
 }
 
+Vector TransientProblem::to_steady(const SteadyProblem& steady, const double* y) const {
+  if (steady.grid().cells() != cells_) throw std::invalid_argument("to_steady: the grids differ");
+  const auto c = cell_states(y);
+  const std::vector<double> a = solid_fractions(y);
+  const double gw = scene_.normal_buoyant_weight();
+  Vector x = Vector::Zero(steady.size());
+  std::vector<double> P(cells_ + 1);
+  auto weight = [&](int i) { return gw * std::max(a[i], kResidualFraction) * grid_.widths[i]; };
+  P[cells_] = face_pressures(c[cells_ - 1].pressure, weight(cells_ - 1)).above;
+  for (int i = cells_ - 1; i >= 0; --i) P[i] = P[i + 1] + weight(i);
+  for (int f = 0; f <= cells_; ++f) x[steady.index_log_pressure(f)] = std::log(P[f]);
+  for (int i = 0; i < cells_; ++i) {
+    x[steady.index_us(i)] = y[index_us(i)];
+    if (terms_.fluid_phase) x[steady.index_uf(i)] = y[index_uf(i)];
+    x[steady.index_log_theta(i)] = y[index_log_theta(i)];
+  }
+  x[steady.index_wall_slip()] = y[index_wall_slip()];
+  x[steady.index_wall_log_theta()] = y[index_wall_log_theta()];
+  return x;
+}
+
 Profiles TransientProblem::profiles(const double* y) const {
   const auto c = cell_states(y);
   Profiles p;

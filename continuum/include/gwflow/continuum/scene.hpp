@@ -95,6 +95,7 @@ struct Numerics {
   int max_iterations = 200;                  // Newton iterations per solve
   bool continuation = true;                  // reach the scene from an easy one (see steady1d)
   bool grid_sequencing = true;               // cold starts: solve on a coarse grid first, then refine
+  bool transient_start = true;               // cold path's last start: the transient column from rest (steady1d)
 };
 
 // `gwflow run` (the transient column) and `gwflow stability`.

@@ -176,6 +176,8 @@ struct SolveReport {
   bool frictional_skipped = false;  // warm start solved without Eqs. 18–19 (αs < α_min throughout; verified)
   bool viscous_start = false;       // cold path: the easy scene needed the 1000× viscous water
   bool resolved_atmosphere = false; // cold path: the easy scene needed the resolved atmosphere (initial_guess)
+  bool transient_start = false;     // cold path: solved from where the transient column from rest settled
+  double transient_time = NAN;      // … after this long simulated [s]
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   std::string message;
 };

@@ -69,6 +69,9 @@ class TransientProblem {
   Vector state_at_rest(double theta0) const;
   // The steady solver's solution on the same grid, at rest in z.
   Vector from_steady(const SteadyProblem& steady, const Vector& x) const;
+  // The inverse: a state of this problem in the steady problem's unknowns (face pressures from the
+  // cells' weights, hung from the top cell's p_s; exact at an equilibrium with w_s = 0).
+  Vector to_steady(const SteadyProblem& steady, const double* y) const;
 
   std::vector<double> solid_fractions(const double* y) const;
   std::vector<CellState<double>> cell_states(const double* y) const;

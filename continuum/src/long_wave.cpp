@@ -96,6 +96,8 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
     s.depth *= m.S / (s.mean_solid_fraction * s.depth);
   }
   s.slope = std::atan(m.t);
+  // A neighbour that the warm start misses is not worth the cold path's last resort (seconds).
+  s.numerics.transient_start = false;
   SteadyProblem p(s, Grid::make(s.depth, base.grid().cells(), s.numerics.grid, s.numerics.bed_refinement));
   SolveOptions opt;
   opt.initial = p.interpolate_from(base, x_base);
@@ -175,9 +177,12 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
     check_branch(m.Q, d0.Q, p.Q, "the slope");
     dQ_dt = (p.Q - m.Q) / (2 * h);
   }
-  if (!(dQ_dt > 0.0))
+  // ∂Q/∂tanθ < 0 (a smooth family, checked above) is the middle branch of an S-shaped law: the
+  // resistance falls as the momentum grows, H's relaxation rate changes sign and the flow is
+  // unstable already at k = 0. Only a flat law, which the reduction cannot invert, is refused.
+  if (!(std::abs(dQ_dt) > 1e-9 * d0.Q / tan_t))
     throw std::runtime_error(fmt::format(
-        "long-wave stability: the steady flow's momentum does not grow with the slope (∂Q/∂tanθ = {:.3g} kg/(m s)): "
+        "long-wave stability: the steady flow's momentum does not change with the slope (∂Q/∂tanθ = {:.3g} kg/(m s)): "
         "the reduction's resistance law is not invertible here",
         dQ_dt));
 

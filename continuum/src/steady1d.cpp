@@ -593,6 +593,7 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
   Scene soft = target;
   soft.numerics.strain_rate_regularisation =
       std::max(target.numerics.strain_rate_regularisation, target.transient.strain_rate_regularisation);
+  std::string transient_stop;  // IDA's message where the column stopped before its time (steps, a failure)
   try {
     TransientProblem tp(soft, problem.grid());
     const double theta0 = std::isnan(target.transient.initial_temperature) ? 1e-4 * target.gravity * target.grains.diameter
@@ -606,6 +607,7 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
     o.max_steps = 10000;
     const TransientReport tr = integrate_transient(tp, y, o);
     report.transient_time = tr.end_time;
+    if (!tr.completed) transient_stop = tr.message;
     if (!y.allFinite()) {
       why = "the column's state is not finite: " + tr.message;
       return false;
@@ -619,7 +621,8 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
   const NewtonReport r = newton_solve(problem, x, newton);
   report.newton_iterations += r.iterations;
   if (!r.converged) {
-    why = fmt::format("Newton from its state at t = {:.3g} s did not converge ({})", report.transient_time, r.message);
+    why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({})", report.transient_time,
+                      transient_stop.empty() ? "" : " (where it stopped: " + transient_stop + ")", r.message);
     return false;
   }
   const double soft_rate = soft.numerics.strain_rate_regularisation, rate = target.numerics.strain_rate_regularisation;

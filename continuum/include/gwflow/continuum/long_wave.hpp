@@ -26,6 +26,10 @@
 // grow at small k iff the subcharacteristic condition fails (Whitham 1974: a kinematic speed outside
 // the characteristic speeds of A, which for one mass is Jeffreys' Fr > 2 with Chezy resistance).
 //
+// Where the family's momentum falls as the slope steepens (∂Q/∂tanθ' < 0: the middle branch of an
+// S-shaped resistance law), H's relaxation rate is positive and the flow is unstable already at
+// k = 0, to a uniform change of its momentum.
+//
 // What the reduction leaves out, and so does not answer: the wavelength a roll wave selects (no
 // short-wave damping: the growth rate rises monotonically to its k → ∞ limit), the variation of the
 // profile's shape within a wave (φ, r_j and Π at their equilibrium values), and, for an erodible

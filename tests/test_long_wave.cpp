@@ -159,6 +159,29 @@ TEST(LongWave, WetFlowHasTwoKinematicSpeeds) {
   EXPECT_EQ(lw.steady_solves, 6);
 }
 
+// Stress-sweep case 628 (dry erodible, 28.8°): Q(S) is stationary at the flow, so at ±0.1 % the
+// second difference outweighs the first and the smoothness check refuses the family; at a tenth
+// of the step the first dominates. The retry must give what asking for that step gives, and count
+// the refused try's solves.
+TEST(LongWave, RetriesAtATenthOfTheStep) {
+  const Solved b = solve(load_case(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml",
+                                  {"scene.fluid=none", "scene.slope_deg=28.7787", "scene.depth=0.0527773",
+                                   "grains.diameter=0.00437247", "grains.density=2093.65",
+                                   "scene.mean_solid_fraction=0.302284", "grains.restitution_dry=0.706419",
+                                   "grains.friction_angle_deg=15.7659", "scene.channel_width=0.0266059",
+                                   "numerics.cells=100"}));
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  EXPECT_DOUBLE_EQ(lw.relative_step, 1e-4);
+  EXPECT_EQ(lw.steady_solves, 6);  // 2 refused at ±0.1 %, then 4
+  LongWaveOptions fine;
+  fine.relative_step = 1e-4;
+  const LongWaveResult direct = long_wave_stability(b.problem, b.x, fine);
+  EXPECT_EQ(direct.steady_solves, 4);
+  EXPECT_EQ(direct.kinematic.front(), lw.kinematic.front());
+  EXPECT_EQ(direct.verdict(), lw.verdict());
+  EXPECT_NE(lw.verdict(), "ill-posed");
+}
+
 TEST(LongWave, RefusesAStaticColumnAndAFlatBed) {
   // Table 1's rigid bed dry at 10°, below tan θ = sin φ: the column stands.
   const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=10"}));

@@ -125,6 +125,7 @@ nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, con
   j["wavenumbers"] = lw.wavenumbers.size();
   j["max_growth_rate_1_s"] = lw.max_growth_rate;
   j["relaxation_rate_1_s"] = -lw.system.source_jacobian(lw.system.source_jacobian.rows() - 1, lw.system.source_jacobian.cols() - 1);
+  j["relative_step"] = lw.relative_step;
   j["steady_solves"] = lw.steady_solves;
   j["wall_time_s"] = lw.wall_seconds;
   return j;

@@ -77,6 +77,12 @@ bool subcharacteristic(const LongWaveSystem& sys) {
 }
 
 namespace {
+// A failure of the family's differences (a neighbour off the branch or not converged), which a
+// smaller step may avoid: the step that crossed a closure's jump or reached another branch.
+struct FamilyError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // One member of the steady family: the scene at masses (S, F) and slope tan θ' = t, solved from
 // the base solution. Wet scenes change the water depth h = S + F and α0 = S/h; dry ones change h at
 // the same α0 — the domain's top is the column's free surface (a dense dry column fills it: at
@@ -105,15 +111,17 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
   const SolveReport r = solve_steady(p, x, opt);
   ++solves;
   if (!r.converged)
-    throw std::runtime_error(fmt::format(
+    throw FamilyError(fmt::format(
         "long-wave stability: the neighbouring steady flow (S = {:.6g} m, F = {:.6g} m, slope {:.6g}°) did not converge: {}",
         m.S, m.F, std::atan(m.t) * 180.0 / M_PI, r.message));
   return depth_integrals(p, x);
 }
 }  // namespace
 
-LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+// `solves` counts the steady solves across tries.
+LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options,
+                                 std::chrono::steady_clock::time_point t0, int& solves) {
   const Scene& s = problem.scene();
   const bool wet = problem.terms().fluid_phase;
   const double g = s.gravity, cos_t = std::cos(s.slope), tan_t = std::tan(s.slope);
@@ -121,6 +129,7 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
     throw std::invalid_argument(fmt::format("long-wave stability: relative_step = {} must lie in (0, 0.1)", options.relative_step));
   if (!(tan_t > 0.0)) throw std::invalid_argument("long-wave stability: the slope must be positive (no downslope drive at θ = 0)");
   LongWaveResult out;
+  out.relative_step = options.relative_step;
   out.base = depth_integrals(problem, x);
   const DepthIntegrals& b = out.base;
   // A column that stands creeps under the regularised yield stress at u ~ Ŝ_r h; its "waves" would
@@ -147,7 +156,7 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
   auto check_branch = [&](double minus, double zero, double plus, const char* what) {
     const double first = std::abs(plus - minus), second = std::abs(plus - 2.0 * zero + minus);
     if (!(second <= 0.5 * first + 1e-12 * std::abs(zero)))
-      throw std::runtime_error(fmt::format(
+      throw FamilyError(fmt::format(
           "long-wave stability: the steady family is not smooth in {} at this flow (Q at −δ, 0, +δ: {:.9g}, {:.9g}, {:.9g}): "
           "a neighbouring flow left the branch, or the flow sits at a jump of a closure",
           what, minus, zero, plus));
@@ -158,8 +167,8 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
     Member mp{b.solid_volume, b.fluid_volume, tan_t}, mm = mp;
     (i == 0 ? mp.S : mp.F) += h;
     (i == 0 ? mm.S : mm.F) -= h;
-    const Derived p = derived(solve_member(problem, x, mp, out.steady_solves));
-    const Derived m = derived(solve_member(problem, x, mm, out.steady_solves));
+    const Derived p = derived(solve_member(problem, x, mp, solves));
+    const Derived m = derived(solve_member(problem, x, mm, solves));
     check_branch(m.Q, d0.Q, p.Q, i == 0 ? "the grains' volume" : "the water's volume");
     dQ_dm(0, i) = (p.Q - m.Q) / (2 * h);
     for (int j = 0; j < nm; ++j) {
@@ -172,8 +181,8 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
   double dQ_dt;
   {
     const double h = options.relative_step * tan_t;
-    const Derived p = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t + h}, out.steady_solves));
-    const Derived m = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t - h}, out.steady_solves));
+    const Derived p = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t + h}, solves));
+    const Derived m = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t - h}, solves));
     check_branch(m.Q, d0.Q, p.Q, "the slope");
     dQ_dt = (p.Q - m.Q) / (2 * h);
   }
@@ -181,7 +190,7 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
   // resistance falls as the momentum grows, H's relaxation rate changes sign and the flow is
   // unstable already at k = 0. Only a flat law, which the reduction cannot invert, is refused.
   if (!(std::abs(dQ_dt) > 1e-9 * d0.Q / tan_t))
-    throw std::runtime_error(fmt::format(
+    throw FamilyError(fmt::format(
         "long-wave stability: the steady flow's momentum does not change with the slope (∂Q/∂tanθ = {:.3g} kg/(m s)): "
         "the reduction's resistance law is not invertible here",
         dQ_dt));
@@ -227,8 +236,28 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
     out.max_growth_rate = std::max(out.max_growth_rate, r.front().real());
     out.rates.push_back(std::move(r));
   }
+  out.steady_solves = solves;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+}  // namespace
+
+LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  int solves = 0;
+  try {
+    return long_wave_at_step(problem, x, options, t0, solves);
+  } catch (const FamilyError& first) {
+    // Once more at a tenth of the step (measured on the stress sweep: see the README). The
+    // steady solver's tolerance (1e-10 scaled) still leaves the differences ~1e-6 accurate there.
+    LongWaveOptions finer = options;
+    finer.relative_step = 0.1 * options.relative_step;
+    try {
+      return long_wave_at_step(problem, x, finer, t0, solves);
+    } catch (const FamilyError& second) {
+      throw std::runtime_error(std::string(first.what()) + "; at a tenth of the step: " + second.what());
+    }
+  }
 }
 
 }  // namespace gwflow

@@ -152,7 +152,8 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   };
   const Derived d0 = derived(b);
   // A member off the base branch shows as a one-sided jump: the second difference comparable to
-  // the first.
+  // the first. So does a Q stationary in the mass (the first difference ~ 0); the retry at a tenth
+  // of the step tells the two apart, since a smooth second difference shrinks with the step squared.
   auto check_branch = [&](double minus, double zero, double plus, const char* what) {
     const double first = std::abs(plus - minus), second = std::abs(plus - 2.0 * zero + minus);
     if (!(second <= 0.5 * first + 1e-12 * std::abs(zero)))

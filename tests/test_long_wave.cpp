@@ -182,7 +182,7 @@ TEST(LongWave, RetriesAtATenthOfTheStep) {
   EXPECT_NE(lw.verdict(), "ill-posed");
 }
 
-TEST(LongWave, RefusesAStaticColumnAndAFlatBed) {
+TEST(LongWave, RefusesAStaticColumnAndABadStep) {
   // Table 1's rigid bed dry at 10°, below tan θ = sin φ: the column stands.
   const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=10"}));
   EXPECT_THROW(long_wave_stability(b.problem, b.x), std::runtime_error);

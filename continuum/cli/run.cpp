@@ -164,9 +164,7 @@ int run_transient(const RunArgs& args) {
       return 1;
     }
   } else {
-    const double theta0 = std::isnan(ts.initial_temperature) ? 1e-4 * scene.gravity * scene.grains.diameter
-                                                             : ts.initial_temperature;
-    y = problem.state_at_rest(theta0);
+    y = problem.state_at_rest(problem.rest_temperature());
   }
 
   std::vector<double> times;

@@ -596,9 +596,7 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
   std::string transient_stop;  // IDA's message where the column stopped before its time (steps, a failure)
   try {
     TransientProblem tp(soft, problem.grid());
-    const double theta0 = std::isnan(target.transient.initial_temperature) ? 1e-4 * target.gravity * target.grains.diameter
-                                                                           : target.transient.initial_temperature;
-    Vector y = tp.state_at_rest(theta0);
+    Vector y = tp.state_at_rest(tp.rest_temperature());
     TransientOptions o;
     o.until = 200.0 * std::sqrt(target.depth / target.gravity);
     o.output_interval = o.until;

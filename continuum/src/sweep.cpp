@@ -77,7 +77,7 @@ void run_transient_case(const SweepCase& c, SweepRow& row) {
     Scene s = c.scene;
     s.numerics.strain_rate_regularisation = s.transient.strain_rate_regularisation;
     TransientProblem tp(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
-    Vector y = tp.state_at_rest(1e-4 * s.gravity * s.grains.diameter);
+    Vector y = tp.state_at_rest(tp.rest_temperature());
     TransientOptions o;
     o.until = c.transient_until;
     o.output_interval = 0.1 * c.transient_until;

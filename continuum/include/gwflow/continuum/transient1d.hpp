@@ -25,6 +25,7 @@
 // cell's P_below, P_above with P_below − P_above = its buoyant weight and √(P_below P_above) = its
 // p_s), so that at rest in z the transient's equilibria are the steady solver's discrete
 // solutions to round-off.
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -67,6 +68,11 @@ class TransientProblem {
 
   // At rest: uniform α0, no velocity, uniform Θ0.
   Vector state_at_rest(double theta0) const;
+  // The Θ0 of a column at rest: the case's transient.initial_temperature, else 1e-4 g ds.
+  double rest_temperature() const {
+    return std::isnan(scene_.transient.initial_temperature) ? 1e-4 * scene_.gravity * scene_.grains.diameter
+                                                            : scene_.transient.initial_temperature;
+  }
   // The steady solver's solution on the same grid, at rest in z.
   Vector from_steady(const SteadyProblem& steady, const Vector& x) const;
   // The inverse: a state of this problem in the steady problem's unknowns (face pressures from the

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
@@ -186,31 +187,75 @@ TEST(SteadyRigid, DiluteDryColumnNeedsTheResolvedAtmosphere) {
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
 }
 
+// A stress-sweep case (docs/sweep.csv) from its row's inputs, on the sweep's 100 cells.
+std::unique_ptr<SteadyProblem> sweep_case(const std::string& bed, std::vector<std::string> sets) {
+  sets.push_back("numerics.cells=100");
+  const Scene s = load_case(std::string(GWFLOW_CASES_DIR) + "/" + bed + "_bed.toml", sets);
+  return std::make_unique<SteadyProblem>(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+}
+
 // Stress-sweep case 808 (a failure class: no easy scene converges from any start): a dry column
 // 155 mm deep of 7.7 mm grains on a rigid bed at 28.3°, steeper than its φ = 25.6°, between walls
 // 36 mm apart. The cold path's last start runs the transient column from rest; it settles to a
 // sidewall-held flow, and Newton and the sharpening of the regularisation finish from there.
 // Without that start the solve fails. The solution must close the momentum budget (an exact
-// balance: gravity = sidewall + bed stress) and be an equilibrium of the transient to round-off.
+// balance: gravity = sidewall + bed stress).
 TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
-  std::vector<std::string> sets{"numerics.cells=100", "scene.slope_deg=28.2929", "scene.depth=0.155342",
+  std::vector<std::string> sets{"scene.slope_deg=28.2929", "scene.depth=0.155342",
                                 "grains.diameter=0.00771452", "grains.density=2494.72", "scene.mean_solid_fraction=0.542404",
                                 "grains.restitution_dry=0.735111", "grains.friction_angle_deg=25.602",
                                 "wall.friction_angle_deg=25.602", "scene.channel_width=0.0355709", "scene.fluid=none"};
-  const Scene s = load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml", sets);
-  SteadyProblem p(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+  const auto p = sweep_case("rigid", sets);
   Vector x;
-  const SolveReport rep = solve_steady(p, x);
+  const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
   EXPECT_TRUE(rep.transient_start) << rep.message;
-  const SteadyBudgets b = budgets(p, x);
+  const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
-  EXPECT_LT(budget_residual(p, x), kBudgetTolerance);
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   sets.push_back("numerics.transient_start=false");
-  const Scene off = load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml", sets);
-  SteadyProblem q(off, Grid::make(off.depth, off.numerics.cells, off.numerics.grid, off.numerics.bed_refinement));
+  const auto q = sweep_case("rigid", sets);
   Vector y;
-  EXPECT_FALSE(solve_steady(q, y).converged);
+  EXPECT_FALSE(solve_steady(*q, y).converged);
+}
+
+// Sweep case 607: 49 mm of 0.73 mm grains on a dry rigid bed at 34.4°, φ = 24.3°. No easy scene
+// converges, and the column from rest is still speeding up at 200 √(h/g) = 14 s (Newton from
+// there fails: the transient start before this commit gave up). It settles by 600 √(h/g) =
+// 42 s, and Newton converges from there: the transient start must have gone on past its first
+// stretch. The solution must close the momentum budget (gravity = sidewall + bed stress).
+TEST(SteadyRigid, TransientStartGoesOnUntilTheColumnSettles) {
+  const auto p = sweep_case(
+      "rigid",
+      {"scene.slope_deg=34.3754", "scene.depth=0.0486525", "grains.diameter=0.000729838", "grains.density=1432.11",
+       "scene.mean_solid_fraction=0.603941", "grains.restitution_dry=0.504463", "grains.friction_angle_deg=24.2622",
+       "wall.friction_angle_deg=24.2622", "scene.channel_width=3.66905", "scene.fluid=none"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.transient_start) << rep.message;
+  const double T = std::sqrt(0.0486525 / p->scene().gravity);
+  EXPECT_GT(rep.transient_time, 300.0 * T) << rep.message;
+  const SteadyBudgets b = budgets(*p, x);
+  EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+}
+
+// Sweep case 812: 198 mm of 1.3 mm grains in water on a rigid bed at 33.6°, between walls 34 mm
+// apart. The column from rest runs 40,000 IDA steps to 23 s; from its state the pseudo-transient
+// Newton (first Δτ = 0.1) walks away from the steady state, and Newton with Δτ = 1e4 from the
+// first step converges (measured: the former alone fails from the same state).
+TEST(SteadyRigid, TransientStartTriesNewtonsOwnStepFirst) {
+  const auto p = sweep_case(
+      "rigid",
+      {"scene.slope_deg=33.6304", "scene.depth=0.197556", "grains.diameter=0.00134308", "grains.density=1931.76",
+       "scene.mean_solid_fraction=0.426356", "grains.restitution_dry=0.729638", "grains.friction_angle_deg=23.4113",
+       "wall.friction_angle_deg=23.4113", "scene.channel_width=0.0337477", "scene.fluid=water"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.transient_start) << rep.message;
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);  // both phases' momentum and Θ's energy
 }
 
 }  // namespace

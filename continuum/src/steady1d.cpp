@@ -584,43 +584,92 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool v
 namespace {
 // The cold path's last start, once no easy scene converges or every path from one fails: the
 // physical path. The transient column from rest (at the transient's yield regularisation, where
-// IDA takes sensible steps) runs until it settles, or for 200 √(h/g) within 10,000 steps; its last
-// state, carried to the steady unknowns, is solved by Newton at that regularisation, which
-// continuation then sharpens to the scene's. A flow that still accelerates leaves Newton far from
-// any steady state, and the start fails (with why).
+// IDA takes sensible steps) runs until it settles, Newton trying from its state at 200, 600 and
+// 2000 √(h/g) (within 40,000 IDA steps in all); the state Newton converges from, solved at that
+// regularisation, is then sharpened by continuation to the scene's. Deep flows of fine grains
+// take that long: on the stress sweep's failures at 200 √(h/g) (h/d ≈ 50–200, u_s ≈ 20–50 m/s)
+// the column from rest was still gaining speed, and reached its steady state at 500–1000 √(h/g).
+// A flow that still accelerates at the end leaves Newton far from any steady state, and the start
+// fails (with why).
 bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
                      const NewtonOptions& newton, const ContinuationOptions& copt, std::string& why) {
   Scene soft = target;
   soft.numerics.strain_rate_regularisation =
       std::max(target.numerics.strain_rate_regularisation, target.transient.strain_rate_regularisation);
-  std::string transient_stop;  // IDA's message where the column stopped before its time (steps, a failure)
+  const double T = std::sqrt(target.depth / target.gravity);
+  constexpr double kCheckpoints[] = {200.0, 600.0, 2000.0};  // [√(h/g)]
+  constexpr long kMaxSteps = 40000;
+  constexpr int kMeanSamples = 40;
   try {
     TransientProblem tp(soft, problem.grid());
     Vector y = tp.state_at_rest(tp.rest_temperature());
-    TransientOptions o;
-    o.until = 200.0 * std::sqrt(target.depth / target.gravity);
-    o.output_interval = o.until;
-    o.tolerance = 1e-6;
-    o.steady_tolerance = 1e-6;
-    o.max_steps = 10000;
-    const TransientReport tr = integrate_transient(tp, y, o);
-    report.transient_time = tr.end_time;
-    if (!tr.completed) transient_stop = tr.message;
-    if (!y.allFinite()) {
-      why = "the column's state is not finite: " + tr.message;
-      return false;
+    long steps = 0;
+    double t = 0.0;
+    for (size_t k = 0; k < std::size(kCheckpoints); ++k) {
+      // Each stretch starts IDA afresh from the last state: IDACalcIC re-solves its algebraic
+      // unknowns, which are consistent already.
+      TransientOptions o;
+      o.until = kCheckpoints[k] * T - t;
+      o.output_interval = o.until;
+      o.tolerance = 1e-6;
+      o.steady_tolerance = 1e-6;
+      o.max_steps = kMaxSteps - steps;
+      // After the first stretch, the stretch's mean state too: a column that keeps wandering
+      // about its steady state (an unstable one, or one IDA's noise stirs) is nearer it on average.
+      Vector mean = Vector::Zero(y.size());
+      int samples = 0;
+      if (k > 0) {
+        o.output_interval = o.until / kMeanSamples;
+        o.on_output = [&](double, const double* yk) {
+          mean += Eigen::Map<const Vector>(yk, y.size());
+          ++samples;
+        };
+      }
+      const TransientReport tr = integrate_transient(tp, y, o);
+      if (samples >= kMeanSamples / 4) mean /= samples;
+      t += tr.end_time;
+      steps += tr.steps;
+      report.transient_time = t;
+      if (!y.allFinite()) {
+        why = "the column's state is not finite: " + tr.message;
+        return false;
+      }
+      const bool last = !tr.completed || tr.reached_steady || k + 1 == std::size(kCheckpoints);
+      problem.set_scene(soft);
+      // Newton first as from a warm start (Δτ = 1e4: Newton's own step from the first iteration):
+      // from a column that has settled the pseudo-transient's small first Δτ walks away from the
+      // steady state (measured on sweep case 3: from a scaled residual of 4e-6 to 5 in 200
+      // iterations); then the pseudo-transient, which converges from states further off.
+      NewtonOptions direct = newton;
+      direct.initial_pseudo_time = 1e4;
+      direct.max_iterations = std::min(newton.max_iterations, 40);
+      NewtonReport r;
+      std::vector<const Vector*> guesses{&y};
+      if (samples >= kMeanSamples / 4) guesses.push_back(&mean);
+      for (const Vector* guess : guesses) {
+        for (const NewtonOptions* n : std::initializer_list<const NewtonOptions*>{&direct, &newton}) {
+          x = tp.to_steady(problem, guess->data());
+          r = newton_solve(problem, x, *n);
+          report.newton_iterations += r.iterations;
+          if (r.converged) break;
+        }
+        if (r.converged) {
+          report.transient_mean = guess == &mean;
+          break;
+        }
+      }
+      if (r.converged) break;
+      if (last) {
+        const std::string stopped = !tr.completed ? fmt::format(" (where it stopped: {})", steps >= kMaxSteps
+                                                                   ? fmt::format("after {} IDA steps", kMaxSteps)
+                                                                   : tr.message)
+                                                  : "";
+        why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({})", t, stopped, r.message);
+        return false;
+      }
     }
-    x = tp.to_steady(problem, y.data());
   } catch (const std::exception& e) {
     why = std::string("the transient column failed: ") + e.what();
-    return false;
-  }
-  problem.set_scene(soft);
-  const NewtonReport r = newton_solve(problem, x, newton);
-  report.newton_iterations += r.iterations;
-  if (!r.converged) {
-    why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({})", report.transient_time,
-                      transient_stop.empty() ? "" : " (where it stopped: " + transient_stop + ")", r.message);
     return false;
   }
   const double soft_rate = soft.numerics.strain_rate_regularisation, rate = target.numerics.strain_rate_regularisation;
@@ -846,7 +895,8 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
               report.transient_start = true;
               report.path_parameter = 2.0;
               report.viscous_start = report.resolved_atmosphere = false;
-              report.message = fmt::format("from the transient column from rest, run for {:.3g} s", report.transient_time);
+              report.message = fmt::format("from the transient column from rest, run for {:.3g} s{}", report.transient_time,
+                                           report.transient_mean ? " (its mean state over the last stretch)" : "");
               break;
             }
           }

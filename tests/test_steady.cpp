@@ -194,12 +194,22 @@ std::unique_ptr<SteadyProblem> sweep_case(const std::string& bed, std::vector<st
   return std::make_unique<SteadyProblem>(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
 }
 
+// Solves a sweep case that only the transient start reaches; the solution must close its budgets
+// (both phases' momentum and Θ's energy, budget_residual).
+SolveReport expect_transient_start_solves(SteadyProblem& p, Vector& x) {
+  const SolveReport rep = solve_steady(p, x);
+  EXPECT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.transient_start) << rep.message;
+  if (rep.converged) EXPECT_LT(budget_residual(p, x), kBudgetTolerance);
+  return rep;
+}
+
 // Stress-sweep case 808 (a failure class: no easy scene converges from any start): a dry column
 // 155 mm deep of 7.7 mm grains on a rigid bed at 28.3°, steeper than its φ = 25.6°, between walls
 // 36 mm apart. The cold path's last start runs the transient column from rest; it settles to a
 // sidewall-held flow, and Newton and the sharpening of the regularisation finish from there.
-// Without that start the solve fails. The solution must close the momentum budget (an exact
-// balance: gravity = sidewall + bed stress).
+// Without that start the solve fails. Its momentum budget is exact: gravity = sidewall + bed
+// stress.
 TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
   std::vector<std::string> sets{"scene.slope_deg=28.2929", "scene.depth=0.155342",
                                 "grains.diameter=0.00771452", "grains.density=2494.72", "scene.mean_solid_fraction=0.542404",
@@ -207,12 +217,9 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
                                 "wall.friction_angle_deg=25.602", "scene.channel_width=0.0355709", "scene.fluid=none"};
   const auto p = sweep_case("rigid", sets);
   Vector x;
-  const SolveReport rep = solve_steady(*p, x);
-  ASSERT_TRUE(rep.converged) << rep.message;
-  EXPECT_TRUE(rep.transient_start) << rep.message;
+  ASSERT_TRUE(expect_transient_start_solves(*p, x).converged);
   const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
-  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   sets.push_back("numerics.transient_start=false");
   const auto q = sweep_case("rigid", sets);
   Vector y;
@@ -223,7 +230,7 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
 // converges, and the column from rest is still speeding up at 200 √(h/g) = 14 s (Newton from
 // there fails: the transient start before this commit gave up). It settles by 600 √(h/g) =
 // 42 s, and Newton converges from there: the transient start must have gone on past its first
-// stretch. The solution must close the momentum budget (gravity = sidewall + bed stress).
+// stretch. Its momentum budget is exact: gravity = sidewall + bed stress.
 TEST(SteadyRigid, TransientStartGoesOnUntilTheColumnSettles) {
   const auto p = sweep_case(
       "rigid",
@@ -231,14 +238,12 @@ TEST(SteadyRigid, TransientStartGoesOnUntilTheColumnSettles) {
        "scene.mean_solid_fraction=0.603941", "grains.restitution_dry=0.504463", "grains.friction_angle_deg=24.2622",
        "wall.friction_angle_deg=24.2622", "scene.channel_width=3.66905", "scene.fluid=none"});
   Vector x;
-  const SolveReport rep = solve_steady(*p, x);
-  ASSERT_TRUE(rep.converged) << rep.message;
-  EXPECT_TRUE(rep.transient_start) << rep.message;
+  const SolveReport rep = expect_transient_start_solves(*p, x);
+  ASSERT_TRUE(rep.converged);
   const double T = std::sqrt(0.0486525 / p->scene().gravity);
   EXPECT_GT(rep.transient_time, 300.0 * T) << rep.message;
   const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
-  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
 }
 
 // Sweep case 812: 198 mm of 1.3 mm grains in water on a rigid bed at 33.6°, between walls 34 mm
@@ -252,10 +257,7 @@ TEST(SteadyRigid, TransientStartTriesNewtonsOwnStepFirst) {
        "scene.mean_solid_fraction=0.426356", "grains.restitution_dry=0.729638", "grains.friction_angle_deg=23.4113",
        "wall.friction_angle_deg=23.4113", "scene.channel_width=0.0337477", "scene.fluid=water"});
   Vector x;
-  const SolveReport rep = solve_steady(*p, x);
-  ASSERT_TRUE(rep.converged) << rep.message;
-  EXPECT_TRUE(rep.transient_start) << rep.message;
-  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);  // both phases' momentum and Θ's energy
+  expect_transient_start_solves(*p, x);
 }
 
 }  // namespace

@@ -599,7 +599,6 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
   const double T = std::sqrt(target.depth / target.gravity);
   constexpr double kCheckpoints[] = {200.0, 600.0, 2000.0};  // [√(h/g)]
   constexpr long kMaxSteps = 40000;
-  constexpr int kMeanSamples = 40;
   try {
     TransientProblem tp(soft, problem.grid());
     Vector y = tp.state_at_rest(tp.rest_temperature());
@@ -614,19 +613,7 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
       o.tolerance = 1e-6;
       o.steady_tolerance = 1e-6;
       o.max_steps = kMaxSteps - steps;
-      // After the first stretch, the stretch's mean state too: a column that keeps wandering
-      // about its steady state (an unstable one, or one IDA's noise stirs) is nearer it on average.
-      Vector mean = Vector::Zero(y.size());
-      int samples = 0;
-      if (k > 0) {
-        o.output_interval = o.until / kMeanSamples;
-        o.on_output = [&](double, const double* yk) {
-          mean += Eigen::Map<const Vector>(yk, y.size());
-          ++samples;
-        };
-      }
       const TransientReport tr = integrate_transient(tp, y, o);
-      if (samples >= kMeanSamples / 4) mean /= samples;
       t += tr.end_time;
       steps += tr.steps;
       report.transient_time = t;
@@ -644,19 +631,11 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
       direct.initial_pseudo_time = 1e4;
       direct.max_iterations = std::min(newton.max_iterations, 40);
       NewtonReport r;
-      std::vector<const Vector*> guesses{&y};
-      if (samples >= kMeanSamples / 4) guesses.push_back(&mean);
-      for (const Vector* guess : guesses) {
-        for (const NewtonOptions* n : std::initializer_list<const NewtonOptions*>{&direct, &newton}) {
-          x = tp.to_steady(problem, guess->data());
-          r = newton_solve(problem, x, *n);
-          report.newton_iterations += r.iterations;
-          if (r.converged) break;
-        }
-        if (r.converged) {
-          report.transient_mean = guess == &mean;
-          break;
-        }
+      for (const NewtonOptions* n : std::initializer_list<const NewtonOptions*>{&direct, &newton}) {
+        x = tp.to_steady(problem, y.data());
+        r = newton_solve(problem, x, *n);
+        report.newton_iterations += r.iterations;
+        if (r.converged) break;
       }
       if (r.converged) break;
       if (last) {
@@ -895,8 +874,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
               report.transient_start = true;
               report.path_parameter = 2.0;
               report.viscous_start = report.resolved_atmosphere = false;
-              report.message = fmt::format("from the transient column from rest, run for {:.3g} s{}", report.transient_time,
-                                           report.transient_mean ? " (its mean state over the last stretch)" : "");
+              report.message = fmt::format("from the transient column from rest, run for {:.3g} s", report.transient_time);
               break;
             }
           }

@@ -178,7 +178,6 @@ struct SolveReport {
   bool resolved_atmosphere = false; // cold path: the easy scene needed the resolved atmosphere (initial_guess)
   bool transient_start = false;     // cold path: solved from where the transient column from rest settled
   double transient_time = NAN;      // … after this long simulated [s]
-  bool transient_mean = false;      // … from its mean state over the last stretch (it had not settled)
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   std::string message;
 };

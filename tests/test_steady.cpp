@@ -187,6 +187,34 @@ TEST(SteadyRigid, DiluteDryColumnNeedsTheResolvedAtmosphere) {
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
 }
 
+// A continuation in scene.depth (gwflow solve --continue scene.depth=a:b) must end on the solution
+// that a cold solve at b gives: the grid follows the depth. Before, it kept the first depth and
+// only the inventory α0 h changed, so the continued state was a different column.
+TEST(SteadyRigid, ContinuationInDepthEndsOnTheDirectSolution) {
+  const Solved& base = cached("rigid_bed.toml");
+  ASSERT_TRUE(base.report.converged);
+  const double h0 = base.scene.depth, h1 = 1.1 * h0;
+  SteadyProblem p(base.scene, base.problem->grid());
+  Vector x = base.x;
+  ParameterFamily family{&p, [&](double h) {
+                           Scene s = base.scene;
+                           s.depth = h;
+                           p.set_scene(s);
+                         }};
+  ContinuationOptions copt;
+  copt.final_tolerance = base.scene.numerics.tolerance;
+  const ContinuationReport c = arclength_continuation(family, x, h0, h1, copt);
+  ASSERT_TRUE(c.reached) << c.message;
+  EXPECT_NEAR(p.grid().faces.back(), h1, 1e-12 * h1);
+  const Solved direct = solve("rigid_bed.toml", {fmt::format("scene.depth={:.17g}", h1)});
+  ASSERT_TRUE(direct.report.converged) << direct.report.message;
+  Solved continued;
+  continued.scene = p.scene();
+  continued.problem = std::make_unique<SteadyProblem>(p.scene(), p.grid());
+  continued.x = x;
+  EXPECT_LT(profile_difference(continued, direct, true), 1e-6);
+}
+
 // A stress-sweep case (docs/sweep.csv) from its row's inputs, on the sweep's 100 cells.
 std::unique_ptr<SteadyProblem> sweep_case(const std::string& bed, std::vector<std::string> sets) {
   sets.push_back("numerics.cells=100");

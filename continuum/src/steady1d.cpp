@@ -47,6 +47,15 @@ SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(gr
 }
 
 void SteadyProblem::set_scene(const Scene& scene) {
+  // The domain is the column (z from the bed to h): a scene of another depth — a continuation in
+  // scene.depth — gets the same grid scaled to it, so the state's cells keep their place in z/h.
+  // Before, the grid kept the first depth, and only the inventory α0 h followed the new one.
+  const double top = grid_.faces.empty() ? 0.0 : grid_.faces.back();
+  if (top > 0.0 && scene.depth > 0.0 && std::abs(scene.depth - top) > 1e-12 * top) {
+    const double f = scene.depth / top;
+    for (auto* v : {&grid_.faces, &grid_.centres, &grid_.widths, &grid_.face_spacing})
+      for (double& z : *v) z *= f;
+  }
   scene_ = scene;
   terms_ = Terms::of(scene_);
   params_ = ClosureParams::of(scene_);

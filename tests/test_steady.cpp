@@ -288,6 +288,28 @@ TEST(SteadyRigid, TransientStartTriesNewtonsOwnStepFirst) {
   expect_transient_start_solves(*p, x);
 }
 
+// Sweep case 578: 125 mm of 1.3 mm grains, dry, on an erodible bed at 20.5° (φ = 20.5°: it cannot
+// stand) between walls 25 mm apart. No easy scene's path reaches it, and the transient start fails
+// too (sharpening the regularisation from the column's state folds back). The depth start solves
+// it: the column 27 mm (20 ds) deep, continued in depth. The result is a slow sidewall-held flow, a
+// surface layer 3.4 mm thick at u_s ≈ 0.05 m/s over static grains. Its momentum budget is exact:
+// gravity = sidewall + bed stress; all budgets close.
+TEST(SteadyErodible, DepthStartReachesADeepSidewallHeldColumn) {
+  const auto p = sweep_case(
+      "erodible",
+      {"scene.slope_deg=20.4531", "scene.depth=0.124993", "grains.diameter=0.00133008", "grains.density=2146.16",
+       "scene.mean_solid_fraction=0.402362", "grains.restitution_dry=0.560705", "grains.friction_angle_deg=20.5165",
+       "scene.channel_width=0.0248299", "scene.fluid=none"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.depth_start) << rep.message;
+  EXPECT_NEAR(p->grid().faces.back(), 0.124993, 1e-12);
+  const SteadyBudgets b = budgets(*p, x);
+  EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+}
+
 }  // namespace
 
 TEST(SteadyErodible, ConvergesFromColdStartWithExactBudgets) {

@@ -102,11 +102,12 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
     s.depth *= m.S / (s.mean_solid_fraction * s.depth);
   }
   s.slope = std::atan(m.t);
-  // A neighbour that the warm start misses is not worth the cold path's last resort (seconds).
+  // A neighbour that the warm start misses is not worth the cold path's last resorts (seconds).
   s.numerics.transient_start = false;
   SteadyProblem p(s, Grid::make(s.depth, base.grid().cells(), s.numerics.grid, s.numerics.bed_refinement));
   SolveOptions opt;
   opt.initial = p.interpolate_from(base, x_base);
+  opt.depth_start = false;
   Vector x;
   const SolveReport r = solve_steady(p, x, opt);
   ++solves;

@@ -558,6 +558,7 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
 
 namespace {
 constexpr int kCoarsestSequencedGrid = 50;
+constexpr double kDepthStartGrains = 20.0;  // the depth start's column [ds]
 }  // namespace
 
 Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool viscous_start) {
@@ -676,6 +677,47 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
       return false;
     }
   }
+  return true;
+}
+}  // namespace
+
+namespace {
+// The cold path's start after the transient one: the scene at a depth of 20 ds, where the stress
+// sweep's cold path converged on all 280 cases below h/d = 30, followed by pseudo-arclength
+// continuation in the depth (the grid scales with it) to the scene's. It finds slow steady states
+// of deep columns that the column from rest does not settle to in its time (measured on 8 of the
+// sweep's failures: 3 reached, at u_s = 0.05–2.7 m/s); the other branches fold or jam on the way.
+bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                 const ContinuationOptions& copt, std::string& why) {
+  Scene shallow = target;
+  shallow.depth = kDepthStartGrains * target.grains.diameter;
+  shallow.numerics.transient_start = false;
+  problem.set_scene(shallow);
+  SolveOptions inner;
+  inner.depth_start = false;
+  Vector xs;
+  const SolveReport r = solve_steady(problem, xs, inner);
+  report.newton_iterations += r.newton_iterations;
+  report.continuation_steps += r.continuation_steps;
+  if (!r.converged) {
+    why = fmt::format("the column {:.3g} mm deep did not converge: {}", 1e3 * shallow.depth, r.message);
+    return false;
+  }
+  ParameterFamily family{&problem, [&](double h) {
+                           Scene s = target;
+                           s.depth = h;
+                           problem.set_scene(s);
+                         }};
+  const ContinuationReport c = arclength_continuation(family, xs, shallow.depth, target.depth, copt);
+  report.newton_iterations += c.total_corrector_iterations;
+  report.continuation_steps += c.steps;
+  report.folds += c.folds;
+  problem.set_scene(target);
+  if (!c.reached) {
+    why = fmt::format("continued from {:.3g} mm deep: {}", 1e3 * shallow.depth, c.message);
+    return false;
+  }
+  x = xs;
   return true;
 }
 }  // namespace
@@ -887,12 +929,27 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
               break;
             }
           }
+          std::string why_depth;
+          const bool deep = target.depth > 1.5 * kDepthStartGrains * target.grains.diameter;
+          if (options.depth_start && deep && !dry_column_stands(target)) {
+            Vector xd;
+            if (depth_start(problem, target, xd, report, copt, why_depth)) {
+              x = xd;
+              report.depth_start = true;
+              report.path_parameter = 2.0;
+              report.viscous_start = report.resolved_atmosphere = false;
+              report.message = fmt::format("continued in depth from a column {:.3g} mm deep",
+                                           1e3 * kDepthStartGrains * target.grains.diameter);
+              break;
+            }
+          }
           if (!path_failure.empty()) {
             x = x_failed;
             report.path_parameter = lambda_failed;
             report.message = path_failure;
           }
           if (!why.empty()) report.message += "; the transient start: " + why;
+          if (!why_depth.empty()) report.message += "; the depth start: " + why_depth;
           return finish(report);
         }
         if (follow(problem, x, 0.0, 2.0)) break;

@@ -163,6 +163,7 @@ struct SolveOptions {
   bool verbose = false;
   std::optional<Vector> initial;  // warm start on the same grid
   bool skip_unneeded_closures = true;  // warm start: no frictional closure where αs < α_min throughout
+  bool depth_start = true;  // cold path's last start: a shallow column continued in depth (off inside it)
 };
 
 struct SolveReport {
@@ -178,6 +179,7 @@ struct SolveReport {
   bool resolved_atmosphere = false; // cold path: the easy scene needed the resolved atmosphere (initial_guess)
   bool transient_start = false;     // cold path: solved from where the transient column from rest settled
   double transient_time = NAN;      // … after this long simulated [s]
+  bool depth_start = false;        // cold path: continued in depth from a column 20 ds deep
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   std::string message;
 };

@@ -249,6 +249,7 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
   const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
   sets.push_back("numerics.transient_start=false");
+  sets.push_back("numerics.depth_start=false");  // the claim is the transient start's
   const auto q = sweep_case("rigid", sets);
   Vector y;
   EXPECT_FALSE(solve_steady(*q, y).converged);

@@ -74,6 +74,7 @@ const std::vector<KeySpec>& case_schema() {
       text_key("transient.changes", false, "", {}, "gwflow run: parameter changes during the run, \"T: key=value; T2: key=value\" (T in s)"),
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
       KeySpec{"numerics.transient_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every easy start fails: run the transient column from rest and solve from where it settles", ""},
+      KeySpec{"numerics.depth_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when the transient start fails too (h > 30 ds): solve the column 20 ds deep and continue it in depth", ""},
   };
   return schema;
 }
@@ -176,6 +177,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.continuation = in.boolean("numerics.continuation");
   s.numerics.grid_sequencing = in.boolean("numerics.grid_sequencing");
   s.numerics.transient_start = in.boolean("numerics.transient_start");
+  s.numerics.depth_start = in.boolean("numerics.depth_start");
   s.transient.until = in.number("transient.until");
   s.transient.output_interval = in.number("transient.output_interval");
   s.transient.tolerance = in.number("transient.tolerance");
@@ -254,6 +256,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.continuation", s.numerics.continuation ? "true" : "false"},
       {"numerics.grid_sequencing", s.numerics.grid_sequencing ? "true" : "false"},
       {"numerics.transient_start", s.numerics.transient_start ? "true" : "false"},
+      {"numerics.depth_start", s.numerics.depth_start ? "true" : "false"},
       {"transient.until", g(s.transient.until)},
       {"transient.output_interval", g(s.transient.output_interval)},
       {"transient.tolerance", g(s.transient.tolerance)},

@@ -104,10 +104,10 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
   s.slope = std::atan(m.t);
   // A neighbour that the warm start misses is not worth the cold path's last resorts (seconds).
   s.numerics.transient_start = false;
+  s.numerics.depth_start = false;
   SteadyProblem p(s, Grid::make(s.depth, base.grid().cells(), s.numerics.grid, s.numerics.bed_refinement));
   SolveOptions opt;
   opt.initial = p.interpolate_from(base, x_base);
-  opt.depth_start = false;
   Vector x;
   const SolveReport r = solve_steady(p, x, opt);
   ++solves;

@@ -692,11 +692,10 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
   Scene shallow = target;
   shallow.depth = kDepthStartGrains * target.grains.diameter;
   shallow.numerics.transient_start = false;
+  shallow.numerics.depth_start = false;
   problem.set_scene(shallow);
-  SolveOptions inner;
-  inner.depth_start = false;
   Vector xs;
-  const SolveReport r = solve_steady(problem, xs, inner);
+  const SolveReport r = solve_steady(problem, xs);
   report.newton_iterations += r.newton_iterations;
   report.continuation_steps += r.continuation_steps;
   if (!r.converged) {
@@ -931,7 +930,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           }
           std::string why_depth;
           const bool deep = target.depth > 1.5 * kDepthStartGrains * target.grains.diameter;
-          if (options.depth_start && deep && !dry_column_stands(target)) {
+          if (target.numerics.depth_start && deep && !dry_column_stands(target)) {
             Vector xd;
             if (depth_start(problem, target, xd, report, copt, why_depth)) {
               x = xd;

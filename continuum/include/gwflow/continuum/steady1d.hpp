@@ -163,7 +163,6 @@ struct SolveOptions {
   bool verbose = false;
   std::optional<Vector> initial;  // warm start on the same grid
   bool skip_unneeded_closures = true;  // warm start: no frictional closure where αs < α_min throughout
-  bool depth_start = true;  // cold path's last start: a shallow column continued in depth (off inside it)
 };
 
 struct SolveReport {

@@ -228,7 +228,9 @@ SolveReport expect_transient_start_solves(SteadyProblem& p, Vector& x) {
   const SolveReport rep = solve_steady(p, x);
   EXPECT_TRUE(rep.converged) << rep.message;
   EXPECT_TRUE(rep.transient_start) << rep.message;
-  if (rep.converged) EXPECT_LT(budget_residual(p, x), kBudgetTolerance);
+  if (rep.converged) {
+    EXPECT_LT(budget_residual(p, x), kBudgetTolerance);
+  }
   return rep;
 }
 
@@ -311,7 +313,62 @@ TEST(SteadyErodible, DepthStartReachesADeepSidewallHeldColumn) {
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
 }
 
+// Sweep case 528: 127 mm of 1.1 mm grains in water on an erodible bed at 19° (φ = 17.9°). No
+// start converges, and the column from rest is still gaining speed when the transient start's
+// 40,000 IDA steps run out at 52.6 s (460 √(h/g)): run on by `gwflow run` to 92 s, its mean u_s
+// keeps rising, 41 → 56 m/s from 52 to 88 s. The failure must say what the column was doing, with
+// a finite state and the depth start's attempt after it.
+TEST(SteadyErodible, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
+  const auto p = sweep_case(
+      "erodible",
+      {"scene.slope_deg=18.9921", "scene.depth=0.126906", "grains.diameter=0.00111633", "grains.density=1838.31",
+       "scene.mean_solid_fraction=0.536212", "grains.restitution_dry=0.539547", "grains.friction_angle_deg=17.9423",
+       "scene.channel_width=0.395134", "scene.fluid=water"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_FALSE(rep.converged) << rep.message;
+  EXPECT_EQ(rep.transient_column, "accelerating") << rep.message;
+  EXPECT_NE(rep.message.find("the column was still gaining speed"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("the depth start"), std::string::npos) << rep.message;
+  EXPECT_TRUE(x.allFinite());
+}
+
 }  // namespace
+
+// inverted_layers on profiles whose count is read off by eye (bed first).
+TEST(SteadySummary, InvertedLayersCountsDenseLayersOnDiluteOnes) {
+  // A settled column: αs falls to its surface.
+  EXPECT_EQ(inverted_layers({0.6, 0.58, 0.5, 0.4, 0.2, 0.05, 0.01}), 0);
+  // Swings smaller than the contrast (0.15) are not layers.
+  EXPECT_EQ(inverted_layers({0.5, 0.42, 0.52, 0.4, 0.5, 0.38}), 0);
+  // Sweep case 199's column from rest at 30 s (every fourth cell of N = 100): a static bed, a hot
+  // dilute layer, a thin denser band (αs 0.28) and a dense lid (0.61) at the surface.
+  EXPECT_EQ(inverted_layers({0.646, 0.646, 0.645, 0.644, 0.643, 0.642, 0.641, 0.64, 0.638, 0.634, 0.146, 0.085, 0.071,
+                             0.066, 0.067, 0.075, 0.095, 0.145, 0.283, 0.186, 0.101, 0.093, 0.164, 0.612, 0.606}),
+            2);
+  // Sweep case 2 (rigid, wet) solved 26.2 mm deep, cells 60–99 of N = 100: four dense bands
+  // (αs 0.45–0.6) on dilute layers (0.2–0.25); the same four at N = 200.
+  EXPECT_EQ(inverted_layers({0.185, 0.197, 0.216, 0.243, 0.288, 0.365, 0.469, 0.565, 0.599, 0.586, 0.499, 0.378, 0.282, 0.233, 0.213,
+                             0.207, 0.211, 0.227, 0.266, 0.356, 0.48, 0.546, 0.481, 0.346, 0.251, 0.224,
+                             0.238, 0.308, 0.441, 0.514, 0.426, 0.287, 0.232, 0.262, 0.366, 0.452,
+                             0.386, 0.268, 0.252, 0.199}),
+            4);
+}
+
+// column_verdict on series whose answer is known by construction: a steady mean, a ramp, a swing
+// about a mean (a limit cycle), and a decay onto a steady mean within 1 % over the last third.
+TEST(SteadySummary, ColumnVerdictTellsSettledFromAcceleratingFromSwinging) {
+  auto series = [](auto f) {
+    std::vector<std::pair<double, double>> s;
+    for (int k = 0; k <= 60; ++k) s.emplace_back(k, f(double(k)));
+    return s;
+  };
+  EXPECT_EQ(column_verdict(series([](double) { return 3.0; })), "settled");
+  EXPECT_EQ(column_verdict(series([](double t) { return 1.0 + 0.1 * t; })), "accelerating");
+  EXPECT_EQ(column_verdict(series([](double t) { return 10.0 + 0.6 * std::sin(2 * M_PI * t / 7.0); })), "unsettled");
+  EXPECT_EQ(column_verdict(series([](double t) { return 5.0 - 4.0 * std::exp(-t / 4.0); })), "settled");
+  EXPECT_EQ(column_verdict({{0.0, 1.0}, {1.0, 2.0}}), "");  // too few samples to judge
+}
 
 TEST(SteadyErodible, ConvergesFromColdStartWithExactBudgets) {
   const Solved& s = cached("erodible_bed.toml");

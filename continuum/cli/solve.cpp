@@ -47,12 +47,14 @@ nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s
   j["top_granular_pressure_Pa"] = s.top_granular_pressure;
   j["restitution_clip_depth_fraction"] = s.restitution_clip_fraction;
   j["jammed"] = s.jammed;
+  j["inverted_layers"] = s.inverted_layers;
   j["newton_iterations"] = rep.newton_iterations;
   j["continuation_steps"] = rep.continuation_steps;
   j["warm_start"] = rep.warm_start;
   j["final_residual_norm"] = rep.residual_norm;
   j["wall_time_s"] = rep.wall_seconds;
   j["message"] = rep.message;
+  if (!rep.transient_column.empty()) j["transient_start_column"] = rep.transient_column;
   j["cells"] = problem.grid().cells();
   nlohmann::json params;
   for (const auto& [k, v] : resolved_parameters(problem.scene())) params[k] = v;

@@ -85,7 +85,7 @@ int run_sweep(const SweepArgs& args) {
       fs::remove(p);
     }
     std::sort(rows.begin(), rows.end());
-    std::map<std::string, int> counts, transient_counts, long_wave_counts;
+    std::map<std::string, int> counts, transient_counts, long_wave_counts, failed_columns;
     double seconds = 0;
     {
       auto out = fmt::output_file((fs::path(args.out_dir) / "sweep.csv").string());
@@ -99,14 +99,18 @@ int run_sweep(const SweepArgs& args) {
         std::getline(ss, cell, ',');  // iterations
         std::getline(ss, cell, ',');
         seconds += std::stod(cell);
-        for (int k = 14; k <= 27 && std::getline(ss, cell, ','); ++k) {  // transient_outcome (21), long_wave_verdict (27)
+        // transient_outcome (21), long_wave_verdict (27), transient_start_column (31)
+        for (int k = 14; k <= 31 && std::getline(ss, cell, ','); ++k) {
           if (k == 21 && !cell.empty()) ++transient_counts[cell];
           if (k == 27 && !cell.empty()) ++long_wave_counts[cell];
+          if (k == 31 && !cell.empty()) ++failed_columns[cell];
         }
       }
     }
     fmt::print("sweep: {} cases on {} rank(s), {:.1f} s of solver time\n", rows.size(), size, seconds);
     for (const auto& [k, v] : counts) fmt::print("  {:>13}: {}\n", k, v);
+    if (!failed_columns.empty()) fmt::print("  failures where the transient start ran out, its column from rest:\n");
+    for (const auto& [k, v] : failed_columns) fmt::print("  {:>13}: {}\n", k, v);
     if (!transient_counts.empty()) fmt::print("  transient from rest:\n");
     for (const auto& [k, v] : transient_counts) fmt::print("  {:>13}: {}\n", k, v);
     if (!long_wave_counts.empty()) fmt::print("  long waves on the steady flows (depth-averaged):\n");

@@ -515,7 +515,52 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
   if (out.jammed) out.flowing_layer_thickness = 0.0;
   out.bed_normal_stress = std::exp(x[problem.index_log_pressure(0)]);
   out.top_granular_pressure = std::exp(x[problem.index_log_pressure(N)]);
+  std::vector<double> alpha(N);
+  for (int i = 0; i < N; ++i) alpha[i] = cells[i].alpha;
+  out.inverted_layers = inverted_layers(alpha);
   return out;
+}
+
+int inverted_layers(const std::vector<double>& solid_fraction, double contrast) {
+  int layers = 0;
+  double trough = INFINITY, peak = -INFINITY;  // lowest αs since the last layer; the layer's highest
+  bool in_layer = false;
+  for (double a : solid_fraction) {
+    if (!in_layer) {
+      trough = std::min(trough, a);
+      if (a > trough + contrast) {
+        ++layers;
+        in_layer = true;
+        peak = a;
+      }
+    } else {
+      peak = std::max(peak, a);
+      if (a < peak - contrast) {
+        in_layer = false;
+        trough = a;
+      }
+    }
+  }
+  return layers;
+}
+
+std::string column_verdict(const std::vector<std::pair<double, double>>& samples) {
+  if (samples.empty()) return "";
+  const double t_from = samples.back().first * 2.0 / 3.0;
+  std::vector<double> u;
+  for (const auto& [t, v] : samples)
+    if (t >= t_from) u.push_back(v);
+  if (u.size() < 4) return "";
+  const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
+  const size_t half = u.size() / 2;
+  double first = 0.0, second = 0.0, mean = 0.0;
+  for (size_t i = 0; i < u.size(); ++i) (i < half ? first : second) += u[i], mean += u[i];
+  first /= half;
+  second /= u.size() - half;
+  mean /= u.size();
+  const double range = *hi - *lo;
+  if (range <= 0.01 * std::abs(mean)) return "settled";
+  return second - first > 0.3 * range ? "accelerating" : "unsettled";
 }
 
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
@@ -592,15 +637,43 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool v
 }
 
 namespace {
+std::string describe_column(const SolveReport& report, const std::vector<std::pair<double, double>>& samples) {
+  std::string out;
+  if (report.transient_column.empty()) {
+    out = "ran too briefly to judge";
+  } else {
+    const double t_end = samples.back().first, t_from = t_end * 2.0 / 3.0;
+    double lo = INFINITY, hi = -INFINITY, u_from = NAN;
+    for (const auto& [t, v] : samples)
+      if (t >= t_from) {
+        lo = std::min(lo, v), hi = std::max(hi, v);
+        if (std::isnan(u_from)) u_from = v;
+      }
+    if (report.transient_column == "accelerating")
+      out = fmt::format("was still gaining speed: its mean u_s went {:.3g} → {:.3g} m/s over its last {:.3g} s", u_from,
+                        samples.back().second, t_end - t_from);
+    else if (report.transient_column == "unsettled")
+      out = fmt::format("had not settled: over its last {:.3g} s its mean u_s ranged {:.3g}–{:.3g} m/s", t_end - t_from,
+                        lo, hi);
+    else
+      out = fmt::format("had settled (its mean u_s within 1 % over its last {:.3g} s)", t_end - t_from);
+  }
+  if (report.transient_inverted_layers > 0)
+    out += fmt::format(", {} dense layer(s) of its last state lying on dilute ones", report.transient_inverted_layers);
+  return out;
+}
+
 // The cold path's last start, once no easy scene converges or every path from one fails: the
 // physical path. The transient column from rest (at the transient's yield regularisation, where
 // IDA takes sensible steps) runs until it settles, Newton trying from its state at 200, 600 and
-// 2000 √(h/g) (within 40,000 IDA steps in all); the state Newton converges from, solved at that
+// 2000 √(h/g), and with its own step alone every 50 √(h/g) from 100 on (within 40,000 IDA steps
+// in all); the state Newton converges from, solved at that
 // regularisation, is then sharpened by continuation to the scene's. Deep flows of fine grains
 // take that long: on the stress sweep's failures at 200 √(h/g) (h/d ≈ 50–200, u_s ≈ 20–50 m/s)
 // the column from rest was still gaining speed, and reached its steady state at 500–1000 √(h/g).
 // A flow that still accelerates at the end leaves Newton far from any steady state, and the start
-// fails (with why).
+// fails, saying what the column was doing (column_verdict on its mean u_s every 10 √(h/g)) and how
+// many dense layers of its last state lie on dilute ones.
 bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
                      const NewtonOptions& newton, const ContinuationOptions& copt, std::string& why) {
   Scene soft = target;
@@ -609,11 +682,41 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
   const double T = std::sqrt(target.depth / target.gravity);
   constexpr double kCheckpoints[] = {200.0, 600.0, 2000.0};  // [√(h/g)]
   constexpr long kMaxSteps = 40000;
+  constexpr double kFirstTry = 100.0, kTryEvery = 50.0;  // [√(h/g)]
+  // The column's mean u_s every 10 √(h/g), for what it was doing where it stopped.
+  std::vector<std::pair<double, double>> samples;
   try {
     TransientProblem tp(soft, problem.grid());
     Vector y = tp.state_at_rest(tp.rest_temperature());
     long steps = 0;
     double t = 0.0;
+    double next_try = kFirstTry;  // [√(h/g)]
+    bool caught = false;
+    // Newton first as from a warm start (Δτ = 1e4: Newton's own step from the first iteration):
+    // from a column that has settled the pseudo-transient's small first Δτ walks away from the
+    // steady state (measured on sweep case 3: from a scaled residual of 4e-6 to 5 in 200
+    // iterations); then the pseudo-transient, which converges from states further off.
+    auto newton_from = [&](const double* state, bool direct_only) {
+      problem.set_scene(soft);
+      NewtonOptions direct = newton;
+      direct.initial_pseudo_time = 1e4;
+      direct.max_iterations = std::min(newton.max_iterations, 40);
+      NewtonReport r;
+      for (const NewtonOptions* n : std::initializer_list<const NewtonOptions*>{&direct, &newton}) {
+        if (direct_only && n == &newton) break;
+        x = tp.to_steady(problem, state);
+        r = newton_solve(problem, x, *n);
+        report.newton_iterations += r.iterations;
+        if (r.converged) break;
+      }
+      return r;
+    };
+    auto judge = [&]() {
+      report.transient_column = column_verdict(samples);
+      std::vector<double> alpha;
+      for (const auto& c : tp.cell_states(y.data())) alpha.push_back(c.alpha);
+      report.transient_inverted_layers = inverted_layers(alpha);
+    };
     for (size_t k = 0; k < std::size(kCheckpoints); ++k) {
       // Each stretch starts IDA afresh from the last state: IDACalcIC re-solves its algebraic
       // unknowns, which are consistent already.
@@ -623,37 +726,44 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
       o.tolerance = 1e-6;
       o.steady_tolerance = 1e-6;
       o.max_steps = kMaxSteps - steps;
+      // Between the checkpoints, Newton's own step is tried from the column as it goes, every
+      // kTryEvery √(h/g): a column that wanders about its steady state passes near it at times no
+      // fixed checkpoint hits, and which ones do is at the mercy of the trajectory's round-off
+      // (measured: a change that only moved IDA's output stops lost 4 of the 1,000-case sweep's
+      // transient-start solutions and gained 2).
+      o.on_step = [&, t0 = t](double ts, const double* ys) {
+        const double now = t0 + ts;
+        if (samples.empty() || now >= samples.back().first + 10.0 * T)
+          samples.emplace_back(now, history_of(tp, ts, ys).mean_solid_velocity);
+        if (now >= next_try * T) {
+          next_try = std::floor(now / T / kTryEvery) * kTryEvery + kTryEvery;
+          if (newton_from(ys, true).converged) {
+            caught = true;
+            return false;
+          }
+        }
+        return true;
+      };
       const TransientReport tr = integrate_transient(tp, y, o);
       t += tr.end_time;
       steps += tr.steps;
       report.transient_time = t;
+      if (caught) break;
       if (!y.allFinite()) {
         why = "the column's state is not finite: " + tr.message;
         return false;
       }
       const bool last = !tr.completed || tr.reached_steady || k + 1 == std::size(kCheckpoints);
-      problem.set_scene(soft);
-      // Newton first as from a warm start (Δτ = 1e4: Newton's own step from the first iteration):
-      // from a column that has settled the pseudo-transient's small first Δτ walks away from the
-      // steady state (measured on sweep case 3: from a scaled residual of 4e-6 to 5 in 200
-      // iterations); then the pseudo-transient, which converges from states further off.
-      NewtonOptions direct = newton;
-      direct.initial_pseudo_time = 1e4;
-      direct.max_iterations = std::min(newton.max_iterations, 40);
-      NewtonReport r;
-      for (const NewtonOptions* n : std::initializer_list<const NewtonOptions*>{&direct, &newton}) {
-        x = tp.to_steady(problem, y.data());
-        r = newton_solve(problem, x, *n);
-        report.newton_iterations += r.iterations;
-        if (r.converged) break;
-      }
+      NewtonReport r = newton_from(y.data(), false);
       if (r.converged) break;
       if (last) {
         const std::string stopped = !tr.completed ? fmt::format(" (where it stopped: {})", steps >= kMaxSteps
                                                                    ? fmt::format("after {} IDA steps", kMaxSteps)
                                                                    : tr.message)
                                                   : "";
-        why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({})", t, stopped, r.message);
+        judge();
+        why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({}); the column {}", t, stopped,
+                          r.message, describe_column(report, samples));
         return false;
       }
     }

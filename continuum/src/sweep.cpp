@@ -177,6 +177,7 @@ SweepRow run_sweep_case(const SweepCase& c) {
       else if (physics_in && std::abs(sum.surface_solid_velocity) < 100.0 * reg * s.depth)
         row.outcome = SweepOutcome::jammed_on_path;
       else row.outcome = SweepOutcome::failed;
+      if (row.outcome == SweepOutcome::failed) row.transient_start_column = rep.transient_column;
     }
   } catch (const std::exception& e) {
     row.outcome = SweepOutcome::failed;
@@ -192,7 +193,7 @@ std::string sweep_csv_header() {
          "channel_width,outcome,iterations,seconds,path_parameter,alpha_min,alpha_max,theta_min,budget_residual,"
          "invariants_hold,surface_velocity,transient_outcome,transient_seconds,transient_steps,transient_end_time,"
          "transient_surface_velocity,transient_inventory_error,long_wave_verdict,froude,long_wave_max_growth_rate,"
-         "long_wave_seconds,message";
+         "long_wave_seconds,transient_start_column,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -200,7 +201,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
@@ -209,7 +210,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, r.transient_outcome,
                      r.transient_seconds, r.transient_steps, r.transient_end_time, r.transient_surface_velocity,
                      r.transient_inventory_error, r.long_wave_verdict, r.froude, r.long_wave_max_growth_rate,
-                     r.long_wave_seconds, msg);
+                     r.long_wave_seconds, r.transient_start_column, msg);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {

@@ -557,6 +557,10 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
           break;
         }
         if (opt.on_progress) opt.on_progress(t);
+        if (opt.on_step && !opt.on_step(t, N_VGetArrayPointer(yy))) {
+          rep.stopped_by_observer = true;
+          break;
+        }
         if (std::getenv("GWFLOW_IDA_DEBUG") && rep.steps % 2000 == 0) {
           N_Vector ele = N_VClone(yy), ewt = N_VClone(yy);
           IDAGetEstLocalErrors(mem, ele);

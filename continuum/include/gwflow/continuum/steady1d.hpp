@@ -17,6 +17,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gwflow/continuum/grid.hpp"
@@ -113,11 +114,25 @@ struct SteadySummary {
   double bed_normal_stress;          // P_0 [Pa]
   double top_granular_pressure;      // P_N [Pa]
   double restitution_clip_fraction;  // share of the depth where Eq. 11 is clipped at 0
+  int inverted_layers;               // dense layers lying on dilute ones (inverted_layers())
   bool jammed;                       // the grains only creep: surface u_s < 100 Ŝ_r h (the regularised
                                      // Coulomb law's creep), i.e. the column has no flowing state
 };
 
 SteadySummary summarize(const SteadyProblem& problem, const Vector& x);
+
+// How many dense layers of a solid-fraction profile (bed upwards) lie on dilute ones: rises of αs
+// by more than `contrast` above the lowest value below them since the last layer ended (by a fall
+// of as much from its peak). 0 for a column whose αs falls to its surface; kinetic theory's deep
+// wet columns form bands (stress-sweep case 2 solved 26 mm deep: 4 bands ~5 mm apart, at N = 100
+// and 200 alike), and a dense lid on a hot dilute layer counts 1.
+int inverted_layers(const std::vector<double>& solid_fraction, double contrast = 0.15);
+
+// What a column from rest was doing where it stopped, from (t, mean u_s) samples in time order:
+// over the last third of the run, "settled" (the range within 1 % of the mean), "accelerating"
+// (the second half's mean above the first's by more than 0.3 of the range: a ramp gives 0.5, a
+// swing about a steady mean ~0) or "unsettled"; "" when fewer than 4 samples fall there.
+std::string column_verdict(const std::vector<std::pair<double, double>>& mean_velocity_in_time);
 
 // Whether a dry column can stand at rest on its slope: at rest Θ = 0, so the grains carry the
 // weight by the frictional pressure alone, and the largest shear stress they can hold is
@@ -180,6 +195,12 @@ struct SolveReport {
   double transient_time = NAN;      // … after this long simulated [s]
   bool depth_start = false;        // cold path: continued in depth from a column 20 ds deep
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
+  // When the transient start ran and no start converged: what its column from rest was doing
+  // where it stopped, judged from its mean u_s over the last third of the run — "accelerating"
+  // (a rise larger than its swings), "unsettled" (swings above 1 % of it), "settled" (Newton failed
+  // from a column at rest in time) — and the inverted layers of its last state. "" / −1: not run.
+  std::string transient_column;
+  int transient_inverted_layers = -1;
   std::string message;
 };
 

@@ -72,6 +72,9 @@ struct SweepRow {
   // error (a neighbouring member of the family did not converge); empty for other outcomes.
   std::string long_wave_verdict;
   double froude = NAN, long_wave_max_growth_rate = NAN, long_wave_seconds = NAN;
+  // A failure the transient start ran on: what its column from rest was doing where it stopped
+  // (SolveReport::transient_column: accelerating, unsettled, settled); empty otherwise.
+  std::string transient_start_column;
   std::string message;
 };
 

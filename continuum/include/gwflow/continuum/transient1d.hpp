@@ -123,11 +123,16 @@ struct TransientOptions {
   std::function<Scene(const std::string& set, const Scene& current)> apply_change;  // required with changes
   std::function<void(double t, const double* y)> on_output;  // at every output time (and t = 0)
   std::function<void(double t)> on_progress;                  // after every internal step
+  // After every internal step, with the state: watches the run without the output times' stops
+  // (an output time clips IDA's step, so it changes the trajectory a little). Returning false ends
+  // the run there (TransientReport::stopped_by_observer).
+  std::function<bool(double t, const double* y)> on_step;
 };
 
 struct TransientReport {
   bool completed = false;      // reached `until` or a steady state
   bool reached_steady = false;
+  bool stopped_by_observer = false;  // on_step returned false
   double end_time = 0.0;
   double steady_time = NAN;    // when the steady criterion was first met
   long steps = 0, residual_evaluations = 0, jacobian_evaluations = 0, nonlinear_iterations = 0;

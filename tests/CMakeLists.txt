@@ -26,7 +26,7 @@ add_test(NAME long.foam_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam_
 set_tests_properties(long.foam_agree PROPERTIES LABELS long TIMEOUT 3600)
 # The full stress test (1,000 cases, minutes): ctest -L long
 add_test(NAME long.sweep_full COMMAND $<TARGET_FILE:gwflow> sweep ${PROJECT_SOURCE_DIR}/cases/sweeps/stress.toml --out ${CMAKE_BINARY_DIR}/sweep_full)
-set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 7200)  # ~85 min on one core (README)
+set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 10800)  # ~1.5–2 h on one core since the depth start (README)
 if(TARGET gwflow_python)
   add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py ${PROJECT_SOURCE_DIR}/cases)
   set_tests_properties(python.module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")

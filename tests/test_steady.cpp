@@ -363,11 +363,16 @@ TEST(SteadySummary, ColumnVerdictTellsSettledFromAcceleratingFromSwinging) {
     for (int k = 0; k <= 60; ++k) s.emplace_back(k, f(double(k)));
     return s;
   };
-  EXPECT_EQ(column_verdict(series([](double) { return 3.0; })), "settled");
-  EXPECT_EQ(column_verdict(series([](double t) { return 1.0 + 0.1 * t; })), "accelerating");
-  EXPECT_EQ(column_verdict(series([](double t) { return 10.0 + 0.6 * std::sin(2 * M_PI * t / 7.0); })), "unsettled");
-  EXPECT_EQ(column_verdict(series([](double t) { return 5.0 - 4.0 * std::exp(-t / 4.0); })), "settled");
-  EXPECT_EQ(column_verdict({{0.0, 1.0}, {1.0, 2.0}}), "");  // too few samples to judge
+  EXPECT_EQ(column_verdict(series([](double) { return 3.0; })).verdict, "settled");
+  const ColumnVerdict ramp = column_verdict(series([](double t) { return 1.0 + 0.1 * t; }));
+  EXPECT_EQ(ramp.verdict, "accelerating");
+  EXPECT_DOUBLE_EQ(ramp.window_start, 40.0);  // the last third of 0…60
+  EXPECT_DOUBLE_EQ(ramp.first, 5.0);
+  EXPECT_DOUBLE_EQ(ramp.last, 7.0);
+  EXPECT_EQ(column_verdict(series([](double t) { return 10.0 + 0.6 * std::sin(2 * M_PI * t / 7.0); })).verdict,
+            "unsettled");
+  EXPECT_EQ(column_verdict(series([](double t) { return 5.0 - 4.0 * std::exp(-t / 4.0); })).verdict, "settled");
+  EXPECT_EQ(column_verdict({{0.0, 1.0}, {1.0, 2.0}}).verdict, "");  // too few samples to judge
 }
 
 TEST(SteadyErodible, ConvergesFromColdStartWithExactBudgets) {

@@ -544,14 +544,20 @@ int inverted_layers(const std::vector<double>& solid_fraction, double contrast) 
   return layers;
 }
 
-std::string column_verdict(const std::vector<std::pair<double, double>>& samples) {
-  if (samples.empty()) return "";
-  const double t_from = samples.back().first * 2.0 / 3.0;
+ColumnVerdict column_verdict(const std::vector<std::pair<double, double>>& samples) {
+  ColumnVerdict out;
+  if (samples.empty()) return out;
+  out.window_end = samples.back().first;
+  out.window_start = out.window_end * 2.0 / 3.0;
   std::vector<double> u;
   for (const auto& [t, v] : samples)
-    if (t >= t_from) u.push_back(v);
-  if (u.size() < 4) return "";
+    if (t >= out.window_start) u.push_back(v);
+  if (u.size() < 4) return out;
   const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
+  out.lowest = *lo;
+  out.highest = *hi;
+  out.first = u.front();
+  out.last = u.back();
   const size_t half = u.size() / 2;
   double first = 0.0, second = 0.0, mean = 0.0;
   for (size_t i = 0; i < u.size(); ++i) (i < half ? first : second) += u[i], mean += u[i];
@@ -559,8 +565,8 @@ std::string column_verdict(const std::vector<std::pair<double, double>>& samples
   second /= u.size() - half;
   mean /= u.size();
   const double range = *hi - *lo;
-  if (range <= 0.01 * std::abs(mean)) return "settled";
-  return second - first > 0.3 * range ? "accelerating" : "unsettled";
+  out.verdict = range <= 0.01 * std::abs(mean) ? "settled" : second - first > 0.3 * range ? "accelerating" : "unsettled";
+  return out;
 }
 
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
@@ -637,29 +643,20 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool v
 }
 
 namespace {
-std::string describe_column(const SolveReport& report, const std::vector<std::pair<double, double>>& samples) {
+std::string describe_column(const ColumnVerdict& c, int inverted) {
+  const double span = c.window_end - c.window_start;
   std::string out;
-  if (report.transient_column.empty()) {
+  if (c.verdict == "accelerating")
+    out = fmt::format("was still gaining speed: its mean u_s went {:.3g} → {:.3g} m/s over its last {:.3g} s", c.first,
+                      c.last, span);
+  else if (c.verdict == "unsettled")
+    out = fmt::format("had not settled: over its last {:.3g} s its mean u_s ranged {:.3g}–{:.3g} m/s", span, c.lowest,
+                      c.highest);
+  else if (c.verdict == "settled")
+    out = fmt::format("had settled (its mean u_s within 1 % over its last {:.3g} s)", span);
+  else
     out = "ran too briefly to judge";
-  } else {
-    const double t_end = samples.back().first, t_from = t_end * 2.0 / 3.0;
-    double lo = INFINITY, hi = -INFINITY, u_from = NAN;
-    for (const auto& [t, v] : samples)
-      if (t >= t_from) {
-        lo = std::min(lo, v), hi = std::max(hi, v);
-        if (std::isnan(u_from)) u_from = v;
-      }
-    if (report.transient_column == "accelerating")
-      out = fmt::format("was still gaining speed: its mean u_s went {:.3g} → {:.3g} m/s over its last {:.3g} s", u_from,
-                        samples.back().second, t_end - t_from);
-    else if (report.transient_column == "unsettled")
-      out = fmt::format("had not settled: over its last {:.3g} s its mean u_s ranged {:.3g}–{:.3g} m/s", t_end - t_from,
-                        lo, hi);
-    else
-      out = fmt::format("had settled (its mean u_s within 1 % over its last {:.3g} s)", t_end - t_from);
-  }
-  if (report.transient_inverted_layers > 0)
-    out += fmt::format(", {} dense layer(s) of its last state lying on dilute ones", report.transient_inverted_layers);
+  if (inverted > 0) out += fmt::format(", {} dense layer(s) of its last state lying on dilute ones", inverted);
   return out;
 }
 
@@ -691,7 +688,6 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
     long steps = 0;
     double t = 0.0;
     double next_try = kFirstTry;  // [√(h/g)]
-    bool caught = false;
     // Newton first as from a warm start (Δτ = 1e4: Newton's own step from the first iteration):
     // from a column that has settled the pseudo-transient's small first Δτ walks away from the
     // steady state (measured on sweep case 3: from a scaled residual of 4e-6 to 5 in 200
@@ -711,12 +707,6 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
       }
       return r;
     };
-    auto judge = [&]() {
-      report.transient_column = column_verdict(samples);
-      std::vector<double> alpha;
-      for (const auto& c : tp.cell_states(y.data())) alpha.push_back(c.alpha);
-      report.transient_inverted_layers = inverted_layers(alpha);
-    };
     for (size_t k = 0; k < std::size(kCheckpoints); ++k) {
       // Each stretch starts IDA afresh from the last state: IDACalcIC re-solves its algebraic
       // unknowns, which are consistent already.
@@ -730,17 +720,14 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
       // kTryEvery √(h/g): a column that wanders about its steady state passes near it at times no
       // fixed checkpoint hits, and which ones do is at the mercy of the trajectory's round-off
       // (measured: a change that only moved IDA's output stops lost 4 of the 1,000-case sweep's
-      // transient-start solutions and gained 2).
+      // transient-start solutions and gained 2; the tries converge on 2 of the 60 failures left).
       o.on_step = [&, t0 = t](double ts, const double* ys) {
         const double now = t0 + ts;
         if (samples.empty() || now >= samples.back().first + 10.0 * T)
           samples.emplace_back(now, history_of(tp, ts, ys).mean_solid_velocity);
         if (now >= next_try * T) {
           next_try = std::floor(now / T / kTryEvery) * kTryEvery + kTryEvery;
-          if (newton_from(ys, true).converged) {
-            caught = true;
-            return false;
-          }
+          if (newton_from(ys, true).converged) return false;  // x holds the solution
         }
         return true;
       };
@@ -748,7 +735,7 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
       t += tr.end_time;
       steps += tr.steps;
       report.transient_time = t;
-      if (caught) break;
+      if (tr.stopped_by_observer) break;
       if (!y.allFinite()) {
         why = "the column's state is not finite: " + tr.message;
         return false;
@@ -761,9 +748,13 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
                                                                    ? fmt::format("after {} IDA steps", kMaxSteps)
                                                                    : tr.message)
                                                   : "";
-        judge();
+        const ColumnVerdict verdict = column_verdict(samples);
+        std::vector<double> alpha;
+        for (const auto& c : tp.cell_states(y.data())) alpha.push_back(c.alpha);
+        report.transient_column = verdict.verdict;
+        report.transient_inverted_layers = inverted_layers(alpha);
         why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({}); the column {}", t, stopped,
-                          r.message, describe_column(report, samples));
+                          r.message, describe_column(verdict, report.transient_inverted_layers));
         return false;
       }
     }

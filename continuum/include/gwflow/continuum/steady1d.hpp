@@ -131,8 +131,14 @@ int inverted_layers(const std::vector<double>& solid_fraction, double contrast =
 // What a column from rest was doing where it stopped, from (t, mean u_s) samples in time order:
 // over the last third of the run, "settled" (the range within 1 % of the mean), "accelerating"
 // (the second half's mean above the first's by more than 0.3 of the range: a ramp gives 0.5, a
-// swing about a steady mean ~0) or "unsettled"; "" when fewer than 4 samples fall there.
-std::string column_verdict(const std::vector<std::pair<double, double>>& mean_velocity_in_time);
+// swing about a steady mean ~0) or "unsettled"; "" when fewer than 4 samples fall there. With the
+// window and the numbers the verdict rests on, for a message.
+struct ColumnVerdict {
+  std::string verdict;
+  double window_start = NAN, window_end = NAN;  // [s]
+  double lowest = NAN, highest = NAN, first = NAN, last = NAN;  // mean u_s in the window [m/s]
+};
+ColumnVerdict column_verdict(const std::vector<std::pair<double, double>>& mean_velocity_in_time);
 
 // Whether a dry column can stand at rest on its slope: at rest Θ = 0, so the grains carry the
 // weight by the frictional pressure alone, and the largest shear stress they can hold is
@@ -196,9 +202,10 @@ struct SolveReport {
   bool depth_start = false;        // cold path: continued in depth from a column 20 ds deep
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   // When the transient start ran and no start converged: what its column from rest was doing
-  // where it stopped, judged from its mean u_s over the last third of the run — "accelerating"
-  // (a rise larger than its swings), "unsettled" (swings above 1 % of it), "settled" (Newton failed
-  // from a column at rest in time) — and the inverted layers of its last state. "" / −1: not run.
+  // where it stopped, judged from its mean u_s over the last third of the run (column_verdict) —
+  // "accelerating" (a rise larger than its swings), "unsettled" (swings above 1 % of it),
+  // "settled" (it had settled, and Newton failed from there) — and the inverted layers of its last
+  // state. "" / −1: not run.
   std::string transient_column;
   int transient_inverted_layers = -1;
   std::string message;

@@ -313,17 +313,68 @@ TEST(SteadyErodible, DepthStartReachesADeepSidewallHeldColumn) {
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
 }
 
+// Sweep case 2: 89 mm of 0.66 mm grains in water on a rigid bed at 7.9° (a failure class: the
+// depth continuation stalls on the drag switch). Continued in depth on the scene's switch (±1e-3
+// about αs = 0.2), the deepening column's dense bands slide their dilute layers (αs ≈ 0.2) across
+// the switch, and the path stalls at 26.214 mm; the depth start continues on a ±0.05 switch and
+// sharpens it at the scene's depth. The transient start is off: the claim is the depth start's.
+// Independent checks: no cell lies within 0.01 of αs = 0.2, so the state solves Eq. 6 with the
+// sharp switch as printed (its residual recomputed at width 0); its budgets close.
+TEST(SteadyRigid, DepthStartCrossesTheDragSwitchOnAWideOne) {
+  std::vector<std::string> sets{"scene.slope_deg=7.86161", "scene.depth=0.0891206", "grains.diameter=0.00065922",
+                                "grains.density=1518.94", "scene.mean_solid_fraction=0.292095",
+                                "grains.restitution_dry=0.701666", "grains.friction_angle_deg=36.5066",
+                                "wall.friction_angle_deg=36.5066", "scene.channel_width=0.0775524",
+                                "scene.fluid=water", "numerics.transient_start=false"};
+  const auto p = sweep_case("rigid", sets);
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.depth_start) << rep.message;
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+  double nearest = INFINITY;
+  for (const auto& c : p->cell_states(x)) nearest = std::min(nearest, std::abs(c.alpha - 0.2));
+  EXPECT_GT(nearest, 0.01);
+  sets.push_back("numerics.drag_switch_width=0");
+  const auto sharp = sweep_case("rigid", sets);
+  Vector r;
+  sharp->residual(x, r);
+  EXPECT_LT(r.cwiseAbs().maxCoeff(), std::sqrt(p->scene().numerics.tolerance));
+}
+
 // Sweep case 528: 127 mm of 1.1 mm grains in water on an erodible bed at 19° (φ = 17.9°). No
-// start converges, and the column from rest is still gaining speed when the transient start's
-// 40,000 IDA steps run out at 52.6 s (460 √(h/g)): run on by `gwflow run` to 92 s, its mean u_s
-// keeps rising, 41 → 56 m/s from 52 to 88 s. The failure must say what the column was doing, with
-// a finite state and the depth start's attempt after it.
-TEST(SteadyErodible, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
+// easy scene converges, and the column from rest is still gaining speed when the transient start's
+// 40,000 IDA steps run out at 52.6 s (460 √(h/g)); the depth start (on the wide drag switch)
+// reaches a steady flow. Independent check: `gwflow run` (Ŝ_r = 0.1) takes the column from rest's
+// mean u_s (solid discharge / solid volume) through 51.0 m/s at 76 s and 55.7 m/s at 88 s: the
+// steady flow it is heading for is faster than 51 m/s (56.0 m/s measured).
+TEST(SteadyErodible, DepthStartReachesTheFlowTheColumnFromRestIsStillGainingSpeedTowards) {
   const auto p = sweep_case(
       "erodible",
       {"scene.slope_deg=18.9921", "scene.depth=0.126906", "grains.diameter=0.00111633", "grains.density=1838.31",
        "scene.mean_solid_fraction=0.536212", "grains.restitution_dry=0.539547", "grains.friction_angle_deg=17.9423",
        "scene.channel_width=0.395134", "scene.fluid=water"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.depth_start) << rep.message;
+  EXPECT_EQ(rep.transient_column, "accelerating") << rep.message;
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+  const SteadySummary sum = summarize(*p, x);
+  EXPECT_GT(sum.solid_discharge / (sum.mean_solid_fraction * 0.126906), 51.0);
+}
+
+// Sweep case 587: 166 mm of 2 mm grains in water on an erodible bed at 31.3° (φ = 24.1°). No start
+// converges: the column from rest is still gaining speed when the transient start's IDA steps run
+// out (mean u_s 40.6 → 58.8 m/s over its last 5.6 s), and the depth start's continuation stalls
+// 45.5 mm deep. The failure must say what the column was doing, with a finite state and the depth
+// start's attempt after it.
+TEST(SteadyErodible, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
+  const auto p = sweep_case(
+      "erodible",
+      {"scene.slope_deg=31.2856", "scene.depth=0.165895", "grains.diameter=0.00198992", "grains.density=1500.47",
+       "scene.mean_solid_fraction=0.315526", "grains.restitution_dry=0.850702", "grains.friction_angle_deg=24.1185",
+       "scene.channel_width=0.225753", "scene.fluid=water"});
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_FALSE(rep.converged) << rep.message;

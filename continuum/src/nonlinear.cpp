@@ -222,25 +222,38 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     double lc = lp;
     bool ok = false;
     int iters = 0;
+    std::string why_rejected = "the corrector did not converge";
     for (; iters < options.corrector_iterations; ++iters) {
       family.set_parameter(lc);
       problem.jacobian(xc, r, J);
       const double arc = w * tx.dot(xc - xp) + tl * (lc - lp);
-      if (!r.allFinite()) break;
+      if (!r.allFinite()) {
+        why_rejected = "the residual is not finite";
+        break;
+      }
       if (r.cwiseAbs().maxCoeff() < options.tolerance && std::abs(arc) < options.tolerance) {
         ok = true;
         break;
       }
       const Vector rl = parameter_derivative(family, xc, lc, fd);
       const SparseMatrix A = bordered(J, rl, tx, tl, w);
-      if (!bordered_solver.factorize(A)) break;
+      if (!bordered_solver.factorize(A)) {
+        why_rejected = "the bordered Jacobian is singular";
+        break;
+      }
       Vector rhs(n + 1);
       rhs.head(n) = -r;
       rhs[n] = -arc;
       Vector d = bordered_solver.solve(rhs);
-      if (!d.allFinite()) break;
+      if (!d.allFinite()) {
+        why_rejected = "the corrector's step is not finite";
+        break;
+      }
       Vector dx = d.head(n);
       const double f = problem.step_limit(xc, dx);
+      if (options.verbose)
+        fmt::print(stderr, "  corrector {}: |r| {:.3e}, |arc| {:.3e}, step limit {:.3g}, |dλ| {:.3e}\n", iters,
+                   r.cwiseAbs().maxCoeff(), std::abs(arc), f, std::abs(d[n]));
       xc += f * dx;
       lc += f * d[n];
     }
@@ -248,7 +261,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     if (!ok) {
       ++report.rejected_steps;
       ds *= 0.5;
-      if (options.verbose) fmt::print(stderr, "arclength: rejected at λ={:.6g}, ds -> {:.3g}\n", lp, ds);
+      if (options.verbose) fmt::print(stderr, "arclength: rejected at λ={:.6g} ({}), ds -> {:.3g}\n", lp, why_rejected, ds);
       if (ds < options.min_step * span) {
         family.set_parameter(lambda);
         report.message = fmt::format("continuation stalled at parameter {:.6g} (step below {:.1e})", lambda,

@@ -610,6 +610,10 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
 namespace {
 constexpr int kCoarsestSequencedGrid = 50;
 constexpr double kDepthStartGrains = 20.0;  // the depth start's column [ds]
+// The drag's switch at αs = 0.2 (Eq. 6, and OpenFOAM's GidaspowErgunWenYu) is smoothed over ±0.05
+// in αs where a path moves the profile a long way: the easy scenes' physics half, and the depth
+// start's continuation in depth.
+constexpr double kEasyDragSwitchWidth = 0.05;
 }  // namespace
 
 Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool viscous_start) {
@@ -628,9 +632,8 @@ Scene homotopy_scene(const Scene& target, double lambda, bool keep_yield, bool v
   if (target.has_sidewall() && !keep_yield) s.channel_width = w > 0 ? target.channel_width / w : INFINITY;
   s.numerics.strain_rate_regularisation =
       target.numerics.strain_rate_regularisation * std::pow(kEasyRegularisationFactor, 1.0 - sharpening);
-  // The drag's switch at αs = 0.2 (Eq. 6, and OpenFOAM's GidaspowErgunWenYu) is smoothed over
-  // ±0.05 in αs on the physics half and sharpened to the target's width with the yield regularisation.
-  constexpr double kEasyDragSwitchWidth = 0.05;
+  // The drag switch is smoothed on the physics half (kEasyDragSwitchWidth) and sharpened to the
+  // target's width with the yield regularisation.
   const double target_width = target.numerics.drag_switch_width;
   s.numerics.drag_switch_width = target_width + (std::max(kEasyDragSwitchWidth, target_width) - target_width) * (1.0 - sharpening);
   // A clear layer of laminar water over settled grains runs at g sinθ h_w²/(2ν): km/s for a few
@@ -785,15 +788,30 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
 namespace {
 // The cold path's start after the transient one: the scene at a depth of 20 ds, where the stress
 // sweep's cold path converged on all 280 cases below h/d = 30, followed by pseudo-arclength
-// continuation in the depth (the grid scales with it) to the scene's. It finds slow steady states
-// of deep columns that the column from rest does not settle to in its time (measured on 8 of the
-// sweep's failures: 3 reached, at u_s = 0.05–2.7 m/s); the other branches fold or jam on the way.
+// continuation in the depth (the grid scales with it) to the scene's, then in the drag switch's
+// width to the scene's. It finds slow steady states of deep columns that the column from rest
+// does not settle to in its time (measured on 8 of the stress sweep's failures: 3 reached, at
+// u_s = 0.05–2.7 m/s), and fast ones that it would reach only after hundreds of seconds.
+//
+// The depth is continued with the drag switch at ±kEasyDragSwitchWidth, not the scene's ±1e-3:
+// a deep wet column on its way forms dense bands on dilute layers whose αs lies near 0.2, and as
+// the column deepens the layers slide across the switch. On the scene's narrow switch each
+// crossing is a near-jump of the drag (2× for Eq. 6 as printed) on which the corrector stalls
+// (measured on sweep case 2: at 26.214 mm, each step's corrector falling only linearly to its
+// 1e-5 tolerance, and its ±0.003 switch creeping at 16.5 mm, ±0.01 at 57.5 mm; ±0.03 reaches
+// 89 mm, and sharpening the switch there to ±0.001 leaves the surface velocity within 2e-5,
+// 82.119 against 82.121 m/s, since no cell of the deep state lies near αs = 0.2).
 bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
                  const ContinuationOptions& copt, std::string& why) {
+  const double wide = std::max(kEasyDragSwitchWidth, target.numerics.drag_switch_width);
+  const bool sharpen = wide > target.numerics.drag_switch_width && target.has_fluid();
   Scene shallow = target;
   shallow.depth = kDepthStartGrains * target.grains.diameter;
-  shallow.numerics.transient_start = false;
+  // The shallow column may take the transient start (cheap at 20 ds: √(h/g) is short; measured:
+  // 20 of the stress sweep's 60 failures had no shallow column without it, and cases 100, 106 and
+  // 135 converge with it in 4 s each).
   shallow.numerics.depth_start = false;
+  if (sharpen) shallow.numerics.drag_switch_width = wide;
   problem.set_scene(shallow);
   Vector xs;
   const SolveReport r = solve_steady(problem, xs);
@@ -803,20 +821,50 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
     why = fmt::format("the column {:.3g} mm deep did not converge: {}", 1e3 * shallow.depth, r.message);
     return false;
   }
-  ParameterFamily family{&problem, [&](double h) {
-                           Scene s = target;
-                           s.depth = h;
-                           problem.set_scene(s);
-                         }};
-  const ContinuationReport c = arclength_continuation(family, xs, shallow.depth, target.depth, copt);
-  report.newton_iterations += c.total_corrector_iterations;
-  report.continuation_steps += c.steps;
-  report.folds += c.folds;
-  problem.set_scene(target);
+  auto follow = [&](const std::function<void(Scene&, double)>& member, double from, double to, bool polish) {
+    ParameterFamily family{&problem, [&](double p) {
+                             Scene s = target;
+                             member(s, p);
+                             problem.set_scene(s);
+                           }};
+    // The depth leg's end is polished by the sharpening's own continuation: to the corrector's
+    // tolerance there (measured: sweep case 458's final Newton stagnated at a scaled residual of
+    // 3e-8 on the wide switch).
+    ContinuationOptions o = copt;
+    if (!polish) o.final_tolerance = std::max(copt.final_tolerance, copt.tolerance);
+    const ContinuationReport c = arclength_continuation(family, xs, from, to, o);
+    report.newton_iterations += c.total_corrector_iterations;
+    report.continuation_steps += c.steps;
+    report.folds += c.folds;
+    return c;
+  };
+  const ContinuationReport c = follow(
+      [&](Scene& s, double h) {
+        s.depth = h;
+        s.numerics.drag_switch_width = shallow.numerics.drag_switch_width;
+      },
+      shallow.depth, target.depth, !sharpen);
   if (!c.reached) {
-    why = fmt::format("continued from {:.3g} mm deep: {}", 1e3 * shallow.depth, c.message);
+    problem.set_scene(target);
+    why = fmt::format("continued from {:.3g} mm deep{}: {}", 1e3 * shallow.depth,
+                      sharpen ? fmt::format(" (drag switch ±{:g})", wide) : "", c.message);
     return false;
   }
+  if (sharpen) {
+    const ContinuationReport cs = follow(
+        [&](Scene& s, double m) {
+          s.numerics.drag_switch_width = wide + (target.numerics.drag_switch_width - wide) * m;
+        },
+        0.0, 1.0, true);
+    if (!cs.reached) {
+      problem.set_scene(target);
+      why = fmt::format("reached the scene's depth with the drag switch at ±{:g}, but sharpening it to ±{:g} "
+                        "failed: {}",
+                        wide, target.numerics.drag_switch_width, cs.message);
+      return false;
+    }
+  }
+  problem.set_scene(target);
   x = xs;
   return true;
 }

@@ -846,8 +846,14 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
       shallow.depth, target.depth, !sharpen);
   if (!c.reached) {
     problem.set_scene(target);
-    why = fmt::format("continued from {:.3g} mm deep{}: {}", 1e3 * shallow.depth,
-                      sharpen ? fmt::format(" (drag switch ±{:g})", wide) : "", c.message);
+    // A branch that folds back toward shallower columns can run down past the start to h → 0
+    // (the continuation's turn-back guard allows a tenth of the span): say so, not "stalled at
+    // 1e-7 m" (measured: sweep case 443).
+    const std::string back = c.last_parameter < shallow.depth
+                                 ? fmt::format(" (the branch turned back to shallower columns, after {} fold(s))", c.folds)
+                                 : "";
+    why = fmt::format("continued from {:.3g} mm deep{}: {}{}", 1e3 * shallow.depth,
+                      sharpen ? fmt::format(" (drag switch ±{:g})", wide) : "", c.message, back);
     return false;
   }
   if (sharpen) {

@@ -651,3 +651,37 @@ TEST(Continuation, StopsWhenTheBranchTurnsBackPastItsStart) {
   EXPECT_LT(rep.steps, 200);
   EXPECT_GT(x[0], 1.0);  // on the returning side of the fold
 }
+
+// The same parabola λ = x (1 − x) (its fold at λ = 1/4, analytically) from λ = 0.12 on its lower
+// limb toward 1, with the family's members declared to exist only above λ = 0.06 (the depth start
+// stops a depth leg at half its first depth): the path passes the fold, comes back down the upper
+// limb, and ends once below 0.06, before the generic guard (a tenth of the span below the start,
+// 0.032) would stop it.
+TEST(Continuation, EndsBelowTheFamilysLowestParameter) {
+  struct Parabola : NonlinearProblem {
+    double lambda = 0.0;
+    int size() const override { return 1; }
+    void residual(const Vector& x, Vector& r) const override {
+      r.resize(1);
+      r[0] = lambda - x[0] * (1.0 - x[0]);
+    }
+    void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
+      residual(x, r);
+      J.resize(1, 1);
+      J.insert(0, 0) = 2.0 * x[0] - 1.0;
+    }
+  } p;
+  Vector x(1);
+  x[0] = 0.5 * (1.0 - std::sqrt(1.0 - 4.0 * 0.12));
+  ContinuationOptions o;
+  o.lowest_parameter = 0.06;
+  o.initial_step = o.max_step = 0.01;  // steps short enough to tell the two guards apart
+  const ContinuationReport rep =
+      arclength_continuation(ParameterFamily{&p, [&](double l) { p.lambda = l; }}, x, 0.12, 1.0, o);
+  EXPECT_FALSE(rep.reached);
+  EXPECT_EQ(rep.folds, 1);
+  EXPECT_NE(rep.message.find("turned back below 0.06"), std::string::npos) << rep.message;
+  EXPECT_LT(rep.last_parameter, 0.06);
+  EXPECT_GT(rep.last_parameter, 0.12 - 0.1 * 0.88);
+  EXPECT_GT(x[0], 0.5);  // on the upper limb, past the fold
+}

@@ -295,6 +295,13 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     // start a homotopy's scene is its first (clamped), so nothing would stop the path running on
     // (measured: 74 of the stress sweep's 269 failures ended below λ = −0.1, most of them near −1,900
     // after 2,000 steps or a creep, 5–10 s each).
+    if (lambda < options.lowest_parameter) {
+      family.set_parameter(lambda);
+      report.message = fmt::format("continuation turned back below {:.6g}, at parameter {:.6g} after {} fold(s): the "
+                                   "branch from the start does not reach the target",
+                                   options.lowest_parameter, lambda, report.folds);
+      return report;
+    }
     if ((lambda - from) * direction < -0.1 * span) {
       family.set_parameter(lambda);
       report.message = fmt::format("continuation turned back past its start, at parameter {:.6g} after {} fold(s): the "

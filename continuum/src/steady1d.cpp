@@ -821,7 +821,8 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
     why = fmt::format("the column {:.3g} mm deep did not converge: {}", 1e3 * shallow.depth, r.message);
     return false;
   }
-  auto follow = [&](const std::function<void(Scene&, double)>& member, double from, double to, bool polish) {
+  auto follow = [&](const std::function<void(Scene&, double)>& member, double from, double to, bool polish,
+                    double lowest) {
     ParameterFamily family{&problem, [&](double p) {
                              Scene s = target;
                              member(s, p);
@@ -832,6 +833,7 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
     // 3e-8 on the wide switch).
     ContinuationOptions o = copt;
     if (!polish) o.final_tolerance = std::max(copt.final_tolerance, copt.tolerance);
+    o.lowest_parameter = lowest;
     const ContinuationReport c = arclength_continuation(family, xs, from, to, o);
     report.newton_iterations += c.total_corrector_iterations;
     report.continuation_steps += c.steps;
@@ -843,17 +845,15 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
         s.depth = h;
         s.numerics.drag_switch_width = shallow.numerics.drag_switch_width;
       },
-      shallow.depth, target.depth, !sharpen);
+      // A branch that folds back toward shallower columns would otherwise run on down past its
+      // start toward h → 0 (the continuation's own guard allows a tenth of the span, which is
+      // more than 20 ds for a column deeper than 220 ds; measured: sweep case 443 stalled at
+      // 1e-7 m after 17 folds): it ends at half the shallow column's depth.
+      shallow.depth, target.depth, !sharpen, 0.5 * shallow.depth);
   if (!c.reached) {
     problem.set_scene(target);
-    // A branch that folds back toward shallower columns can run down past the start to h → 0
-    // (the continuation's turn-back guard allows a tenth of the span): say so, not "stalled at
-    // 1e-7 m" (measured: sweep case 443).
-    const std::string back = c.last_parameter < shallow.depth
-                                 ? fmt::format(" (the branch turned back to shallower columns, after {} fold(s))", c.folds)
-                                 : "";
-    why = fmt::format("continued from {:.3g} mm deep{}: {}{}", 1e3 * shallow.depth,
-                      sharpen ? fmt::format(" (drag switch ±{:g})", wide) : "", c.message, back);
+    why = fmt::format("continued from {:.3g} mm deep{}: {}", 1e3 * shallow.depth,
+                      sharpen ? fmt::format(" (drag switch ±{:g})", wide) : "", c.message);
     return false;
   }
   if (sharpen) {
@@ -861,7 +861,7 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
         [&](Scene& s, double m) {
           s.numerics.drag_switch_width = wide + (target.numerics.drag_switch_width - wide) * m;
         },
-        0.0, 1.0, true);
+        0.0, 1.0, true, -INFINITY);
     if (!cs.reached) {
       problem.set_scene(target);
       why = fmt::format("reached the scene's depth with the drag switch at ±{:g}, but sharpening it to ±{:g} "

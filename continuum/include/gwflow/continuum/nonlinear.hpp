@@ -4,6 +4,7 @@
 // and a line search) and pseudo-arclength continuation work on any such problem.
 #include <Eigen/Sparse>
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ struct ContinuationOptions {
   int corrector_iterations = 8;
   double tolerance = 1e-5;        // corrector, along the branch (the end point is polished)
   double final_tolerance = 1e-10; // Newton at the end point
+  // The family's members exist only above this λ (a depth must stay positive): a path that goes
+  // below it has turned back and ends there.
+  double lowest_parameter = -INFINITY;
   bool verbose = false;
 };
 

@@ -619,25 +619,28 @@ TEST(SteadyDry, RigidBedDryColumnJamsWithSidewalls) {
   EXPECT_LT(sum.surface_solid_velocity, 100 * s.scene.numerics.strain_rate_regularisation * s.scene.depth);
 }
 
+// r(x, λ) = λ − x(1 − x): one unknown, a fold at (x, λ) = (½, ¼), known analytically.
+struct FoldingParabola : NonlinearProblem {
+  double lambda = 0.0;
+  int size() const override { return 1; }
+  void residual(const Vector& x, Vector& r) const override {
+    r.resize(1);
+    r[0] = lambda - x[0] * (1.0 - x[0]);
+  }
+  void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
+    residual(x, r);
+    J.resize(1, 1);
+    J.insert(0, 0) = 2.0 * x[0] - 1.0;
+  }
+};
+
 // Pseudo-arclength continuation on a branch that folds back: r(x, λ) = λ − x(1 − x) rises from
 // (0, 0) to its fold at (x, λ) = (½, ¼) and returns through λ = 0 at x = 1 — the target λ = 1 is
 // not on it. Before the stop at a tenth of the span past the start, such a path ran on to
 // λ → −∞ (in the homotopy, whose scene is clamped below λ = 0, to −1,900 after 2,000 steps).
 // Expected: the path passes the fold (one fold counted) and stops soon after crossing λ = −0.1.
 TEST(Continuation, StopsWhenTheBranchTurnsBackPastItsStart) {
-  struct Parabola : NonlinearProblem {
-    double lambda = 0.0;
-    int size() const override { return 1; }
-    void residual(const Vector& x, Vector& r) const override {
-      r.resize(1);
-      r[0] = lambda - x[0] * (1.0 - x[0]);
-    }
-    void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
-      residual(x, r);
-      J.resize(1, 1);
-      J.insert(0, 0) = 2.0 * x[0] - 1.0;
-    }
-  } p;
+  FoldingParabola p;
   Vector x(1);
   x[0] = 0.0;
   ContinuationOptions o;
@@ -658,19 +661,7 @@ TEST(Continuation, StopsWhenTheBranchTurnsBackPastItsStart) {
 // limb, and ends once below 0.06, before the generic guard (a tenth of the span below the start,
 // 0.032) would stop it.
 TEST(Continuation, EndsBelowTheFamilysLowestParameter) {
-  struct Parabola : NonlinearProblem {
-    double lambda = 0.0;
-    int size() const override { return 1; }
-    void residual(const Vector& x, Vector& r) const override {
-      r.resize(1);
-      r[0] = lambda - x[0] * (1.0 - x[0]);
-    }
-    void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
-      residual(x, r);
-      J.resize(1, 1);
-      J.insert(0, 0) = 2.0 * x[0] - 1.0;
-    }
-  } p;
+  FoldingParabola p;
   Vector x(1);
   x[0] = 0.5 * (1.0 - std::sqrt(1.0 - 4.0 * 0.12));
   ContinuationOptions o;

@@ -18,6 +18,16 @@ awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) ba
                 if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }
          END { if (bad > 0 || ok < 10 || moved < 2) { print "invalid rows:", bad, "steady:", ok, "transients run:", moved; exit 1 } }' "$tmp/sweep.csv"
+# --only reruns chosen cases with the full sample's inputs to the bit: two quick steady cases must
+# come back with the same inputs, outcome and surface velocity (the solver is deterministic).
+pick=$(awk -F, 'NR>1 && $12 == "steady" && $14 < 1 { print $1 }' "$tmp/sweep.csv" | head -2 | paste -sd,)
+test -n "$pick"
+"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
+test "$(($(wc -l < "$tmp/only/sweep.csv") - 1))" -eq 2
+key() { awk -F, -v pick=",$pick," 'NR>1 && index(pick, "," $1 ",") { s = ""; for (k = 1; k <= 12; k++) s = s $k ","; print s $21 }' "$1"; }
+test "$(key "$tmp/sweep.csv")" = "$(key "$tmp/only/sweep.csv")"
+set +e; "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --only 100 --out "$tmp/x" 2>/dev/null; rc=$?; set -e
+test $rc -eq 2
 # A bad spec is refused with status 2.
 printf '[sweep]\nsamples = 10\nbogus = 1\n' > "$tmp/bad.toml"
 set +e; "$gwflow" sweep "$tmp/bad.toml" --out "$tmp/x" 2>/dev/null; rc=$?; set -e

@@ -182,6 +182,55 @@ TEST(LongWave, RetriesAtATenthOfTheStep) {
   EXPECT_NE(lw.verdict(), "ill-posed");
 }
 
+// Stress-sweep case 85 (dry erodible, 31.8°, inputs as the sweep's CSV prints them): Q(S) is
+// stationary at the flow itself, so the first difference is ~0 at every step and the first test
+// refuses both tries (it did: the sweep on ca13e06 reported an error). The retry must accept the
+// family because its second difference fell with the step squared (measured: 8.9e-5 at ±0.1 %,
+// 8e-7 at ±0.01 %). The kinematic speed is then ~0: the refused try's own first difference of Q,
+// 4.9e-6 kg/(m s) over ±0.1 % of S at Q = 16.06, puts dq_s/dS at 1.5e-4 ū (ū = q_s/S, dry).
+TEST(LongWave, AStationaryFamilyPassesTheRetryByItsSecondDifference) {
+  const Solved b = solve(load_case(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml",
+                                  {"scene.fluid=none", "scene.slope_deg=31.7768", "scene.depth=0.13367",
+                                   "grains.diameter=0.00760169", "grains.density=2691.01",
+                                   "scene.mean_solid_fraction=0.2943", "grains.restitution_dry=0.796359",
+                                   "grains.friction_angle_deg=19.6427", "scene.channel_width=0.044909",
+                                   "numerics.cells=100"}));
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  EXPECT_DOUBLE_EQ(lw.relative_step, 1e-4);
+  EXPECT_EQ(lw.steady_solves, 6);  // 2 refused at ±0.1 %, then 4
+  ASSERT_EQ(lw.kinematic.size(), 1u);
+  EXPECT_LT(std::abs(lw.kinematic.front().real()), 1e-3 * lw.mean_velocity);  // measured 1.9e-4
+  EXPECT_TRUE(lw.hyperbolic);
+}
+
+// Stress-sweep case 607 (dry rigid, 34.4°, Fr ≈ 22; found by the transient start): Newton from
+// the flow misses its ±0.1 % neighbours, and before they went to the cold path, which failed (the
+// sweep on ca13e06 reported an error). They must now be found by continuation from the flow, on
+// its branch: the kinematic speed must match dq_s/dS from two independent cold solves at ±0.5 % of
+// the depth (as in DryFlowLongWavesTravelAtTheKinematicSpeed), 35.24 m/s, to the larger
+// difference's truncation.
+TEST(LongWave, NeighboursTheWarmStartMissesAreContinuedToOnTheBranch) {
+  const std::vector<std::string> sets{"scene.fluid=none", "scene.slope_deg=34.3754", "scene.depth=0.0486525",
+                                      "grains.diameter=0.000729838", "grains.density=1432.11",
+                                      "scene.mean_solid_fraction=0.603941", "grains.restitution_dry=0.504463",
+                                      "grains.friction_angle_deg=24.2622", "scene.channel_width=3.66905",
+                                      "wall.friction_angle_deg=24.2622", "numerics.cells=100"};
+  const Solved b = solve(load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml", sets));
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  EXPECT_DOUBLE_EQ(lw.relative_step, 1e-3);
+  EXPECT_EQ(lw.steady_solves, 4);
+  EXPECT_GE(lw.continued_solves, 1);
+  double q[2];
+  for (int side = 0; side < 2; ++side) {
+    Scene s = b.scene;
+    s.depth *= side ? 1.005 : 0.995;
+    Solved m = solve(s);
+    q[side] = depth_integrals(m.problem, m.x).solid_discharge;
+  }
+  const double kinematic = (q[1] - q[0]) / (0.01 * lw.base.solid_volume);
+  EXPECT_NEAR(lw.kinematic.front().real(), kinematic, 1e-4 * kinematic);  // measured 2.8e-6
+}
+
 TEST(LongWave, RefusesAStaticColumnAndABadStep) {
   // Table 1's rigid bed dry at 10°, below tan θ = sin φ: the column stands.
   const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=10"}));

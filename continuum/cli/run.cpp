@@ -127,6 +127,7 @@ nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, con
   j["relaxation_rate_1_s"] = -lw.system.source_jacobian(lw.system.source_jacobian.rows() - 1, lw.system.source_jacobian.cols() - 1);
   j["relative_step"] = lw.relative_step;
   j["steady_solves"] = lw.steady_solves;
+  j["continued_solves"] = lw.continued_solves;
   j["wall_time_s"] = lw.wall_seconds;
   return j;
 }

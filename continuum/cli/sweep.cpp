@@ -29,6 +29,7 @@ struct SweepArgs {
   int samples = 0;
   int transient_samples = -1;
   double transient_until = -1.0;
+  std::vector<int> only;  // case indices to run (empty: all)
 };
 
 int run_sweep(const SweepArgs& args) {
@@ -53,6 +54,17 @@ int run_sweep(const SweepArgs& args) {
     if (args.transient_samples >= 0) spec.transient_samples = args.transient_samples;
     if (args.transient_until > 0.0) spec.transient_until = args.transient_until;
     cases = latin_hypercube(spec);
+    if (!args.only.empty()) {
+      // The sample is drawn whole and then filtered, so a case run alone has the same inputs to the
+      // bit as in the full sweep (the CSV's printed inputs are rounded).
+      for (int i : args.only)
+        if (i < 0 || i >= static_cast<int>(cases.size()))
+          throw CaseError(fmt::format("--only: case {} is not in the sample (indices 0 … {})", i, cases.size() - 1));
+      std::vector<SweepCase> chosen;
+      for (const auto& c : cases)
+        if (std::find(args.only.begin(), args.only.end(), c.index) != args.only.end()) chosen.push_back(c);
+      cases = std::move(chosen);
+    }
   } catch (const CaseError& e) {
     if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
     return finish(2);
@@ -131,6 +143,10 @@ void add_sweep_command(CLI::App& app) {
                   "override sweep.transient_samples: the first N cases also run the transient column from rest");
   cmd->add_option("--transient-until", args->transient_until, "override sweep.transient_until [s]")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--only", args->only,
+                  "run only these cases of the sample (indices as in sweep.csv, e.g. --only 12,32,63), with the "
+                  "full sweep's inputs to the bit")
+      ->delimiter(',');
   cmd->callback([args]() { throw CLI::RuntimeError(run_sweep(*args)); });
 }
 

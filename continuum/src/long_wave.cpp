@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -83,18 +84,16 @@ struct FamilyError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// One member of the steady family: the scene at masses (S, F) and slope tan θ' = t, solved from
-// the base solution. Wet scenes change the water depth h = S + F and α0 = S/h; dry ones change h at
-// the same α0 — the domain's top is the column's free surface (a dense dry column fills it: at
-// fixed h, more grains would compact under the lid, and Table 1's rigid bed dry then has
-// ∂q_s/∂S < 0).
+// One member of the steady family: the scene at masses (S, F) and slope tan θ' = t. Wet scenes
+// change the water depth h = S + F and α0 = S/h; dry ones change h at the same α0 — the domain's
+// top is the column's free surface (a dense dry column fills it: at fixed h, more grains would
+// compact under the lid, and Table 1's rigid bed dry then has ∂q_s/∂S < 0).
 struct Member {
   double S, F, t;
 };
 
-DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, const Member& m, int& solves) {
-  Scene s = base.scene();
-  const bool wet = base.terms().fluid_phase;
+Scene member_scene(const Scene& base, bool wet, const Member& m) {
+  Scene s = base;
   if (wet) {
     s.depth = m.S + m.F;
     s.mean_solid_fraction = m.S / s.depth;
@@ -102,27 +101,64 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
     s.depth *= m.S / (s.mean_solid_fraction * s.depth);
   }
   s.slope = std::atan(m.t);
-  // A neighbour that the warm start misses is not worth the cold path's last resorts (seconds).
-  s.numerics.transient_start = false;
-  s.numerics.depth_start = false;
-  SteadyProblem p(s, Grid::make(s.depth, base.grid().cells(), s.numerics.grid, s.numerics.bed_refinement));
+  return s;
+}
+
+// The member solved from the base flow `m0`: Newton from the base state first, then, where that
+// misses, pseudo-arclength continuation from the base flow to the member along the straight line
+// in (S, F, tan θ'), which keeps it on the base's branch. Before, a missed warm start went on to
+// the cold path from the easy scene, which for a flow that itself needed the transient or the
+// depth start mostly failed or found another branch (measured on the stress sweep on ca13e06: 31
+// of its 36 long-wave errors, at up to 46 s a case). The grid is the base's scaled to the depth,
+// as Grid::make would build it.
+struct SolveCounts {
+  int solves = 0, continued = 0;
+};
+
+DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, const Member& m0, const Member& m,
+                            SolveCounts& counts) {
+  const bool wet = base.terms().fluid_phase;
+  const Scene s = member_scene(base.scene(), wet, m);
+  SteadyProblem p = base;
+  p.set_scene(s);
   SolveOptions opt;
-  opt.initial = p.interpolate_from(base, x_base);
+  opt.initial = x_base;
+  opt.cold_path = false;
   Vector x;
   const SolveReport r = solve_steady(p, x, opt);
-  ++solves;
-  if (!r.converged)
+  ++counts.solves;
+  if (r.converged) return depth_integrals(p, x);
+  ++counts.continued;
+  ParameterFamily family{&p, [&](double mu) {
+                           const Member on_line{m0.S + mu * (m.S - m0.S), m0.F + mu * (m.F - m0.F),
+                                                m0.t + mu * (m.t - m0.t)};
+                           p.set_scene(member_scene(base.scene(), wet, on_line));
+                         }};
+  ContinuationOptions co;
+  co.initial_step = 0.1;
+  co.max_steps = 200;
+  co.final_tolerance = s.numerics.tolerance;
+  x = x_base;
+  const ContinuationReport c = arclength_continuation(family, x, 0.0, 1.0, co);
+  p.set_scene(s);
+  if (!c.reached)
     throw FamilyError(fmt::format(
-        "long-wave stability: the neighbouring steady flow (S = {:.6g} m, F = {:.6g} m, slope {:.6g}°) did not converge: {}",
-        m.S, m.F, std::atan(m.t) * 180.0 / M_PI, r.message));
+        "long-wave stability: the neighbouring steady flow (S = {:.6g} m, F = {:.6g} m, slope {:.6g}°) was not found: "
+        "Newton from the flow: {}; the continuation from it: {}",
+        m.S, m.F, std::atan(m.t) * 180.0 / M_PI, r.message.substr(r.message.find(':') + 2), c.message));
   return depth_integrals(p, x);
 }
 }  // namespace
 
 namespace {
-// `solves` counts the steady solves across tries.
+// The second differences of Q in S, F and the slope at one step (NaN: not reached).
+using SecondDifferences = std::array<double, 3>;
+
+// `counts` counts the steady solves across tries; `seconds` receives this step's second
+// differences, and `coarser` (on the retry) holds those of the step ten times larger.
 LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options,
-                                 std::chrono::steady_clock::time_point t0, int& solves) {
+                                 std::chrono::steady_clock::time_point t0, SolveCounts& counts, SecondDifferences& seconds,
+                                 const SecondDifferences* coarser) {
   const Scene& s = problem.scene();
   const bool wet = problem.terms().fluid_phase;
   const double g = s.gravity, cos_t = std::cos(s.slope), tan_t = std::tan(s.slope);
@@ -152,12 +188,19 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
     return Derived{d.momentum, {d.solid_discharge, d.fluid_discharge}, d.momentum_flux / (d.momentum * d.momentum), d.pressure_integral};
   };
   const Derived d0 = derived(b);
+  const Member base_member{b.solid_volume, b.fluid_volume, tan_t};
   // A member off the base branch shows as a one-sided jump: the second difference comparable to
   // the first. So does a Q stationary in the mass (the first difference ~ 0); the retry at a tenth
-  // of the step tells the two apart, since a smooth second difference shrinks with the step squared.
-  auto check_branch = [&](double minus, double zero, double plus, const char* what) {
+  // of the step tells the two apart by the second difference itself, which shrinks with the step
+  // squared on a smooth family (×1/100) and not at all across a jump: a tenth of the coarser one
+  // is the bar. Before, the retry asked the first test again, which a truly stationary Q fails
+  // at every step (measured: sweep case 85, dry erodible, Q's second difference 8.9e-5 at ±0.1 %
+  // and 8e-7 at ±0.01 %, its first 4.9e-6 and 6e-7).
+  auto check_branch = [&](double minus, double zero, double plus, int which, const char* what) {
     const double first = std::abs(plus - minus), second = std::abs(plus - 2.0 * zero + minus);
-    if (!(second <= 0.5 * first + 1e-12 * std::abs(zero)))
+    seconds[which] = second;
+    const bool shrank = coarser && std::isfinite((*coarser)[which]) && second <= 0.1 * (*coarser)[which];
+    if (!(second <= 0.5 * first + 1e-12 * std::abs(zero)) && !shrank)
       throw FamilyError(fmt::format(
           "long-wave stability: the steady family is not smooth in {} at this flow (Q at −δ, 0, +δ: {:.9g}, {:.9g}, {:.9g}): "
           "a neighbouring flow left the branch, or the flow sits at a jump of a closure",
@@ -166,12 +209,12 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   Eigen::MatrixXd dQ_dm(1, nm), dq_dm(nm, nm), dr_dm(nm, nm), dphi_dm(1, nm), dPi_dm(1, nm);
   for (int i = 0; i < nm; ++i) {
     const double h = options.relative_step * masses[i];
-    Member mp{b.solid_volume, b.fluid_volume, tan_t}, mm = mp;
+    Member mp = base_member, mm = mp;
     (i == 0 ? mp.S : mp.F) += h;
     (i == 0 ? mm.S : mm.F) -= h;
-    const Derived p = derived(solve_member(problem, x, mp, solves));
-    const Derived m = derived(solve_member(problem, x, mm, solves));
-    check_branch(m.Q, d0.Q, p.Q, i == 0 ? "the grains' volume" : "the water's volume");
+    const Derived p = derived(solve_member(problem, x, base_member, mp, counts));
+    const Derived m = derived(solve_member(problem, x, base_member, mm, counts));
+    check_branch(m.Q, d0.Q, p.Q, i, i == 0 ? "the grains' volume" : "the water's volume");
     dQ_dm(0, i) = (p.Q - m.Q) / (2 * h);
     for (int j = 0; j < nm; ++j) {
       dq_dm(j, i) = (p.q[j] - m.q[j]) / (2 * h);
@@ -183,9 +226,9 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   double dQ_dt;
   {
     const double h = options.relative_step * tan_t;
-    const Derived p = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t + h}, solves));
-    const Derived m = derived(solve_member(problem, x, {b.solid_volume, b.fluid_volume, tan_t - h}, solves));
-    check_branch(m.Q, d0.Q, p.Q, "the slope");
+    const Derived p = derived(solve_member(problem, x, base_member, {b.solid_volume, b.fluid_volume, tan_t + h}, counts));
+    const Derived m = derived(solve_member(problem, x, base_member, {b.solid_volume, b.fluid_volume, tan_t - h}, counts));
+    check_branch(m.Q, d0.Q, p.Q, 2, "the slope");
     dQ_dt = (p.Q - m.Q) / (2 * h);
   }
   // ∂Q/∂tanθ < 0 (a smooth family, checked above) is the middle branch of an S-shaped law: the
@@ -238,7 +281,8 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
     out.max_growth_rate = std::max(out.max_growth_rate, r.front().real());
     out.rates.push_back(std::move(r));
   }
-  out.steady_solves = solves;
+  out.steady_solves = counts.solves;
+  out.continued_solves = counts.continued;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -246,16 +290,19 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
 
 LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  int solves = 0;
+  SolveCounts counts;
+  SecondDifferences coarse, fine;
+  coarse.fill(NAN);
+  fine.fill(NAN);
   try {
-    return long_wave_at_step(problem, x, options, t0, solves);
+    return long_wave_at_step(problem, x, options, t0, counts, coarse, nullptr);
   } catch (const FamilyError& first) {
     // Once more at a tenth of the step (measured on the stress sweep: see the README). The
     // steady solver's tolerance (1e-10 scaled) still leaves the differences ~1e-6 accurate there.
     LongWaveOptions finer = options;
     finer.relative_step = 0.1 * options.relative_step;
     try {
-      return long_wave_at_step(problem, x, finer, t0, solves);
+      return long_wave_at_step(problem, x, finer, t0, counts, fine, &coarse);
     } catch (const FamilyError& second) {
       throw std::runtime_error(std::string(first.what()) + "; at a tenth of the step: " + second.what());
     }

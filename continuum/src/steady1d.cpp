@@ -938,6 +938,11 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
                                                  : "converged from the warm start";
       return finish(report);
     }
+    if (!options.cold_path) {
+      report.residual_norm = r.residual_norm;
+      report.message = "the warm start did not converge: " + r.message;
+      return finish(report);
+    }
   }
 
   // Cold start. The path of scenes (homotopy_scene): Newton on the easy scene at λ = 0, the

@@ -96,6 +96,7 @@ struct LongWaveResult {
   int unstable_wavenumbers = 0;     // where the leading Re λ > 0 beyond round-off
   double max_growth_rate = 0.0;     // over the wavenumbers [1/s]
   int steady_solves = 0;
+  int continued_solves = 0;         // of those, members the warm start missed, found by continuation from the flow
   double relative_step = 0.0;       // the family's difference step used (the option's, or a tenth of it)
   double wall_seconds = 0.0;
   // "stable", "unstable", or "ill-posed": A has complex eigenvalues, so the growth rate rises
@@ -104,9 +105,10 @@ struct LongWaveResult {
 };
 
 // The family's derivatives by central differences of warm-started steady solves about `x` (the
-// scene's own solution on `problem`'s grid), then the dispersion relation. When a neighbouring
-// member does not converge or leaves the branch, it tries once more at a tenth of the step; then
-// it throws std::runtime_error, saying both.
+// scene's own solution on `problem`'s grid; a member the warm start misses is continued to from
+// it), then the dispersion relation. When a neighbouring member is not found or leaves the
+// branch, it tries once more at a tenth of the step; then it throws std::runtime_error, saying
+// both.
 LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options = {});
 
 }  // namespace gwflow

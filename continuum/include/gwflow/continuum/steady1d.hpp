@@ -184,6 +184,9 @@ struct SolveOptions {
   bool verbose = false;
   std::optional<Vector> initial;  // warm start on the same grid
   bool skip_unneeded_closures = true;  // warm start: no frictional closure where αs < α_min throughout
+  // false: a warm start that does not converge ends the solve (its caller has a better path than
+  // the cold one, e.g. a continuation from the flow it started from).
+  bool cold_path = true;
 };
 
 struct SolveReport {

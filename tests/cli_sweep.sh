@@ -26,6 +26,14 @@ test -n "$pick"
 test "$(($(wc -l < "$tmp/only/sweep.csv") - 1))" -eq 2
 key() { awk -F, -v pick=",$pick," 'NR>1 && index(pick, "," $1 ",") { s = ""; for (k = 1; k <= 12; k++) s = s $k ","; print s $21 }' "$1"; }
 test "$(key "$tmp/sweep.csv")" = "$(key "$tmp/only/sweep.csv")"
+# --print-cases gives a case as a gwflow solve command with its exact inputs: solved as printed,
+# the first pick must have the CSV's surface velocity (to the CSV's 6 digits).
+cmd=$("$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --only "${pick%%,*}" --print-cases)
+test "${cmd%% *}" = gwflow
+"$gwflow" ${cmd#gwflow } --out "$tmp/one" --no-plot > /dev/null
+want=$(awk -F, -v i="${pick%%,*}" 'NR>1 && $1 == i { print $21 }' "$tmp/sweep.csv")
+got=$(grep -o '"surface_solid_velocity_m_s": *[-0-9.e+]*' "$tmp/one/summary.json" | sed 's/.*: *//')
+awk -v a="$want" -v b="$got" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-5 * (a < 0 ? -a : a) + 1e-12) }'
 set +e; "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --only 100 --out "$tmp/x" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2
 # A bad spec is refused with status 2.

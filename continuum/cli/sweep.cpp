@@ -30,6 +30,7 @@ struct SweepArgs {
   int transient_samples = -1;
   double transient_until = -1.0;
   std::vector<int> only;  // case indices to run (empty: all)
+  bool print_cases = false;
 };
 
 int run_sweep(const SweepArgs& args) {
@@ -48,8 +49,9 @@ int run_sweep(const SweepArgs& args) {
   auto finish = [](int code) { return code; };
 #endif
   std::vector<SweepCase> cases;
+  SweepSpec spec;
   try {
-    SweepSpec spec = load_sweep_spec(args.spec_path);
+    spec = load_sweep_spec(args.spec_path);
     if (args.samples > 0) spec.samples = args.samples;
     if (args.transient_samples >= 0) spec.transient_samples = args.transient_samples;
     if (args.transient_until > 0.0) spec.transient_until = args.transient_until;
@@ -68,6 +70,11 @@ int run_sweep(const SweepArgs& args) {
   } catch (const CaseError& e) {
     if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
     return finish(2);
+  }
+  if (args.print_cases) {
+    if (rank == 0)
+      for (const auto& c : cases) fmt::print("{}\n", sweep_case_command(spec, c));
+    return finish(0);
   }
   fs::create_directories(args.out_dir);
   const fs::path part = fs::path(args.out_dir) / fmt::format("sweep.rank{}.csv", rank);
@@ -147,6 +154,9 @@ void add_sweep_command(CLI::App& app) {
                   "run only these cases of the sample (indices as in sweep.csv, e.g. --only 12,32,63), with the "
                   "full sweep's inputs to the bit")
       ->delimiter(',');
+  cmd->add_flag("--print-cases", args->print_cases,
+                "print each case (all, or those of --only) as a gwflow solve command line with its exact inputs, "
+                "and run nothing");
   cmd->callback([args]() { throw CLI::RuntimeError(run_sweep(*args)); });
 }
 

@@ -188,6 +188,32 @@ SweepRow run_sweep_case(const SweepCase& c) {
   return row;
 }
 
+std::string sweep_case_command(const SweepSpec& spec, const SweepCase& c) {
+  const Scene& s = c.scene;
+  // An angle in degrees whose conversion gives back the sampled radians exactly (degrees →
+  // radians → degrees can be off by an ulp).
+  auto degrees = [](double radians) {
+    double d = radians_to_degrees(radians);
+    for (double t : {d, std::nextafter(d, -INFINITY), std::nextafter(d, INFINITY)})
+      if (degrees_to_radians(t) == radians) return fmt::format("{:.17g}", t);
+    return fmt::format("{:.17g}", d);
+  };
+  std::string cmd = fmt::format("gwflow solve {}", s.bed == BedType::rigid ? spec.rigid_case : spec.erodible_case);
+  auto set = [&](const char* key, const std::string& value) { cmd += fmt::format(" --set {}={}", key, value); };
+  set("scene.fluid", s.has_fluid() ? "water" : "none");
+  set("scene.slope_deg", degrees(s.slope));
+  set("scene.depth", fmt::format("{:.17g}", s.depth));
+  set("grains.diameter", fmt::format("{:.17g}", s.grains.diameter));
+  set("grains.density", fmt::format("{:.17g}", s.grains.density));
+  set("scene.mean_solid_fraction", fmt::format("{:.17g}", s.mean_solid_fraction));
+  set("grains.restitution_dry", fmt::format("{:.17g}", s.grains.restitution_dry));
+  set("grains.friction_angle_deg", degrees(s.grains.friction_angle));
+  if (s.bed == BedType::rigid) set("wall.friction_angle_deg", degrees(s.wall.friction_angle));
+  set("scene.channel_width", std::isinf(s.channel_width) ? std::string("inf") : fmt::format("{:.17g}", s.channel_width));
+  set("numerics.cells", std::to_string(s.numerics.cells));
+  return cmd;
+}
+
 std::string sweep_csv_header() {
   return "index,bed,fluid,slope_deg,depth,diameter,density,mean_solid_fraction,restitution_dry,friction_angle_deg,"
          "channel_width,outcome,iterations,seconds,path_parameter,alpha_min,alpha_max,theta_min,budget_residual,"

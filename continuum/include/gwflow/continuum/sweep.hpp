@@ -80,6 +80,10 @@ struct SweepRow {
 
 SweepRow run_sweep_case(const SweepCase& c);
 
+// The case as a `gwflow solve` command line, its sampled values printed so that they parse back
+// to the same doubles (the CSV's 6 digits do not): to look into one case with -v or --continue.
+std::string sweep_case_command(const SweepSpec& spec, const SweepCase& c);
+
 std::string sweep_csv_header();
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r);
 

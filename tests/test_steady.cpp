@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/long_wave.hpp"
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/steady_profiles.hpp"
 
@@ -364,6 +365,35 @@ TEST(SteadyErodible, DepthStartReachesTheFlowTheColumnFromRestIsStillGainingSpee
   EXPECT_GT(sum.solid_discharge / (sum.mean_solid_fraction * 0.126906), 51.0);
 }
 
+// Sweep case 32 (the sweep's exact inputs, from `gwflow sweep --print-cases`): 48 mm of 0.55 mm
+// grains in water at α0 = 0.647, a dense plug sliding at 10.8 m/s on an erodible bed at 19.6°. Both
+// its transient start and its depth start reached the scene, and both last legs' final Newton (the
+// yield regularisation's sharpening; the drag switch's) stagnated at a scaled residual of 1.7e-8,
+// the rows of the plug's top cells taking turns (1e4 above the residual's round-off level, the
+// linear solve exact to 1e-23). The sweep counted it failed, though the steady solver itself
+// accepts an end below √tolerance = 1e-5. A leg that ends at the scene now takes that rule
+// (ContinuationOptions::accept_stagnated_end): the transient start's solves it. Independent of
+// Newton's residual: the state must close its momentum and Θ budgets.
+TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
+  const auto p = sweep_case(
+      "erodible",
+      {"scene.fluid=water", "scene.slope_deg=19.572345120603927", "scene.depth=0.047865651794319522",
+       "grains.diameter=0.00054562229239681439", "grains.density=1857.2204008753574",
+       "scene.mean_solid_fraction=0.64705143350722683", "grains.restitution_dry=0.9038245056541685",
+       "grains.friction_angle_deg=20.956801174486479", "scene.channel_width=0.12979810662292954"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.transient_start) << rep.message;
+  EXPECT_LT(rep.residual_norm, std::sqrt(p->scene().numerics.tolerance));
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+  EXPECT_GT(summarize(*p, x).surface_solid_velocity, 10.0);  // the plug slides (measured 10.76 m/s)
+  // Its long-wave neighbours stagnate alike (3e-8): continued to, they take the same rule.
+  const LongWaveResult lw = long_wave_stability(*p, x);
+  EXPECT_GE(lw.continued_solves, 1);
+  EXPECT_TRUE(std::isfinite(lw.max_growth_rate));
+}
+
 // Sweep case 587: 166 mm of 2 mm grains in water on an erodible bed at 31.3° (φ = 24.1°). No start
 // converges: the column from rest is still gaining speed when the transient start's IDA steps run
 // out (mean u_s 40.6 → 58.8 m/s over its last 5.6 s), and the depth start's continuation stalls
@@ -653,6 +683,48 @@ TEST(Continuation, StopsWhenTheBranchTurnsBackPastItsStart) {
   EXPECT_GT(rep.last_parameter, -0.1 - o.max_step);  // one step past the line at most
   EXPECT_LT(rep.steps, 200);
   EXPECT_GT(x[0], 1.0);  // on the returning side of the fold
+}
+
+// A residual with a floor Newton cannot get under: r = x − λ ± δ (+ from x = λ on), a jump of 2δ
+// where its root would be, with the Jacobian taken as 1 (the jump left out, as a closure's switch
+// sharper than the Jacobian resolves would be), so |r| ≥ δ everywhere. With
+// δ = 1e-7 the corrector (1e-5) follows the path, the final Newton (1e-10) stagnates, and the end
+// is accepted only with accept_stagnated_end, the steady solver's own final rule (|r| < √tolerance
+// = 1e-5); with δ = 1e-4 (corrector 1e-3) it is above that and refused even then.
+struct SteppedLine : NonlinearProblem {
+  double lambda = 0.0, jump = 0.0;
+  int size() const override { return 1; }
+  void residual(const Vector& x, Vector& r) const override {
+    r.resize(1);
+    const double d = x[0] - lambda;
+    r[0] = d + (d >= 0.0 ? jump : -jump);
+  }
+  void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
+    residual(x, r);
+    J.resize(1, 1);
+    J.insert(0, 0) = 1.0;
+  }
+};
+
+TEST(Continuation, AStagnatedEndIsAcceptedOnlyOnRequestAndBelowTheRootOfTheTolerance) {
+  auto run = [](double jump, bool accept, double corrector) {
+    SteppedLine p;
+    p.jump = jump;
+    Vector x = Vector::Zero(1);  // on the path at λ = 0
+    ContinuationOptions o;
+    o.tolerance = corrector;
+    o.accept_stagnated_end = accept;
+    return arclength_continuation(ParameterFamily{&p, [&](double l) { p.lambda = l; }}, x, 0.0, 1.0, o);
+  };
+  const ContinuationReport strict = run(1e-7, false, 1e-5);
+  EXPECT_FALSE(strict.reached);
+  EXPECT_NE(strict.message.find("final Newton at the target failed"), std::string::npos) << strict.message;
+  const ContinuationReport accepted = run(1e-7, true, 1e-5);
+  EXPECT_TRUE(accepted.reached) << accepted.message;
+  EXPECT_NE(accepted.message.find("stagnated"), std::string::npos) << accepted.message;
+  const ContinuationReport above = run(1e-4, true, 1e-3);
+  EXPECT_FALSE(above.reached) << above.message;
+  EXPECT_NE(above.message.find("final Newton at the target failed"), std::string::npos) << above.message;
 }
 
 // The same parabola λ = x (1 − x) (its fold at λ = 1/4, analytically) from λ = 0.12 on its lower

@@ -138,6 +138,7 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
   co.initial_step = 0.1;
   co.max_steps = 200;
   co.final_tolerance = s.numerics.tolerance;
+  co.accept_stagnated_end = true;  // the steady solver's own final acceptance, at the member
   x = x_base;
   const ContinuationReport c = arclength_continuation(family, x, 0.0, 1.0, co);
   p.set_scene(s);

@@ -772,7 +772,9 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
                              s.numerics.strain_rate_regularisation = soft_rate * std::pow(rate / soft_rate, m);
                              problem.set_scene(s);
                            }};
-    const ContinuationReport c = arclength_continuation(family, x, 0.0, 1.0, copt);
+    ContinuationOptions o = copt;
+    o.accept_stagnated_end = true;  // ends at the scene
+    const ContinuationReport c = arclength_continuation(family, x, 0.0, 1.0, o);
     report.newton_iterations += c.total_corrector_iterations;
     report.continuation_steps += c.steps;
     report.folds += c.folds;
@@ -833,6 +835,7 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
     // 3e-8 on the wide switch).
     ContinuationOptions o = copt;
     if (!polish) o.final_tolerance = std::max(copt.final_tolerance, copt.tolerance);
+    o.accept_stagnated_end = polish;  // the leg that ends at the scene
     o.lowest_parameter = lowest;
     const ContinuationReport c = arclength_continuation(family, xs, from, to, o);
     report.newton_iterations += c.total_corrector_iterations;
@@ -964,7 +967,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     // Follow the path on problem p from λ = from to λ = to; false (with the message) on failure.
     auto follow = [&](SteadyProblem& p, Vector& xp, double from, double to) {
       ParameterFamily family{&p, [&](double l) { p.set_scene(homotopy_scene(target, l, keep_yield, viscous)); }};
-      const ContinuationReport c = arclength_continuation(family, xp, from, to, copt);
+      ContinuationOptions o = copt;
+      o.accept_stagnated_end = to >= 2.0 && &p == &problem;  // the scene itself, on its grid
+      const ContinuationReport c = arclength_continuation(family, xp, from, to, o);
       report.newton_iterations += c.total_corrector_iterations;
       report.continuation_steps += c.steps;
       report.folds += c.folds;

@@ -61,6 +61,9 @@ struct ContinuationOptions {
   // The family's members exist only above this λ (a depth must stay positive): a path that goes
   // below it has turned back and ends there.
   double lowest_parameter = -INFINITY;
+  // Accept an end point whose final Newton stagnated below √final_tolerance (the steady solver's
+  // own final acceptance), for a path that ends at the problem the caller solves.
+  bool accept_stagnated_end = false;
   bool verbose = false;
 };
 

@@ -106,6 +106,12 @@ Solved solve(const Scene& s) {
   return out;
 }
 
+// A stress-sweep case: its bed's case file, the sampled values, N = 100 as in the sweep.
+Solved sweep_flow(const std::string& bed, std::vector<std::string> sets) {
+  sets.push_back("numerics.cells=100");
+  return solve(load_case(std::string(GWFLOW_CASES_DIR) + "/" + bed + "_bed.toml", sets));
+}
+
 // The dry rigid case (Table 1's rigid bed without water or sidewalls): at k → 0 the mass mode is
 // neutral and travels at dq_s/dS, measured here by two cold steady solves at ±0.5 % of the depth —
 // independent of the reduction's own warm-started ±0.1 % differences and of its assembly of A and H.
@@ -164,12 +170,10 @@ TEST(LongWave, WetFlowHasTwoKinematicSpeeds) {
 // of the step the first dominates. The retry must give what asking for that step gives, and count
 // the refused try's solves.
 TEST(LongWave, RetriesAtATenthOfTheStep) {
-  const Solved b = solve(load_case(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml",
-                                  {"scene.fluid=none", "scene.slope_deg=28.7787", "scene.depth=0.0527773",
-                                   "grains.diameter=0.00437247", "grains.density=2093.65",
-                                   "scene.mean_solid_fraction=0.302284", "grains.restitution_dry=0.706419",
-                                   "grains.friction_angle_deg=15.7659", "scene.channel_width=0.0266059",
-                                   "numerics.cells=100"}));
+  const Solved b = sweep_flow("erodible", {"scene.fluid=none", "scene.slope_deg=28.7787", "scene.depth=0.0527773",
+                                           "grains.diameter=0.00437247", "grains.density=2093.65",
+                                           "scene.mean_solid_fraction=0.302284", "grains.restitution_dry=0.706419",
+                                           "grains.friction_angle_deg=15.7659", "scene.channel_width=0.0266059"});
   const LongWaveResult lw = long_wave_stability(b.problem, b.x);
   EXPECT_DOUBLE_EQ(lw.relative_step, 1e-4);
   EXPECT_EQ(lw.steady_solves, 6);  // 2 refused at ±0.1 %, then 4
@@ -189,12 +193,10 @@ TEST(LongWave, RetriesAtATenthOfTheStep) {
 // 8e-7 at ±0.01 %). The kinematic speed is then ~0: the refused try's own first difference of Q,
 // 4.9e-6 kg/(m s) over ±0.1 % of S at Q = 16.06, puts dq_s/dS at 1.5e-4 ū (ū = q_s/S, dry).
 TEST(LongWave, AStationaryFamilyPassesTheRetryByItsSecondDifference) {
-  const Solved b = solve(load_case(std::string(GWFLOW_CASES_DIR) + "/erodible_bed.toml",
-                                  {"scene.fluid=none", "scene.slope_deg=31.7768", "scene.depth=0.13367",
-                                   "grains.diameter=0.00760169", "grains.density=2691.01",
-                                   "scene.mean_solid_fraction=0.2943", "grains.restitution_dry=0.796359",
-                                   "grains.friction_angle_deg=19.6427", "scene.channel_width=0.044909",
-                                   "numerics.cells=100"}));
+  const Solved b = sweep_flow("erodible", {"scene.fluid=none", "scene.slope_deg=31.7768", "scene.depth=0.13367",
+                                           "grains.diameter=0.00760169", "grains.density=2691.01",
+                                           "scene.mean_solid_fraction=0.2943", "grains.restitution_dry=0.796359",
+                                           "grains.friction_angle_deg=19.6427", "scene.channel_width=0.044909"});
   const LongWaveResult lw = long_wave_stability(b.problem, b.x);
   EXPECT_DOUBLE_EQ(lw.relative_step, 1e-4);
   EXPECT_EQ(lw.steady_solves, 6);  // 2 refused at ±0.1 %, then 4
@@ -214,8 +216,8 @@ TEST(LongWave, NeighboursTheWarmStartMissesAreContinuedToOnTheBranch) {
                                       "grains.diameter=0.000729838", "grains.density=1432.11",
                                       "scene.mean_solid_fraction=0.603941", "grains.restitution_dry=0.504463",
                                       "grains.friction_angle_deg=24.2622", "scene.channel_width=3.66905",
-                                      "wall.friction_angle_deg=24.2622", "numerics.cells=100"};
-  const Solved b = solve(load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml", sets));
+                                      "wall.friction_angle_deg=24.2622"};
+  const Solved b = sweep_flow("rigid", sets);
   const LongWaveResult lw = long_wave_stability(b.problem, b.x);
   EXPECT_DOUBLE_EQ(lw.relative_step, 1e-3);
   EXPECT_EQ(lw.steady_solves, 4);

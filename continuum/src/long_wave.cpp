@@ -104,6 +104,10 @@ Scene member_scene(const Scene& base, bool wet, const Member& m) {
   return s;
 }
 
+struct SolveCounts {
+  int solves = 0, continued = 0;  // steady solves; of those, members continued to
+};
+
 // The member solved from the base flow `m0`: Newton from the base state first, then, where that
 // misses, pseudo-arclength continuation from the base flow to the member along the straight line
 // in (S, F, tan θ'), which keeps it on the base's branch. Before, a missed warm start went on to
@@ -111,10 +115,6 @@ Scene member_scene(const Scene& base, bool wet, const Member& m) {
 // depth start mostly failed or found another branch (measured on the stress sweep on ca13e06: 31
 // of its 36 long-wave errors, at up to 46 s a case). The grid is the base's scaled to the depth,
 // as Grid::make would build it.
-struct SolveCounts {
-  int solves = 0, continued = 0;
-};
-
 DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, const Member& m0, const Member& m,
                             SolveCounts& counts) {
   const bool wet = base.terms().fluid_phase;

@@ -145,8 +145,8 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
   if (!c.reached)
     throw FamilyError(fmt::format(
         "long-wave stability: the neighbouring steady flow (S = {:.6g} m, F = {:.6g} m, slope {:.6g}°) was not found: "
-        "Newton from the flow: {}; the continuation from it: {}",
-        m.S, m.F, std::atan(m.t) * 180.0 / M_PI, r.message.substr(r.message.find(':') + 2), c.message));
+        "{}; the continuation from the flow: {}",
+        m.S, m.F, std::atan(m.t) * 180.0 / M_PI, r.message, c.message));
   return depth_integrals(p, x);
 }
 }  // namespace

@@ -343,20 +343,15 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   report.message = final_newton.converged ? "reached" : "final Newton at the target failed: " + final_newton.message;
   // On request, the steady solver's own acceptance (solve_steady: ≤ the tolerance, or its square
   // root once Newton stagnates), so that a leg that ends at the scene is not held to more than the
-  // solve it serves.
-  // Measured: stress-sweep case 32's depth start, its drag switch sharpened, stagnated at a
-  // scaled residual of 1.7e-8 (the rows of a dense plug's top cells taking turns), 1e4 above the
-  // residual's round-off level and with the linear solve exact to 1e-23.
-  if (options.accept_stagnated_end && !report.reached && final_newton.residual_norm < std::sqrt(options.final_tolerance) &&
-      x.allFinite()) {
-    Vector r;
-    problem.residual(x, r);
-    if (r.allFinite() && r.cwiseAbs().maxCoeff() < std::sqrt(options.final_tolerance)) {
-      report.reached = true;
-      report.message = fmt::format("reached (the final Newton stagnated at a scaled residual of {:.3g}, below the "
-                                   "square root of its tolerance)",
-                                   r.cwiseAbs().maxCoeff());
-    }
+  // solve it serves. Measured: stress-sweep case 32's transient and depth starts both stagnated
+  // at a scaled residual of 1.7e-8 in their last legs (the rows of a dense plug's top cells taking
+  // turns), 1e4 above the residual's round-off level and with the linear solve exact to 1e-23.
+  if (options.accept_stagnated_end && !report.reached && x.allFinite() &&
+      final_newton.residual_norm < std::sqrt(options.final_tolerance)) {
+    report.reached = true;
+    report.message = fmt::format("reached (the final Newton stagnated at a scaled residual of {:.3g}, below the square "
+                                 "root of its tolerance)",
+                                 final_newton.residual_norm);
   }
   return report;
 }

@@ -394,6 +394,30 @@ TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
   EXPECT_TRUE(std::isfinite(lw.max_growth_rate));
 }
 
+// Sweep case 72 (exact inputs): 44 mm of 0.6 mm grains in water on an erodible bed at 29.1°, in a
+// 27 mm channel. Every start before the last fails: the easy scene, the transient start (Newton
+// from its column, stopped after 40,000 IDA steps at 27 s, ends at a scaled residual of 32) and the
+// depth start (creeps). Newton's homotopy from the column's last state reaches the flow. Expected,
+// independently: `gwflow run` on the same inputs (transient regularisation 0.1 1/s) carries a solid
+// discharge of 0.2962–0.2981 m²/s over 50–150 s, still drifting by 1e-4 per 10 s; the steady
+// solver's at its own 1e-3 1/s is 0.2998 (measured), so 2 % allows for the regularisation (1 % on
+// Table 1's erodible case, README).
+TEST(SteadyErodible, NewtonsHomotopyFromTheColumnsLastStateReachesTheFlow) {
+  const auto p = sweep_case(
+      "erodible",
+      {"scene.fluid=water", "scene.slope_deg=29.146064265427167", "scene.depth=0.044190793136171559",
+       "grains.diameter=0.00060271749563191681", "grains.density=2306.7982079605736",
+       "scene.mean_solid_fraction=0.41673089960866683", "grains.restitution_dry=0.95297754635118936",
+       "grains.friction_angle_deg=35.728510574907354", "scene.channel_width=0.027321577951594098"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.homotopy_start) << rep.message;
+  EXPECT_FALSE(rep.transient_start || rep.depth_start) << rep.message;
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+  EXPECT_NEAR(summarize(*p, x).solid_discharge, 0.2975, 0.02 * 0.2975);
+}
+
 // Sweep case 587: 166 mm of 2 mm grains in water on an erodible bed at 31.3° (φ = 24.1°). No start
 // converges: the column from rest is still gaining speed when the transient start's IDA steps run
 // out (mean u_s 40.6 → 58.8 m/s over its last 5.6 s), and the depth start's continuation stalls
@@ -411,6 +435,7 @@ TEST(SteadyErodible, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   EXPECT_EQ(rep.transient_column, "accelerating") << rep.message;
   EXPECT_NE(rep.message.find("the column was still gaining speed"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("the depth start"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("Newton's homotopy"), std::string::npos) << rep.message;
   EXPECT_TRUE(x.allFinite());
 }
 
@@ -747,4 +772,49 @@ TEST(Continuation, EndsBelowTheFamilysLowestParameter) {
   EXPECT_LT(rep.last_parameter, 0.06);
   EXPECT_GT(rep.last_parameter, 0.12 - 0.1 * 0.88);
   EXPECT_GT(x[0], 0.5);  // on the upper limb, past the fold
+}
+
+// Freudenstein and Roth's function (Moré, Garbow & Hillstrom 1981, problem 2): its one root is
+// (5, 4), and from (0.5, −2) and (15, −2) Newton runs into the local minimum of |r| near
+// (11.41, −0.8968), where the Jacobian is singular; damped and pseudo-transient iterations stall
+// there. Newton's homotopy from the same starts passes two folds, dipping to λ ≈ −0.69 on the way
+// (measured), and ends at (5, 4); with the default turn-back guard (a tenth of the span) it stops.
+struct FreudensteinRoth : NonlinearProblem {
+  int size() const override { return 2; }
+  void residual(const Vector& x, Vector& r) const override {
+    r.resize(2);
+    r[0] = -13.0 + x[0] + ((5.0 - x[1]) * x[1] - 2.0) * x[1];
+    r[1] = -29.0 + x[0] + ((x[1] + 1.0) * x[1] - 14.0) * x[1];
+  }
+  void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
+    residual(x, r);
+    J.resize(2, 2);
+    J.insert(0, 0) = 1.0;
+    J.insert(0, 1) = 10.0 * x[1] - 3.0 * x[1] * x[1] - 2.0;
+    J.insert(1, 0) = 1.0;
+    J.insert(1, 1) = 3.0 * x[1] * x[1] + 2.0 * x[1] - 14.0;
+  }
+};
+
+TEST(Continuation, NewtonsHomotopyPassesTheFoldsWhereNewtonStalls) {
+  const FreudensteinRoth p;
+  for (const auto& [a, b] : {std::pair{0.5, -2.0}, std::pair{15.0, -2.0}}) {
+    Vector x(2);
+    x << a, b;
+    EXPECT_FALSE(newton_solve(p, x, NewtonOptions{}).converged);
+    x << a, b;
+    ContinuationOptions guarded;
+    EXPECT_FALSE(newton_homotopy(p, x, guarded).reached);
+    x << a, b;
+    ContinuationOptions o;
+    o.turn_back_span = 1.0;
+    double lowest = 0.0;
+    const ContinuationReport rep =
+        newton_homotopy(p, x, o, [&](const BranchPoint& point) { lowest = std::min(lowest, point.parameter); });
+    ASSERT_TRUE(rep.reached) << rep.message;
+    EXPECT_EQ(rep.folds, 2);
+    EXPECT_LT(lowest, -0.5);
+    EXPECT_NEAR(x[0], 5.0, 1e-9);
+    EXPECT_NEAR(x[1], 4.0, 1e-9);
+  }
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <vector>
+#include <utility>
 #include <limits>
 
 namespace gwflow {
@@ -251,9 +252,12 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
       }
       Vector dx = d.head(n);
       const double f = problem.step_limit(xc, dx);
-      if (options.verbose)
-        fmt::print(stderr, "  corrector {}: |r| {:.3e}, |arc| {:.3e}, step limit {:.3g}, |dλ| {:.3e}\n", iters,
-                   r.cwiseAbs().maxCoeff(), std::abs(arc), f, std::abs(d[n]));
+      if (options.verbose) {
+        Eigen::Index worst = 0;
+        const double worst_r = r.cwiseAbs().maxCoeff(&worst);
+        fmt::print(stderr, "  corrector {}: |r| {:.3e} (row {}), |arc| {:.3e}, step limit {:.3g}, |dλ| {:.3e}\n", iters,
+                   worst_r, worst, std::abs(arc), f, std::abs(d[n]));
+      }
       xc += f * dx;
       lc += f * d[n];
     }
@@ -291,10 +295,11 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     lambda = lc;
     report.last_parameter = lambda;
     history.push_back(lambda);
-    // Back past the start by a tenth of the span: the branch folded and returns, and beyond the
-    // start a homotopy's scene is its first (clamped), so nothing would stop the path running on
-    // (measured: 74 of the stress sweep's 269 failures ended below λ = −0.1, most of them near −1,900
-    // after 2,000 steps or a creep, 5–10 s each).
+    // Back past the start by turn_back_span (a tenth of the span by default): the branch folded and
+    // returns, and beyond the start a homotopy's scene is its first (clamped), so nothing would stop
+    // the path running on (measured: 74 of the stress sweep's 269 failures ended below λ = −0.1, most
+    // of them near −1,900 after 2,000 steps or a creep, 5–10 s each). Newton's homotopy is defined
+    // below λ = 0 too, and its branch may come back from there (Freudenstein–Roth: to −0.69).
     if (lambda < options.lowest_parameter) {
       family.set_parameter(lambda);
       report.message = fmt::format("continuation turned back below {:.6g}, at parameter {:.6g} after {} fold(s): the "
@@ -302,7 +307,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
                                    options.lowest_parameter, lambda, report.folds);
       return report;
     }
-    if ((lambda - from) * direction < -0.1 * span) {
+    if ((lambda - from) * direction < -options.turn_back_span * span) {
       family.set_parameter(lambda);
       report.message = fmt::format("continuation turned back past its start, at parameter {:.6g} after {} fold(s): the "
                                    "branch from the start does not reach the target", lambda, report.folds);
@@ -354,6 +359,45 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
                                  final_newton.residual_norm);
   }
   return report;
+}
+
+namespace {
+class ShiftedResidual : public NonlinearProblem {
+ public:
+  ShiftedResidual(const NonlinearProblem& base, Vector start_residual)
+      : base_(base), start_residual_(std::move(start_residual)) {}
+  void set_parameter(double lambda) { remaining_ = 1.0 - lambda; }
+  int size() const override { return base_.size(); }
+  void residual(const Vector& x, Vector& r) const override {
+    base_.residual(x, r);
+    r -= remaining_ * start_residual_;
+  }
+  void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
+    base_.jacobian(x, r, J);
+    r -= remaining_ * start_residual_;
+  }
+  double step_limit(const Vector& x, const Vector& dx) const override { return base_.step_limit(x, dx); }
+  Vector pseudo_time_mass() const override { return base_.pseudo_time_mass(); }
+
+ private:
+  const NonlinearProblem& base_;
+  Vector start_residual_;
+  double remaining_ = 1.0;
+};
+}  // namespace
+
+ContinuationReport newton_homotopy(const NonlinearProblem& problem, Vector& x, const ContinuationOptions& options,
+                                   const std::function<void(const BranchPoint&)>& on_point) {
+  Vector r0(problem.size());
+  problem.residual(x, r0);
+  if (!r0.allFinite()) {
+    ContinuationReport report;
+    report.message = "the residual at the start is not finite";
+    return report;
+  }
+  ShiftedResidual shifted(problem, r0);
+  return arclength_continuation({&shifted, [&](double lambda) { shifted.set_parameter(lambda); }}, x, 0.0, 1.0,
+                                options, on_point);
 }
 
 }  // namespace gwflow

@@ -674,11 +674,46 @@ std::string describe_column(const ColumnVerdict& c, int inverted) {
 // A flow that still accelerates at the end leaves Newton far from any steady state, and the start
 // fails, saying what the column was doing (column_verdict on its mean u_s every 10 √(h/g)) and how
 // many dense layers of its last state lie on dilute ones.
-bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
-                     const NewtonOptions& newton, const ContinuationOptions& copt, std::string& why) {
+// The scene the transient start solves: the target at the transient's yield regularisation.
+Scene transient_start_scene(const Scene& target) {
   Scene soft = target;
   soft.numerics.strain_rate_regularisation =
       std::max(target.numerics.strain_rate_regularisation, target.transient.strain_rate_regularisation);
+  return soft;
+}
+
+// From a solution of transient_start_scene(target) in x to the target's, by continuation in the
+// yield regularisation (geometric in it).
+bool sharpen_regularisation(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                            const ContinuationOptions& copt, std::string& why) {
+  const double soft_rate = transient_start_scene(target).numerics.strain_rate_regularisation;
+  const double rate = target.numerics.strain_rate_regularisation;
+  if (soft_rate > rate) {
+    ParameterFamily family{&problem, [&](double m) {
+                             Scene s = target;
+                             s.numerics.strain_rate_regularisation = soft_rate * std::pow(rate / soft_rate, m);
+                             problem.set_scene(s);
+                           }};
+    ContinuationOptions o = copt;
+    o.accept_stagnated_end = true;  // ends at the scene
+    const ContinuationReport c = arclength_continuation(family, x, 0.0, 1.0, o);
+    report.newton_iterations += c.total_corrector_iterations;
+    report.continuation_steps += c.steps;
+    report.folds += c.folds;
+    if (!c.reached) {
+      why = "sharpening the yield regularisation from its state failed: " + c.message;
+      return false;
+    }
+  }
+  return true;
+}
+
+// stopped_state (optional): where the column stopped, as a steady state, when the start fails
+// there; left empty otherwise.
+bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                     const NewtonOptions& newton, const ContinuationOptions& copt, std::string& why,
+                     Vector* stopped_state = nullptr) {
+  const Scene soft = transient_start_scene(target);
   const double T = std::sqrt(target.depth / target.gravity);
   constexpr double kCheckpoints[] = {200.0, 600.0, 2000.0};  // [√(h/g)]
   constexpr long kMaxSteps = 40000;
@@ -756,6 +791,10 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
         for (const auto& c : tp.cell_states(y.data())) alpha.push_back(c.alpha);
         report.transient_column = verdict.verdict;
         report.transient_inverted_layers = inverted_layers(alpha);
+        if (stopped_state) {
+          problem.set_scene(soft);
+          *stopped_state = tp.to_steady(problem, y.data());
+        }
         why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({}); the column {}", t, stopped,
                           r.message, describe_column(verdict, report.transient_inverted_layers));
         return false;
@@ -765,25 +804,30 @@ bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, Sol
     why = std::string("the transient column failed: ") + e.what();
     return false;
   }
-  const double soft_rate = soft.numerics.strain_rate_regularisation, rate = target.numerics.strain_rate_regularisation;
-  if (soft_rate > rate) {
-    ParameterFamily family{&problem, [&](double m) {
-                             Scene s = target;
-                             s.numerics.strain_rate_regularisation = soft_rate * std::pow(rate / soft_rate, m);
-                             problem.set_scene(s);
-                           }};
-    ContinuationOptions o = copt;
-    o.accept_stagnated_end = true;  // ends at the scene
-    const ContinuationReport c = arclength_continuation(family, x, 0.0, 1.0, o);
-    report.newton_iterations += c.total_corrector_iterations;
-    report.continuation_steps += c.steps;
-    report.folds += c.folds;
-    if (!c.reached) {
-      why = "sharpening the yield regularisation from its state failed: " + c.message;
-      return false;
-    }
+  return sharpen_regularisation(problem, target, x, report, copt, why);
+}
+
+// The cold path's last start: Newton's homotopy (newton_homotopy) on the transient start's scene,
+// from the state its column from rest stopped in, then the sharpening to the scene's
+// regularisation. Where Newton from that state runs into a fold of the residual, the homotopy's
+// branch goes round it (measured on the 33 failures of the 1,000-case stress sweep on 665a501:
+// cases 72 and 858 reached; the others stall within a few steps of the start or creep). It runs
+// after the depth start, so that it changes no flow the other starts find. Where it stalls, the
+// corrector stagnates on one row (case 244: a pressure row near the column's top at 2e-5, where a
+// full Newton step raises the residual and half a step lowers it by a fifth); neither the drag
+// switch widened to ±0.05 (8 cases tried) nor a corrector halving its steps (4) got past it.
+bool homotopy_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                    const ContinuationOptions& copt, std::string& why) {
+  problem.set_scene(transient_start_scene(target));
+  const ContinuationReport h = newton_homotopy(problem, x, copt);
+  report.newton_iterations += h.total_corrector_iterations;
+  report.continuation_steps += h.steps;
+  report.folds += h.folds;
+  if (!h.reached) {
+    why = h.message;
+    return false;
   }
-  return true;
+  return sharpen_regularisation(problem, target, x, report, copt, why);
 }
 }  // namespace
 
@@ -1079,12 +1123,13 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
         const int used = easy_start(problem, x, first);
         if (used < 0) {
           std::string why;
+          Vector stopped_column;  // where the transient start's column stopped, if it failed there
           // A dry column that can stand is answered by standing (the sweep calls it static): from
           // rest it creeps under the regularised yield stress, and measured on the stress sweep its
           // transient start cost 10–12 s a case for 2 flowing states in 25.
           if (target.numerics.transient_start && !dry_column_stands(target)) {
             Vector xt;
-            if (transient_start(problem, target, xt, report, newton, copt, why)) {
+            if (transient_start(problem, target, xt, report, newton, copt, why, &stopped_column)) {
               x = xt;
               report.transient_start = true;
               report.path_parameter = 2.0;
@@ -1107,6 +1152,19 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
               break;
             }
           }
+          std::string why_homotopy;
+          if (stopped_column.size() > 0) {
+            Vector xh = stopped_column;
+            if (homotopy_start(problem, target, xh, report, copt, why_homotopy)) {
+              x = xh;
+              report.homotopy_start = true;
+              report.path_parameter = 2.0;
+              report.viscous_start = report.resolved_atmosphere = false;
+              report.message = fmt::format("by Newton's homotopy from the transient column from rest, stopped at {:.3g} s",
+                                           report.transient_time);
+              break;
+            }
+          }
           if (!path_failure.empty()) {
             x = x_failed;
             report.path_parameter = lambda_failed;
@@ -1114,6 +1172,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           }
           if (!why.empty()) report.message += "; the transient start: " + why;
           if (!why_depth.empty()) report.message += "; the depth start: " + why_depth;
+          if (!why_homotopy.empty()) report.message += "; Newton's homotopy from the column's last state: " + why_homotopy;
           return finish(report);
         }
         if (follow(problem, x, 0.0, 2.0)) break;

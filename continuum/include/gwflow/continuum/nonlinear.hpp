@@ -61,6 +61,8 @@ struct ContinuationOptions {
   // The family's members exist only above this λ (a depth must stay positive): a path that goes
   // below it has turned back and ends there.
   double lowest_parameter = -INFINITY;
+  // A path back past its start by this fraction of the span has turned back and ends there.
+  double turn_back_span = 0.1;
   // Accept an end point whose final Newton stagnated below √final_tolerance (the steady solver's
   // own final acceptance), for a path that ends at the problem the caller solves.
   bool accept_stagnated_end = false;
@@ -89,5 +91,12 @@ struct ContinuationReport {
 ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, double from, double to,
                                           const ContinuationOptions& options,
                                           const std::function<void(const BranchPoint&)>& on_point = {});
+
+// Newton's homotopy (the residual-shift or global Newton homotopy): H(x, λ) = r(x) − (1 − λ) r(x₀),
+// followed from x₀ at λ = 0 to a root of r at λ = 1 by the continuation above. Its branch is the
+// continuous Newton flow from x₀, which passes through folds (a singular Jacobian on the way)
+// where Newton's own iteration, damped or pseudo-transient, stalls.
+ContinuationReport newton_homotopy(const NonlinearProblem& problem, Vector& x, const ContinuationOptions& options,
+                                   const std::function<void(const BranchPoint&)>& on_point = {});
 
 }  // namespace gwflow

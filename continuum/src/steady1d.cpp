@@ -1124,17 +1124,22 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
         if (used < 0) {
           std::string why;
           Vector stopped_column;  // where the transient start's column stopped, if it failed there
+          // A last start that converged: its state and what it says.
+          auto take = [&](Vector& solved, bool& start_flag, std::string message) {
+            x = std::move(solved);
+            start_flag = true;
+            report.path_parameter = 2.0;
+            report.viscous_start = report.resolved_atmosphere = false;
+            report.message = std::move(message);
+          };
           // A dry column that can stand is answered by standing (the sweep calls it static): from
           // rest it creeps under the regularised yield stress, and measured on the stress sweep its
           // transient start cost 10–12 s a case for 2 flowing states in 25.
           if (target.numerics.transient_start && !dry_column_stands(target)) {
             Vector xt;
             if (transient_start(problem, target, xt, report, newton, copt, why, &stopped_column)) {
-              x = xt;
-              report.transient_start = true;
-              report.path_parameter = 2.0;
-              report.viscous_start = report.resolved_atmosphere = false;
-              report.message = fmt::format("from the transient column from rest, run for {:.3g} s", report.transient_time);
+              take(xt, report.transient_start,
+                   fmt::format("from the transient column from rest, run for {:.3g} s", report.transient_time));
               break;
             }
           }
@@ -1143,12 +1148,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           if (target.numerics.depth_start && deep && !dry_column_stands(target)) {
             Vector xd;
             if (depth_start(problem, target, xd, report, copt, why_depth)) {
-              x = xd;
-              report.depth_start = true;
-              report.path_parameter = 2.0;
-              report.viscous_start = report.resolved_atmosphere = false;
-              report.message = fmt::format("continued in depth from a column {:.3g} mm deep",
-                                           1e3 * kDepthStartGrains * target.grains.diameter);
+              take(xd, report.depth_start,
+                   fmt::format("continued in depth from a column {:.3g} mm deep",
+                               1e3 * kDepthStartGrains * target.grains.diameter));
               break;
             }
           }
@@ -1156,12 +1158,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           if (stopped_column.size() > 0) {
             Vector xh = stopped_column;
             if (homotopy_start(problem, target, xh, report, copt, why_homotopy)) {
-              x = xh;
-              report.homotopy_start = true;
-              report.path_parameter = 2.0;
-              report.viscous_start = report.resolved_atmosphere = false;
-              report.message = fmt::format("by Newton's homotopy from the transient column from rest, stopped at {:.3g} s",
-                                           report.transient_time);
+              take(xh, report.homotopy_start,
+                   fmt::format("by Newton's homotopy from the transient column from rest, stopped at {:.3g} s",
+                               report.transient_time));
               break;
             }
           }

@@ -418,17 +418,42 @@ TEST(SteadyErodible, NewtonsHomotopyFromTheColumnsLastStateReachesTheFlow) {
   EXPECT_NEAR(summarize(*p, x).solid_discharge, 0.2975, 0.02 * 0.2975);
 }
 
-// Sweep case 587: 166 mm of 2 mm grains in water on an erodible bed at 31.3° (φ = 24.1°). No start
-// converges: the column from rest is still gaining speed when the transient start's IDA steps run
-// out (mean u_s 40.6 → 58.8 m/s over its last 5.6 s), and the depth start's continuation stalls
-// 45.5 mm deep. The failure must say what the column was doing, with a finite state and the depth
-// start's attempt after it.
+// Sweep case 587, from its exact inputs: 166 mm of 2 mm grains in water on an erodible bed at
+// 31.3° (φ = 24.1°). No start converges within the transient start's 40,000 IDA steps: its column
+// from rest is still gaining speed there, the depth start's continuation stalls, and the
+// homotopy's branch turns back. The column resumed past them, the cold path's last start,
+// reaches its steady state (Newton from the column at 26 s), and its budgets close. Its solid
+// discharge must lie within 2 % of 3.06 m²/s, from an independent run: `gwflow run` on the same
+// inputs (Ŝ_r = 0.1; 500,000 IDA steps to 49 s) swings about a mean of 3.062 m²/s over 30–49 s
+// (3.01–3.14, the mean 3.060 over 40–49 s).
+TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
+  const auto p = sweep_case(
+      "erodible",
+      {"scene.fluid=water", "scene.slope_deg=31.285636803669014", "scene.depth=0.16589502437092815",
+       "grains.diameter=0.001989919466564855", "grains.density=1500.47015851993",
+       "scene.mean_solid_fraction=0.31552576587149955", "grains.restitution_dry=0.85070162826635765",
+       "grains.friction_angle_deg=24.118508777207225", "scene.channel_width=0.22575268783887167"});
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.resumed_column) << rep.message;
+  EXPECT_FALSE(rep.transient_start || rep.depth_start || rep.homotopy_start) << rep.message;
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+  EXPECT_NEAR(summarize(*p, x).solid_discharge, 3.06, 0.02 * 3.06);
+}
+
+// Sweep case 106, from its exact inputs: 55 mm of 0.53 mm grains in water on an erodible bed at
+// 24.2° (φ = 29.0°). No start converges: the column from rest is still gaining speed when the
+// transient start's steps run out (mean u_s 15.9 → 23.2 m/s) and still when the resumed column's
+// do (23.2 → 32.4 m/s over its last 11 s). The failure must say what the column was doing, with a
+// finite state, and each start's attempt after it.
 TEST(SteadyErodible, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   const auto p = sweep_case(
       "erodible",
-      {"scene.slope_deg=31.2856", "scene.depth=0.165895", "grains.diameter=0.00198992", "grains.density=1500.47",
-       "scene.mean_solid_fraction=0.315526", "grains.restitution_dry=0.850702", "grains.friction_angle_deg=24.1185",
-       "scene.channel_width=0.225753", "scene.fluid=water"});
+      {"scene.fluid=water", "scene.slope_deg=24.211968191031566", "scene.depth=0.054533066189166375",
+       "grains.diameter=0.00053064342100419084", "grains.density=2999.4352475207597",
+       "scene.mean_solid_fraction=0.31488061598135397", "grains.restitution_dry=0.75674563841919251",
+       "grains.friction_angle_deg=29.008629524218577", "scene.channel_width=0.059407488916704568"});
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_FALSE(rep.converged) << rep.message;
@@ -436,6 +461,7 @@ TEST(SteadyErodible, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   EXPECT_NE(rep.message.find("the column was still gaining speed"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("the depth start"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("Newton's homotopy"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("the column resumed"), std::string::npos) << rep.message;
   EXPECT_TRUE(x.allFinite());
 }
 

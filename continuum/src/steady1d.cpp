@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 namespace gwflow {
 namespace {
@@ -610,6 +611,10 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
 namespace {
 constexpr int kCoarsestSequencedGrid = 50;
 constexpr double kDepthStartGrains = 20.0;  // the depth start's column [ds]
+// The transient start's IDA steps, and the resumed column's in all (measured on the 31 failures of
+// the stress sweep on e2bb0bc: resumed to 160,000, 5 of them converge, cases 12, 136, 406, 587 and
+// 896, at twice the 31 rows' solver time).
+constexpr long kTransientStartSteps = 40000, kResumedColumnSteps = 160000;
 // The drag's switch at αs = 0.2 (Eq. 6, and OpenFOAM's GidaspowErgunWenYu) is smoothed over ±0.05
 // in αs where a path moves the profile a long way: the easy scenes' physics half, and the depth
 // start's continuation in depth.
@@ -663,17 +668,18 @@ std::string describe_column(const ColumnVerdict& c, int inverted) {
   return out;
 }
 
-// The cold path's last start, once no easy scene converges or every path from one fails: the
-// physical path. The transient column from rest (at the transient's yield regularisation, where
-// IDA takes sensible steps) runs until it settles, Newton trying from its state at 200, 600 and
-// 2000 √(h/g), and with its own step alone every 50 √(h/g) from 100 on (within 40,000 IDA steps
-// in all); the state Newton converges from, solved at that
-// regularisation, is then sharpened by continuation to the scene's. Deep flows of fine grains
-// take that long: on the stress sweep's failures at 200 √(h/g) (h/d ≈ 50–200, u_s ≈ 20–50 m/s)
-// the column from rest was still gaining speed, and reached its steady state at 500–1000 √(h/g).
-// A flow that still accelerates at the end leaves Newton far from any steady state, and the start
-// fails, saying what the column was doing (column_verdict on its mean u_s every 10 √(h/g)) and how
-// many dense layers of its last state lie on dilute ones.
+// The transient start, the first of the cold path's last starts, once no easy scene converges or
+// every path from one fails: the physical path. The transient column from rest (at the transient's
+// yield regularisation, where IDA takes sensible steps) runs until it settles, Newton trying from
+// its state at 200, 600 and 2000 √(h/g), and with its own step alone every 50 √(h/g) from 100 on
+// (within kTransientStartSteps IDA steps in all, and, where they ran out and every other start
+// failed, resumed to kResumedColumnSteps); the state Newton converges from, solved at that
+// regularisation, is then sharpened by continuation to the scene's. Deep flows of fine grains take
+// that long: on the stress sweep's failures at 200 √(h/g) (h/d ≈ 50–200, u_s ≈ 20–50 m/s) the
+// column from rest was still gaining speed, and reached its steady state at 500–1000 √(h/g). A flow
+// that still accelerates at the end leaves Newton far from any steady state, and the start fails,
+// saying what the column was doing (column_verdict on its mean u_s every 10 √(h/g)) and how many
+// dense layers of its last state lie on dilute ones.
 // The scene the transient start solves: the target at the transient's yield regularisation.
 Scene transient_start_scene(const Scene& target) {
   Scene soft = target;
@@ -708,107 +714,147 @@ bool sharpen_regularisation(SteadyProblem& problem, const Scene& target, Vector&
   return true;
 }
 
-// stopped_state (optional): where the column stopped, as a steady state, when the start fails
-// there; left empty otherwise.
-bool transient_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
-                     const NewtonOptions& newton, const ContinuationOptions& copt, std::string& why,
-                     Vector* stopped_state = nullptr) {
-  const Scene soft = transient_start_scene(target);
-  const double T = std::sqrt(target.depth / target.gravity);
-  constexpr double kCheckpoints[] = {200.0, 600.0, 2000.0};  // [√(h/g)]
-  constexpr long kMaxSteps = 40000;
-  constexpr double kFirstTry = 100.0, kTryEvery = 50.0;  // [√(h/g)]
-  // The column's mean u_s every 10 √(h/g), for what it was doing where it stopped.
-  std::vector<std::pair<double, double>> samples;
-  try {
-    TransientProblem tp(soft, problem.grid());
-    Vector y = tp.state_at_rest(tp.rest_temperature());
-    long steps = 0;
-    double t = 0.0;
-    double next_try = kFirstTry;  // [√(h/g)]
-    // Newton first as from a warm start (Δτ = 1e4: Newton's own step from the first iteration):
-    // from a column that has settled the pseudo-transient's small first Δτ walks away from the
-    // steady state (measured on sweep case 3: from a scaled residual of 4e-6 to 5 in 200
-    // iterations); then the pseudo-transient, which converges from states further off.
-    auto newton_from = [&](const double* state, bool direct_only) {
-      problem.set_scene(soft);
-      NewtonOptions direct = newton;
-      direct.initial_pseudo_time = 1e4;
-      direct.max_iterations = std::min(newton.max_iterations, 40);
-      NewtonReport r;
-      for (const NewtonOptions* n : std::initializer_list<const NewtonOptions*>{&direct, &newton}) {
-        if (direct_only && n == &newton) break;
-        x = tp.to_steady(problem, state);
-        r = newton_solve(problem, x, *n);
-        report.newton_iterations += r.iterations;
-        if (r.converged) break;
-      }
-      return r;
-    };
-    for (size_t k = 0; k < std::size(kCheckpoints); ++k) {
+// The transient start's column from rest, kept between its runs: where IDA's steps ran out, the
+// cold path runs it on with a larger budget after every other start has failed, so that the
+// longer column changes no flow another start finds.
+class ColumnFromRest {
+ public:
+  ColumnFromRest(SteadyProblem& problem, const Scene& target, const NewtonOptions& newton,
+                 const ContinuationOptions& copt)
+      : problem_(problem),
+        target_(target),
+        soft_(transient_start_scene(target)),
+        newton_(newton),
+        copt_(copt),
+        T_(std::sqrt(target.depth / target.gravity)),
+        tp_(soft_, problem.grid()),
+        y_(tp_.state_at_rest(tp_.rest_temperature())) {}
+
+  // Runs the column on until it has taken max_steps IDA steps in all (or reached its last
+  // checkpoint); true with the steady state, sharpened to the target's regularisation, in x.
+  bool run(long max_steps, Vector& x, SolveReport& report, std::string& why) {
+    stopped_ = out_of_steps_ = false;
+    try {
+      if (!integrate(max_steps, x, report, why)) return false;
+    } catch (const std::exception& e) {
+      why = std::string("the transient column failed: ") + e.what();
+      return false;
+    }
+    return sharpen_regularisation(problem_, target_, x, report, copt_, why);
+  }
+  // The last run ended in a state Newton did not converge from (at its last checkpoint, or where
+  // IDA stopped), not on an error.
+  bool stopped() const { return stopped_; }
+  // … and it stopped because its steps ran out.
+  bool out_of_steps() const { return out_of_steps_; }
+  long steps() const { return steps_; }
+  // Where the column stopped, as a steady state of transient_start_scene(target).
+  Vector stopped_state() {
+    problem_.set_scene(soft_);
+    return tp_.to_steady(problem_, y_.data());
+  }
+
+ private:
+  static constexpr double kCheckpoints[] = {200.0, 600.0, 2000.0};  // [√(h/g)]
+  static constexpr double kFirstTry = 100.0, kTryEvery = 50.0;       // [√(h/g)]
+
+  // Newton first as from a warm start (Δτ = 1e4: Newton's own step from the first iteration):
+  // from a column that has settled the pseudo-transient's small first Δτ walks away from the
+  // steady state (measured on sweep case 3: from a scaled residual of 4e-6 to 5 in 200
+  // iterations); then the pseudo-transient, which converges from states further off.
+  NewtonReport newton_from(const double* state, bool direct_only, Vector& x, SolveReport& report) {
+    problem_.set_scene(soft_);
+    NewtonOptions direct = newton_;
+    direct.initial_pseudo_time = 1e4;
+    direct.max_iterations = std::min(newton_.max_iterations, 40);
+    NewtonReport r;
+    for (const NewtonOptions* n : std::initializer_list<const NewtonOptions*>{&direct, &newton_}) {
+      if (direct_only && n == &newton_) break;
+      x = tp_.to_steady(problem_, state);
+      r = newton_solve(problem_, x, *n);
+      report.newton_iterations += r.iterations;
+      if (r.converged) break;
+    }
+    return r;
+  }
+
+  bool integrate(long max_steps, Vector& x, SolveReport& report, std::string& why) {
+    for (; checkpoint_ < std::size(kCheckpoints); ++checkpoint_) {
       // Each stretch starts IDA afresh from the last state: IDACalcIC re-solves its algebraic
       // unknowns, which are consistent already.
       TransientOptions o;
-      o.until = kCheckpoints[k] * T - t;
+      o.until = kCheckpoints[checkpoint_] * T_ - t_;
       o.output_interval = o.until;
       o.tolerance = 1e-6;
       o.steady_tolerance = 1e-6;
-      o.max_steps = kMaxSteps - steps;
+      o.max_steps = max_steps - steps_;
       // Between the checkpoints, Newton's own step is tried from the column as it goes, every
       // kTryEvery √(h/g): a column that wanders about its steady state passes near it at times no
       // fixed checkpoint hits, and which ones do is at the mercy of the trajectory's round-off
       // (measured: a change that only moved IDA's output stops lost 4 of the 1,000-case sweep's
       // transient-start solutions and gained 2; the tries converge on 2 of the 60 failures left).
-      o.on_step = [&, t0 = t](double ts, const double* ys) {
+      o.on_step = [&, t0 = t_](double ts, const double* ys) {
         const double now = t0 + ts;
-        if (samples.empty() || now >= samples.back().first + 10.0 * T)
-          samples.emplace_back(now, history_of(tp, ts, ys).mean_solid_velocity);
-        if (now >= next_try * T) {
-          next_try = std::floor(now / T / kTryEvery) * kTryEvery + kTryEvery;
-          if (newton_from(ys, true).converged) return false;  // x holds the solution
+        // The column's mean u_s every 10 √(h/g), for what it was doing where it stopped.
+        if (samples_.empty() || now >= samples_.back().first + 10.0 * T_)
+          samples_.emplace_back(now, history_of(tp_, ts, ys).mean_solid_velocity);
+        if (now >= next_try_ * T_) {
+          next_try_ = std::floor(now / T_ / kTryEvery) * kTryEvery + kTryEvery;
+          if (newton_from(ys, true, x, report).converged) return false;  // x holds the solution
         }
         return true;
       };
-      const TransientReport tr = integrate_transient(tp, y, o);
-      t += tr.end_time;
-      steps += tr.steps;
-      report.transient_time = t;
-      if (tr.stopped_by_observer) break;
-      if (!y.allFinite()) {
+      const TransientReport tr = integrate_transient(tp_, y_, o);
+      t_ += tr.end_time;
+      steps_ += tr.steps;
+      report.transient_time = t_;
+      if (tr.stopped_by_observer) return true;
+      if (!y_.allFinite()) {
         why = "the column's state is not finite: " + tr.message;
         return false;
       }
-      const bool last = !tr.completed || tr.reached_steady || k + 1 == std::size(kCheckpoints);
-      NewtonReport r = newton_from(y.data(), false);
-      if (r.converged) break;
+      const bool last = !tr.completed || tr.reached_steady || checkpoint_ + 1 == std::size(kCheckpoints);
+      const NewtonReport r = newton_from(y_.data(), false, x, report);
+      if (r.converged) return true;
       if (last) {
-        const std::string stopped = !tr.completed ? fmt::format(" (where it stopped: {})", steps >= kMaxSteps
-                                                                   ? fmt::format("after {} IDA steps", kMaxSteps)
-                                                                   : tr.message)
-                                                  : "";
-        const ColumnVerdict verdict = column_verdict(samples);
+        stopped_ = true;
+        out_of_steps_ = !tr.completed && steps_ >= max_steps;
+        const std::string stopped =
+            !tr.completed
+                ? fmt::format(" (where it stopped: {})",
+                              out_of_steps_ ? fmt::format("after {} IDA steps", max_steps) : tr.message)
+                : "";
+        const ColumnVerdict verdict = column_verdict(samples_);
         std::vector<double> alpha;
-        for (const auto& c : tp.cell_states(y.data())) alpha.push_back(c.alpha);
+        for (const auto& c : tp_.cell_states(y_.data())) alpha.push_back(c.alpha);
         report.transient_column = verdict.verdict;
         report.transient_inverted_layers = inverted_layers(alpha);
-        if (stopped_state) {
-          problem.set_scene(soft);
-          *stopped_state = tp.to_steady(problem, y.data());
-        }
-        why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({}); the column {}", t, stopped,
+        why = fmt::format("Newton from its state at t = {:.3g} s{} did not converge ({}); the column {}", t_, stopped,
                           r.message, describe_column(verdict, report.transient_inverted_layers));
         return false;
       }
     }
-  } catch (const std::exception& e) {
-    why = std::string("the transient column failed: ") + e.what();
+    why = "the column has run to its last checkpoint";
     return false;
   }
-  return sharpen_regularisation(problem, target, x, report, copt, why);
-}
 
-// The cold path's last start: Newton's homotopy (newton_homotopy) on the transient start's scene,
-// from the state its column from rest stopped in, then the sharpening to the scene's
+  SteadyProblem& problem_;
+  const Scene target_, soft_;
+  const NewtonOptions newton_;
+  const ContinuationOptions copt_;
+  const double T_;  // √(h/g) [s]
+  TransientProblem tp_;
+  Vector y_;
+  long steps_ = 0;
+  double t_ = 0.0;
+  size_t checkpoint_ = 0;
+  double next_try_ = kFirstTry;  // [√(h/g)]
+  std::vector<std::pair<double, double>> samples_;  // (t, mean u_s)
+  bool stopped_ = false, out_of_steps_ = false;
+};
+
+// The cold path's start after the depth start: Newton's homotopy (newton_homotopy) on the transient
+// start's scene, from the state its column from rest stopped in, then the sharpening to the scene's
 // regularisation. Where Newton from that state runs into a fold of the residual, the homotopy's
 // branch goes round it (measured on the 33 failures of the 1,000-case stress sweep on 665a501:
 // cases 72 and 858 reached; the others stall within a few steps of the start or creep). It runs
@@ -1123,7 +1169,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
         const int used = easy_start(problem, x, first);
         if (used < 0) {
           std::string why;
-          Vector stopped_column;  // where the transient start's column stopped, if it failed there
+          // The transient start's column: built when the transient start runs, and resumed last
+          // where its steps ran out.
+          std::optional<ColumnFromRest> column;
           // A last start that converged: its state and what it says.
           auto take = [&](Vector& solved, bool& start_flag, std::string message) {
             x = std::move(solved);
@@ -1137,7 +1185,15 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           // transient start cost 10–12 s a case for 2 flowing states in 25.
           if (target.numerics.transient_start && !dry_column_stands(target)) {
             Vector xt;
-            if (transient_start(problem, target, xt, report, newton, copt, why, &stopped_column)) {
+            bool solved = false;
+            try {
+              column.emplace(problem, target, newton, copt);
+              solved = column->run(kTransientStartSteps, xt, report, why);
+            } catch (const std::exception& e) {
+              why = std::string("the transient column failed: ") + e.what();
+              column.reset();
+            }
+            if (solved) {
               take(xt, report.transient_start,
                    fmt::format("from the transient column from rest, run for {:.3g} s", report.transient_time));
               break;
@@ -1155,12 +1211,26 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
             }
           }
           std::string why_homotopy;
-          if (stopped_column.size() > 0) {
-            Vector xh = stopped_column;
+          if (column && column->stopped()) {
+            Vector xh = column->stopped_state();
             if (homotopy_start(problem, target, xh, report, copt, why_homotopy)) {
               take(xh, report.homotopy_start,
                    fmt::format("by Newton's homotopy from the transient column from rest, stopped at {:.3g} s",
                                report.transient_time));
+              break;
+            }
+          }
+          // Last, the column resumed where its steps ran out: deep wet columns still gaining speed
+          // at 40,000 steps reach their steady state later (Cold start in the README).
+          std::string why_resumed;
+          if (column && column->out_of_steps()) {
+            Vector xr;
+            const bool solved = column->run(kResumedColumnSteps, xr, report, why_resumed);
+            problem.set_scene(target);
+            if (solved) {
+              take(xr, report.resumed_column,
+                   fmt::format("from the transient column from rest, resumed past {} IDA steps and run for {:.3g} s",
+                               kTransientStartSteps, report.transient_time));
               break;
             }
           }
@@ -1172,6 +1242,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           if (!why.empty()) report.message += "; the transient start: " + why;
           if (!why_depth.empty()) report.message += "; the depth start: " + why_depth;
           if (!why_homotopy.empty()) report.message += "; Newton's homotopy from the column's last state: " + why_homotopy;
+          if (!why_resumed.empty()) report.message += "; the column resumed: " + why_resumed;
           return finish(report);
         }
         if (follow(problem, x, 0.0, 2.0)) break;

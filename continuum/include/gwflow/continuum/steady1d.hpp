@@ -204,6 +204,7 @@ struct SolveReport {
   double transient_time = NAN;      // … after this long simulated [s]
   bool depth_start = false;        // cold path: continued in depth from a column 20 ds deep
   bool homotopy_start = false;     // cold path: Newton's homotopy from where the transient column stopped
+  bool resumed_column = false;     // cold path: the transient column, resumed where its steps ran out
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   // When the transient start ran and no start converged: what its column from rest was doing
   // where it stopped, judged from its mean u_s over the last third of the run (column_verdict) —

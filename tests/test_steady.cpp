@@ -216,6 +216,34 @@ TEST(SteadyRigid, ContinuationInDepthEndsOnTheDirectSolution) {
   EXPECT_LT(profile_difference(continued, direct, true), 1e-6);
 }
 
+// A depth continuation that comes back to the scene's depth (the depth start: from 20 ds down the
+// column to the scene's h; a long-wave neighbour continued to and back) must come back to the
+// grid the problem was built with, to the bit, and so to the same residual: the solve after it
+// must not depend on the path the depth took. Before, each change of depth scaled the last grid,
+// which ended some ulps off (and sweep case 106's last start converged or not by that).
+TEST(SteadyRigid, DepthComesBackToItsGridToTheBit) {
+  const Solved& base = cached("rigid_bed.toml");
+  ASSERT_TRUE(base.report.converged);
+  SteadyProblem p(base.scene, base.problem->grid());
+  const Grid built = p.grid();
+  Vector r0, r1;
+  p.residual(base.x, r0);
+  // The depth start's path, coarsely: geometric from 0.3 h up to h in 37 steps.
+  for (int k = 0; k <= 37; ++k) {
+    Scene s = base.scene;
+    s.depth = base.scene.depth * std::pow(0.3, 1.0 - k / 37.0);
+    p.set_scene(s);
+  }
+  p.set_scene(base.scene);
+  for (size_t i = 0; i < built.faces.size(); ++i) ASSERT_EQ(p.grid().faces[i], built.faces[i]) << "face " << i;
+  for (size_t i = 0; i < built.centres.size(); ++i) {
+    ASSERT_EQ(p.grid().centres[i], built.centres[i]) << "centre " << i;
+    ASSERT_EQ(p.grid().widths[i], built.widths[i]) << "width " << i;
+  }
+  p.residual(base.x, r1);
+  EXPECT_EQ((r1 - r0).cwiseAbs().maxCoeff(), 0.0);
+}
+
 // A stress-sweep case (docs/sweep.csv) from its row's inputs, on the sweep's 100 cells.
 std::unique_ptr<SteadyProblem> sweep_case(const std::string& bed, std::vector<std::string> sets) {
   sets.push_back("numerics.cells=100");
@@ -442,18 +470,21 @@ TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
   EXPECT_NEAR(summarize(*p, x).solid_discharge, 3.06, 0.02 * 3.06);
 }
 
-// Sweep case 106, from its exact inputs: 55 mm of 0.53 mm grains in water on an erodible bed at
-// 24.2° (φ = 29.0°). No start converges: the column from rest is still gaining speed when the
-// transient start's steps run out (mean u_s 15.9 → 23.2 m/s) and still when the resumed column's
-// do (23.2 → 32.4 m/s over its last 11 s). The failure must say what the column was doing, with a
-// finite state, and each start's attempt after it.
-TEST(SteadyErodible, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
+// Sweep case 135, from its exact inputs: 148 mm of 0.7 mm grains in water on a rigid bed at 29.6°
+// (φ = 17.2°). No start converges: the column from rest is still gaining speed when the transient
+// start's steps run out (mean u_s 33.2 → 42.9 m/s over its last 4.1 s) and still when the resumed
+// column's do (48.7 → 64.4 m/s over its last 7 s). The failure must say what the column was doing,
+// with a finite state, and each start's attempt after it. (It failed the same way in three sweeps
+// whose round-off differed: on the grid scaled step by step, on the exact one, and with the depth
+// and homotopy starts skipped; case 106, this test's case before, converges on the exact grid.)
+TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   const auto p = sweep_case(
-      "erodible",
-      {"scene.fluid=water", "scene.slope_deg=24.211968191031566", "scene.depth=0.054533066189166375",
-       "grains.diameter=0.00053064342100419084", "grains.density=2999.4352475207597",
-       "scene.mean_solid_fraction=0.31488061598135397", "grains.restitution_dry=0.75674563841919251",
-       "grains.friction_angle_deg=29.008629524218577", "scene.channel_width=0.059407488916704568"});
+      "rigid",
+      {"scene.fluid=water", "scene.slope_deg=29.593889911367256", "scene.depth=0.14831022108289854",
+       "grains.diameter=0.000698626244173721", "grains.density=1302.1591161637439",
+       "scene.mean_solid_fraction=0.28277293599321784", "grains.restitution_dry=0.55242776903402124",
+       "grains.friction_angle_deg=17.172019693578228", "wall.friction_angle_deg=17.172019693578228",
+       "scene.channel_width=0.59227308815540081"});
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_FALSE(rep.converged) << rep.message;

@@ -42,15 +42,20 @@ BedHalfCell<T> bed_half_cell(const Scene& s, const ClosureParams& cp, const Cell
 }
 }  // namespace
 
-SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(grid)) {
+SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(grid)), reference_grid_(grid_) {
   cells_ = grid_.cells();
   set_scene(scene);
 }
 
 void SteadyProblem::set_scene(const Scene& scene) {
   // The domain is the column (z from the bed to h): a scene of another depth — a continuation in
-  // scene.depth — gets the same grid scaled to it, so the state's cells keep their place in z/h.
-  // Before, the grid kept the first depth, and only the inventory α0 h followed the new one.
+  // scene.depth — gets the grid the problem was built with, scaled to it, so the state's cells
+  // keep their place in z/h (once, the grid kept the first depth, and only the inventory α0 h
+  // followed the new one). It is scaled from that grid, not from the last one, so that a
+  // continuation that comes back to the first depth comes back to its grid to the bit: scaled
+  // step by step, the grid was left some ulps off after the depth start, and Newton from a fast
+  // column's state after it converged or not by that (sweep case 106).
+  grid_ = reference_grid_;
   const double top = grid_.faces.empty() ? 0.0 : grid_.faces.back();
   if (top > 0.0 && scene.depth > 0.0 && std::abs(scene.depth - top) > 1e-12 * top) {
     const double f = scene.depth / top;

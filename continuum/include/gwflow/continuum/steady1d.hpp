@@ -94,6 +94,7 @@ class SteadyProblem : public NonlinearProblem {
 
   Scene scene_;
   Grid grid_;
+  Grid reference_grid_;  // the grid it was built with, which set_scene scales to a scene's depth
   Terms terms_;
   ClosureParams params_;
   int cells_, nv_, n_;

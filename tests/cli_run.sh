@@ -26,6 +26,12 @@ s = json.load(open(f"{out}/summary.json"))
 assert s["completed"] and s["steps"] > 0
 print(f"run: mean u_s {u[5.0]:.4f} m/s at 22°, {u[9.0]:.4f} m/s after the change to 24°; inventory exact")
 PY
+# A change of what makes the column (here its depth) is refused before the run, with status 2 and
+# the key named; before, IDA failed on it mid-run with no word of why.
+set +e; msg=$("$gwflow" run "$cases/rigid_bed_transient.toml" --cells 20 --until 0.1 --out "$tmp/bad" --no-plot \
+  --set 'transient.changes=0.05: scene.depth=0.05' 2>&1); rc=$?; set -e
+test $rc -eq 2 || { echo "FAIL: depth change gave status $rc"; exit 1; }
+case "$msg" in *"scene.depth cannot change during a run"*) ;; *) echo "FAIL: $msg"; exit 1;; esac
 "$gwflow" stability "$cases/erodible_bed.toml" --cells 40 --out "$tmp/se" --no-plot
 "$gwflow" stability "$cases/rigid_bed.toml" --cells 50 --out "$tmp/sr" --no-plot
 r_froude=$(/usr/bin/python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["long_wave"]["froude"]))' "$tmp/sr/stability.json")

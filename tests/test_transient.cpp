@@ -37,6 +37,29 @@ Equilibrium steady_equilibrium(const Scene& s) {
   return e;
 }
 
+// A change mid-run may set what acts on the column, not what it is (check_transient_change): a
+// change of the depth, α0, the fluid or the cells is refused with the keys named; the slope and
+// the restitution go through.
+TEST(Transient, AChangeOfWhatMakesTheColumnIsRefused) {
+  const Scene s = table1("rigid_bed.toml", 20);
+  const ParameterChange ch{6.0, "scene.depth=0.05"};
+  auto refused = [&](const std::vector<std::string>& sets) {
+    try {
+      check_transient_change(s, table1("rigid_bed.toml", 20, sets), ch);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused({"scene.depth=0.05"}).find("scene.depth cannot change"), std::string::npos);
+  EXPECT_NE(refused({"scene.mean_solid_fraction=0.3", "scene.fluid=none"}).find("scene.mean_solid_fraction, scene.fluid"),
+            std::string::npos);
+  EXPECT_EQ(refused({"scene.slope_deg=24", "grains.restitution_dry=0.8"}), "");
+  Scene more_cells = s;
+  more_cells.numerics.cells = 40;
+  EXPECT_THROW(check_transient_change(s, more_cells, ch), std::invalid_argument);
+}
+
 // The steady solution is an equilibrium of the transient DAE to round-off: both share the x and Θ
 // rows, and the normal balance is written on the same face pressures.
 TEST(Transient, SteadySolutionIsAnEquilibrium) {

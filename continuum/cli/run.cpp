@@ -141,7 +141,7 @@ int run_transient(const RunArgs& args) {
     for (const auto& ch : changes) {  // refuse a bad change now, not minutes into the run
       auto s = lc.sets;
       s.push_back(ch.set);
-      parse_case(lc.text, args.case_path, s);
+      check_transient_change(lc.scene, parse_case(lc.text, args.case_path, s), ch);
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

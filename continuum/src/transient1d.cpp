@@ -1,6 +1,7 @@
 #include "gwflow/continuum/transient1d.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_band.h>
@@ -597,7 +598,9 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
       if (next_change < opt.changes.size() && opt.changes[next_change].time <= t) {
         while (next_change < opt.changes.size() && opt.changes[next_change].time <= t) {
           if (!opt.apply_change) throw std::invalid_argument("transient changes need apply_change");
-          problem.set_scene(opt.apply_change(opt.changes[next_change].set, problem.scene()));
+          const Scene next = opt.apply_change(opt.changes[next_change].set, problem.scene());
+          check_transient_change(problem.scene(), next, opt.changes[next_change]);
+          problem.set_scene(next);
           ++next_change;
         }
         add_counters();
@@ -625,6 +628,19 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
   cleanup();
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return rep;
+}
+
+void check_transient_change(const Scene& now, const Scene& next, const ParameterChange& change) {
+  std::vector<std::string> keys;
+  if (next.depth != now.depth) keys.push_back("scene.depth");
+  if (next.mean_solid_fraction != now.mean_solid_fraction) keys.push_back("scene.mean_solid_fraction");
+  if (next.has_fluid() != now.has_fluid()) keys.push_back("scene.fluid");
+  if (next.numerics.cells != now.numerics.cells) keys.push_back("numerics.cells");
+  if (!keys.empty())
+    throw std::invalid_argument(fmt::format(
+        "transient change at t = {:g} s ({}): {} cannot change during a run (the depth, α0, the fluid and the "
+        "cells make the column: its grains, its unknowns, its grid); start another run instead",
+        change.time, change.set, fmt::join(keys, ", ")));
 }
 
 }  // namespace gwflow

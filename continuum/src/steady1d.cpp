@@ -752,7 +752,6 @@ class ColumnFromRest {
   bool stopped() const { return stopped_; }
   // … and it stopped because its steps ran out.
   bool out_of_steps() const { return out_of_steps_; }
-  long steps() const { return steps_; }
   // Where the column stopped, as a steady state of transient_start_scene(target).
   Vector stopped_state() {
     problem_.set_scene(soft_);

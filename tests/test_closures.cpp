@@ -90,6 +90,41 @@ TEST(Drag, BranchesAndLimits) {
   EXPECT_DOUBLE_EQ(drag_function(DragModel::paper, 0.0, 0.1, p), 0.0);  // αs → 0
 }
 
+// Eq. 7's two branches miss each other at Re = 1000 (1 + 0.15·1000^0.687 = 18.26 against
+// 0.44·1000/24 = 18.33, both by hand): K jumps by 0.39 %. The C¹ switch joins them over
+// Re ∈ [1000 (1 − w), 1000 (1 + w)] and leaves Eq. 7 as printed outside; value and slope must
+// match each branch at the window's ends (the derivative by a dual number).
+TEST(Drag, ReynoldsSwitchJoinsEq7sBranchesC1) {
+  using J1 = ceres::Jet<double, 1>;
+  const double below = 1.0 + 0.15 * std::pow(1000.0, 0.687), above = 0.44 * 1000.0 / 24.0;
+  EXPECT_NEAR(above / below - 1.0, 0.0039, 1e-4);
+  EXPECT_DOUBLE_EQ(schiller_naumann_wake(1000.0 - 1e-9, 0.0), 1.0 + 0.15 * std::pow(1000.0 - 1e-9, 0.687));
+  EXPECT_DOUBLE_EQ(schiller_naumann_wake(1000.0, 0.0), above);
+  const double w = 0.01;
+  for (double re : {500.0, 989.9, 1010.1, 3000.0})  // outside the window: as printed
+    EXPECT_DOUBLE_EQ(schiller_naumann_wake(re, w), schiller_naumann_wake(re, 0.0)) << re;
+  for (double end : {990.0, 1010.0}) {
+    const J1 smooth = schiller_naumann_wake(J1(end, 0), w);
+    const J1 branch = end < 1000.0 ? J1(1.0) + 0.15 * pow(J1(end, 0), 0.687) : 0.44 / 24.0 * J1(end, 0);
+    EXPECT_NEAR(smooth.a, branch.a, 1e-12 * branch.a) << end;
+    EXPECT_NEAR(smooth.v[0], branch.v[0], 1e-9 * std::abs(branch.v[0])) << end;
+  }
+  // Inside, the wake lies between the branches and rises with Re (K does not fall as the slip grows).
+  double last = 0.0;
+  for (double re = 990.0; re <= 1010.0; re += 0.5) {
+    const double k = schiller_naumann_wake(re, w);
+    EXPECT_GE(k, std::min(1.0 + 0.15 * std::pow(re, 0.687), 0.44 * re / 24.0) - 1e-12);
+    EXPECT_LE(k, std::max(1.0 + 0.15 * std::pow(re, 0.687), 0.44 * re / 24.0) + 1e-12);
+    EXPECT_GT(k, last);
+    last = k;
+  }
+  // The drag sees it: with the switch, K is continuous through |ΔU| = 1/6 m/s (Re = 1000 at ds = 6 mm).
+  DragParams sharp{1000.0, 1e-3, 6e-3}, smooth{1000.0, 1e-3, 6e-3, w};
+  const double u = 1.0 / 6.0;
+  EXPECT_GT(drag_function(DragModel::paper, 0.1, u * (1 + 1e-9), sharp) / drag_function(DragModel::paper, 0.1, u * (1 - 1e-9), sharp), 1.0035);
+  EXPECT_NEAR(drag_function(DragModel::paper, 0.1, u * (1 + 1e-9), smooth) / drag_function(DragModel::paper, 0.1, u * (1 - 1e-9), smooth), 1.0, 1e-6);
+}
+
 TEST(FrictionalStress, PressureAndCoulombLimit) {
   FrictionalParams f{0.5, 0.7, 4e-4, 2.0, 5.0, degrees_to_radians(20.0), 0.05};
   // αs = 0.6: 4e-4·2210·9.81·6e-3·0.1²/0.1⁵ = 0.05203368·1000 = 52.03368 Pa

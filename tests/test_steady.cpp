@@ -446,45 +446,50 @@ TEST(SteadyErodible, NewtonsHomotopyFromTheColumnsLastStateReachesTheFlow) {
   EXPECT_NEAR(summarize(*p, x).solid_discharge, 0.2975, 0.02 * 0.2975);
 }
 
-// Sweep case 587, from its exact inputs: 166 mm of 2 mm grains in water on an erodible bed at
-// 31.3° (φ = 24.1°). No start converges within the transient start's 40,000 IDA steps: its column
-// from rest is still gaining speed there, the depth start's continuation stalls, and the
-// homotopy's branch turns back. The column resumed past them, the cold path's last start,
-// reaches its steady state (Newton from the column at 26 s), and its budgets close. Its solid
-// discharge must lie within 2 % of 3.06 m²/s, from an independent run: `gwflow run` on the same
-// inputs (Ŝ_r = 0.1; 500,000 IDA steps to 49 s) swings about a mean of 3.062 m²/s over 30–49 s
-// (3.01–3.14, the mean 3.060 over 40–49 s).
+// Sweep case 106, from its exact inputs: 54.5 mm of 0.53 mm grains (ρs = 3000 kg/m³) in water on
+// an erodible bed at 24.2° (φ = 29.0°). No start converges within the transient start's 40,000 IDA
+// steps: its column from rest is still gaining speed there, the depth start's continuation creeps
+// and the homotopy's branch stalls. The column resumed past them, the cold path's last start,
+// reaches its steady state (Newton from the column at 33.7 s), and its budgets close. The flow must
+// lie ahead of the column from rest run independently: `gwflow run` on the same inputs (Ŝ_r = 0.1)
+// is still gaining speed when its 500,000 IDA steps run out at 57.6 s, with surface u_s 58.75 m/s
+// (56.8 at 45 s) and solid discharge 0.715 m²/s (0.629 at 45 s). The steady surface u_s must be
+// above the column's and within 2 % of it, its solid discharge above the column's. (Case 587, this
+// test's case before, is now solved by the depth start, and with the depth start off by the
+// homotopy start: since Eq. 7's switch is C¹, below.)
 TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
   const auto p = sweep_case(
       "erodible",
-      {"scene.fluid=water", "scene.slope_deg=31.285636803669014", "scene.depth=0.16589502437092815",
-       "grains.diameter=0.001989919466564855", "grains.density=1500.47015851993",
-       "scene.mean_solid_fraction=0.31552576587149955", "grains.restitution_dry=0.85070162826635765",
-       "grains.friction_angle_deg=24.118508777207225", "scene.channel_width=0.22575268783887167"});
+      {"scene.fluid=water", "scene.slope_deg=24.211968191031566", "scene.depth=0.054533066189166375",
+       "grains.diameter=0.00053064342100419084", "grains.density=2999.4352475207597",
+       "scene.mean_solid_fraction=0.31488061598135397", "grains.restitution_dry=0.75674563841919251",
+       "grains.friction_angle_deg=29.008629524218577", "scene.channel_width=0.059407488916704568"});
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
   EXPECT_TRUE(rep.resumed_column) << rep.message;
   EXPECT_FALSE(rep.transient_start || rep.depth_start || rep.homotopy_start) << rep.message;
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
-  EXPECT_NEAR(summarize(*p, x).solid_discharge, 3.06, 0.02 * 3.06);
+  const SteadySummary sum = summarize(*p, x);
+  EXPECT_GT(sum.surface_solid_velocity, 58.75);
+  EXPECT_LT(sum.surface_solid_velocity, 1.02 * 58.75);
+  EXPECT_GT(sum.solid_discharge, 0.715);
 }
 
-// Sweep case 135, from its exact inputs: 148 mm of 0.7 mm grains in water on a rigid bed at 29.6°
-// (φ = 17.2°). No start converges: the column from rest is still gaining speed when the transient
-// start's steps run out (mean u_s 33.2 → 42.9 m/s over its last 4.1 s) and still when the resumed
-// column's do (48.7 → 64.4 m/s over its last 7 s). The failure must say what the column was doing,
-// with a finite state, and each start's attempt after it. (It failed the same way in three sweeps
-// whose round-off differed: on the grid scaled step by step, on the exact one, and with the depth
-// and homotopy starts skipped; case 106, this test's case before, converges on the exact grid.)
+// Sweep case 998, from its exact inputs: 176 mm of 1.1 mm grains in water on a rigid bed at 12.7°
+// (φ = 24.6°). No start converges: the column from rest is still gaining speed when the transient
+// start's steps run out and still when the resumed column's do (13 → 17.4 m/s over its last 17 s).
+// The failure must say what the column was doing, with a finite state, and each start's attempt
+// after it. (Case 135, this test's case before, converges since Eq. 7's switch is C¹, below;
+// case 106 before it since the depth start's grid is exact.)
 TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   const auto p = sweep_case(
       "rigid",
-      {"scene.fluid=water", "scene.slope_deg=29.593889911367256", "scene.depth=0.14831022108289854",
-       "grains.diameter=0.000698626244173721", "grains.density=1302.1591161637439",
-       "scene.mean_solid_fraction=0.28277293599321784", "grains.restitution_dry=0.55242776903402124",
-       "grains.friction_angle_deg=17.172019693578228", "wall.friction_angle_deg=17.172019693578228",
-       "scene.channel_width=0.59227308815540081"});
+      {"scene.fluid=water", "scene.slope_deg=12.674442637418753", "scene.depth=0.17552372355484686",
+       "grains.diameter=0.0011270664400034045", "grains.density=1711.5918939956364",
+       "scene.mean_solid_fraction=0.47755102069282834", "grains.restitution_dry=0.94258114592405295",
+       "grains.friction_angle_deg=24.576310340278383", "wall.friction_angle_deg=24.576310340278383",
+       "scene.channel_width=0.1274020524549635"});
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_FALSE(rep.converged) << rep.message;
@@ -494,6 +499,43 @@ TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   EXPECT_NE(rep.message.find("Newton's homotopy"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("the column resumed"), std::string::npos) << rep.message;
   EXPECT_TRUE(x.allFinite());
+}
+
+// Sweep case 549, from its exact inputs (a failure class: a cell on Eq. 7's jump at Re = 1000):
+// 145 mm of 1.7 mm grains in water on a rigid bed at 33.9°. Its steady state slips one cell of the
+// dilute top at Re ≈ 1000, where Eq. 7 as printed makes K jump by 0.4 %; with that jump Newton
+// stagnated at a scaled residual of 1.8e-2 on that cell's rows from every state of the column from
+// rest, and every start failed (140 s). With the C¹ switch (numerics.reynolds_switch_width = 0.01)
+// the transient start solves it. The solution must close its budgets and have a cell in the
+// switch's window, and from it Newton on the sharp Eq. 7 must not converge (no discrete solution
+// there with the jump).
+TEST(SteadyRigid, ReynoldsSwitchGivesTheCellOnEq7sJumpASolution) {
+  const auto p = sweep_case(
+      "rigid",
+      {"scene.fluid=water", "scene.slope_deg=33.880913456120808", "scene.depth=0.14480993955252988",
+       "grains.diameter=0.0017238777781207405", "grains.density=2062.4030996361303",
+       "scene.mean_solid_fraction=0.21189810005606982", "grains.restitution_dry=0.93995570587149269",
+       "grains.friction_angle_deg=20.677457211155325", "wall.friction_angle_deg=20.677457211155325",
+       "scene.channel_width=0.2057913789063251"});
+  Vector x;
+  const SolveReport rep = expect_transient_start_solves(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  const Scene& s = p->scene();
+  int in_window = 0;
+  for (const auto& c : p->cell_states(x)) {
+    const double re = s.fluid_properties.density * std::abs(c.slip) * s.grains.diameter / s.fluid_properties.viscosity;
+    if (std::abs(re - 1000.0) <= 1000.0 * s.numerics.reynolds_switch_width) ++in_window;
+  }
+  EXPECT_GE(in_window, 1);
+  Scene sharp = s;
+  sharp.numerics.reynolds_switch_width = 0.0;
+  p->set_scene(sharp);
+  NewtonOptions newton;
+  newton.tolerance = s.numerics.tolerance;
+  newton.initial_pseudo_time = 1e4;
+  Vector xs = x;
+  const NewtonReport r = newton_solve(*p, xs, newton);
+  EXPECT_FALSE(r.converged) << "the sharp Eq. 7 has a solution by this one: " << r.message;
 }
 
 }  // namespace

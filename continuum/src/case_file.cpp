@@ -62,6 +62,7 @@ const std::vector<KeySpec>& case_schema() {
       number_key("numerics.sign_velocity", false, "1e-4", 0, true, kInf, true, "width of the smooth sign(u) of wall friction [m/s]"),
       number_key("numerics.restitution_clip_width", false, "0.02", 0, false, 1, true, "width of the C¹ clip of Eq. 11 (units of e)"),
       number_key("numerics.drag_switch_width", false, "1e-3", 0, false, 0.1, true, "half-width in αs of the C¹ switch between the drag's branches at αs = 0.2 (0: sharp)"),
+      number_key("numerics.reynolds_switch_width", false, "0.01", 0, false, 0.5, true, "relative half-width of the C¹ switch of Eq. 7 at Re = 1000, where the drag jumps by 0.4 % (0: sharp)"),
       number_key("numerics.tolerance", false, "1e-10", 0, true, 1, true, "Newton: max scaled residual"),
       KeySpec{"numerics.max_iterations", KeySpec::integer, false, "200", 1, 1e6, false, false, {}, "Newton iterations per solve", ""},
       KeySpec{"numerics.continuation", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts follow the homotopy from the easy scene", ""},
@@ -172,6 +173,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.sign_velocity = in.number("numerics.sign_velocity");
   s.numerics.restitution_clip_width = in.number("numerics.restitution_clip_width");
   s.numerics.drag_switch_width = in.number("numerics.drag_switch_width");
+  s.numerics.reynolds_switch_width = in.number("numerics.reynolds_switch_width");
   s.numerics.tolerance = in.number("numerics.tolerance");
   s.numerics.max_iterations = in.integer("numerics.max_iterations");
   s.numerics.continuation = in.boolean("numerics.continuation");
@@ -251,6 +253,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.sign_velocity", g(s.numerics.sign_velocity)},
       {"numerics.restitution_clip_width", g(s.numerics.restitution_clip_width)},
       {"numerics.drag_switch_width", g(s.numerics.drag_switch_width)},
+      {"numerics.reynolds_switch_width", g(s.numerics.reynolds_switch_width)},
       {"numerics.tolerance", g(s.numerics.tolerance)},
       {"numerics.max_iterations", std::to_string(s.numerics.max_iterations)},
       {"numerics.continuation", s.numerics.continuation ? "true" : "false"},

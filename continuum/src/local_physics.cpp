@@ -10,7 +10,8 @@ ClosureParams ClosureParams::of(const Scene& s) {
   const double mu_f = s.has_fluid() ? s.fluid_properties.viscosity : 0.0;
   p.restitution = {s.grains.restitution_dry, s.grains.density, s.grains.diameter, mu_f,
                    s.numerics.restitution_clip_width};
-  p.drag = {s.has_fluid() ? s.fluid_properties.density : 0.0, mu_f, s.grains.diameter};
+  p.drag = {s.has_fluid() ? s.fluid_properties.density : 0.0, mu_f, s.grains.diameter,
+            s.numerics.reynolds_switch_width};
   p.fluid_fluctuation = {mu_f, s.grains.diameter, s.grains.density, s.closures.residual_alpha};
   p.wall = {s.wall.specularity, s.wall.restitution, s.wall.friction_angle, s.friction.alpha_max,
             s.grains.density};

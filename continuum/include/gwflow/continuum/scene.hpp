@@ -91,6 +91,9 @@ struct Numerics {
   // discrete problem has no solution when a cell's αs falls on the jump (measured: the erodible
   // case with closures.preset = openfoam at N = 100 stalls there); the width's effect is tested.
   double drag_switch_width = 1e-3;
+  // Relative half-width of the C¹ switch of Eq. 7 at Re = 1000, where K jumps by 0.4 % (0: sharp);
+  // closures/drag.hpp says what the sharp one does.
+  double reynolds_switch_width = 0.01;
   double tolerance = 1e-10;                  // Newton: max scaled residual
   int max_iterations = 200;                  // Newton iterations per solve
   bool continuation = true;                  // reach the scene from an easy one (see steady1d)

@@ -26,6 +26,9 @@ struct DragParams {
   double fluid_density;    // ρf [kg/m³]
   double fluid_viscosity;  // μf [Pa s]
   double grain_diameter;   // ds [m]
+  // Relative half-width of the C¹ switch of Eq. 7 at Re = 1000 (0: sharp, as printed); see
+  // schiller_naumann_wake.
+  double reynolds_switch_width = 0.0;
 };
 
 // |ΔU| below this [m/s] is rounded so that Re^0.687 stays differentiable at zero slip.
@@ -36,12 +39,30 @@ T particle_reynolds_number(const T& slip_speed, const DragParams& p) {
   return p.fluid_density * slip_speed * p.grain_diameter / p.fluid_viscosity;
 }
 
+// Eq. 7's wake factor C_D Re/24: 1 + 0.15 Re^0.687 below Re = 1000, 0.44 Re/24 above. The two
+// do not meet: at Re = 1000 they are 18.26 and 18.33, so K jumps by 0.4 %. Sharp, a steady state
+// that wants a cell on the jump has no discrete solution, and Newton stagnates there (measured:
+// stress-sweep cases 445 and 549, deep wet columns whose dilute top slips at Re ≈ 998, Newton
+// stuck at a scaled residual of 1.5–1.8e-2 on that one cell's Θ and x-momentum rows from every
+// state of the column from rest). With `width` > 0 the branches are joined by a C¹ smoothstep
+// over Re ∈ [1000 (1 − width), 1000 (1 + width)]; outside it Eq. 7 is as printed.
+template <class T>
+T schiller_naumann_wake(const T& reynolds, double width) {
+  using std::pow;
+  auto below = [&] { return T(1.0 + 0.15 * pow(reynolds, 0.687)); };
+  auto above = [&] { return T(0.44 / 24.0 * reynolds); };
+  if (!(width > 0.0)) return reynolds >= 1000.0 ? above() : below();
+  const T t = (reynolds - 1000.0 * (1.0 - width)) / (2000.0 * width);
+  if (t <= 0.0) return below();
+  if (t >= 1.0) return above();
+  const T w = t * t * (3.0 - 2.0 * t);
+  return (1.0 - w) * below() + w * above();
+}
+
 // Eq. 7.
 template <class T>
-T drag_coefficient_single(const T& reynolds) {
-  using std::pow;
-  if (reynolds >= 1000.0) return T(0.44);
-  return 24.0 / reynolds * (1.0 + 0.15 * pow(reynolds, 0.687));
+T drag_coefficient_single(const T& reynolds, double width = 0.0) {
+  return 24.0 / reynolds * schiller_naumann_wake(reynolds, width);
 }
 
 // Eq. 6, αs ≤ 0.2 branch (Wen & Yu).
@@ -50,7 +71,7 @@ T drag_dilute(const T& solid_fraction, const T& slip_speed, const DragParams& p)
   using std::pow;
   const T Re = particle_reynolds_number(slip_speed, p);
   const T fluid_fraction = 1.0 - solid_fraction;
-  const T wake = Re >= 1000.0 ? T(0.44 * Re / 24.0) : T(1.0 + 0.15 * pow(Re, 0.687));
+  const T wake = schiller_naumann_wake(Re, p.reynolds_switch_width);
   return 18.0 * p.fluid_viscosity * solid_fraction / (p.grain_diameter * p.grain_diameter) * wake *
          pow(fluid_fraction, -1.65);
 }
@@ -73,7 +94,7 @@ T drag_dilute_openfoam(const T& solid_fraction, const T& slip_speed, const DragP
   const T Res = af * particle_reynolds_number(slip_speed, p);
   T a = solid_fraction;
   if (a < kOpenFoamDragResidualAlpha) a = T(kOpenFoamDragResidualAlpha);
-  const T wake = Res >= 1000.0 ? T(0.44 * Res / 24.0) : T(1.0 + 0.15 * pow(Res, 0.687));
+  const T wake = schiller_naumann_wake(Res, p.reynolds_switch_width);
   return 18.0 * p.fluid_viscosity * a / (p.grain_diameter * p.grain_diameter) * wake * pow(af, -2.65);
 }
 

@@ -14,6 +14,7 @@
 #include "gwflow/continuum/long_wave.hpp"
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/sweep.hpp"
 
 using namespace gwflow;
 
@@ -251,6 +252,17 @@ std::unique_ptr<SteadyProblem> sweep_case(const std::string& bed, std::vector<st
   return std::make_unique<SteadyProblem>(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
 }
 
+// Case `index` of the stress sweep (cases/sweeps/stress.toml, docs/sweep.csv) as the sweep runs
+// it: the sampled scene itself, so its inputs are the sweep's to the bit.
+std::unique_ptr<SteadyProblem> stress_sweep_case(int index) {
+  static const std::vector<SweepCase> sample =
+      latin_hypercube(load_sweep_spec(std::string(GWFLOW_CASES_DIR) + "/sweeps/stress.toml"));
+  const SweepCase& c = sample.at(index);
+  if (c.index != index) throw std::logic_error("the stress sweep's sample is not in index order");
+  const Scene& s = c.scene;
+  return std::make_unique<SteadyProblem>(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+}
+
 // Solves a sweep case that only the transient start reaches; the solution must close its budgets
 // (both phases' momentum and Θ's energy, budget_residual).
 SolveReport expect_transient_start_solves(SteadyProblem& p, Vector& x) {
@@ -458,12 +470,7 @@ TEST(SteadyErodible, NewtonsHomotopyFromTheColumnsLastStateReachesTheFlow) {
 // test's case before, is now solved by the depth start, and with the depth start off by the
 // homotopy start: since Eq. 7's switch is C¹, below.)
 TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
-  const auto p = sweep_case(
-      "erodible",
-      {"scene.fluid=water", "scene.slope_deg=24.211968191031566", "scene.depth=0.054533066189166375",
-       "grains.diameter=0.00053064342100419084", "grains.density=2999.4352475207597",
-       "scene.mean_solid_fraction=0.31488061598135397", "grains.restitution_dry=0.75674563841919251",
-       "grains.friction_angle_deg=29.008629524218577", "scene.channel_width=0.059407488916704568"});
+  const auto p = stress_sweep_case(106);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
@@ -483,13 +490,7 @@ TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
 // after it. (Case 135, this test's case before, converges since Eq. 7's switch is C¹, below;
 // case 106 before it since the depth start's grid is exact.)
 TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
-  const auto p = sweep_case(
-      "rigid",
-      {"scene.fluid=water", "scene.slope_deg=12.674442637418753", "scene.depth=0.17552372355484686",
-       "grains.diameter=0.0011270664400034045", "grains.density=1711.5918939956364",
-       "scene.mean_solid_fraction=0.47755102069282834", "grains.restitution_dry=0.94258114592405295",
-       "grains.friction_angle_deg=24.576310340278383", "wall.friction_angle_deg=24.576310340278383",
-       "scene.channel_width=0.1274020524549635"});
+  const auto p = stress_sweep_case(998);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_FALSE(rep.converged) << rep.message;
@@ -510,20 +511,14 @@ TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
 // switch's window, and from it Newton on the sharp Eq. 7 must not converge (no discrete solution
 // there with the jump).
 TEST(SteadyRigid, ReynoldsSwitchGivesTheCellOnEq7sJumpASolution) {
-  const auto p = sweep_case(
-      "rigid",
-      {"scene.fluid=water", "scene.slope_deg=33.880913456120808", "scene.depth=0.14480993955252988",
-       "grains.diameter=0.0017238777781207405", "grains.density=2062.4030996361303",
-       "scene.mean_solid_fraction=0.21189810005606982", "grains.restitution_dry=0.93995570587149269",
-       "grains.friction_angle_deg=20.677457211155325", "wall.friction_angle_deg=20.677457211155325",
-       "scene.channel_width=0.2057913789063251"});
+  const auto p = stress_sweep_case(549);
   Vector x;
   const SolveReport rep = expect_transient_start_solves(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
   const Scene& s = p->scene();
   int in_window = 0;
   for (const auto& c : p->cell_states(x)) {
-    const double re = s.fluid_properties.density * std::abs(c.slip) * s.grains.diameter / s.fluid_properties.viscosity;
+    const double re = closures::particle_reynolds_number(std::abs(c.slip), ClosureParams::of(s).drag);
     if (std::abs(re - 1000.0) <= 1000.0 * s.numerics.reynolds_switch_width) ++in_window;
   }
   EXPECT_GE(in_window, 1);

@@ -13,6 +13,21 @@ grep -q '"converged": true' "$tmp/e/summary.json"
 "$gwflow" solve "$cases/erodible_bed.toml" --cells 60 --set scene.fluid=none --set scene.slope_deg=20 --no-plot --out "$tmp/d"
 sed -n 2p "$tmp/d/profiles.csv" | grep -q '^[^,]*,[^,]*,[^,]*,,'
 
+# --grid-check carries the flow to twice the cells (carry_to_grid): summary.json records the 200-cell
+# flow's surface velocity and its change, and a cold solve on 200 cells must give that velocity.
+"$gwflow" solve "$cases/rigid_bed.toml" --cells 100 --grid-check --no-plot --out "$tmp/g"
+"$gwflow" solve "$cases/rigid_bed.toml" --cells 200 --no-plot --out "$tmp/g2"
+python3 - "$tmp/g/summary.json" "$tmp/g2/summary.json" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1])); cold = json.load(open(sys.argv[2]))
+c = g["grid_check"]
+assert c["converged"] and c["cells"] == 200, c
+u1, u2 = g["surface_solid_velocity_m_s"], cold["surface_solid_velocity_m_s"]
+assert abs(c["surface_solid_velocity_m_s"] - u2) <= 1e-6 * abs(u2), (c, u2)
+assert abs(c["relative_change"] - abs(u2 - u1) / max(abs(u1), abs(u2))) <= 1e-9, c
+PY
+echo "grid check ok"
+
 # Pseudo-arclength continuation in a case key writes the branch; steeper slopes carry more grains.
 "$gwflow" solve "$cases/erodible_bed.toml" --cells 100 --continue scene.slope_deg=8:9 --no-plot --out "$tmp/c"
 test "$(head -1 "$tmp/c/branch.csv" | cut -d, -f1)" = "scene.slope_deg"

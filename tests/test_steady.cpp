@@ -738,6 +738,40 @@ TEST(SteadyColdStart, GridSequencingCarriesBothCasesToFineGrids) {
   }
 }
 
+// carry_to_grid (the sweep's grid check, `gwflow solve --grid-check`) carries a steady flow to
+// another grid as the same branch's state: on both Table 1 cases, at their N = 200 carried to 100
+// and to 400, it must land on the flow the cold path finds on that grid (independently: from the easy
+// scene), to 1e-6 in every profile. On the rigid case the change of the surface velocity must
+// shrink under refinement at better than first order (measured: 4.8e-4 for 100 → 200, 7.2e-5 for
+// 200 → 400, ratio 6.6). The erodible case's does not (measured 6.4e-4, then 1.6e-3): Eq. 6's jump
+// at αs = 0.2 just below its surface moves with the grid (GridConvergenceWithThePapersDragJumpIsSlow),
+// which is what a grid check on one flow can show and a single grid cannot.
+TEST(SteadyCarry, CarriedFlowIsTheColdPathsOnTheOtherGrid) {
+  for (const char* file : {"erodible_bed.toml", "rigid_bed.toml"}) {
+    const Solved& a = cached(file);
+    ASSERT_EQ(a.problem->grid().cells(), 200);
+    const double u = summarize(*a.problem, a.x).surface_solid_velocity;
+    double change[2] = {};
+    int k = 0;
+    for (int n : {100, 400}) {
+      Solved cold = solve(file, {"numerics.cells=" + std::to_string(n)});
+      ASSERT_TRUE(cold.report.converged) << file << " " << n << ": " << cold.report.message;
+      SteadyProblem from(a.scene, a.problem->grid());
+      Solved carried;
+      carried.scene = cold.scene;
+      carried.problem = std::make_unique<SteadyProblem>(cold.scene, cold.problem->grid());
+      carried.report = carry_to_grid(from, a.x, *carried.problem, carried.x);
+      ASSERT_TRUE(carried.report.converged) << file << " " << n << ": " << carried.report.message;
+      EXPECT_LT(profile_difference(carried, cold, true), 1e-6) << file << " " << n;
+      const double un = summarize(*carried.problem, carried.x).surface_solid_velocity;
+      change[k++] = std::abs(un - u) / std::max(std::abs(un), std::abs(u));
+    }
+    std::printf("%s: surface u_s change 100→200 %.3e, 200→400 %.3e (ratio %.2f)\n", file, change[0], change[1],
+                change[0] / change[1]);
+    if (std::string(file) == "rigid_bed.toml") EXPECT_GT(change[0], 2.0 * change[1]);
+  }
+}
+
 TEST(SteadyWarmStart, NeighbouringSolutionConvergesInAFewIterations) {
   const Solved& a = cached("erodible_bed.toml");
   const Solved b = solve("erodible_bed.toml", {"scene.slope_deg=8.1"}, &a.x);

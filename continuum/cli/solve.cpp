@@ -29,6 +29,7 @@ struct SolveArgs {
   std::string continue_spec;
   bool verbose = false;
   bool plot = true;
+  bool grid_check = false;
 };
 
 nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s, const SolveReport& rep) {
@@ -148,7 +149,33 @@ int run_solve(const SolveArgs& args) {
     fmt::print("branch: {}\n", (out / "branch.csv").string());
   }
   const SteadySummary s = summarize(problem, x);
-  const auto summary = summary_json(problem, s, rep);
+  auto summary = summary_json(problem, s, rep);
+  if (rep.converged && args.grid_check) {
+    // The same branch's state on twice the cells: the grid's error estimate for this flow.
+    Scene fine_scene = problem.scene();
+    fine_scene.numerics.cells *= 2;
+    SteadyProblem fine(fine_scene, Grid::make(fine_scene.depth, fine_scene.numerics.cells, fine_scene.numerics.grid,
+                                              fine_scene.numerics.bed_refinement));
+    Vector xf;
+    const SolveReport g = carry_to_grid(problem, x, fine, xf, args.verbose);
+    nlohmann::json gj;
+    gj["cells"] = fine_scene.numerics.cells;
+    gj["converged"] = g.converged;
+    gj["message"] = g.message;
+    gj["wall_time_s"] = g.wall_seconds;
+    if (g.converged) {
+      const double u2 = summarize(fine, xf).surface_solid_velocity;
+      const double change = std::abs(u2 - s.surface_solid_velocity) / std::max(std::abs(u2), std::abs(s.surface_solid_velocity));
+      gj["surface_solid_velocity_m_s"] = u2;
+      gj["relative_change"] = change;
+      fmt::print("grid check: on {} cells surface u_s {:.6g} m/s, |Δu_s| / u_s = {:.2e} (in the second-order "
+                 "scheme's asymptotic range the {}-cell flow's own error is 4/3 of that), {:.1f} ms\n",
+                 fine_scene.numerics.cells, u2, change, problem.grid().cells(), 1e3 * g.wall_seconds);
+    } else {
+      fmt::print(stderr, "grid check: the flow did not carry to {} cells: {}\n", fine_scene.numerics.cells, g.message);
+    }
+    summary["grid_check"] = gj;
+  }
   {
     std::ofstream f(out / "summary.json");
     f << summary.dump(2) << "\n";
@@ -191,6 +218,8 @@ void add_solve_command(CLI::App& app) {
   cmd->add_option("--continue", args->continue_spec,
                   "pseudo-arclength continuation key=a:b: solve at a, follow the branch to b, write branch.csv");
   cmd->add_flag("--verbose,-v", args->verbose, "print Newton and continuation progress");
+  cmd->add_flag("--grid-check", args->grid_check,
+                "carry the steady flow to twice the cells and report the change of the surface velocity (summary.json: grid_check)");
   cmd->add_flag("!--no-plot", args->plot, "do not draw profiles.png");
   cmd->callback([args]() { throw CLI::RuntimeError(run_solve(*args)); });
 }

@@ -401,13 +401,13 @@ Vector SteadyProblem::initial_guess(bool resolved_atmosphere) const {
   return x;
 }
 
-Vector SteadyProblem::interpolate_from(const SteadyProblem& other, const Vector& xo) const {
+Vector SteadyProblem::interpolate_from(const SteadyProblem& other, const Vector& xo, bool extrapolate) const {
   const Grid& go = other.grid();
-  auto interp = [](const std::vector<double>& zs, const std::vector<double>& vs, double z) {
-    if (z <= zs.front()) return vs.front();
-    if (z >= zs.back()) return vs.back();
-    const auto it = std::upper_bound(zs.begin(), zs.end(), z);
-    const size_t k = static_cast<size_t>(it - zs.begin());
+  auto interp = [extrapolate](const std::vector<double>& zs, const std::vector<double>& vs, double z) {
+    const bool end = z <= zs.front() || z >= zs.back();
+    if (end && (!extrapolate || zs.size() < 2)) return z <= zs.front() ? vs.front() : vs.back();
+    size_t k = static_cast<size_t>(std::upper_bound(zs.begin(), zs.end(), z) - zs.begin());
+    k = std::clamp<size_t>(k, 1, zs.size() - 1);
     const double t = (z - zs[k - 1]) / (zs[k] - zs[k - 1]);
     return (1 - t) * vs[k - 1] + t * vs[k];
   };
@@ -1271,6 +1271,86 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
   report.message = report.converged ? (report.message.empty() ? "converged" : "converged (" + report.message + ")")
                                     : "final residual above tolerance";
   return finish(report);
+}
+
+SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem& fine, Vector& x_fine, bool verbose) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scene target = fine.scene(), coarse_target = coarse.scene();
+  SolveReport report;
+  auto finish = [&]() {
+    coarse.set_scene(coarse_target);
+    fine.set_scene(target);
+    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+  };
+  // Accepted as the steady solver accepts its end point: below the tolerance, or below its square
+  // root where Newton stagnated (a frictional plug's round-off).
+  auto accept = [&](const Vector& xf, const NewtonReport& r) {
+    if (r.converged) return true;
+    Vector res;
+    fine.residual(xf, res);
+    return res.allFinite() && res.cwiseAbs().maxCoeff() < std::sqrt(target.numerics.tolerance);
+  };
+  NewtonOptions carry;
+  carry.tolerance = target.numerics.tolerance;
+  carry.max_iterations = 200;
+  carry.initial_pseudo_time = 1e4;  // as the warm start (solve_steady)
+  carry.verbose = verbose;
+  x_fine = fine.interpolate_from(coarse, x, true);
+  const NewtonReport r0 = newton_solve(fine, x_fine, carry);
+  report.newton_iterations += r0.iterations;
+  if (accept(x_fine, r0)) {
+    report.converged = true;
+    report.residual_norm = r0.residual_norm;
+    report.message = kCarriedByNewton;
+    return finish();
+  }
+  // The soft route, at the grid sequence's hand-off (λ = 1.3 of homotopy_scene: the regularisation
+  // 10^2.1 ≈ 126× the scene's), where the cold path carries states between grids.
+  constexpr double kSoftening = 125.89254117941673;  // 10^2.1
+  ContinuationOptions copt;
+  copt.final_tolerance = target.numerics.tolerance;
+  copt.verbose = verbose;
+  auto regularised = [](const Scene& base, double m) {
+    Scene s = base;
+    s.numerics.strain_rate_regularisation = base.numerics.strain_rate_regularisation * std::pow(kSoftening, m);
+    return s;
+  };
+  auto leg = [&](SteadyProblem& p, const Scene& base, Vector& xp, double from, double to) {
+    ParameterFamily family{&p, [&](double m) { p.set_scene(regularised(base, m)); }};
+    ContinuationOptions o = copt;
+    o.accept_stagnated_end = to == 0.0;
+    const ContinuationReport c = arclength_continuation(family, xp, from, to, o);
+    report.newton_iterations += c.total_corrector_iterations;
+    report.continuation_steps += c.steps;
+    report.folds += c.folds;
+    return c;
+  };
+  const std::string direct_failure = "Newton from the interpolated state: " + r0.message;
+  Vector xc = x;
+  if (const auto c = leg(coarse, coarse_target, xc, 0.0, 1.0); !c.reached) {
+    report.message = direct_failure + "; softening the regularisation on the coarse grid failed: " + c.message;
+    return finish();
+  }
+  fine.set_scene(regularised(target, 1.0));
+  x_fine = fine.interpolate_from(coarse, xc, true);
+  const NewtonReport r = newton_solve(fine, x_fine, carry);
+  report.newton_iterations += r.iterations;
+  if (!accept(x_fine, r)) {
+    report.message = direct_failure + "; at the softened regularisation: " + r.message;
+    return finish();
+  }
+  if (const auto c = leg(fine, target, x_fine, 1.0, 0.0); !c.reached) {
+    report.message = direct_failure + "; sharpening the regularisation on the fine grid failed: " + c.message;
+    return finish();
+  }
+  fine.set_scene(target);
+  Vector res;
+  fine.residual(x_fine, res);
+  report.residual_norm = res.cwiseAbs().maxCoeff();
+  report.converged = res.allFinite() && report.residual_norm < std::sqrt(target.numerics.tolerance);
+  report.message = report.converged ? "carried at a softened yield regularisation" : "final residual above tolerance";
+  return finish();
 }
 
 }  // namespace gwflow

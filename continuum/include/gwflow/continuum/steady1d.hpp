@@ -65,7 +65,9 @@ class SteadyProblem : public NonlinearProblem {
   // try of the cold path for dilute scenes; steady1d.cpp says why).
   Vector initial_guess(bool resolved_atmosphere = false) const;
   // Carry a solution to this problem's grid (for refinement studies and warm starts).
-  Vector interpolate_from(const SteadyProblem& other, const Vector& x_other) const;
+  // `extrapolate`: cell values beyond the other grid's first and last centres continue its end
+  // slopes (else they take its end values).
+  Vector interpolate_from(const SteadyProblem& other, const Vector& x_other, bool extrapolate = false) const;
 
   // Extra balance terms per cell, for manufactured-solution tests: {normal balance [Pa], solid and
   // fluid x-momentum [Pa], fluctuation energy [W/m²]}, each the cell integral of a source that
@@ -223,6 +225,15 @@ struct SolveReport {
 // numerics.grid_sequencing is on. From a warm start: Newton with a little pseudo time, falling
 // back to the cold path if that fails.
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options = {});
+
+// The steady state x of `coarse` carried to `fine`, the same scene on another grid, as the same
+// branch's state there (no cold path: that could land on another of the scene's steady states).
+// Newton from x interpolated first; where that fails (a sharp yield front does not survive
+// interpolation), the yield regularisation is softened by continuation on `coarse`, the state
+// interpolated and solved on `fine`, and sharpened back there by continuation.
+inline constexpr const char* kCarriedByNewton = "carried by Newton from the interpolated state";  // its message
+SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem& fine, Vector& x_fine,
+                          bool verbose = false);
 
 // The family of scenes the cold path follows: λ = 0 easy, λ = 2 the target. `keep_yield`: the
 // easy scene keeps the (smoothly regularised) Coulomb yield stress and the sidewall friction —

@@ -8,12 +8,21 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # 100 cases (the default suite's share of the 1,000-case sweep, long.sweep_full), the first 8 also
 # through the transient column from rest for 1 s. A transient row must have a known outcome and
 # never `invalid` (a broken inventory or αs out of range in an accepted state).
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --transient-samples 8 --transient-until 1 --out "$tmp"
+"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --transient-samples 8 --transient-until 1 --grid-check --out "$tmp"
 test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq 100
 # Every steady row carries a long-wave verdict (long_wave.hpp), no other row does.
 awk -F, 'NR>1 { if ($12 == "steady" && $28 !~ /^(stable|unstable|ill-posed|error)$/) bad++; if ($12 != "steady" && $28 != "") bad++
                 if ($28 == "error") err++; if ($28 == "stable" || $28 == "unstable") answered++ }
          END { if (bad > 0 || answered < 5 || err > 0.1 * NR) { print "long-wave rows wrong:", bad, "answered:", answered, "errors:", err; exit 1 } }' "$tmp/sweep.csv"
+# The grid check (--grid-check) runs on every steady row and no other: the flow carried to N/2 and
+# to 2N cells (carry_to_grid). It must carry both ways on most steady rows (measured on this sample:
+# 53 of 61), and where it does, the change to 2N must be the smaller in most of them: the
+# flows converge under refinement (measured: 48 of 53).
+awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($36 == "nan") bad++
+                                       if ($34 != "nan" && $35 != "nan") { both++; if ($35 + 0 < $34 + 0) shrink++ } }
+                else if ($34 != "nan" || $35 != "nan" || $36 != "nan" || $33 != -1) bad++ }
+         END { if (bad > 0 || both < 0.8 * steady || shrink < 0.6 * both) {
+                 print "grid check rows wrong:", bad, "carried both ways:", both, "of", steady, "shrinking:", shrink; exit 1 } }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++
                 if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }
@@ -40,4 +49,10 @@ test $rc -eq 2
 printf '[sweep]\nsamples = 10\nbogus = 1\n' > "$tmp/bad.toml"
 set +e; "$gwflow" sweep "$tmp/bad.toml" --out "$tmp/x" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2
+# A boolean key given a number is refused, by name.
+printf '[sweep]\nsamples = 10\nerodible_case = "%s"\nrigid_case = "%s"\ngrid_check = 1\n' \
+  "$cases/erodible_bed.toml" "$cases/rigid_bed.toml" > "$tmp/bad2.toml"
+set +e; "$gwflow" sweep "$tmp/bad2.toml" --out "$tmp/x" 2> "$tmp/bad2.err"; rc=$?; set -e
+test $rc -eq 2
+grep -q "'sweep.grid_check' must be true or false" "$tmp/bad2.err"
 echo "sweep ok"

@@ -31,6 +31,7 @@ struct SweepArgs {
   double transient_until = -1.0;
   std::vector<int> only;  // case indices to run (empty: all)
   bool print_cases = false;
+  bool grid_check = false;
 };
 
 int run_sweep(const SweepArgs& args) {
@@ -55,6 +56,7 @@ int run_sweep(const SweepArgs& args) {
     if (args.samples > 0) spec.samples = args.samples;
     if (args.transient_samples >= 0) spec.transient_samples = args.transient_samples;
     if (args.transient_until > 0.0) spec.transient_until = args.transient_until;
+    if (args.grid_check) spec.grid_check = true;
     cases = latin_hypercube(spec);
     if (!args.only.empty()) {
       // The sample is drawn whole and then filtered, so a case run alone has the same inputs to the
@@ -104,7 +106,7 @@ int run_sweep(const SweepArgs& args) {
       fs::remove(p);
     }
     std::sort(rows.begin(), rows.end());
-    std::map<std::string, int> counts, transient_counts, long_wave_counts, failed_columns;
+    std::map<std::string, int> counts, transient_counts, long_wave_counts, failed_columns, grid_changes;
     double seconds = 0;
     {
       auto out = fmt::output_file((fs::path(args.out_dir) / "sweep.csv").string());
@@ -112,17 +114,23 @@ int run_sweep(const SweepArgs& args) {
       for (const auto& [index, line] : rows) {
         out.print("{}\n", line);
         std::stringstream ss(line);
-        std::string cell;
+        std::string cell, last_change;
         for (int k = 0; k <= 11 && std::getline(ss, cell, ','); ++k)
           if (k == 11) ++counts[cell];
         std::getline(ss, cell, ',');  // iterations
         std::getline(ss, cell, ',');
         seconds += std::stod(cell);
-        // transient_outcome (21), long_wave_verdict (27), transient_start_column (31)
-        for (int k = 14; k <= 31 && std::getline(ss, cell, ','); ++k) {
+        // transient_outcome (21), long_wave_verdict (27), transient_start_column (31),
+        // grid_change_fine (34), grid_check_seconds (35)
+        for (int k = 14; k <= 35 && std::getline(ss, cell, ','); ++k) {
           if (k == 21 && !cell.empty()) ++transient_counts[cell];
           if (k == 27 && !cell.empty()) ++long_wave_counts[cell];
           if (k == 31 && !cell.empty()) ++failed_columns[cell];
+          if (k == 35 && spec.grid_check && cell != "nan") {  // a steady flow's grid check ran
+            const double change = std::stod(last_change);
+            ++grid_changes[std::isnan(change) ? "4 not converged" : change < 1e-3 ? "1 < 1e-3" : change < 1e-2 ? "2 1e-3 – 1e-2" : "3 ≥ 1e-2"];
+          }
+          if (k == 34) last_change = cell;
         }
       }
     }
@@ -134,6 +142,8 @@ int run_sweep(const SweepArgs& args) {
     for (const auto& [k, v] : transient_counts) fmt::print("  {:>13}: {}\n", k, v);
     if (!long_wave_counts.empty()) fmt::print("  long waves on the steady flows (depth-averaged):\n");
     for (const auto& [k, v] : long_wave_counts) fmt::print("  {:>13}: {}\n", k, v);
+    if (!grid_changes.empty()) fmt::print("  grid check on the steady flows, |Δu_s| / u_s from N to 2N cells:\n");
+    for (const auto& [k, v] : grid_changes) fmt::print("  {:>13}: {}\n", k.substr(2), v);
     fmt::print("  wrote {}\n", (fs::path(args.out_dir) / "sweep.csv").string());
   }
   return finish(0);
@@ -154,6 +164,8 @@ void add_sweep_command(CLI::App& app) {
                   "run only these cases of the sample (indices as in sweep.csv, e.g. --only 12,32,63), with the "
                   "full sweep's inputs to the bit")
       ->delimiter(',');
+  cmd->add_flag("--grid-check", args->grid_check,
+                "carry each steady flow to N/2 and 2N cells: the grid's error estimate, case by case (grid_change_* columns)");
   cmd->add_flag("--print-cases", args->print_cases,
                 "print each case (all, or those of --only) as a gwflow solve command line with its exact inputs, "
                 "and run nothing");

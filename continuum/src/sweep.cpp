@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -64,7 +65,7 @@ std::vector<SweepCase> latin_hypercube(const SweepSpec& spec) {
     s.fluid = u[9][i] < 0.5 ? FluidType::water : FluidType::none;
     if (s.has_fluid() && !(s.fluid_properties.density < s.grains.density)) s.fluid = FluidType::none;
     s.numerics.cells = spec.cells;
-    out.push_back({i, s, i < spec.transient_samples, spec.transient_until});
+    out.push_back({i, s, i < spec.transient_samples, spec.transient_until, spec.grid_check});
   }
   return out;
 }
@@ -126,6 +127,37 @@ void run_long_wave_case(const SteadyProblem& problem, const Vector& x, SweepRow&
   }
   row.long_wave_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+// The steady flow carried to half and to twice its cells (carry_to_grid: the same branch, not the
+// cold path, which could land on another of the scene's steady states): the changes of the surface
+// velocity are the sweep grid's error estimate for that flow, and their ratio its observed order
+// (4 at second order in the asymptotic range; then the N flow's error is 4/3 of the change to 2N).
+void run_grid_check(const SteadyProblem& problem, const Vector& x, SweepRow& row) {
+  const auto start = std::chrono::steady_clock::now();
+  const double u = summarize(problem, x).surface_solid_velocity;
+  auto change_to = [&](int cells) {
+    try {
+      Scene s = problem.scene();
+      s.numerics.cells = cells;
+      SteadyProblem other(s, Grid::make(s.depth, cells, s.numerics.grid, s.numerics.bed_refinement));
+      SteadyProblem from(problem.scene(), problem.grid());
+      Vector xo;
+      const SolveReport rep = carry_to_grid(from, x, other, xo);
+      if (rep.converged) {
+        if (rep.message != kCarriedByNewton) row.message += fmt::format(" | grid check: on {} cells: {}", cells, rep.message);
+        const double uo = summarize(other, xo).surface_solid_velocity;
+        return std::abs(uo - u) / std::max(std::abs(uo), std::abs(u));
+      }
+      row.message += fmt::format(" | grid check: on {} cells: {}", cells, rep.message);
+    } catch (const std::exception& e) {
+      row.message += fmt::format(" | grid check: on {} cells: {}", cells, e.what());
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  const int n = problem.grid().cells();
+  row.grid_change_coarse = change_to(n / 2);
+  row.grid_change_fine = change_to(2 * n);
+  row.grid_check_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 }  // namespace
 
 SweepRow run_sweep_case(const SweepCase& c) {
@@ -159,7 +191,11 @@ SweepRow run_sweep_case(const SweepCase& c) {
                             row.theta_min > 0 && row.budget_residual < kBudgetTolerance;
       row.outcome = !row.invariants_hold ? SweepOutcome::invalid
                                          : (sum.jammed ? SweepOutcome::static_bed : SweepOutcome::steady);
-      if (row.outcome == SweepOutcome::steady) run_long_wave_case(problem, x, row);
+      if (row.outcome == SweepOutcome::steady) {
+        row.inverted_layers = sum.inverted_layers;
+        run_long_wave_case(problem, x, row);
+        if (c.grid_check) run_grid_check(problem, x, row);
+      }
     } else {
       row.budget_residual = NAN;
       row.invariants_hold = finite;
@@ -219,7 +255,7 @@ std::string sweep_csv_header() {
          "channel_width,outcome,iterations,seconds,path_parameter,alpha_min,alpha_max,theta_min,budget_residual,"
          "invariants_hold,surface_velocity,transient_outcome,transient_seconds,transient_steps,transient_end_time,"
          "transient_surface_velocity,transient_inventory_error,long_wave_verdict,froude,long_wave_max_growth_rate,"
-         "long_wave_seconds,transient_start_column,message";
+         "long_wave_seconds,transient_start_column,inverted_layers,grid_change_coarse,grid_change_fine,grid_check_seconds,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -227,7 +263,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.4f},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
@@ -236,7 +272,8 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, r.transient_outcome,
                      r.transient_seconds, r.transient_steps, r.transient_end_time, r.transient_surface_velocity,
                      r.transient_inventory_error, r.long_wave_verdict, r.froude, r.long_wave_max_growth_rate,
-                     r.long_wave_seconds, r.transient_start_column, msg);
+                     r.long_wave_seconds, r.transient_start_column, r.inverted_layers, r.grid_change_coarse, r.grid_change_fine,
+                     r.grid_check_seconds, msg);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {
@@ -260,12 +297,12 @@ SweepSpec load_sweep_spec(const std::string& path) {
   const toml::table* sw = need_table("sweep");
   if (!sw) throw CaseError(fmt::format("{}: missing section [sweep]", path));
   const char* sweep_keys[] = {"samples", "seed", "cells", "erodible_case", "rigid_case", "transient_samples",
-                              "transient_until"};
+                              "transient_until", "grid_check"};
   for (const auto& [k, v] : *sw) {
     if (std::find_if(std::begin(sweep_keys), std::end(sweep_keys), [&](const char* s) { return k.str() == s; }) ==
         std::end(sweep_keys))
       throw CaseError(fmt::format("{}: unknown key 'sweep.{}'; valid keys in [sweep]: samples, seed, cells, "
-                                  "erodible_case, rigid_case, transient_samples, transient_until", path, k.str()));
+                                  "erodible_case, rigid_case, transient_samples, transient_until, grid_check", path, k.str()));
   }
   auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t fallback) {
     const auto n = (*sw)[key];
@@ -283,6 +320,11 @@ SweepSpec load_sweep_spec(const std::string& path) {
     const auto v = n.value<double>();
     if (!v || !(*v > 0.0)) throw CaseError(fmt::format("{}: 'sweep.transient_until' must be a number > 0 [s]", path));
     spec.transient_until = *v;
+  }
+  if (const auto n = (*sw)["grid_check"]) {
+    const auto v = n.value_exact<bool>();
+    if (!v) throw CaseError(fmt::format("{}: 'sweep.grid_check' must be true or false", path));
+    spec.grid_check = *v;
   }
   auto file = [&](const char* key) {
     const auto v = (*sw)[key].value<std::string>();

@@ -30,6 +30,9 @@ struct SweepSpec {
   std::string rigid_case;
   int transient_samples = 0;   // the first … cases also run the transient column from rest
   double transient_until = 5.0;  // … for this long [s] (or until steady)
+  // Each steady flow is carried to N/2 and 2N cells (run_grid_check): how far the sweep's grid can
+  // be trusted, case by case.
+  bool grid_check = false;
   SweepRanges ranges;
 };
 
@@ -39,6 +42,7 @@ struct SweepCase {
   Scene scene;
   bool transient = false;  // also run the transient column from rest
   double transient_until = 5.0;
+  bool grid_check = false;
 };
 
 std::vector<SweepCase> latin_hypercube(const SweepSpec& spec);
@@ -75,6 +79,14 @@ struct SweepRow {
   // A failure the transient start ran on: what its column from rest was doing where it stopped
   // (SolveReport::transient_column: accelerating, unsettled, settled); empty otherwise.
   std::string transient_start_column;
+  // A steady outcome: its dense layers lying on dilute ones (inverted_layers()); −1 otherwise.
+  int inverted_layers = -1;
+  // The grid check (SweepSpec::grid_check) on a steady outcome: the relative change of the surface
+  // velocity |u_s(M) − u_s(N)| / max(|u_s(M)|, |u_s(N)|) with the flow carried to M = N/2 (coarse)
+  // and M = 2N (fine); for the second-order scheme in its asymptotic range the fine change is ¾ of
+  // the N flow's own error and the coarse one 4× the fine. NaN where not run, or where the flow did
+  // not carry to M (the message says why).
+  double grid_change_coarse = NAN, grid_change_fine = NAN, grid_check_seconds = NAN;
   std::string message;
 };
 

@@ -4,14 +4,10 @@ per bed and fluid, each steady case's relative change of the surface velocity wh
 carried from N to 2N cells (grid_change_fine; filled) and from N to N/2 (grid_change_coarse; open),
 against its depth in grains h/d. A flow that did not carry is drawn on the upper edge (x).
 usage: plot_grid_check.py sweep.csv out.png"""
-import csv
 import math
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from sweep_panels import finish, panels, read_rows, title
 
 TOP = 1.0  # where a flow that did not carry is drawn
 
@@ -22,11 +18,8 @@ def value(r, key):
 
 
 def main():
-    rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["outcome"] == "steady"]
-    fig, axes = plt.subplots(2, 2, figsize=(10, 8), sharex=True, sharey=True)
-    for ax, (bed, fluid) in zip(axes.flat, [("erodible", "none"), ("erodible", "water"),
-                                            ("rigid", "none"), ("rigid", "water")]):
-        rs = [r for r in rows if r["bed"] == bed and r["fluid"] == fluid]
+    fig, axes, per_panel = panels(read_rows(sys.argv[1], steady_only=True))
+    for ax, bed, fluid, rs in per_panel:
         hd = [float(r["depth"]) / float(r["diameter"]) for r in rs]
         for key, style, label in (("grid_change_coarse", dict(facecolors="none", edgecolors="tab:blue"), "N → N/2"),
                                   ("grid_change_fine", dict(c="tab:red"), "N → 2N")):
@@ -42,16 +35,11 @@ def main():
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_ylim(1e-7, 2.0)
-        ax.set_title(f"{bed} bed, {'dry' if fluid == 'none' else 'wet'}: {len(rs)} steady flows", fontsize=10)
+        title(ax, bed, fluid, len(rs), "steady flows")
         ax.legend(fontsize=7, loc="lower right")
         ax.grid(alpha=0.3)
-    for ax in axes[1]:
-        ax.set_xlabel("depth in grains h/d")
-    for ax in axes[:, 0]:
-        ax.set_ylabel("|Δu_s| / u_s on the other grid")
-    fig.suptitle("Grid check of the stress sweep's steady flows (N = 100)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(sys.argv[2], dpi=110)
+    finish(fig, axes, "depth in grains h/d", "|Δu_s| / u_s on the other grid", sys.argv[2],
+           "Grid check of the stress sweep's steady flows (N = 100)", suptitle_size=11)
 
 
 if __name__ == "__main__":

@@ -4,14 +4,10 @@ its yield ratio tan θ / sin φ (a dry column stands below 1) against its mean s
 coloured by the steady solver's outcome; cases also run through the transient are ringed by its
 outcome.
 usage: plot_sweep.py sweep.csv out.png"""
-import csv
 import math
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
+from sweep_panels import finish, panels, read_rows, title
 
 COLOURS = {"steady": "tab:green", "static": "tab:blue", "jammed_on_path": "tab:cyan",
            "accelerating": "tab:orange", "failed": "tab:red", "invalid": "black"}
@@ -20,11 +16,8 @@ RINGS = {"settled": "tab:green", "unsteady": "tab:purple", "accelerating": "tab:
 
 
 def main():
-    rows = list(csv.DictReader(open(sys.argv[1])))
-    fig, axes = plt.subplots(2, 2, figsize=(10, 8), sharex=True, sharey=True)
-    for ax, (bed, fluid) in zip(axes.flat, [("erodible", "none"), ("erodible", "water"),
-                                            ("rigid", "none"), ("rigid", "water")]):
-        rs = [r for r in rows if r["bed"] == bed and r["fluid"] == fluid]
+    fig, axes, per_panel = panels(read_rows(sys.argv[1]))
+    for ax, bed, fluid, rs in per_panel:
         counts = {}
         for outcome, colour in COLOURS.items():
             sel = [r for r in rs if r["outcome"] == outcome]
@@ -45,15 +38,10 @@ def main():
             ax.scatter(x, y, s=60, facecolors="none", edgecolors=colour, linewidths=1.2,
                        label=f"transient: {outcome} ({len(sel)})")
         ax.axvline(1.0, color="grey", lw=0.8, ls="--")
-        ax.set_title(f"{bed} bed, {'dry' if fluid == 'none' else 'wet'}: {len(rs)} cases", fontsize=10)
+        title(ax, bed, fluid, len(rs), "cases")
         ax.legend(fontsize=6.5, loc="upper right")
         ax.grid(alpha=0.3)
-    for ax in axes[1]:
-        ax.set_xlabel("tan θ / sin φ  (a dry column stands below 1)")
-    for ax in axes[:, 0]:
-        ax.set_ylabel("α0")
-    fig.tight_layout()
-    fig.savefig(sys.argv[2], dpi=110)
+    finish(fig, axes, "tan θ / sin φ  (a dry column stands below 1)", "α0", sys.argv[2])
 
 
 if __name__ == "__main__":

@@ -415,12 +415,7 @@ TEST(SteadyErodible, DepthStartReachesTheFlowTheColumnFromRestIsStillGainingSpee
 // (ContinuationOptions::accept_stagnated_end): the transient start's solves it. Independent of
 // Newton's residual: the state must close its momentum and Θ budgets.
 TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
-  const auto p = sweep_case(
-      "erodible",
-      {"scene.fluid=water", "scene.slope_deg=19.572345120603927", "scene.depth=0.047865651794319522",
-       "grains.diameter=0.00054562229239681439", "grains.density=1857.2204008753574",
-       "scene.mean_solid_fraction=0.64705143350722683", "grains.restitution_dry=0.9038245056541685",
-       "grains.friction_angle_deg=20.956801174486479", "scene.channel_width=0.12979810662292954"});
+  const auto p = stress_sweep_case(32);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
@@ -443,12 +438,7 @@ TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
 // solver's at its own 1e-3 1/s is 0.2998 (measured), so 2 % allows for the regularisation (1 % on
 // Table 1's erodible case, README).
 TEST(SteadyErodible, NewtonsHomotopyFromTheColumnsLastStateReachesTheFlow) {
-  const auto p = sweep_case(
-      "erodible",
-      {"scene.fluid=water", "scene.slope_deg=29.146064265427167", "scene.depth=0.044190793136171559",
-       "grains.diameter=0.00060271749563191681", "grains.density=2306.7982079605736",
-       "scene.mean_solid_fraction=0.41673089960866683", "grains.restitution_dry=0.95297754635118936",
-       "grains.friction_angle_deg=35.728510574907354", "scene.channel_width=0.027321577951594098"});
+  const auto p = stress_sweep_case(72);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
@@ -768,7 +758,9 @@ TEST(SteadyCarry, CarriedFlowIsTheColdPathsOnTheOtherGrid) {
     }
     std::printf("%s: surface u_s change 100→200 %.3e, 200→400 %.3e (ratio %.2f)\n", file, change[0], change[1],
                 change[0] / change[1]);
-    if (std::string(file) == "rigid_bed.toml") EXPECT_GT(change[0], 2.0 * change[1]);
+    if (std::string(file) == "rigid_bed.toml") {
+      EXPECT_GT(change[0], 2.0 * change[1]);
+    }
   }
 }
 

@@ -128,6 +128,18 @@ void finish(ClosureComparison& c) {
   c.chi2_per_point_fitted = x_fit / n;
 }
 
+// One closure's comparison, its profiles still to fill.
+ClosureComparison comparison(std::string name, std::string constant, double case_value, double fitted_value,
+                             double fitted_error) {
+  ClosureComparison c;
+  c.name = std::move(name);
+  c.fitted_constant = std::move(constant);
+  c.case_value = case_value;
+  c.fitted_value = fitted_value;
+  c.fitted_error = fitted_error;
+  return c;
+}
+
 }  // namespace
 
 ClosureCheck check_closures(const Profiles& m, const Scene& s, const ClosureCheckOptions& o) {
@@ -182,7 +194,8 @@ ClosureCheck check_closures(const Profiles& m, const Scene& s, const ClosureChec
   for (const auto& q : pts) pr.push_back({&q, &s, e_case});
   const auto [log_scale, log_scale_err] = fit_one(pr, 0.0, -6.0, 6.0);
   const double scale = std::pow(10.0, log_scale);
-  ClosureComparison cp{"pressure", "eta_friction", eta_case, eta_case * scale, eta_case * scale * std::log(10.0) * log_scale_err};
+  ClosureComparison cp = comparison("pressure", "eta_friction", eta_case, eta_case * scale,
+                                    eta_case * scale * std::log(10.0) * log_scale_err);
   cp.at_bound = std::abs(log_scale) >= 5.99;
   for (const auto& q : pts) {
     cp.z.push_back(q.z);
@@ -197,7 +210,7 @@ ClosureCheck check_closures(const Profiles& m, const Scene& s, const ClosureChec
   std::vector<ShearResidual> sr;
   for (const auto& q : pts) sr.push_back({&q, &s, e_case, scale});
   const auto [phi_fit, phi_err] = fit_one(sr, phi_case, 1e-3, 1.2);
-  ClosureComparison cs{"shear_stress", "phi_deg", phi_case * 180 / M_PI, phi_fit * 180 / M_PI, phi_err * 180 / M_PI};
+  ClosureComparison cs = comparison("shear_stress", "phi_deg", phi_case * 180 / M_PI, phi_fit * 180 / M_PI, phi_err * 180 / M_PI);
   cs.at_bound = phi_fit <= 1.01e-3 || phi_fit >= 1.199;
   for (const auto& q : pts) {
     cs.z.push_back(q.z);
@@ -219,7 +232,7 @@ ClosureCheck check_closures(const Profiles& m, const Scene& s, const ClosureChec
     br.push_back({&q, &s, prod, std::max(prod_se, 1e-300)});
   }
   const auto [eb_fit, eb_err] = fit_one(br, e_case, 0.01, 0.999);
-  ClosureComparison cb{"theta_budget", "e", e_case, eb_fit, eb_err};
+  ClosureComparison cb = comparison("theta_budget", "e", e_case, eb_fit, eb_err);
   cb.at_bound = eb_fit <= 0.0101 || eb_fit >= 0.9989;
   for (std::size_t k = 0; k < pts.size(); ++k) {
     cb.z.push_back(pts[k].z);

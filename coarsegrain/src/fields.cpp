@@ -120,14 +120,14 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
     const double t[6] = {a[0] * b[0], a[1] * b[1], a[2] * b[2], a[0] * b[1], a[0] * b[2], a[1] * b[2]};
     double* field = &F(first, 0);  // the six components are consecutive fields, n apart
     for (const Weight* w = w_begin; w != w_end; ++w) {
-      const double s = w->weight * per_area;
+      const double share = w->weight * per_area;
       double* cell = field + w->cell;
-      cell[0] += t[0] * s;
-      cell[n] += t[1] * s;
-      cell[2 * n] += t[2] * s;
-      cell[3 * n] += t[3] * s;
-      cell[4 * n] += t[4] * s;
-      cell[5 * n] += t[5] * s;
+      cell[0] += t[0] * share;
+      cell[n] += t[1] * share;
+      cell[2 * n] += t[2] * share;
+      cell[3 * n] += t[3] * share;
+      cell[4 * n] += t[4] * share;
+      cell[5 * n] += t[5] * share;
     }
   };
 

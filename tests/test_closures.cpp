@@ -90,6 +90,22 @@ TEST(Drag, BranchesAndLimits) {
   EXPECT_DOUBLE_EQ(drag_function(DragModel::paper, 0.0, 0.1, p), 0.0);  // αs → 0
 }
 
+// Eq. 6's dilute branch as the paper prints it, K = ¾ C_D ρf αs |ΔU| / ds · αf^−1.65 with Eq. 7's
+// C_D(Re_s), Re_s = ρf |ΔU| ds / μf: drag_dilute's K form (18 μf αs / ds² · C_D Re/24 · αf^−1.65)
+// must be that to round-off, on both of Eq. 7's branches and at its switch (sharp, as printed).
+TEST(Drag, DiluteBranchIsEq6AsPrintedWithEq7sCoefficient) {
+  const DragParams p{1000.0, 1e-3, 2e-3};
+  for (double re : {1.0, 37.0, 500.0, 999.0, 1000.0, 1500.0}) {
+    const double slip = re * p.fluid_viscosity / (p.fluid_density * p.grain_diameter);
+    for (double a : {0.01, 0.1, 0.2}) {
+      // Re_s recomputed from the slip, as the closure does (Re = 1000 must fall on the same branch).
+      const double printed = 0.75 * drag_coefficient_single(particle_reynolds_number(slip, p)) * p.fluid_density * a * slip / p.grain_diameter *
+                             std::pow(1.0 - a, -1.65);
+      EXPECT_NEAR(drag_function(DragModel::paper, a, slip, p), printed, 1e-12 * printed) << "Re " << re << ", αs " << a;
+    }
+  }
+}
+
 // Eq. 7's two branches miss each other at Re = 1000 (1 + 0.15·1000^0.687 = 18.26 against
 // 0.44·1000/24 = 18.33, both by hand): K jumps by 0.39 %. The C¹ switch joins them over
 // Re ∈ [1000 (1 − w), 1000 (1 + w)] and leaves Eq. 7 as printed outside; value and slope must

@@ -25,6 +25,7 @@ assert c["converged"] and c["cells"] == 200, c
 u1, u2 = g["surface_solid_velocity_m_s"], cold["surface_solid_velocity_m_s"]
 assert abs(c["surface_solid_velocity_m_s"] - u2) <= 1e-6 * abs(u2), (c, u2)
 assert abs(c["relative_change"] - abs(u2 - u1) / max(abs(u1), abs(u2))) <= 1e-9, c
+assert 0 < c["profile_relative_change"] < 0.1 and c["profile_worst_field"] in ("alpha_s", "u_s", "u_f", "theta"), c
 PY
 echo "grid check ok"
 

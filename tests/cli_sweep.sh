@@ -15,12 +15,12 @@ awk -F, 'NR>1 { if ($12 == "steady" && $28 !~ /^(stable|unstable|ill-posed|error
                 if ($28 == "error") err++; if ($28 == "stable" || $28 == "unstable") answered++ }
          END { if (bad > 0 || answered < 5 || err > 0.1 * NR) { print "long-wave rows wrong:", bad, "answered:", answered, "errors:", err; exit 1 } }' "$tmp/sweep.csv"
 # The grid check (--grid-check) runs on every steady row and no other: the flow carried to N/2 and
-# to 2N cells (carry_to_grid). It must carry both ways on most steady rows (measured on this sample:
-# 53 of 61), and where it does, the change to 2N must be the smaller in most of them: the
-# flows converge under refinement (measured: 48 of 53).
-awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($36 == "nan") bad++
+# to 2N cells (carry_to_grid), a profile change with every surface-velocity change. It must carry
+# both ways on most steady rows (measured on this sample: 53 of 61), and where it does, the change
+# to 2N must be the smaller in most of them: the flows converge under refinement (measured: 48 of 53).
+awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($38 == "nan" || ($35 == "nan") != ($37 == "nan")) bad++
                                        if ($34 != "nan" && $35 != "nan") { both++; if ($35 + 0 < $34 + 0) shrink++ } }
-                else if ($34 != "nan" || $35 != "nan" || $36 != "nan" || $33 != -1) bad++ }
+                else if ($34 != "nan" || $35 != "nan" || $36 != "nan" || $37 != "nan" || $38 != "nan" || $33 != -1) bad++ }
          END { if (bad > 0 || both < 0.8 * steady || shrink < 0.6 * both) {
                  print "grid check rows wrong:", bad, "carried both ways:", both, "of", steady, "shrinking:", shrink; exit 1 } }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++

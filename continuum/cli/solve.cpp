@@ -166,11 +166,16 @@ int run_solve(const SolveArgs& args) {
     if (g.converged) {
       const double u2 = summarize(fine, xf).surface_solid_velocity;
       const double change = std::abs(u2 - s.surface_solid_velocity) / std::max(std::abs(u2), std::abs(s.surface_solid_velocity));
+      // The profiles' change: the worst of αs, u_s, u_f, Θ by relative RMS, on this grid's depths.
+      const ProfileDifference pd = relative_difference(steady_profiles(fine, xf), steady_profiles(problem, x), steady_fields());
       gj["surface_solid_velocity_m_s"] = u2;
       gj["relative_change"] = change;
-      fmt::print("grid check: on {} cells surface u_s {:.6g} m/s, |Δu_s| / u_s = {:.2e} (in the second-order "
-                 "scheme's asymptotic range the {}-cell flow's own error is 4/3 of that), {:.1f} ms\n",
-                 fine_scene.numerics.cells, u2, change, problem.grid().cells(), 1e3 * g.wall_seconds);
+      gj["profile_relative_change"] = pd.worst;
+      gj["profile_worst_field"] = pd.worst_field;
+      fmt::print("grid check: on {} cells surface u_s {:.6g} m/s, |Δu_s| / u_s = {:.2e}, profiles {:.2e} ({}); in the "
+                 "second-order scheme's asymptotic range the {}-cell flow's own error is 4/3 of that, {:.1f} ms\n",
+                 fine_scene.numerics.cells, u2, change, pd.worst, pd.worst_field, problem.grid().cells(),
+                 1e3 * g.wall_seconds);
     } else {
       fmt::print(stderr, "grid check: the flow did not carry to {} cells: {}\n", fine_scene.numerics.cells, g.message);
     }

@@ -121,12 +121,12 @@ int run_sweep(const SweepArgs& args) {
         std::getline(ss, cell, ',');
         seconds += std::stod(cell);
         // transient_outcome (21), long_wave_verdict (27), transient_start_column (31),
-        // grid_change_fine (34), grid_check_seconds (35)
-        for (int k = 14; k <= 35 && std::getline(ss, cell, ','); ++k) {
+        // grid_change_fine (34), grid_check_seconds (37)
+        for (int k = 14; k <= 37 && std::getline(ss, cell, ','); ++k) {
           if (k == 21 && !cell.empty()) ++transient_counts[cell];
           if (k == 27 && !cell.empty()) ++long_wave_counts[cell];
           if (k == 31 && !cell.empty()) ++failed_columns[cell];
-          if (k == 35 && spec.grid_check && cell != "nan") {  // a steady flow's grid check ran
+          if (k == 37 && spec.grid_check && cell != "nan") {  // a steady flow's grid check ran
             const double change = std::stod(last_change);
             ++grid_changes[std::isnan(change) ? "4 not converged" : change < 1e-3 ? "1 < 1e-3" : change < 1e-2 ? "2 1e-3 – 1e-2" : "3 ≥ 1e-2"];
           }

@@ -10,9 +10,11 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <tuple>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/steady_profiles.hpp"
 #include "gwflow/continuum/long_wave.hpp"
 #include "gwflow/continuum/transient1d.hpp"
 
@@ -129,12 +131,15 @@ void run_long_wave_case(const SteadyProblem& problem, const Vector& x, SweepRow&
 }
 // The steady flow carried to half and to twice its cells (carry_to_grid: the same branch, not the
 // cold path, which could land on another of the scene's steady states): the changes of the surface
-// velocity are the sweep grid's error estimate for that flow, and their ratio its observed order
-// (4 at second order in the asymptotic range; then the N flow's error is 4/3 of the change to 2N).
+// velocity and of the profiles are the sweep grid's error estimate for that flow, and their ratio
+// its observed order (4 at second order in the asymptotic range; then the N flow's error is 4/3 of
+// the change to 2N).
 void run_grid_check(const SteadyProblem& problem, const Vector& x, SweepRow& row) {
   const auto start = std::chrono::steady_clock::now();
   const double u = summarize(problem, x).surface_solid_velocity;
-  auto change_to = [&](int cells) {
+  const Profiles here = steady_profiles(problem, x);
+  // The relative changes (surface velocity, worst profile) on `cells`; NaN where it did not carry.
+  auto change_to = [&](int cells) -> std::pair<double, double> {
     try {
       Scene s = problem.scene();
       s.numerics.cells = cells;
@@ -145,17 +150,19 @@ void run_grid_check(const SteadyProblem& problem, const Vector& x, SweepRow& row
       if (rep.converged) {
         if (rep.message != kCarriedByNewton) row.message += fmt::format(" | grid check: on {} cells: {}", cells, rep.message);
         const double uo = summarize(other, xo).surface_solid_velocity;
-        return std::abs(uo - u) / std::max(std::abs(uo), std::abs(u));
+        return {std::abs(uo - u) / std::max(std::abs(uo), std::abs(u)),
+                relative_difference(steady_profiles(other, xo), here, steady_fields()).worst};
       }
       row.message += fmt::format(" | grid check: on {} cells: {}", cells, rep.message);
     } catch (const std::exception& e) {
       row.message += fmt::format(" | grid check: on {} cells: {}", cells, e.what());
     }
-    return std::numeric_limits<double>::quiet_NaN();
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, nan};
   };
   const int n = problem.grid().cells();
-  row.grid_change_coarse = change_to(n / 2);
-  row.grid_change_fine = change_to(2 * n);
+  std::tie(row.grid_change_coarse, row.grid_profile_change_coarse) = change_to(n / 2);
+  std::tie(row.grid_change_fine, row.grid_profile_change_fine) = change_to(2 * n);
   row.grid_check_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 }  // namespace
@@ -255,7 +262,8 @@ std::string sweep_csv_header() {
          "channel_width,outcome,iterations,seconds,path_parameter,alpha_min,alpha_max,theta_min,budget_residual,"
          "invariants_hold,surface_velocity,transient_outcome,transient_seconds,transient_steps,transient_end_time,"
          "transient_surface_velocity,transient_inventory_error,long_wave_verdict,froude,long_wave_max_growth_rate,"
-         "long_wave_seconds,transient_start_column,inverted_layers,grid_change_coarse,grid_change_fine,grid_check_seconds,message";
+         "long_wave_seconds,transient_start_column,inverted_layers,grid_change_coarse,grid_change_fine,grid_profile_change_coarse,"
+         "grid_profile_change_fine,grid_check_seconds,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -263,7 +271,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.4f},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.3g},{:.3g},{:.4f},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
@@ -272,7 +280,8 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, r.transient_outcome,
                      r.transient_seconds, r.transient_steps, r.transient_end_time, r.transient_surface_velocity,
                      r.transient_inventory_error, r.long_wave_verdict, r.froude, r.long_wave_max_growth_rate,
-                     r.long_wave_seconds, r.transient_start_column, r.inverted_layers, r.grid_change_coarse, r.grid_change_fine,
+                     r.long_wave_seconds, r.transient_start_column, r.inverted_layers, r.grid_change_coarse,
+                     r.grid_change_fine, r.grid_profile_change_coarse, r.grid_profile_change_fine,
                      r.grid_check_seconds, msg);
 }
 

@@ -87,6 +87,9 @@ struct SweepRow {
   // the N flow's own error and the coarse one 4× the fine. NaN where not run, or where the flow did
   // not carry to M (the message says why).
   double grid_change_coarse = NAN, grid_change_fine = NAN, grid_check_seconds = NAN;
+  // … and of the profiles: the worst of αs, u_s, u_f, Θ by relative RMS on the N grid's depths
+  // (relative_difference, as the tests compare grids).
+  double grid_profile_change_coarse = NAN, grid_profile_change_fine = NAN;
   std::string message;
 };
 

@@ -35,7 +35,7 @@ TEST(Calibration, SyntheticRoundTripRecoversRestitutionAndFrictionAngle) {
   for (auto& [name, values] : data.columns)
     if (sigma.count(name))
       for (double& v : values) v += sigma.at(name) * noise(rng);
-  CalibrationTarget target{data, {"alpha_s", "u_s", "theta"}, sigma};
+  CalibrationTarget target{data, {"alpha_s", "u_s", "theta"}, sigma, std::nullopt};  // point values: no kernel
   const std::vector<FitParameter> params{{"grains.restitution_dry", 0.5, 0.98}, {"grains.friction_angle_deg", 15.0, 30.0}};
   const std::string start_text = case_text_with(text, "erodible_bed.toml",
                                                 {"grains.restitution_dry=0.85", "grains.friction_angle_deg=22"});
@@ -89,8 +89,8 @@ TEST(Calibration, DataOutsideTheModelColumnDoNotEnterTheFit) {
   const std::map<std::string, double> sigma{{"alpha_s", 0.005}, {"u_s", 0.005}, {"theta", 1e-4}};
   const std::vector<FitParameter> params{{"grains.restitution_dry", 0.5, 0.98}};
   const std::string start = case_text_with(text, "erodible_bed.toml", {"grains.restitution_dry=0.85"});
-  const CalibrationResult a = calibrate(start, "erodible_bed.toml", fixed, params, {inside, {"alpha_s", "u_s", "theta"}, sigma});
-  const CalibrationResult b = calibrate(start, "erodible_bed.toml", fixed, params, {outside, {"alpha_s", "u_s", "theta"}, sigma});
+  const CalibrationResult a = calibrate(start, "erodible_bed.toml", fixed, params, {inside, {"alpha_s", "u_s", "theta"}, sigma, std::nullopt});
+  const CalibrationResult b = calibrate(start, "erodible_bed.toml", fixed, params, {outside, {"alpha_s", "u_s", "theta"}, sigma, std::nullopt});
   EXPECT_EQ(a.residuals, b.residuals);
   EXPECT_EQ(a.residuals, 3 * static_cast<int>(inside.z.size()));
   EXPECT_EQ(a.values[0], b.values[0]);
@@ -99,7 +99,7 @@ TEST(Calibration, DataOutsideTheModelColumnDoNotEnterTheFit) {
   Profiles above;
   above.z = {truth.depth + 0.001, truth.depth + 0.002};
   for (const auto& [name, values] : inside.columns) above.add(name, {values.back(), values.back()});
-  EXPECT_THROW(calibrate(start, "erodible_bed.toml", fixed, params, {above, {"alpha_s", "u_s", "theta"}, sigma}), CaseError);
+  EXPECT_THROW(calibrate(start, "erodible_bed.toml", fixed, params, {above, {"alpha_s", "u_s", "theta"}, sigma, std::nullopt}), CaseError);
 }
 
 TEST(Calibration, ThreeParametersAgainstThreeRunsAtDifferentSlopes) {
@@ -123,7 +123,7 @@ TEST(Calibration, ThreeParametersAgainstThreeRunsAtDifferentSlopes) {
     for (auto& [name, values] : data.columns)
       if (sigma.count(name))
         for (double& v : values) v += sigma.at(name) * noise(rng);
-    runs.push_back({std::string("slope ") + slope, o, {data, {"alpha_s", "u_s", "theta"}, sigma}});
+    runs.push_back({std::string("slope ") + slope, o, {data, {"alpha_s", "u_s", "theta"}, sigma, std::nullopt}});
   }
   // η on a log scale, as the DEM pipelines fit it.
   const std::vector<FitParameter> params{{"grains.restitution_dry", 0.5, 0.98},

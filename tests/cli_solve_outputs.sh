@@ -14,18 +14,23 @@ grep -q '"converged": true' "$tmp/e/summary.json"
 sed -n 2p "$tmp/d/profiles.csv" | grep -q '^[^,]*,[^,]*,[^,]*,,'
 
 # --grid-check carries the flow to twice the cells (carry_to_grid): summary.json records the 200-cell
-# flow's surface velocity and its change, and a cold solve on 200 cells must give that velocity.
+# flow's surface velocity and its change, and a cold solve on 200 cells must give that velocity;
+# its profile change must be what `gwflow compare` says of the cold 200-cell profiles against the
+# 100-cell ones (the worst relative RMS of αs, u_s, u_f, Θ; measured 1.16e-3, Θ).
 "$gwflow" solve "$cases/rigid_bed.toml" --cells 100 --grid-check --no-plot --out "$tmp/g"
 "$gwflow" solve "$cases/rigid_bed.toml" --cells 200 --no-plot --out "$tmp/g2"
-python3 - "$tmp/g/summary.json" "$tmp/g2/summary.json" <<'PY'
-import json, sys
+"$gwflow" compare "$tmp/g2/profiles.csv" "$tmp/g/profiles.csv" --no-plot --out "$tmp/gc" > /dev/null
+python3 - "$tmp/g/summary.json" "$tmp/g2/summary.json" "$tmp/gc/compare.csv" <<'PY'
+import csv, json, sys
 g = json.load(open(sys.argv[1])); cold = json.load(open(sys.argv[2]))
+rms = {r["field"]: float(r["relative_rms"]) for r in csv.DictReader(open(sys.argv[3]))}
+worst = max(("alpha_s", "u_s", "u_f", "theta"), key=lambda f: rms[f])
 c = g["grid_check"]
 assert c["converged"] and c["cells"] == 200, c
 u1, u2 = g["surface_solid_velocity_m_s"], cold["surface_solid_velocity_m_s"]
 assert abs(c["surface_solid_velocity_m_s"] - u2) <= 1e-6 * abs(u2), (c, u2)
 assert abs(c["relative_change"] - abs(u2 - u1) / max(abs(u1), abs(u2))) <= 1e-9, c
-assert 0 < c["profile_relative_change"] < 0.1 and c["profile_worst_field"] in ("alpha_s", "u_s", "u_f", "theta"), c
+assert c["profile_worst_field"] == worst and abs(c["profile_relative_change"] - rms[worst]) <= 1e-4 * rms[worst], (c, rms)
 PY
 echo "grid check ok"
 

@@ -728,7 +728,7 @@ TEST(SteadyColdStart, GridSequencingCarriesBothCasesToFineGrids) {
   }
 }
 
-// carry_to_grid (the sweep's grid check, `gwflow solve --grid-check`) carries a steady flow to
+// carry_to_grid (check_on_grid: the sweep's grid check, `gwflow solve --grid-check`) carries a steady flow to
 // another grid as the same branch's state: on both Table 1 cases, at their N = 200 carried to 100
 // and to 400, it must land on the flow the cold path finds on that grid (independently: from the easy
 // scene), to 1e-6 in every profile. On the rigid case the change of the surface velocity must
@@ -753,8 +753,13 @@ TEST(SteadyCarry, CarriedFlowIsTheColdPathsOnTheOtherGrid) {
       carried.report = carry_to_grid(from, a.x, *carried.problem, carried.x);
       ASSERT_TRUE(carried.report.converged) << file << " " << n << ": " << carried.report.message;
       EXPECT_LT(profile_difference(carried, cold, true), 1e-6) << file << " " << n;
-      const double un = summarize(*carried.problem, carried.x).surface_solid_velocity;
-      change[k++] = std::abs(un - u) / std::max(std::abs(un), std::abs(u));
+      // check_on_grid (what the front ends report) on the same carry: the cold flow's velocity.
+      const GridCheck g = check_on_grid(*a.problem, a.x, n);
+      ASSERT_TRUE(g.converged) << g.message;
+      const double un = summarize(*cold.problem, cold.x).surface_solid_velocity;
+      EXPECT_NEAR(g.surface_solid_velocity, un, 1e-6 * std::abs(un)) << file << " " << n;
+      EXPECT_NEAR(g.relative_change, std::abs(un - u) / std::max(std::abs(un), std::abs(u)), 1e-5 * g.relative_change);
+      change[k++] = g.relative_change;
     }
     std::printf("%s: surface u_s change 100→200 %.3e, 200→400 %.3e (ratio %.2f)\n", file, change[0], change[1],
                 change[0] / change[1]);

@@ -152,32 +152,23 @@ int run_solve(const SolveArgs& args) {
   auto summary = summary_json(problem, s, rep);
   if (rep.converged && args.grid_check) {
     // The same branch's state on twice the cells: the grid's error estimate for this flow.
-    Scene fine_scene = problem.scene();
-    fine_scene.numerics.cells *= 2;
-    SteadyProblem fine(fine_scene, Grid::make(fine_scene.depth, fine_scene.numerics.cells, fine_scene.numerics.grid,
-                                              fine_scene.numerics.bed_refinement));
-    Vector xf;
-    const SolveReport g = carry_to_grid(problem, x, fine, xf, args.verbose);
+    const GridCheck g = check_on_grid(problem, x, 2 * problem.grid().cells(), args.verbose);
     nlohmann::json gj;
-    gj["cells"] = fine_scene.numerics.cells;
+    gj["cells"] = g.cells;
     gj["converged"] = g.converged;
     gj["message"] = g.message;
     gj["wall_time_s"] = g.wall_seconds;
     if (g.converged) {
-      const double u2 = summarize(fine, xf).surface_solid_velocity;
-      const double change = std::abs(u2 - s.surface_solid_velocity) / std::max(std::abs(u2), std::abs(s.surface_solid_velocity));
-      // The profiles' change: the worst of αs, u_s, u_f, Θ by relative RMS, on this grid's depths.
-      const ProfileDifference pd = relative_difference(steady_profiles(fine, xf), steady_profiles(problem, x), steady_fields());
-      gj["surface_solid_velocity_m_s"] = u2;
-      gj["relative_change"] = change;
-      gj["profile_relative_change"] = pd.worst;
-      gj["profile_worst_field"] = pd.worst_field;
+      gj["surface_solid_velocity_m_s"] = g.surface_solid_velocity;
+      gj["relative_change"] = g.relative_change;
+      gj["profile_relative_change"] = g.profile_relative_change;
+      gj["profile_worst_field"] = g.profile_worst_field;
       fmt::print("grid check: on {} cells surface u_s {:.6g} m/s, |Δu_s| / u_s = {:.2e}, profiles {:.2e} ({}); in the "
                  "second-order scheme's asymptotic range the {}-cell flow's own error is 4/3 of that, {:.1f} ms\n",
-                 fine_scene.numerics.cells, u2, change, pd.worst, pd.worst_field, problem.grid().cells(),
-                 1e3 * g.wall_seconds);
+                 g.cells, g.surface_solid_velocity, g.relative_change, g.profile_relative_change, g.profile_worst_field,
+                 problem.grid().cells(), 1e3 * g.wall_seconds);
     } else {
-      fmt::print(stderr, "grid check: the flow did not carry to {} cells: {}\n", fine_scene.numerics.cells, g.message);
+      fmt::print(stderr, "grid check: the flow did not carry to {} cells: {}\n", g.cells, g.message);
     }
     summary["grid_check"] = gj;
   }

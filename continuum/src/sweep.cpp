@@ -7,10 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <numeric>
 #include <random>
-#include <tuple>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady1d.hpp"
@@ -136,33 +134,19 @@ void run_long_wave_case(const SteadyProblem& problem, const Vector& x, SweepRow&
 // the change to 2N).
 void run_grid_check(const SteadyProblem& problem, const Vector& x, SweepRow& row) {
   const auto start = std::chrono::steady_clock::now();
-  const double u = summarize(problem, x).surface_solid_velocity;
-  const Profiles here = steady_profiles(problem, x);
-  // The relative changes (surface velocity, worst profile) on `cells`; NaN where it did not carry.
-  auto change_to = [&](int cells) -> std::pair<double, double> {
+  auto check = [&](int cells, double& change, double& profile_change) {
     try {
-      Scene s = problem.scene();
-      s.numerics.cells = cells;
-      SteadyProblem other(s, Grid::make(s.depth, cells, s.numerics.grid, s.numerics.bed_refinement));
-      SteadyProblem from(problem.scene(), problem.grid());
-      Vector xo;
-      const SolveReport rep = carry_to_grid(from, x, other, xo);
-      if (rep.converged) {
-        if (rep.message != kCarriedByNewton) row.message += fmt::format(" | grid check: on {} cells: {}", cells, rep.message);
-        const double uo = summarize(other, xo).surface_solid_velocity;
-        return {std::abs(uo - u) / std::max(std::abs(uo), std::abs(u)),
-                relative_difference(steady_profiles(other, xo), here, steady_fields()).worst};
-      }
-      row.message += fmt::format(" | grid check: on {} cells: {}", cells, rep.message);
+      const GridCheck g = check_on_grid(problem, x, cells);
+      if (g.message != kCarriedByNewton) row.message += fmt::format(" | grid check: on {} cells: {}", cells, g.message);
+      change = g.relative_change;  // NaN where it did not carry
+      profile_change = g.profile_relative_change;
     } catch (const std::exception& e) {
       row.message += fmt::format(" | grid check: on {} cells: {}", cells, e.what());
     }
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    return {nan, nan};
   };
   const int n = problem.grid().cells();
-  std::tie(row.grid_change_coarse, row.grid_profile_change_coarse) = change_to(n / 2);
-  std::tie(row.grid_change_fine, row.grid_profile_change_fine) = change_to(2 * n);
+  check(n / 2, row.grid_change_coarse, row.grid_profile_change_coarse);
+  check(2 * n, row.grid_change_fine, row.grid_profile_change_fine);
   row.grid_check_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 }  // namespace

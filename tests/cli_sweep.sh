@@ -22,7 +22,9 @@ awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($38 == "nan" || ($35 == "na
                                        if ($34 != "nan" && $35 != "nan") { both++; if ($35 + 0 < $34 + 0) shrink++ } }
                 else if ($34 != "nan" || $35 != "nan" || $36 != "nan" || $37 != "nan" || $38 != "nan" || $33 != -1) bad++ }
          END { if (bad > 0 || both < 0.8 * steady || shrink < 0.6 * both) {
-                 print "grid check rows wrong:", bad, "carried both ways:", both, "of", steady, "shrinking:", shrink; exit 1 } }' "$tmp/sweep.csv"
+                 print "grid check rows wrong:", bad, "carried both ways:", both, "of", steady, "shrinking:", shrink; exit 1 }
+               print "grid check: carried both ways", both, "of", steady, "steady rows, shrinking in", shrink }' "$tmp/sweep.csv"
+awk -F, 'NR>1 { t += $14; if ($38 != "nan") g += $38 } END { printf "solver time %.0f s, of it the grid check %.0f s\n", t, g }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++
                 if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }

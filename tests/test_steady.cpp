@@ -292,7 +292,8 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
   const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
   sets.push_back("numerics.transient_start=false");
-  sets.push_back("numerics.depth_start=false");  // the claim is the transient start's
+  sets.push_back("numerics.depth_start=false");
+  sets.push_back("numerics.coarse_start=false");  // the claim is the transient start's
   const auto q = sweep_case("rigid", sets);
   Vector y;
   EXPECT_FALSE(solve_steady(*q, y).converged);
@@ -475,9 +476,9 @@ TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
 
 // Sweep case 998, from its exact inputs: 176 mm of 1.1 mm grains in water on a rigid bed at 12.7°
 // (φ = 24.6°). No start converges: the column from rest is still gaining speed when the transient
-// start's steps run out and still when the resumed column's do (13 → 17.4 m/s over its last 17 s).
-// The failure must say what the column was doing, with a finite state, and each start's attempt
-// after it. (Case 135, this test's case before, converges since Eq. 7's switch is C¹, below;
+// start's steps run out and still when the resumed column's do (13 → 17.4 m/s over its last 17 s),
+// and its coarse start's flow (solved on 25 cells) does not carry to 50. The failure must say what
+// the column was doing, with a finite state, and each start's attempt after it. (Case 135, this test's case before, converges since Eq. 7's switch is C¹, below;
 // case 106 before it since the depth start's grid is exact.)
 TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   const auto p = stress_sweep_case(998);
@@ -489,6 +490,7 @@ TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   EXPECT_NE(rep.message.find("the depth start"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("Newton's homotopy"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("the column resumed"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("the coarse start"), std::string::npos) << rep.message;
   EXPECT_TRUE(x.allFinite());
 }
 
@@ -521,6 +523,85 @@ TEST(SteadyRigid, ReynoldsSwitchGivesTheCellOnEq7sJumpASolution) {
   Vector xs = x;
   const NewtonReport r = newton_solve(*p, xs, newton);
   EXPECT_FALSE(r.converged) << "the sharp Eq. 7 has a solution by this one: " << r.message;
+}
+
+// Sweep case 89 (exact inputs) on 50 cells, with the transient and depth starts off: 178 mm of
+// 0.56 mm grains in water on an erodible bed at 9.5°. On 50 cells no easy scene converges from any
+// start; on 25 the cold path's own path from the easy scene does (measured: 29 continuation steps).
+// The coarse start solves it there and carries it to 50 cells. Independent checks: the flow closes
+// its budgets on 50 cells, and carried back to 25 cells it is the 25-cell cold path's flow to 1e-6
+// in every profile (the same branch, not another steady state); with the coarse start off the
+// solve fails.
+TEST(SteadyErodible, CoarseStartCarriesTheFlowACoarserGridReaches) {
+  auto on_cells = [](int n, bool coarse_start) {
+    Scene s = stress_sweep_case(89)->scene();
+    s.numerics.cells = n;
+    s.numerics.transient_start = s.numerics.depth_start = false;
+    s.numerics.coarse_start = coarse_start;
+    Solved out;
+    out.scene = s;
+    out.problem = std::make_unique<SteadyProblem>(s, Grid::make(s.depth, n, s.numerics.grid, s.numerics.bed_refinement));
+    out.report = solve_steady(*out.problem, out.x);
+    return out;
+  };
+  const Solved fine = on_cells(50, true);
+  ASSERT_TRUE(fine.report.converged) << fine.report.message;
+  EXPECT_TRUE(fine.report.coarse_start) << fine.report.message;
+  EXPECT_EQ(fine.report.coarse_start_cells, 25);
+  EXPECT_LT(budget_residual(*fine.problem, fine.x), kBudgetTolerance);
+  const Solved coarse = on_cells(25, false);
+  ASSERT_TRUE(coarse.report.converged) << coarse.report.message;
+  Solved back;
+  back.scene = coarse.scene;
+  back.problem = std::make_unique<SteadyProblem>(coarse.scene, coarse.problem->grid());
+  back.report = carry_to_grid(*fine.problem, fine.x, *back.problem, back.x);
+  ASSERT_TRUE(back.report.converged) << back.report.message;
+  const double back_difference = profile_difference(back, coarse, true);
+  EXPECT_LT(back_difference, 1e-6);
+  std::printf("case 89: surface u_s %.4f m/s on 25 cells, %.4f on 50; carried back, max profile difference %.2e\n",
+              summarize(*coarse.problem, coarse.x).surface_solid_velocity,
+              summarize(*fine.problem, fine.x).surface_solid_velocity, back_difference);
+  EXPECT_FALSE(on_cells(50, false).report.converged);
+}
+
+// Sweep case 443 (exact inputs), 196 mm of 0.72 mm grains in water on a rigid bed at 32.5°: on 25
+// cells the transient start solves it; carried to 50 cells, Newton's full steps and the soft route
+// fail, and the pseudo-transient route of carry_to_grid (what the coarse start uses) carries it.
+// The carried flow must close its budgets on 50 cells. It is a steady state of the scene, but not
+// the coarse flow's branch: carried back to 25 cells (by Newton's step) it is another 25-cell
+// steady state, its dense bands rearranged (measured: a dense layer on the bed where the 25-cell
+// flow has a dilute one, max αs difference 0.86) under the same surface flow (190.121 against
+// 190.111 m/s). Which of these states a route reports turns on the route (the README says so).
+TEST(SteadyCarry, PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot) {
+  auto on_cells = [](int n) {
+    Solved out;
+    out.scene = stress_sweep_case(443)->scene();
+    out.scene.numerics.cells = n;
+    out.problem = std::make_unique<SteadyProblem>(
+        out.scene, Grid::make(out.scene.depth, n, out.scene.numerics.grid, out.scene.numerics.bed_refinement));
+    return out;
+  };
+  Solved coarse = on_cells(25);
+  coarse.report = solve_steady(*coarse.problem, coarse.x);
+  ASSERT_TRUE(coarse.report.converged) << coarse.report.message;
+  Solved fine = on_cells(50);
+  EXPECT_FALSE(carry_to_grid(*coarse.problem, coarse.x, *fine.problem, fine.x).converged);
+  fine.report = carry_to_grid(*coarse.problem, coarse.x, *fine.problem, fine.x, false, 2000);
+  ASSERT_TRUE(fine.report.converged) << fine.report.message;
+  EXPECT_EQ(fine.report.message, "carried by a pseudo-transient from the interpolated state");
+  EXPECT_LT(budget_residual(*fine.problem, fine.x), kBudgetTolerance);
+  Solved back = on_cells(25);
+  back.report = carry_to_grid(*fine.problem, fine.x, *back.problem, back.x);
+  ASSERT_TRUE(back.report.converged) << back.report.message;
+  EXPECT_LT(budget_residual(*back.problem, back.x), kBudgetTolerance);
+  const double u_coarse = summarize(*coarse.problem, coarse.x).surface_solid_velocity;
+  const double u_back = summarize(*back.problem, back.x).surface_solid_velocity;
+  EXPECT_NEAR(u_back, u_coarse, 1e-3 * u_coarse);
+  EXPECT_GT(profile_difference(back, coarse, true), 0.1);
+  std::printf("case 443: surface u_s %.3f m/s on 25 cells, %.3f on 50 (%d iterations), %.3f carried back "
+              "(profiles %.2e apart)\n",
+              u_coarse, summarize(*fine.problem, fine.x).surface_solid_velocity, fine.report.newton_iterations, u_back,
+              profile_difference(back, coarse, true));
 }
 
 }  // namespace
@@ -943,3 +1024,4 @@ TEST(Continuation, NewtonsHomotopyPassesTheFoldsWhereNewtonStalls) {
     EXPECT_NEAR(x[1], 4.0, 1e-9);
   }
 }
+

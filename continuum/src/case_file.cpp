@@ -76,6 +76,7 @@ const std::vector<KeySpec>& case_schema() {
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
       KeySpec{"numerics.transient_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every easy start fails: run the transient column from rest and solve from where it settles", ""},
       KeySpec{"numerics.depth_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when the transient start fails too (h > 30 ds): solve the column 20 ds deep and continue it in depth", ""},
+      KeySpec{"numerics.coarse_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every other start fails (N ≥ 50): solve the scene on N/2 cells and carry it to N", ""},
   };
   return schema;
 }
@@ -180,6 +181,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.grid_sequencing = in.boolean("numerics.grid_sequencing");
   s.numerics.transient_start = in.boolean("numerics.transient_start");
   s.numerics.depth_start = in.boolean("numerics.depth_start");
+  s.numerics.coarse_start = in.boolean("numerics.coarse_start");
   s.transient.until = in.number("transient.until");
   s.transient.output_interval = in.number("transient.output_interval");
   s.transient.tolerance = in.number("transient.tolerance");
@@ -260,6 +262,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.grid_sequencing", s.numerics.grid_sequencing ? "true" : "false"},
       {"numerics.transient_start", s.numerics.transient_start ? "true" : "false"},
       {"numerics.depth_start", s.numerics.depth_start ? "true" : "false"},
+      {"numerics.coarse_start", s.numerics.coarse_start ? "true" : "false"},
       {"transient.until", g(s.transient.until)},
       {"transient.output_interval", g(s.transient.output_interval)},
       {"transient.tolerance", g(s.transient.tolerance)},

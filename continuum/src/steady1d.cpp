@@ -973,6 +973,86 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
 }
 }  // namespace
 
+namespace {
+// The coarse start, the cold path's last: the scene on half the cells, solved by its own cold path
+// (every start, its own coarse start too, down to kCoarsestCoarseStart cells), then carried to this
+// grid (carry_to_grid, with its pseudo-transient route), straight or through grids
+// kCoarseStartCarryRatio apart. Deep columns of fine grains have a cell per grain or less at
+// N = 100, and their dense bands on dilute layers move a cell at a time along every path there; on
+// a coarser grid the paths meet fewer of those steps. What comes back is a steady state of this
+// grid's discrete problem, its residual below the tolerance like any other start's. It need not be
+// the coarse flow's branch: these scenes have several steady states, their bands arranged
+// differently under nearly the same surface flow, and the pseudo-transient can walk from one to
+// another (test SteadyCarry.PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot). `why` says how
+// the flow was carried, or why the start failed.
+constexpr int kCoarsestCoarseStart = 25;
+constexpr double kCoarseStartCarryRatio = 1.4142135623730951;  // √2
+// The carry's pseudo-transient route (carry_to_grid): the coarse start is the last start, after
+// every other has failed, and can afford it; the grid check, run on every steady flow, does not use it.
+constexpr int kCoarseStartPseudoTransientIterations = 2000;
+
+bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                  const SolveOptions& options, std::string& why) {
+  const int cells = problem.grid().cells(), coarse_cells = (cells + 1) / 2;
+  auto grid_problem = [&](int n) {
+    Scene s = target;
+    s.numerics.cells = n;
+    return std::make_unique<SteadyProblem>(s, Grid::make(target.depth, n, target.numerics.grid,
+                                                         target.numerics.bed_refinement));
+  };
+  auto add = [&](const SolveReport& r) {
+    report.newton_iterations += r.newton_iterations;
+    report.continuation_steps += r.continuation_steps;
+    report.folds += r.folds;
+  };
+  const auto coarse = grid_problem(coarse_cells);
+  Vector xc;
+  SolveOptions sub;
+  sub.verbose = options.verbose;
+  const SolveReport r = solve_steady(*coarse, xc, sub);
+  add(r);
+  if (!r.converged) {
+    why = fmt::format("on {} cells: {}", coarse_cells, r.message);
+    return false;
+  }
+  // Straight to this grid first; where that fails, through grids √2 apart (measured on the stress
+  // sweep's 22 failures: each way carries flows the other does not).
+  problem.set_scene(target);
+  SolveReport c = carry_to_grid(*coarse, xc, problem, x, options.verbose, kCoarseStartPseudoTransientIterations);
+  add(c);
+  if (c.converged) {
+    report.coarse_start_cells = coarse_cells;
+    why = c.message;  // how it was carried
+    return true;
+  }
+  const std::string direct = c.message;
+  std::vector<std::string> steps;
+  std::unique_ptr<SteadyProblem> from = nullptr;
+  for (int n = coarse_cells; n < cells;) {
+    const int next = std::min(cells, static_cast<int>(std::lround(n * kCoarseStartCarryRatio)));
+    auto owned = next < cells ? grid_problem(next) : nullptr;
+    SteadyProblem& to = owned ? *owned : problem;
+    to.set_scene(target);
+    Vector xn;
+    c = carry_to_grid(from ? *from : *coarse, from ? x : xc, to, xn, options.verbose,
+                      kCoarseStartPseudoTransientIterations);
+    add(c);
+    if (!c.converged) {
+      why = fmt::format("solved on {} cells ({}), but carrying it to {} cells failed: {}; and through {} cells → {}: {}",
+                        coarse_cells, r.message, cells, direct, n, next, c.message);
+      return false;
+    }
+    steps.push_back(fmt::format("to {} cells {}", next, c.message));
+    x = std::move(xn);
+    from = std::move(owned);
+    n = next;
+  }
+  report.coarse_start_cells = coarse_cells;
+  why = fmt::format("{}", fmt::join(steps, ", "));
+  return true;
+}
+}  // namespace
+
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Scene target = problem.scene();
@@ -1238,6 +1318,18 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
               break;
             }
           }
+          // Last of all, the scene on a coarser grid, carried here.
+          std::string why_coarse;
+          if (target.numerics.coarse_start && problem.grid().cells() >= 2 * kCoarsestCoarseStart) {
+            Vector xc;
+            if (coarse_start(problem, target, xc, report, options, why_coarse)) {
+              take(xc, report.coarse_start,
+                   fmt::format("from the flow on {} cells, carried to {}: {}", report.coarse_start_cells,
+                               problem.grid().cells(), why_coarse));
+              break;
+            }
+            problem.set_scene(target);
+          }
           if (!path_failure.empty()) {
             x = x_failed;
             report.path_parameter = lambda_failed;
@@ -1247,9 +1339,13 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           if (!why_depth.empty()) report.message += "; the depth start: " + why_depth;
           if (!why_homotopy.empty()) report.message += "; Newton's homotopy from the column's last state: " + why_homotopy;
           if (!why_resumed.empty()) report.message += "; the column resumed: " + why_resumed;
+          if (!why_coarse.empty()) report.message += "; the coarse start: " + why_coarse;
           return finish(report);
         }
-        if (follow(problem, x, 0.0, 2.0)) break;
+        if (follow(problem, x, 0.0, 2.0)) {
+          report.message.clear();  // an earlier start's failed path is not what solved it
+          break;
+        }
         if (report.path_parameter >= lambda_failed) {
           path_failure = report.message;
           x_failed = x;
@@ -1273,7 +1369,8 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
   return finish(report);
 }
 
-SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem& fine, Vector& x_fine, bool verbose) {
+SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem& fine, Vector& x_fine, bool verbose,
+                          int pseudo_transient_iterations) {
   const auto start = std::chrono::steady_clock::now();
   const Scene target = fine.scene(), coarse_target = coarse.scene();
   SolveReport report;
@@ -1326,30 +1423,53 @@ SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem&
     report.folds += c.folds;
     return c;
   };
-  const std::string direct_failure = "Newton from the interpolated state: " + r0.message;
-  Vector xc = x;
-  if (const auto c = leg(coarse, coarse_target, xc, 0.0, 1.0); !c.reached) {
-    report.message = direct_failure + "; softening the regularisation on the coarse grid failed: " + c.message;
+  // The soft route; "" when it carried the flow, else why not.
+  auto soft_route = [&]() -> std::string {
+    Vector xc = x;
+    if (const auto c = leg(coarse, coarse_target, xc, 0.0, 1.0); !c.reached)
+      return "softening the regularisation on the coarse grid failed: " + c.message;
+    fine.set_scene(regularised(target, 1.0));
+    x_fine = fine.interpolate_from(coarse, xc, true);
+    const NewtonReport r = newton_solve(fine, x_fine, carry);
+    report.newton_iterations += r.iterations;
+    if (!accept(x_fine, r)) return "at the softened regularisation: " + r.message;
+    if (const auto c = leg(fine, target, x_fine, 1.0, 0.0); !c.reached)
+      return "sharpening the regularisation on the fine grid failed: " + c.message;
+    fine.set_scene(target);
+    Vector res;
+    fine.residual(x_fine, res);
+    report.residual_norm = res.cwiseAbs().maxCoeff();
+    if (res.allFinite() && report.residual_norm < std::sqrt(target.numerics.tolerance)) return "";
+    return "sharpened back, the final residual above tolerance";
+  };
+  std::string why = "Newton from the interpolated state: " + r0.message;
+  const std::string soft = soft_route();
+  if (soft.empty()) {
+    report.converged = true;
+    report.message = "carried at a softened yield regularisation";
     return finish();
   }
-  fine.set_scene(regularised(target, 1.0));
-  x_fine = fine.interpolate_from(coarse, xc, true);
-  const NewtonReport r = newton_solve(fine, x_fine, carry);
-  report.newton_iterations += r.iterations;
-  if (!accept(x_fine, r)) {
-    report.message = direct_failure + "; at the softened regularisation: " + r.message;
-    return finish();
+  why += "; " + soft;
+  // Last, a pseudo-transient from the interpolated state (Δτ₀ = 0.1, as the cold path's Newton):
+  // its small first steps relax the interpolation's error where the full steps overshoot (measured
+  // on sweep case 443's flow on 25 cells, carried to 50: 1,792 iterations).
+  if (pseudo_transient_iterations > 0) {
+    fine.set_scene(target);
+    x_fine = fine.interpolate_from(coarse, x, true);
+    NewtonOptions relax = carry;
+    relax.initial_pseudo_time = 0.1;
+    relax.max_iterations = pseudo_transient_iterations;
+    const NewtonReport r = newton_solve(fine, x_fine, relax);
+    report.newton_iterations += r.iterations;
+    if (accept(x_fine, r)) {
+      report.converged = true;
+      report.residual_norm = r.residual_norm;
+      report.message = "carried by a pseudo-transient from the interpolated state";
+      return finish();
+    }
+    why += "; the pseudo-transient from it: " + r.message;
   }
-  if (const auto c = leg(fine, target, x_fine, 1.0, 0.0); !c.reached) {
-    report.message = direct_failure + "; sharpening the regularisation on the fine grid failed: " + c.message;
-    return finish();
-  }
-  fine.set_scene(target);
-  Vector res;
-  fine.residual(x_fine, res);
-  report.residual_norm = res.cwiseAbs().maxCoeff();
-  report.converged = res.allFinite() && report.residual_norm < std::sqrt(target.numerics.tolerance);
-  report.message = report.converged ? "carried at a softened yield regularisation" : "final residual above tolerance";
+  report.message = why;
   return finish();
 }
 

@@ -100,6 +100,7 @@ struct Numerics {
   bool grid_sequencing = true;               // cold starts: solve on a coarse grid first, then refine
   bool transient_start = true;               // cold path's last start: the transient column from rest (steady1d)
   bool depth_start = true;                   // … and after it: a column 20 ds deep continued in depth (steady1d)
+  bool coarse_start = true;                  // … and last: the scene on N/2 cells, carried to N (steady1d)
 };
 
 // `gwflow run` (the transient column) and `gwflow stability`.

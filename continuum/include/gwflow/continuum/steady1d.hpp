@@ -208,6 +208,8 @@ struct SolveReport {
   bool depth_start = false;        // cold path: continued in depth from a column 20 ds deep
   bool homotopy_start = false;     // cold path: Newton's homotopy from where the transient column stopped
   bool resumed_column = false;     // cold path: the transient column, resumed where its steps ran out
+  bool coarse_start = false;       // cold path: the scene solved on coarse_start_cells and carried here
+  int coarse_start_cells = 0;
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   // When the transient start ran and no start converged: what its column from rest was doing
   // where it stopped, judged from its mean u_s over the last third of the run (column_verdict) —
@@ -230,10 +232,12 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
 // branch's state there (no cold path: that could land on another of the scene's steady states).
 // Newton from x interpolated first; where that fails (a sharp yield front does not survive
 // interpolation), the yield regularisation is softened by continuation on `coarse`, the state
-// interpolated and solved on `fine`, and sharpened back there by continuation.
+// interpolated and solved on `fine`, and sharpened back there by continuation; where that fails
+// too and pseudo_transient_iterations > 0, a pseudo-transient Newton (Δτ₀ = 0.1) of at most that
+// many iterations from the interpolated state.
 inline constexpr const char* kCarriedByNewton = "carried by Newton from the interpolated state";  // its message
 SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem& fine, Vector& x_fine,
-                          bool verbose = false);
+                          bool verbose = false, int pseudo_transient_iterations = 0);
 
 // The family of scenes the cold path follows: λ = 0 easy, λ = 2 the target. `keep_yield`: the
 // easy scene keeps the (smoothly regularised) Coulomb yield stress and the sidewall friction —

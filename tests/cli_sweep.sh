@@ -16,7 +16,7 @@ awk -F, 'NR>1 { if ($12 == "steady" && $28 !~ /^(stable|unstable|ill-posed|error
          END { if (bad > 0 || answered < 5 || err > 0.1 * NR) { print "long-wave rows wrong:", bad, "answered:", answered, "errors:", err; exit 1 } }' "$tmp/sweep.csv"
 # The grid check (--grid-check) runs on every steady row and no other: the flow carried to N/2 and
 # to 2N cells (carry_to_grid), a profile change with every surface-velocity change. It must carry
-# both ways on most steady rows (measured on this sample: 53 of 61), and where it does, the change
+# both ways on most steady rows (measured on this sample: 53 of 62), and where it does, the change
 # to 2N must be the smaller in most of them: the flows converge under refinement (measured: 48 of 53).
 awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($38 == "nan" || ($35 == "nan") != ($37 == "nan")) bad++
                                        if ($34 != "nan" && $35 != "nan") { both++; if ($35 + 0 < $34 + 0) shrink++ } }

@@ -977,7 +977,7 @@ namespace {
 // The coarse start, the cold path's last: the scene on half the cells, solved by its own cold path
 // (every start, its own coarse start too, down to kCoarsestCoarseStart cells), then carried to this
 // grid (carry_to_grid, with its pseudo-transient route), straight or through grids
-// kCoarseStartCarryRatio apart. Deep columns of fine grains have a cell per grain or less at
+// kCoarseStartCarryRatios apart. Deep columns of fine grains have a cell per grain or less at
 // N = 100, and their dense bands on dilute layers move a cell at a time along every path there; on
 // a coarser grid the paths meet fewer of those steps. What comes back is a steady state of this
 // grid's discrete problem, its residual below the tolerance like any other start's. It need not be
@@ -986,7 +986,10 @@ namespace {
 // another (test SteadyCarry.PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot). `why` says how
 // the flow was carried, or why the start failed.
 constexpr int kCoarsestCoarseStart = 25;
-constexpr double kCoarseStartCarryRatio = 1.4142135623730951;  // √2
+// The chains of grids tried after the straight carry: √2 apart, then 2^(1/4) (measured on the
+// stress sweep's 22 failures: the √2 chain carried 5 flows the straight carry did not, and the
+// 2^(1/4) chain, 50 → 59 → 70 → 83 → 99 → 100, 2 more, cases 443 and 513).
+constexpr double kCoarseStartCarryRatios[] = {1.4142135623730951, 1.189207115002721};
 // The carry's pseudo-transient route (carry_to_grid): the coarse start is the last start, after
 // every other has failed, and can afford it; the grid check, run on every steady flow, does not use it.
 constexpr int kCoarseStartPseudoTransientIterations = 2000;
@@ -1015,8 +1018,8 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
     why = fmt::format("on {} cells: {}", coarse_cells, r.message);
     return false;
   }
-  // Straight to this grid first; where that fails, through grids √2 apart (measured on the stress
-  // sweep's 22 failures: each way carries flows the other does not).
+  // Straight to this grid first; where that fails, through finer grids in between (measured on
+  // the stress sweep's 22 failures: each way carries flows the other does not).
   problem.set_scene(target);
   SolveReport c = carry_to_grid(*coarse, xc, problem, x, options.verbose, kCoarseStartPseudoTransientIterations);
   add(c);
@@ -1025,31 +1028,40 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
     why = c.message;  // how it was carried
     return true;
   }
-  const std::string direct = c.message;
+  // Through grids `ratio` apart; "" when it carried the flow (in x), else why not.
   std::vector<std::string> steps;
-  std::unique_ptr<SteadyProblem> from = nullptr;
-  for (int n = coarse_cells; n < cells;) {
-    const int next = std::min(cells, static_cast<int>(std::lround(n * kCoarseStartCarryRatio)));
-    auto owned = next < cells ? grid_problem(next) : nullptr;
-    SteadyProblem& to = owned ? *owned : problem;
-    to.set_scene(target);
-    Vector xn;
-    c = carry_to_grid(from ? *from : *coarse, from ? x : xc, to, xn, options.verbose,
-                      kCoarseStartPseudoTransientIterations);
-    add(c);
-    if (!c.converged) {
-      why = fmt::format("solved on {} cells ({}), but carrying it to {} cells failed: {}; and through {} cells → {}: {}",
-                        coarse_cells, r.message, cells, direct, n, next, c.message);
-      return false;
+  auto chain = [&](double ratio) -> std::string {
+    steps.clear();
+    std::unique_ptr<SteadyProblem> from = nullptr;
+    for (int n = coarse_cells; n < cells;) {
+      const int next = std::min(cells, std::max(n + 1, static_cast<int>(std::lround(n * ratio))));
+      auto owned = next < cells ? grid_problem(next) : nullptr;
+      SteadyProblem& to = owned ? *owned : problem;
+      to.set_scene(target);
+      Vector xn;
+      const SolveReport k = carry_to_grid(from ? *from : *coarse, from ? x : xc, to, xn, options.verbose,
+                                          kCoarseStartPseudoTransientIterations);
+      add(k);
+      if (!k.converged) return fmt::format("through {} cells → {}: {}", n, next, k.message);
+      steps.push_back(fmt::format("to {} cells {}", next, k.message));
+      x = std::move(xn);
+      from = std::move(owned);
+      n = next;
     }
-    steps.push_back(fmt::format("to {} cells {}", next, c.message));
-    x = std::move(xn);
-    from = std::move(owned);
-    n = next;
+    return "";
+  };
+  std::string failures = fmt::format("carrying it to {} cells failed: {}", cells, c.message);
+  for (const double ratio : kCoarseStartCarryRatios) {
+    const std::string failed = chain(ratio);
+    if (failed.empty()) {
+      report.coarse_start_cells = coarse_cells;
+      why = fmt::format("{}", fmt::join(steps, ", "));
+      return true;
+    }
+    failures += "; and " + failed;
   }
-  report.coarse_start_cells = coarse_cells;
-  why = fmt::format("{}", fmt::join(steps, ", "));
-  return true;
+  why = fmt::format("solved on {} cells ({}), but {}", coarse_cells, r.message, failures);
+  return false;
 }
 }  // namespace
 

@@ -660,7 +660,9 @@ TEST(KernelView, ReproducesSymmetryAndNormalisationOfEachKernel) {
   m.add("theta", theta);
   m.add("u_f", u);
   for (const char* shape : {"gauss", "lucy", "heaviside"}) {
-    const cg::KernelSpec k = cg::parse_kernel_spec(std::string(shape) + ":0.002");
+    std::ostringstream spec;
+    spec << shape << ':' << w;  // "gauss:0.002": the width the comments' "10 w" counts in
+    const cg::KernelSpec k = cg::parse_kernel_spec(spec.str());
     const gwflow::Profiles seen = cg::as_coarse_grained(m, k);
     const int mid = n / 2;  // z = h/2, 10 w from both ends
     EXPECT_NEAR(seen.get("alpha_s")[mid], 0.55, 1e-12) << shape;

@@ -997,12 +997,7 @@ constexpr int kCoarseStartPseudoTransientIterations = 2000;
 bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
                   const SolveOptions& options, std::string& why) {
   const int cells = problem.grid().cells(), coarse_cells = (cells + 1) / 2;
-  auto grid_problem = [&](int n) {
-    Scene s = target;
-    s.numerics.cells = n;
-    return std::make_unique<SteadyProblem>(s, Grid::make(target.depth, n, target.numerics.grid,
-                                                         target.numerics.bed_refinement));
-  };
+  auto grid_problem = [&](int n) { return steady_problem_on(target, n); };
   auto add = [&](const SolveReport& r) {
     report.newton_iterations += r.newton_iterations;
     report.continuation_steps += r.continuation_steps;
@@ -1064,6 +1059,12 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
   return false;
 }
 }  // namespace
+
+std::unique_ptr<SteadyProblem> steady_problem_on(const Scene& scene, int cells) {
+  Scene s = scene;
+  s.numerics.cells = cells;
+  return std::make_unique<SteadyProblem>(s, Grid::make(s.depth, cells, s.numerics.grid, s.numerics.bed_refinement));
+}
 
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -1219,12 +1220,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
       std::vector<int> levels{cells};
       while (levels.back() / 2 >= kCoarsestSequencedGrid) levels.push_back((levels.back() + 1) / 2);
       std::reverse(levels.begin(), levels.end());
-      auto level_problem = [&](int n) {
-        Scene sk = target;
-        sk.numerics.cells = n;
-        return std::make_unique<SteadyProblem>(sk, Grid::make(target.depth, n, target.numerics.grid,
-                                                              target.numerics.bed_refinement));
-      };
+      auto level_problem = [&](int n) { return steady_problem_on(target, n); };
       auto coarse = level_problem(levels.front());
       Vector xc;
       // Hand-off at λ = 1.3 (regularisation 126× the target's). Measured at N = 200 / 800: 170 / 540 ms

@@ -39,20 +39,18 @@ Profiles steady_profiles(const SteadyProblem& problem, const Vector& x, bool clo
 GridCheck check_on_grid(const SteadyProblem& problem, const Vector& x, int cells, bool verbose) {
   GridCheck g;
   g.cells = cells;
-  Scene s = problem.scene();
-  s.numerics.cells = cells;
-  SteadyProblem other(s, Grid::make(s.depth, cells, s.numerics.grid, s.numerics.bed_refinement));
+  const std::unique_ptr<SteadyProblem> other = steady_problem_on(problem.scene(), cells);
   SteadyProblem from(problem.scene(), problem.grid());  // carry_to_grid re-sets its scene on the way
   Vector xo;
-  const SolveReport rep = carry_to_grid(from, x, other, xo, verbose);
+  const SolveReport rep = carry_to_grid(from, x, *other, xo, verbose);
   g.converged = rep.converged;
   g.message = rep.message;
   g.wall_seconds = rep.wall_seconds;
   if (!rep.converged) return g;
   const double u = summarize(problem, x).surface_solid_velocity;
-  g.surface_solid_velocity = summarize(other, xo).surface_solid_velocity;
+  g.surface_solid_velocity = summarize(*other, xo).surface_solid_velocity;
   g.relative_change = std::abs(g.surface_solid_velocity - u) / std::max(std::abs(g.surface_solid_velocity), std::abs(u));
-  const ProfileDifference d = relative_difference(steady_profiles(other, xo), steady_profiles(problem, x), steady_fields());
+  const ProfileDifference d = relative_difference(steady_profiles(*other, xo), steady_profiles(problem, x), steady_fields());
   g.profile_relative_change = d.worst;
   g.profile_worst_field = d.worst_field;
   return g;

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -227,6 +228,10 @@ struct SolveReport {
 // numerics.grid_sequencing is on. From a warm start: Newton with a little pseudo time, falling
 // back to the cold path if that fails.
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options = {});
+
+// The scene's steady problem on `cells` cells of the grid its numerics ask for (kind, bed
+// refinement): the grid sequence's levels, the coarse start's grids and the grid check's.
+std::unique_ptr<SteadyProblem> steady_problem_on(const Scene& scene, int cells);
 
 // The steady state x of `coarse` carried to `fine`, the same scene on another grid, as the same
 // branch's state there (no cold path: that could land on another of the scene's steady states).

@@ -25,6 +25,16 @@ awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($38 == "nan" || ($35 == "na
                  print "grid check rows wrong:", bad, "carried both ways:", both, "of", steady, "shrinking:", shrink; exit 1 }
                print "grid check: carried both ways", both, "of", steady, "steady rows, shrinking in", shrink }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { t += $14; if ($38 != "nan") g += $38 } END { printf "solver time %.0f s, of it the grid check %.0f s\n", t, g }' "$tmp/sweep.csv"
+# The depth-only spectrum (depth_stability) runs on every steady row, on its 100 cells, and on a
+# failure only where the coarse start found a flow on fewer cells; unstable exactly where a mode
+# grows (a leading λ within the spectrum's round-off of 0 is not growing). Nowhere else.
+awk -F, 'NR>1 { if ($12 == "steady") { if ($39 !~ /^(stable|unstable|error)$/ || $40 != 100) bad++; steady++; if ($39 == "error") err++ }
+                else if ($12 == "failed" && $39 != "") { if ($40 < 25 || $40 >= 100) bad++ }
+                else if ($39 != "" || $40 != 0 || $44 != "nan") bad++
+                if ($39 == "stable" && $41 != 0) bad++
+                if ($39 == "unstable") { if ($12 == "steady") unstable++; if ($41 < 1 || $42 + 0 <= 0) bad++ } }
+         END { if (bad > 0 || err > 0.1 * steady) { print "depth-only rows wrong:", bad, "errors:", err; exit 1 }
+               print "depth-only spectrum:", unstable, "of", steady, "steady flows unstable" }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++
                 if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }
@@ -45,6 +55,15 @@ test "${cmd%% *}" = gwflow
 want=$(awk -F, -v i="${pick%%,*}" 'NR>1 && $1 == i { print $21 }' "$tmp/sweep.csv")
 got=$(grep -o '"surface_solid_velocity_m_s": *[-0-9.e+]*' "$tmp/one/summary.json" | sed 's/.*: *//')
 awk -v a="$want" -v b="$got" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 1e-5 * (a < 0 ? -a : a) + 1e-12) }'
+# A failure whose coarse start found a flow on a coarser grid says so, with that flow's depth-only
+# spectrum (summary.json: uncarried_flow): the full sweep's case 89 without the transient and depth
+# starts (SteadyErodible.FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum: unstable on 50 cells).
+cmd=$("$gwflow" sweep "$cases/sweeps/stress.toml" --only 89 --print-cases)
+set +e; "$gwflow" ${cmd#gwflow } --set numerics.transient_start=false --set numerics.depth_start=false --out "$tmp/f89" \
+  --no-plot > /dev/null 2> "$tmp/f89.err"; rc=$?; set -e
+test $rc -eq 1
+grep -q "the coarse start found a steady flow on 50 cells" "$tmp/f89.err"
+/usr/bin/python3 -c "import json,sys; u=json.load(open('$tmp/f89/summary.json'))['uncarried_flow']; sys.exit(not (u['cells'] == 50 and u['depth_verdict'] == 'unstable' and u['depth_unstable_modes'] > 0))"
 set +e; "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --only 100 --out "$tmp/x" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2
 # A bad spec is refused with status 2.

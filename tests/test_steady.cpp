@@ -12,6 +12,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/long_wave.hpp"
+#include "gwflow/continuum/stability.hpp"
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/steady_profiles.hpp"
 #include "gwflow/continuum/sweep.hpp"
@@ -602,6 +603,104 @@ TEST(SteadyCarry, PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot) {
               "(profiles %.2e apart)\n",
               u_coarse, summarize(*fine.problem, fine.x).surface_solid_velocity, fine.report.newton_iterations, u_back,
               profile_difference(back, coarse, true));
+}
+
+// ‖(∂F/∂y + λ ∂F/∂y') v‖ / ‖∂F/∂y v‖ of the leading mode of `st` (linear_stability with its
+// eigenvector), with ∂F/∂y v by central differences along v's real and imaginary parts and
+// ∂F/∂y' v exactly (F is linear in y'): the eigenpair checked against the linearised residual
+// itself, not the QZ that found it.
+double eigenpair_residual(const TransientProblem& tp, const StabilityResult& st) {
+  const std::complex<double> lambda = st.modes.at(0).rate;
+  const int n = tp.size();
+  const std::vector<double> sc = tp.scales();
+  const Eigen::VectorXcd& v = st.modes[0].vector;
+  double vmax = 0.0;
+  for (int k = 0; k < n; ++k) vmax = std::max(vmax, std::abs(v[k]) / sc[k]);
+  const double eps = 1e-7 / vmax;
+  const Vector& y = st.equilibrium;
+  const Vector zero = Vector::Zero(n);
+  auto apply = [&](const Vector& dir, Vector& jv, Vector& mv) {
+    Vector fp(n), fm(n), f0(n), fv(n);
+    const Vector yp = y + eps * dir, ym = y - eps * dir;
+    if (!tp.residual(yp.data(), zero.data(), fp.data()) || !tp.residual(ym.data(), zero.data(), fm.data()) ||
+        !tp.residual(y.data(), zero.data(), f0.data()) || !tp.residual(y.data(), dir.data(), fv.data()))
+      throw std::runtime_error("eigenpair_residual: a perturbed state is not admissible");
+    jv = (fp - fm) / (2.0 * eps);
+    mv = fv - f0;
+  };
+  Vector jr, mr, ji, mi;
+  apply(v.real(), jr, mr);
+  apply(v.imag(), ji, mi);
+  const std::complex<double> i(0.0, 1.0);
+  const Eigen::VectorXcd jv = jr.cast<std::complex<double>>() + i * ji.cast<std::complex<double>>();
+  const Eigen::VectorXcd mv = mr.cast<std::complex<double>>() + i * mi.cast<std::complex<double>>();
+  return (jv + lambda * mv).norm() / jv.norm();
+}
+
+// Sweep case 89 (exact inputs) on the sweep's 100 cells, the transient and depth starts off (so
+// that it fails in seconds, as the full cold path does in 234 s): the coarse start solves it on 50
+// cells (from 25) and cannot carry that flow to 100. The failure must hand the 50-cell flow back
+// (SolveReport::uncarried_flow): a steady state of the scene on 50 cells, its budgets closed. Its
+// depth-only spectrum (depth_stability) says whether it is a flow that could be seen: it is
+// unstable (measured: 6 growing modes, the fastest at 23.8 1/s, oscillating at 321 1/s). The
+// leading eigenpair is checked against the linearised transient residual itself, by finite
+// differences and not the QZ: ‖(∂F/∂y + λ ∂F/∂y') v‖ ≪ ‖∂F/∂y v‖.
+TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
+  Scene s = stress_sweep_case(89)->scene();
+  s.numerics.transient_start = s.numerics.depth_start = false;
+  auto fine = steady_problem_on(s, 100);
+  Vector x;
+  const SolveReport rep = solve_steady(*fine, x);
+  ASSERT_FALSE(rep.converged);
+  ASSERT_EQ(rep.uncarried_flow_cells, 50) << rep.message;
+  const auto coarse = steady_problem_on(s, 50);
+  ASSERT_EQ(rep.uncarried_flow.size(), coarse->size());
+  EXPECT_LT(budget_residual(*coarse, rep.uncarried_flow), kBudgetTolerance);
+  const DepthStability d = depth_stability(*coarse, rep.uncarried_flow);
+  ASSERT_EQ(d.verdict, "unstable") << d.message;
+  EXPECT_EQ(d.cells, 50);
+  EXPECT_GT(d.unstable_modes, 0);
+  EXPECT_GT(d.max_growth_rate, 0.0);
+  // The same leading eigenvalue with its eigenvector computed (depth_stability skips it).
+  const TransientProblem tp(coarse->scene(), coarse->grid());
+  const StabilityResult st = linear_stability(tp, tp.from_steady(*coarse, rep.uncarried_flow), 1);
+  ASSERT_EQ(st.modes.size(), 1u);
+  const std::complex<double> lambda = st.modes[0].rate;
+  EXPECT_NEAR(lambda.real(), d.max_growth_rate, 1e-8 * std::abs(lambda));
+  EXPECT_NEAR(std::abs(lambda.imag()), d.angular_frequency, 1e-8 * std::abs(lambda));
+  const double relative = eigenpair_residual(tp, st);
+  EXPECT_LT(relative, 1e-4);
+  // The pencil balanced from the start (what linear_stability falls back on where the QZ stalls):
+  // the same leading eigenvalue, and its eigenvector, scaled back, an eigenvector of the linearisation.
+  const StabilityResult balanced = linear_stability(tp, tp.from_steady(*coarse, rep.uncarried_flow), 1, true);
+  ASSERT_EQ(balanced.modes.size(), 1u);
+  const std::complex<double> b = balanced.modes[0].rate;  // of a complex pair, either may come first
+  EXPECT_NEAR(std::min(std::abs(b - lambda), std::abs(b - std::conj(lambda))), 0.0, 1e-8 * std::abs(lambda));
+  EXPECT_EQ(balanced.unstable, st.unstable);
+  EXPECT_LT(eigenpair_residual(tp, balanced), 1e-4);
+  std::printf("case 89: the uncarried 50-cell flow (surface u_s %.3f m/s): %d growing depth-only modes, the fastest "
+              "λ = %.4g %+.4gi 1/s; eigenpair residual %.1e\n",
+              summarize(*coarse, rep.uncarried_flow).surface_solid_velocity, d.unstable_modes, lambda.real(),
+              lambda.imag(), relative);
+}
+
+// Sweep case 10 (exact inputs), 103 mm of dry grains on an erodible bed at 29.8°, with an
+// atmosphere down to αs ~ 1e-33 and Θ ~ 5e-14: its spectrum's pencil has rows and columns some 30
+// decades apart, on which Eigen's QZ (no balancing) does not converge (the first sweep with the
+// depth-only spectrum: 11 of its first 309 steady flows, all dry, erodible). linear_stability then
+// balances the pencil by powers of 2 and solves that: the spectrum must come back. That the
+// balanced pencil has the same spectrum, and eigenvectors scaled back right, is checked where both
+// converge, on case 89's 50-cell flow (FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum).
+TEST(SteadyErodible, DepthSpectrumOfADryColumnUnderAnAtmosphereNeedsTheBalancedPencil) {
+  auto p = stress_sweep_case(10);
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  const DepthStability d = depth_stability(*p, x);
+  ASSERT_NE(d.verdict, "error") << d.message;
+  EXPECT_GT(d.cells, 0);
+  std::printf("case 10: %s, %d growing modes, leading λ = %.4g %+.4gi 1/s; equilibrium residual %.1e\n",
+              d.verdict.c_str(), d.unstable_modes, d.max_growth_rate, d.angular_frequency, d.equilibrium_residual);
 }
 
 }  // namespace

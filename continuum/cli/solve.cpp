@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/stability.hpp"
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/steady_profiles.hpp"
 #include "gwflow/io/plot.hpp"
@@ -172,12 +173,32 @@ int run_solve(const SolveArgs& args) {
     }
     summary["grid_check"] = gj;
   }
+  // A failure whose coarse start found a flow on a coarser grid: that flow's depth-only spectrum.
+  std::string uncarried;
+  if (!rep.converged && rep.uncarried_flow_cells > 0) {
+    const auto coarse = steady_problem_on(scene, rep.uncarried_flow_cells);
+    const DepthStability d = depth_stability(*coarse, rep.uncarried_flow);
+    const double us = summarize(*coarse, rep.uncarried_flow).surface_solid_velocity;
+    summary["uncarried_flow"] = {{"cells", d.cells}, {"surface_solid_velocity_m_s", us},
+                                 {"depth_verdict", d.verdict}, {"depth_unstable_modes", d.unstable_modes},
+                                 {"depth_max_growth_rate_1_s", d.max_growth_rate},
+                                 {"depth_equilibrium_residual", d.equilibrium_residual}};
+    uncarried = fmt::format("  note: the coarse start found a steady flow on {} cells (surface u_s {:.4g} m/s) that it "
+                            "could not carry to {}; its depth-only spectrum: {}\n",
+                            d.cells, us, problem.grid().cells(),
+                            d.verdict == "error" ? "not computed (" + d.message + ")"
+                            : d.verdict == "unstable"
+                                ? fmt::format("unstable, {} growing mode(s), the fastest at {:.3g} 1/s", d.unstable_modes,
+                                              d.max_growth_rate)
+                                : fmt::format("stable, the slowest decay at {:.3g} 1/s", d.max_growth_rate));
+  }
   {
     std::ofstream f(out / "summary.json");
     f << summary.dump(2) << "\n";
   }
   if (!rep.converged) {
     fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name, rep.message);
+    fmt::print(stderr, "{}", uncarried);
     if (dry_column_stands(scene))
       fmt::print(stderr, "  note: this dry column is below yield (tan θ = {:.3f} ≤ sin φ = {:.3f}): it can stand at rest, and "
                  "no steady flow need exist\n", std::tan(scene.slope), std::sin(scene.friction.friction_angle));

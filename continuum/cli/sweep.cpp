@@ -106,7 +106,8 @@ int run_sweep(const SweepArgs& args) {
       fs::remove(p);
     }
     std::sort(rows.begin(), rows.end());
-    std::map<std::string, int> counts, transient_counts, long_wave_counts, failed_columns, grid_changes;
+    std::map<std::string, int> counts, transient_counts, long_wave_counts, failed_columns, grid_changes, depth_counts,
+        failed_depth_counts;
     double seconds = 0;
     {
       auto out = fmt::output_file((fs::path(args.out_dir) / "sweep.csv").string());
@@ -114,15 +115,16 @@ int run_sweep(const SweepArgs& args) {
       for (const auto& [index, line] : rows) {
         out.print("{}\n", line);
         std::stringstream ss(line);
-        std::string cell, last_change;
+        std::string cell, last_change, outcome;
         for (int k = 0; k <= 11 && std::getline(ss, cell, ','); ++k)
-          if (k == 11) ++counts[cell];
+          if (k == 11) ++counts[outcome = cell];
         std::getline(ss, cell, ',');  // iterations
         std::getline(ss, cell, ',');
         seconds += std::stod(cell);
         // transient_outcome (21), long_wave_verdict (27), transient_start_column (31),
-        // grid_change_fine (34), grid_check_seconds (37)
-        for (int k = 14; k <= 37 && std::getline(ss, cell, ','); ++k) {
+        // grid_change_fine (34), grid_check_seconds (37), depth_verdict (38)
+        for (int k = 14; k <= 38 && std::getline(ss, cell, ','); ++k) {
+          if (k == 38 && !cell.empty()) ++(outcome == "steady" ? depth_counts : failed_depth_counts)[cell];
           if (k == 21 && !cell.empty()) ++transient_counts[cell];
           if (k == 27 && !cell.empty()) ++long_wave_counts[cell];
           if (k == 31 && !cell.empty()) ++failed_columns[cell];
@@ -142,6 +144,11 @@ int run_sweep(const SweepArgs& args) {
     for (const auto& [k, v] : transient_counts) fmt::print("  {:>13}: {}\n", k, v);
     if (!long_wave_counts.empty()) fmt::print("  long waves on the steady flows (depth-averaged):\n");
     for (const auto& [k, v] : long_wave_counts) fmt::print("  {:>13}: {}\n", k, v);
+    if (!depth_counts.empty()) fmt::print("  depth-only spectrum of the steady flows:\n");
+    for (const auto& [k, v] : depth_counts) fmt::print("  {:>13}: {}\n", k, v);
+    if (!failed_depth_counts.empty())
+      fmt::print("  depth-only spectrum of the failures' flows on a coarser grid (found, not carried):\n");
+    for (const auto& [k, v] : failed_depth_counts) fmt::print("  {:>13}: {}\n", k, v);
     if (!grid_changes.empty()) fmt::print("  grid check on the steady flows, |Δu_s| / u_s from N to 2N cells:\n");
     for (const auto& [k, v] : grid_changes) fmt::print("  {:>13}: {}\n", k.substr(2), v);
     fmt::print("  wrote {}\n", (fs::path(args.out_dir) / "sweep.csv").string());

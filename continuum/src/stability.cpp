@@ -32,7 +32,7 @@ Eigen::MatrixXd state_jacobian(const TransientProblem& problem, const Vector& y)
 }
 }  // namespace
 
-StabilityResult linear_stability(const TransientProblem& problem, const Vector& y_given, int n_modes) {
+StabilityResult linear_stability(const TransientProblem& problem, const Vector& y_given, int n_modes, bool balance) {
   const int n = problem.size();
   const Vector yp = Vector::Zero(n);
   Vector F0(n), Fp(n), Fm(n);
@@ -62,12 +62,40 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     problem.residual(y.data(), yp1.data(), Fp.data());
     B.col(j) = Fp - F0;
   }
-  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(A, -B, true);
+  // Eigenvectors only where modes are asked for (QZ without them costs about half).
+  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges;
+  if (!balance) ges.compute(A, -B, n_modes > 0);
+  // Where Eigen's QZ (which does not balance) stalls — measured on the stress sweep: dry erodible
+  // columns with an atmosphere at αs ~ 1e-33 and Θ ~ 1e-14, their rows and columns 30 decades
+  // apart — once more on the pencil balanced by powers of 2, D_r (A, B) D_c (as LAPACK's dggbal
+  // scales), whose eigenvalues are the same and whose eigenvectors are D_c⁻¹ v.
+  Eigen::VectorXd col_scale = Eigen::VectorXd::Ones(n);
+  double bscale = B.cwiseAbs().maxCoeff();  // of the pencil solved: the finite eigenvalues' β are above 1e-10 of it
+  if (balance || ges.info() != Eigen::Success) {
+    Eigen::VectorXd row_scale = Eigen::VectorXd::Ones(n);
+    auto entry = [&](int i, int j) { return std::abs(A(i, j)) + std::abs(B(i, j)); };
+    for (int sweep = 0; sweep < 10; ++sweep) {
+      for (int i = 0; i < n; ++i) {
+        double m = 0.0;
+        for (int j = 0; j < n; ++j) m = std::max(m, entry(i, j) * col_scale[j]);
+        if (m > 0) row_scale[i] = std::exp2(-std::round(std::log2(m)));
+      }
+      for (int j = 0; j < n; ++j) {
+        double m = 0.0;
+        for (int i = 0; i < n; ++i) m = std::max(m, entry(i, j) * row_scale[i]);
+        if (m > 0) col_scale[j] = std::exp2(-std::round(std::log2(m)));
+      }
+    }
+    const Eigen::MatrixXd As = row_scale.asDiagonal() * A * col_scale.asDiagonal();
+    const Eigen::MatrixXd Bs = row_scale.asDiagonal() * B * col_scale.asDiagonal();
+    bscale = Bs.cwiseAbs().maxCoeff();
+    ges.setMaxIterations(4000);
+    ges.compute(As, -Bs, n_modes > 0);
+  }
   if (ges.info() != Eigen::Success) throw std::runtime_error("linear_stability: the QZ iteration did not converge");
   const auto alphas = ges.alphas();
   const auto betas = ges.betas();
   std::vector<int> finite;
-  const double bscale = B.cwiseAbs().maxCoeff();
   for (int k = 0; k < n; ++k)
     if (std::abs(betas[k]) > 1e-10 * bscale) finite.push_back(k);
   auto lambda = [&](int k) { return alphas[k] / betas[k]; };
@@ -80,11 +108,12 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     // of ~1e-10 |λ|max in the small ones.
     if (lambda(k).real() > 1e-10 * largest) ++out.unstable;
   }
+  if (n_modes <= 0) return out;
   const Eigen::MatrixXcd V = ges.eigenvectors();
   const Grid& g = problem.grid();
   const int N = g.cells();
   for (int m = 0; m < std::min<int>(n_modes, static_cast<int>(finite.size())); ++m) {
-    const Eigen::VectorXcd v = V.col(finite[m]);
+    const Eigen::VectorXcd v = col_scale.cast<std::complex<double>>().asDiagonal() * V.col(finite[m]);
     // Phase: make the largest scaled component real.
     int kmax = 0;
     double vmax = 0.0;
@@ -120,6 +149,25 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     mode.shape.add("d_log_theta", dth);
     mode.shape.add("d_w_s", dws);
     out.modes.push_back(std::move(mode));
+  }
+  return out;
+}
+
+DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
+  DepthStability out;
+  out.cells = problem.grid().cells();
+  try {
+    const TransientProblem tp(problem.scene(), problem.grid());
+    const StabilityResult r = linear_stability(tp, tp.from_steady(problem, x), 0);
+    if (r.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue");
+    out.unstable_modes = r.unstable;
+    out.equilibrium_residual = r.polished_residual;
+    out.max_growth_rate = r.eigenvalues.front().real();
+    out.angular_frequency = std::abs(r.eigenvalues.front().imag());
+    out.verdict = r.unstable > 0 ? "unstable" : "stable";
+  } catch (const std::exception& e) {
+    out.verdict = "error";
+    out.message = e.what();
   }
   return out;
 }

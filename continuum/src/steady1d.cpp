@@ -1010,6 +1010,8 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
   const SolveReport r = solve_steady(*coarse, xc, sub);
   add(r);
   if (!r.converged) {
+    report.uncarried_flow_cells = r.uncarried_flow_cells;
+    report.uncarried_flow = r.uncarried_flow;
     why = fmt::format("on {} cells: {}", coarse_cells, r.message);
     return false;
   }
@@ -1055,6 +1057,8 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
     }
     failures += "; and " + failed;
   }
+  report.uncarried_flow_cells = coarse_cells;
+  report.uncarried_flow = xc;
   why = fmt::format("solved on {} cells ({}), but {}", coarse_cells, r.message, failures);
   return false;
 }

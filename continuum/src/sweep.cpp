@@ -14,6 +14,7 @@
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/steady_profiles.hpp"
 #include "gwflow/continuum/long_wave.hpp"
+#include "gwflow/continuum/stability.hpp"
 #include "gwflow/continuum/transient1d.hpp"
 
 namespace gwflow {
@@ -127,6 +128,18 @@ void run_long_wave_case(const SteadyProblem& problem, const Vector& x, SweepRow&
   }
   row.long_wave_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+// The depth-only spectrum of a steady state (depth_stability), timed apart from the steady solve.
+void run_depth_case(const SteadyProblem& problem, const Vector& x, SweepRow& row) {
+  const auto start = std::chrono::steady_clock::now();
+  const DepthStability d = depth_stability(problem, x);
+  row.depth_verdict = d.verdict;
+  row.depth_cells = d.cells;
+  row.depth_unstable_modes = d.unstable_modes;
+  row.depth_max_growth_rate = d.max_growth_rate;
+  row.depth_angular_frequency = d.angular_frequency;
+  if (!d.message.empty()) row.message += " | depth-only spectrum: " + d.message;
+  row.depth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 // The steady flow carried to half and to twice its cells (carry_to_grid: the same branch, not the
 // cold path, which could land on another of the scene's steady states): the changes of the surface
 // velocity and of the profiles are the sweep grid's error estimate for that flow, and their ratio
@@ -185,6 +198,7 @@ SweepRow run_sweep_case(const SweepCase& c) {
       if (row.outcome == SweepOutcome::steady) {
         row.inverted_layers = sum.inverted_layers;
         run_long_wave_case(problem, x, row);
+        run_depth_case(problem, x, row);
         if (c.grid_check) run_grid_check(problem, x, row);
       }
     } else {
@@ -204,7 +218,13 @@ SweepRow run_sweep_case(const SweepCase& c) {
       else if (physics_in && std::abs(sum.surface_solid_velocity) < 100.0 * reg * s.depth)
         row.outcome = SweepOutcome::jammed_on_path;
       else row.outcome = SweepOutcome::failed;
-      if (row.outcome == SweepOutcome::failed) row.transient_start_column = rep.transient_column;
+      if (row.outcome == SweepOutcome::failed) {
+        row.transient_start_column = rep.transient_column;
+        // The flow the coarse start found on a coarser grid and could not carry here: is it one
+        // that could be seen?
+        if (rep.uncarried_flow_cells > 0)
+          run_depth_case(*steady_problem_on(s, rep.uncarried_flow_cells), rep.uncarried_flow, row);
+      }
     }
   } catch (const std::exception& e) {
     row.outcome = SweepOutcome::failed;
@@ -247,7 +267,8 @@ std::string sweep_csv_header() {
          "invariants_hold,surface_velocity,transient_outcome,transient_seconds,transient_steps,transient_end_time,"
          "transient_surface_velocity,transient_inventory_error,long_wave_verdict,froude,long_wave_max_growth_rate,"
          "long_wave_seconds,transient_start_column,inverted_layers,grid_change_coarse,grid_change_fine,grid_profile_change_coarse,"
-         "grid_profile_change_fine,grid_check_seconds,message";
+         "grid_profile_change_fine,grid_check_seconds,depth_verdict,depth_cells,depth_unstable_modes,depth_max_growth_rate,"
+         "depth_angular_frequency,depth_seconds,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -255,7 +276,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.3g},{:.3g},{:.4f},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.3g},{:.3g},{:.4f},{},{},{},{:.6g},{:.6g},{:.4f},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
@@ -266,7 +287,8 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      r.transient_inventory_error, r.long_wave_verdict, r.froude, r.long_wave_max_growth_rate,
                      r.long_wave_seconds, r.transient_start_column, r.inverted_layers, r.grid_change_coarse,
                      r.grid_change_fine, r.grid_profile_change_coarse, r.grid_profile_change_fine,
-                     r.grid_check_seconds, msg);
+                     r.grid_check_seconds, r.depth_verdict, r.depth_cells, r.depth_unstable_modes,
+                     r.depth_max_growth_rate, r.depth_angular_frequency, r.depth_seconds, msg);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {

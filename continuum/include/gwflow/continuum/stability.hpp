@@ -7,7 +7,9 @@
 // equilibrium by ~1e-10 from the steady one, which an unstable mode would amplify.
 #include <Eigen/Core>
 
+#include <cmath>
 #include <complex>
+#include <string>
 #include <vector>
 
 #include "gwflow/continuum/transient1d.hpp"
@@ -29,6 +31,26 @@ struct StabilityResult {
   std::vector<StabilityMode> modes;               // the leading ones
 };
 
-StabilityResult linear_stability(const TransientProblem& problem, const Vector& equilibrium, int modes = 6);
+// Eigen's QZ does not balance the pencil; where it does not converge, the pencil balanced by powers
+// of 2 is solved instead (`balance` = true: balanced from the start, for a test).
+StabilityResult linear_stability(const TransientProblem& problem, const Vector& equilibrium, int modes = 6,
+                                 bool balance = false);
+
+// The depth-only spectrum of a steady state x of the steady solver, on its grid and at its scene's
+// own yield regularisation (not the transient's Ŝ_r): whether the flow the solver reports can be
+// seen at all. The stress sweep reports it for each steady flow, and for a failure, for the flow
+// the coarse start found on a coarser grid and could not carry (SolveReport::uncarried_flow).
+struct DepthStability {
+  std::string verdict;       // "stable", "unstable", or "error" (message says why)
+  int cells = 0;
+  int unstable_modes = 0;    // eigenvalues with Re λ > 0 (beyond the spectrum's round-off)
+  double max_growth_rate = NAN, angular_frequency = NAN;  // the leading λ [1/s]
+  // max |F(0, y)| of the transient's equilibrium after Newton's polish (StabilityResult): ~1e-11
+  // where the steady state is the transient's to round-off; larger where the transient's floors of
+  // αs and Θ move it (a dry atmosphere at αs ~ 1e-33), and the polish cannot take it there.
+  double equilibrium_residual = NAN;
+  std::string message;
+};
+DepthStability depth_stability(const SteadyProblem& problem, const Vector& x);
 
 }  // namespace gwflow

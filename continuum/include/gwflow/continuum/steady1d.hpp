@@ -211,6 +211,11 @@ struct SolveReport {
   bool resumed_column = false;     // cold path: the transient column, resumed where its steps ran out
   bool coarse_start = false;       // cold path: the scene solved on coarse_start_cells and carried here
   int coarse_start_cells = 0;
+  // A failure whose coarse start found a steady state on a coarser grid and could not carry it
+  // here: that flow (the finest such grid's) and its cells; 0 / empty otherwise. Its depth-only
+  // spectrum (depth_stability) tells whether the scene has a flow worth carrying.
+  int uncarried_flow_cells = 0;
+  Vector uncarried_flow;
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   // When the transient start ran and no start converged: what its column from rest was doing
   // where it stopped, judged from its mean u_s over the last third of the run (column_verdict) —

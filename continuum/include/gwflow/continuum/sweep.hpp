@@ -90,6 +90,12 @@ struct SweepRow {
   // … and of the profiles: the worst of αs, u_s, u_f, Θ by relative RMS on the N grid's depths
   // (relative_difference, as the tests compare grids).
   double grid_profile_change_coarse = NAN, grid_profile_change_fine = NAN;
+  // The depth-only spectrum (depth_stability) of a steady outcome's flow, and of a failure's flow
+  // on a coarser grid that the coarse start could not carry (depth_cells says which grid): stable,
+  // unstable or error; empty, with 0 cells and NaNs, where there was no flow to look at.
+  std::string depth_verdict;
+  int depth_cells = 0, depth_unstable_modes = 0;
+  double depth_max_growth_rate = NAN, depth_angular_frequency = NAN, depth_seconds = NAN;  // [1/s], [s]
   std::string message;
 };
 

@@ -190,7 +190,7 @@ int run_solve(const SolveArgs& args) {
                             : d.verdict == "unstable"
                                 ? fmt::format("unstable, {} growing mode(s), the fastest at {:.3g} 1/s", d.unstable_modes,
                                               d.max_growth_rate)
-                                : fmt::format("stable, the slowest decay at {:.3g} 1/s", d.max_growth_rate));
+                                : fmt::format("stable (leading Re λ {:.3g} 1/s)", d.max_growth_rate));
   }
   {
     std::ofstream f(out / "summary.json");

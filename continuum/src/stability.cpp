@@ -68,7 +68,7 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   // Where Eigen's QZ (which does not balance) stalls — measured on the stress sweep: dry erodible
   // columns with an atmosphere at αs ~ 1e-33 and Θ ~ 1e-14, their rows and columns 30 decades
   // apart — once more on the pencil balanced by powers of 2, D_r (A, B) D_c (as LAPACK's dggbal
-  // scales), whose eigenvalues are the same and whose eigenvectors are D_c⁻¹ v.
+  // scales): the same eigenvalues, and its eigenvectors v' give the pencil's as v = D_c v'.
   Eigen::VectorXd col_scale = Eigen::VectorXd::Ones(n);
   double bscale = B.cwiseAbs().maxCoeff();  // of the pencil solved: the finite eigenvalues' β are above 1e-10 of it
   if (balance || ges.info() != Eigen::Success) {

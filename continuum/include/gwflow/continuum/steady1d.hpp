@@ -212,8 +212,9 @@ struct SolveReport {
   bool coarse_start = false;       // cold path: the scene solved on coarse_start_cells and carried here
   int coarse_start_cells = 0;
   // A failure whose coarse start found a steady state on a coarser grid and could not carry it
-  // here: that flow (the finest such grid's) and its cells; 0 / empty otherwise. Its depth-only
-  // spectrum (depth_stability) tells whether the scene has a flow worth carrying.
+  // here: that flow and its cells (N/2, or N/4 where N/2 had no flow of its own and its coarse
+  // start found one there); 0 / empty otherwise. Its depth-only spectrum (depth_stability) tells
+  // whether the scene's flow, if it has one, is one a column would stay in.
   int uncarried_flow_cells = 0;
   Vector uncarried_flow;
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)

@@ -283,19 +283,15 @@ SolveReport expect_transient_start_solves(SteadyProblem& p, Vector& x) {
 // Without that start the solve fails. Its momentum budget is exact: gravity = sidewall + bed
 // stress.
 TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
-  std::vector<std::string> sets{"scene.slope_deg=28.2929", "scene.depth=0.155342",
-                                "grains.diameter=0.00771452", "grains.density=2494.72", "scene.mean_solid_fraction=0.542404",
-                                "grains.restitution_dry=0.735111", "grains.friction_angle_deg=25.602",
-                                "wall.friction_angle_deg=25.602", "scene.channel_width=0.0355709", "scene.fluid=none"};
-  const auto p = sweep_case("rigid", sets);
+  const auto p = stress_sweep_case(808);
   Vector x;
   ASSERT_TRUE(expect_transient_start_solves(*p, x).converged);
   const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
-  sets.push_back("numerics.transient_start=false");
-  sets.push_back("numerics.depth_start=false");
-  sets.push_back("numerics.coarse_start=false");  // the claim is the transient start's
-  const auto q = sweep_case("rigid", sets);
+  Scene without = p->scene();
+  // The claim is the transient start's.
+  without.numerics.transient_start = without.numerics.depth_start = without.numerics.coarse_start = false;
+  const auto q = steady_problem_on(without, without.numerics.cells);
   Vector y;
   EXPECT_FALSE(solve_steady(*q, y).converged);
 }
@@ -323,13 +319,10 @@ TEST(SteadyRigid, TransientStartGoesOnUntilTheColumnSettles) {
 // Sweep case 812: 198 mm of 1.3 mm grains in water on a rigid bed at 33.6°, between walls 34 mm
 // apart. The column from rest runs 40,000 IDA steps to 23 s; from its state the pseudo-transient
 // Newton (first Δτ = 0.1) walks away from the steady state, and Newton with Δτ = 1e4 from the
-// first step converges (measured: the former alone fails from the same state).
+// first step converges (measured: the former alone fails from the same state). The times were
+// measured on the CSV's 6-digit inputs; the test runs the sweep's own (the sweep's row: 21.3 s).
 TEST(SteadyRigid, TransientStartTriesNewtonsOwnStepFirst) {
-  const auto p = sweep_case(
-      "rigid",
-      {"scene.slope_deg=33.6304", "scene.depth=0.197556", "grains.diameter=0.00134308", "grains.density=1931.76",
-       "scene.mean_solid_fraction=0.426356", "grains.restitution_dry=0.729638", "grains.friction_angle_deg=23.4113",
-       "wall.friction_angle_deg=23.4113", "scene.channel_width=0.0337477", "scene.fluid=water"});
+  const auto p = stress_sweep_case(812);
   Vector x;
   expect_transient_start_solves(*p, x);
 }
@@ -338,19 +331,16 @@ TEST(SteadyRigid, TransientStartTriesNewtonsOwnStepFirst) {
 // stand) between walls 25 mm apart. No easy scene's path reaches it, and the transient start fails
 // too (sharpening the regularisation from the column's state folds back). The depth start solves
 // it: the column 27 mm (20 ds) deep, continued in depth. The result is a slow sidewall-held flow, a
-// surface layer 3.4 mm thick at u_s ≈ 0.05 m/s over static grains. Its momentum budget is exact:
-// gravity = sidewall + bed stress; all budgets close.
+// surface layer 3.4 mm thick at u_s ≈ 0.05 m/s over static grains (measured on the CSV's 6-digit
+// inputs; the test runs the sweep's own). Its momentum budget is exact: gravity = sidewall + bed
+// stress; all budgets close.
 TEST(SteadyErodible, DepthStartReachesADeepSidewallHeldColumn) {
-  const auto p = sweep_case(
-      "erodible",
-      {"scene.slope_deg=20.4531", "scene.depth=0.124993", "grains.diameter=0.00133008", "grains.density=2146.16",
-       "scene.mean_solid_fraction=0.402362", "grains.restitution_dry=0.560705", "grains.friction_angle_deg=20.5165",
-       "scene.channel_width=0.0248299", "scene.fluid=none"});
+  const auto p = stress_sweep_case(578);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
   EXPECT_TRUE(rep.depth_start) << rep.message;
-  EXPECT_NEAR(p->grid().faces.back(), 0.124993, 1e-12);
+  EXPECT_NEAR(p->grid().faces.back(), p->scene().depth, 1e-12);
   const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
@@ -362,14 +352,12 @@ TEST(SteadyErodible, DepthStartReachesADeepSidewallHeldColumn) {
 // the switch, and the path stalls at 26.214 mm; the depth start continues on a ±0.05 switch and
 // sharpens it at the scene's depth. The transient start is off: the claim is the depth start's.
 // Independent checks: no cell lies within 0.01 of αs = 0.2, so the state solves Eq. 6 with the
-// sharp switch as printed (its residual recomputed at width 0); its budgets close.
+// sharp switch as printed (its residual recomputed at width 0); its budgets close. (The depths
+// were measured on the CSV's 6-digit inputs; the test runs the sweep's own.)
 TEST(SteadyRigid, DepthStartCrossesTheDragSwitchOnAWideOne) {
-  std::vector<std::string> sets{"scene.slope_deg=7.86161", "scene.depth=0.0891206", "grains.diameter=0.00065922",
-                                "grains.density=1518.94", "scene.mean_solid_fraction=0.292095",
-                                "grains.restitution_dry=0.701666", "grains.friction_angle_deg=36.5066",
-                                "wall.friction_angle_deg=36.5066", "scene.channel_width=0.0775524",
-                                "scene.fluid=water", "numerics.transient_start=false"};
-  const auto p = sweep_case("rigid", sets);
+  Scene s = stress_sweep_case(2)->scene();
+  s.numerics.transient_start = false;
+  const auto p = steady_problem_on(s, s.numerics.cells);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
@@ -378,8 +366,8 @@ TEST(SteadyRigid, DepthStartCrossesTheDragSwitchOnAWideOne) {
   double nearest = INFINITY;
   for (const auto& c : p->cell_states(x)) nearest = std::min(nearest, std::abs(c.alpha - 0.2));
   EXPECT_GT(nearest, 0.01);
-  sets.push_back("numerics.drag_switch_width=0");
-  const auto sharp = sweep_case("rigid", sets);
+  s.numerics.drag_switch_width = 0.0;
+  const auto sharp = steady_problem_on(s, s.numerics.cells);
   Vector r;
   sharp->residual(x, r);
   EXPECT_LT(r.cwiseAbs().maxCoeff(), std::sqrt(p->scene().numerics.tolerance));
@@ -390,13 +378,10 @@ TEST(SteadyRigid, DepthStartCrossesTheDragSwitchOnAWideOne) {
 // 40,000 IDA steps run out at 52.6 s (460 √(h/g)); the depth start (on the wide drag switch)
 // reaches a steady flow. Independent check: `gwflow run` (Ŝ_r = 0.1) takes the column from rest's
 // mean u_s (solid discharge / solid volume) through 51.0 m/s at 76 s and 55.7 m/s at 88 s: the
-// steady flow it is heading for is faster than 51 m/s (56.0 m/s measured).
+// steady flow it is heading for is faster than 51 m/s (56.0 m/s measured; these on the CSV's
+// 6-digit inputs, the test on the sweep's own).
 TEST(SteadyErodible, DepthStartReachesTheFlowTheColumnFromRestIsStillGainingSpeedTowards) {
-  const auto p = sweep_case(
-      "erodible",
-      {"scene.slope_deg=18.9921", "scene.depth=0.126906", "grains.diameter=0.00111633", "grains.density=1838.31",
-       "scene.mean_solid_fraction=0.536212", "grains.restitution_dry=0.539547", "grains.friction_angle_deg=17.9423",
-       "scene.channel_width=0.395134", "scene.fluid=water"});
+  const auto p = stress_sweep_case(528);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
@@ -404,7 +389,7 @@ TEST(SteadyErodible, DepthStartReachesTheFlowTheColumnFromRestIsStillGainingSpee
   EXPECT_EQ(rep.transient_column, "accelerating") << rep.message;
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   const SteadySummary sum = summarize(*p, x);
-  EXPECT_GT(sum.solid_discharge / (sum.mean_solid_fraction * 0.126906), 51.0);
+  EXPECT_GT(sum.solid_discharge / (sum.mean_solid_fraction * p->scene().depth), 51.0);
 }
 
 // Sweep case 32 (the sweep's exact inputs, from `gwflow sweep --print-cases`): 48 mm of 0.55 mm

@@ -39,6 +39,20 @@ echo "grid check ok"
 test "$(head -1 "$tmp/c/branch.csv" | cut -d, -f1)" = "scene.slope_deg"
 awk -F, 'NR==2 && $1 != 8 {exit 1} NR>2 && $7 <= q {exit 1} NR>1 {q=$7; last=$1} END {exit !(last > 8.99)}' "$tmp/c/branch.csv"
 grep -q '"scene.slope_deg": "9"' "$tmp/c/summary.json"
+# This branch has no singular point: det J and the bordered determinant keep their sign.
+awk -F, 'NR>1 && ($9 != 1 || $10 != 1) {exit 1}' "$tmp/c/branch.csv"
+grep -q '"continuation_singular_points": \[\]' "$tmp/c/summary.json"
+# Sweep case 322's depth branch from a 10.7 mm column turns back near 18.5 mm (README, the sweep's
+# failures). Where the depth turns, sign det J must change and the bordered determinant's not:
+# the fold reported is the row of the largest depth or its neighbour, found from the path alone.
+line=$("$gwflow" sweep "$cases/sweeps/stress.toml" --only 322 --print-cases | grep '^gwflow solve')
+set +e
+eval "\"$gwflow\" ${line#gwflow } --continue scene.depth=0.0107:0.1398 --no-plot --out \"$tmp/dc\"" > "$tmp/dc.log" 2>&1
+set -e
+grep -q "^fold between scene.depth" "$tmp/dc.log"
+awk -F, 'NR>1 {n++; h[n]=$1; j[n]=$9; b[n]=$10; if ($1 > hmax) {hmax=$1; imax=n}}
+  END {for (i=2; i<=n; i++) if (j[i]*j[i-1] < 0 && b[i]*b[i-1] > 0) {if (i < imax || i > imax+1) exit 1; found=1; exit 0}; exit !found}' "$tmp/dc/branch.csv"
+grep -q "\"kind\": \"fold\"" "$tmp/dc/summary.json"
 echo "continuation ok"
 # gwflow compare: a file against itself differs by exactly 0; a missing file is refused with 2.
 "$gwflow" compare "$tmp/e/profiles.csv" "$tmp/e/profiles.csv" --no-plot --out "$tmp/cmp"

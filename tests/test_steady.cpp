@@ -1064,6 +1064,87 @@ TEST(Continuation, EndsBelowTheFamilysLowestParameter) {
   EXPECT_GT(x[0], 0.5);  // on the upper limb, past the fold
 }
 
+// The singular points of the two branches above, where they are known analytically: the
+// parabola's fold at λ = 1/4, and the pitchfork r(x, λ) = x (λ − x²) + δ, whose trivial branch
+// x = 0 (δ = 0) crosses the parabola λ = x² at the branch point (0, 0). The fold changes only
+// sign det J (2x − 1: −1 below, +1 above); the branch point changes the bordered determinant's
+// sign too. With δ = 0.01 the pitchfork is broken: the branch through (0.0099, −1) is
+// λ = x² − δ/x, monotone in x (dλ/dx = 2x + δ/x² > 0), and has no singular point at all.
+struct Pitchfork : NonlinearProblem {
+  double lambda = 0.0, imperfection = 0.0;
+  int size() const override { return 1; }
+  void residual(const Vector& x, Vector& r) const override {
+    r.resize(1);
+    r[0] = x[0] * (lambda - x[0] * x[0]) + imperfection;
+  }
+  void jacobian(const Vector& x, Vector& r, SparseMatrix& J) const override {
+    residual(x, r);
+    J.resize(1, 1);
+    J.insert(0, 0) = lambda - 3.0 * x[0] * x[0];
+  }
+};
+
+TEST(Continuation, LocatesFoldsAndBranchPointsByTheSignsOfItsDeterminants) {
+  ContinuationOptions o;
+  o.locate_singular_points = true;
+  auto brackets = [](const SingularPoint& p, double at) {  // a branch point lies between its neighbours
+    return std::min(p.parameter_before, p.parameter_after) <= at && at <= std::max(p.parameter_before, p.parameter_after);
+  };
+  {
+    FoldingParabola p;
+    Vector x = Vector::Zero(1);
+    int points = 0, signs_right = 0;
+    const ContinuationReport rep = arclength_continuation(
+        ParameterFamily{&p, [&](double l) { p.lambda = l; }}, x, 0.0, 1.0, o, [&](const BranchPoint& b) {
+          ++points;
+          signs_right += b.jacobian_sign == (b.state[0] > 0.5 ? 1 : -1);
+        });
+    EXPECT_EQ(signs_right, points);  // sign det J = sign(2x − 1) at every point
+    ASSERT_EQ(rep.singular_points.size(), 1u);
+    EXPECT_EQ(rep.singular_points[0].kind, "fold");
+    // λ turns at the fold: both neighbours lie below 1/4, within a step of it.
+    const SingularPoint& f = rep.singular_points[0];
+    EXPECT_LT(std::max(f.parameter_before, f.parameter_after), 0.25);
+    EXPECT_GT(std::min(f.parameter_before, f.parameter_after), 0.25 - o.max_step);
+  }
+  {
+    Pitchfork p;
+    Vector x = Vector::Zero(1);
+    const ContinuationReport rep =
+        arclength_continuation(ParameterFamily{&p, [&](double l) { p.lambda = l; }}, x, -1.0, 1.0, o);
+    EXPECT_TRUE(rep.reached) << rep.message;
+    EXPECT_NEAR(x[0], 0.0, 1e-12);  // through the branch point on the trivial branch
+    ASSERT_EQ(rep.singular_points.size(), 1u);
+    EXPECT_EQ(rep.singular_points[0].kind, "branch point");
+    EXPECT_TRUE(brackets(rep.singular_points[0], 0.0));
+  }
+  {
+    Pitchfork p;
+    p.imperfection = 0.01;
+    p.lambda = -1.0;
+    Vector x = Vector::Constant(1, 0.0099);
+    const NewtonReport n = newton_solve(p, x, NewtonOptions{});
+    ASSERT_TRUE(n.converged) << n.message;
+    // Steps short enough to stay on the branch where it bends round (0, δ^(1/3)): with the default
+    // (up to half the span) the path jumps to the branch x ≈ −δ/λ near the broken crossing.
+    ContinuationOptions fine = o;
+    fine.initial_step = fine.max_step = 0.01;
+    const ContinuationReport rep =
+        arclength_continuation(ParameterFamily{&p, [&](double l) { p.lambda = l; }}, x, -1.0, 1.0, fine);
+    EXPECT_TRUE(rep.reached) << rep.message;
+    EXPECT_GT(x[0], 1.0);  // on the upper limb: x² − 0.01/x = 1
+    EXPECT_TRUE(rep.singular_points.empty());
+  }
+  // Not asked for, nothing is located.
+  {
+    FoldingParabola p;
+    Vector x = Vector::Zero(1);
+    const ContinuationReport rep =
+        arclength_continuation(ParameterFamily{&p, [&](double l) { p.lambda = l; }}, x, 0.0, 1.0, ContinuationOptions{});
+    EXPECT_TRUE(rep.singular_points.empty());
+  }
+}
+
 // Freudenstein and Roth's function (Moré, Garbow & Hillstrom 1981, problem 2): its one root is
 // (5, 4), and from (0.5, −2) and (15, −2) Newton runs into the local minimum of |r| near
 // (11.41, −0.8968), where the Jacobian is singular; damped and pseudo-transient iterations stall

@@ -109,6 +109,7 @@ int run_solve(const SolveArgs& args) {
   options.verbose = args.verbose;
   SolveReport rep = solve_steady(problem, x, options);
   fs::create_directories(out);
+  nlohmann::json singular_points;  // along --continue's branch
   if (rep.converged && !cont_key.empty()) {
     // Pseudo-arclength continuation in the key, writing the branch.
     std::vector<std::string> base = sets;
@@ -120,7 +121,7 @@ int run_solve(const SolveArgs& args) {
     };
     auto branch = fmt::output_file((out / "branch.csv").string());
     branch.print("{},mean_solid_fraction,surface_solid_velocity,max_theta,granular_surface_height,"
-                 "flowing_layer_thickness,solid_discharge,corrector_iterations\n", cont_key);
+                 "flowing_layer_thickness,solid_discharge,corrector_iterations,jacobian_sign,bordered_sign\n", cont_key);
     ParameterFamily family{&problem, [&](double v) {
                              try {
                                problem.set_scene(fam_scene(v));
@@ -131,13 +132,15 @@ int run_solve(const SolveArgs& args) {
     ContinuationOptions copt;
     copt.verbose = args.verbose;
     copt.final_tolerance = scene.numerics.tolerance;
+    copt.locate_singular_points = true;
     const auto start = std::chrono::steady_clock::now();
     const ContinuationReport c = arclength_continuation(family, x, cont_from, cont_to, copt, [&](const BranchPoint& b) {
       problem.set_scene(fam_scene(b.parameter));
       const SteadySummary s = summarize(problem, b.state);
-      branch.print("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{}\n", b.parameter, s.mean_solid_fraction,
+      branch.print("{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{}\n", b.parameter, s.mean_solid_fraction,
                    s.surface_solid_velocity, s.max_granular_temperature, s.granular_surface_height,
-                   s.flowing_layer_thickness, s.solid_discharge, b.corrector_iterations);
+                   s.flowing_layer_thickness, s.solid_discharge, b.corrector_iterations, b.jacobian_sign,
+                   b.bordered_sign);
     });
     problem.set_scene(fam_scene(cont_to));
     rep.newton_iterations += c.total_corrector_iterations;
@@ -147,10 +150,18 @@ int run_solve(const SolveArgs& args) {
     rep.message = c.reached ? fmt::format("continued {} from {} to {} ({} steps, {} folds)", cont_key, cont_from,
                                           cont_to, c.steps, c.folds)
                             : c.message;
+    for (const SingularPoint& sp : c.singular_points)
+      fmt::print("{} between {} = {:.8g} and {:.8g} (step {})\n", sp.kind, cont_key, sp.parameter_before,
+                 sp.parameter_after, sp.step);
+    singular_points = nlohmann::json::array();
+    for (const SingularPoint& sp : c.singular_points)
+      singular_points.push_back({{"kind", sp.kind}, {"parameter_before", sp.parameter_before},
+                                 {"parameter_after", sp.parameter_after}, {"step", sp.step}});
     fmt::print("branch: {}\n", (out / "branch.csv").string());
   }
   const SteadySummary s = summarize(problem, x);
   auto summary = summary_json(problem, s, rep);
+  if (!singular_points.is_null()) summary["continuation_singular_points"] = singular_points;
   if (rep.converged && args.grid_check) {
     // The same branch's state on twice the cells: the grid's error estimate for this flow.
     const GridCheck g = check_on_grid(problem, x, 2 * problem.grid().cells(), args.verbose);

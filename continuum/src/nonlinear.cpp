@@ -172,6 +172,15 @@ SparseMatrix bordered(const SparseMatrix& J, const Vector& r_lambda, const Vecto
   return A;
 }
 
+// sign det A from a sparse LU (KLU does not give it), 0 where the factorization fails.
+int determinant_sign(const SparseMatrix& A) {
+  Eigen::SparseLU<SparseMatrix> lu;
+  lu.compute(A);
+  if (lu.info() != Eigen::Success) return 0;
+  const double sign = lu.signDeterminant();
+  return sign > 0 ? 1 : sign < 0 ? -1 : 0;
+}
+
 }  // namespace
 
 ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, double from, double to,
@@ -195,17 +204,35 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   problem.jacobian(x, r, J);
   Vector tx = Vector::Zero(n);
   double tl = direction;
+  Vector rl0 = parameter_derivative(family, x, lambda, fd);
   {
-    const Vector rl = parameter_derivative(family, x, lambda, fd);
-    if (linear.factorize(J)) tx = -linear.solve(rl) * direction;
+    if (linear.factorize(J)) tx = -linear.solve(rl0) * direction;
     if (!tx.allFinite()) tx.setZero();
     const double norm = std::sqrt(w * tx.squaredNorm() + 1.0);
     tx /= norm;
     tl /= norm;
   }
+  // The test functions of SingularPoint at an accepted point (J and r_λ there, the tangent along
+  // the path), and their change from the last point.
+  // A point exactly on a singular point (a sign of 0) is passed over: the change is counted
+  // against the last nonzero sign.
+  int jacobian_sign = 0, bordered_sign = 0, last_jacobian_sign = 0, last_bordered_sign = 0;
+  double last_signed_lambda = lambda;
+  auto locate = [&](const Vector& rl, double at_lambda) {
+    if (!options.locate_singular_points) return;
+    jacobian_sign = determinant_sign(J);
+    bordered_sign = determinant_sign(bordered(J, rl, tx, tl, w));
+    const bool branch = bordered_sign * last_bordered_sign < 0, fold = jacobian_sign * last_jacobian_sign < 0;
+    if (branch || fold)
+      report.singular_points.push_back({branch ? "branch point" : "fold", last_signed_lambda, at_lambda, report.steps});
+    if (bordered_sign != 0) last_bordered_sign = bordered_sign;
+    if (jacobian_sign != 0) last_jacobian_sign = jacobian_sign;
+    if (bordered_sign != 0 && jacobian_sign != 0) last_signed_lambda = at_lambda;
+  };
+  locate(rl0, lambda);
   LinearSolver bordered_solver;
   double ds = options.initial_step * span;
-  if (on_point) on_point({lambda, x, 0});
+  if (on_point) on_point({lambda, x, 0, jacobian_sign, bordered_sign});
   double last_dl = direction;
   // A path that creeps — accepted steps that move λ by less than 1e-3 of the span over the last
   // 200 — has met a state it cannot pass as surely as one whose step shrinks below min_step; it
@@ -289,6 +316,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
       tx = ntx;
       tl = ntl;
     }
+    if (options.locate_singular_points) locate(parameter_derivative(family, xc, lc, fd), lc);
     if ((lc - lambda) * last_dl < 0) ++report.folds;
     if (lc != lambda) last_dl = lc - lambda;
     x = xc;
@@ -320,7 +348,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
                                    1e-3 * span, kCreepWindow);
       return report;
     }
-    if (on_point) on_point({lambda, x, iters});
+    if (on_point) on_point({lambda, x, iters, jacobian_sign, bordered_sign});
     if (options.verbose) fmt::print(stderr, "arclength: λ={:.6g} ({} corrector iterations, ds {:.3g})\n", lambda, iters, ds);
     if (std::abs(lambda - to) <= 1e-12 * std::max(1.0, span) || (lambda - to) * direction > 0) break;
     if (iters <= 3) ds = std::min(ds * 2.0, options.max_step * span);

@@ -66,6 +66,9 @@ struct ContinuationOptions {
   // Accept an end point whose final Newton stagnated below √final_tolerance (the steady solver's
   // own final acceptance), for a path that ends at the problem the caller solves.
   bool accept_stagnated_end = false;
+  // Locate the branch's singular points by the signs of det J and of the bordered matrix's
+  // determinant at every accepted point (two more sparse LUs a step; the path is the same).
+  bool locate_singular_points = false;
   bool verbose = false;
 };
 
@@ -73,6 +76,20 @@ struct BranchPoint {
   double parameter;
   Vector state;
   int corrector_iterations;
+  // sign det J and sign det [J r_λ; w tₓᵀ t_λ] (the tangent oriented along the path), ±1; 0 where
+  // not located (ContinuationOptions::locate_singular_points) or singular to the factorization.
+  int jacobian_sign = 0;
+  int bordered_sign = 0;
+};
+
+// A singular point between two accepted points of the path (Keller 1977; Allgower & Georg 1990,
+// ch. 8): det J changes sign at a fold (turning point) and at a simple branch point, and the
+// bordered determinant, with the tangent kept in one orientation, only at the branch point, where
+// a second branch crosses this one. The kind is told by which signs change.
+struct SingularPoint {
+  std::string kind;  // "fold" or "branch point"
+  double parameter_before = 0.0, parameter_after = 0.0;  // λ of the accepted points on either side
+  int step = 0;                                          // the accepted step that passed it
 };
 
 struct ContinuationReport {
@@ -82,6 +99,7 @@ struct ContinuationReport {
   int total_corrector_iterations = 0;
   int folds = 0;  // changes of direction in λ along the branch
   double last_parameter = 0.0;  // λ of the last accepted point
+  std::vector<SingularPoint> singular_points;  // with ContinuationOptions::locate_singular_points
   std::string message;
 };
 

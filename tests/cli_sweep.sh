@@ -64,6 +64,12 @@ set +e; "$gwflow" ${cmd#gwflow } --set numerics.transient_start=false --set nume
   --no-plot > /dev/null 2> "$tmp/f89.err"; rc=$?; set -e
 test $rc -eq 1
 grep -q "the coarse start found a steady flow on 50 cells" "$tmp/f89.err"
+# … and a line to each start it tried (here two: the transient and depth starts are off, and the
+# homotopy and the resumed column run from the transient start's column), in summary.json too.
+grep -q "no steady state found on 100 cells: all 2 starts failed" "$tmp/f89.err"
+grep -q "^  the path from the easy scene: " "$tmp/f89.err"
+grep -q "^  the coarse start: solved on 50 cells, but no way tried carried it to 100" "$tmp/f89.err"
+/usr/bin/python3 -c "import json,sys; f=json.load(open('$tmp/f89/summary.json'))['failed_starts']; sys.exit([s['start'] for s in f] != ['the path from the easy scene', 'the coarse start'])"
 /usr/bin/python3 -c "import json,sys; u=json.load(open('$tmp/f89/summary.json'))['uncarried_flow']; sys.exit(not (u['cells'] == 50 and u['depth_verdict'] == 'unstable' and u['depth_unstable_modes'] > 0))"
 set +e; "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --only 100 --out "$tmp/x" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2

@@ -478,6 +478,20 @@ TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   EXPECT_NE(rep.message.find("the column resumed"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("the coarse start"), std::string::npos) << rep.message;
   EXPECT_TRUE(x.allFinite());
+  // The same, a start to a line (gwflow solve's error): every start of the cold path, in the order
+  // tried; each one's clause is the whole account's, but the coarse start's, which says in short
+  // that the 50-cell solve failed too and its own coarse start's 25-cell flow did not carry.
+  const std::vector<std::string> order = {"the path from the easy scene", "the transient start", "the depth start",
+                                          "Newton's homotopy from the column's last state", "the column resumed",
+                                          "the coarse start"};
+  ASSERT_EQ(rep.failed_starts.size(), order.size()) << rep.message;
+  for (size_t k = 0; k < order.size(); ++k) {
+    EXPECT_EQ(rep.failed_starts[k].start, order[k]);
+    if (k + 1 < order.size()) {
+      EXPECT_NE(rep.message.find(rep.failed_starts[k].why), std::string::npos) << order[k];
+    }
+  }
+  EXPECT_EQ(rep.failed_starts.back().why, "no start converged on 50 cells either; 25 cells had a flow that did not carry to 50");
 }
 
 // Sweep case 549, from its exact inputs (a failure class: a cell on Eq. 7's jump at Re = 1000):

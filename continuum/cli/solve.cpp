@@ -57,6 +57,10 @@ nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s
   j["wall_time_s"] = rep.wall_seconds;
   j["message"] = rep.message;
   if (!rep.transient_column.empty()) j["transient_start_column"] = rep.transient_column;
+  if (!rep.failed_starts.empty()) {
+    j["failed_starts"] = nlohmann::json::array();
+    for (const auto& f : rep.failed_starts) j["failed_starts"].push_back({{"start", f.start}, {"why", f.why}});
+  }
   j["cells"] = problem.grid().cells();
   nlohmann::json params;
   for (const auto& [k, v] : resolved_parameters(problem.scene())) params[k] = v;
@@ -208,7 +212,26 @@ int run_solve(const SolveArgs& args) {
     f << summary.dump(2) << "\n";
   }
   if (!rep.converged) {
-    fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name, rep.message);
+    if (rep.failed_starts.empty()) {
+      fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name,
+                 rep.message);
+    } else {
+      // Every start of the cold path failed: a line each, cut short; the whole account (each start's
+      // own tries, the coarse start's nested ones) is summary.json's "message".
+      fmt::print(stderr, "error: {}: no steady state found on {} cells: all {} starts failed — no profiles written\n",
+                 scene.name, problem.grid().cells(), rep.failed_starts.size());
+      constexpr size_t kLine = 320;
+      for (const auto& f : rep.failed_starts) {
+        std::string why = f.why;
+        if (why.size() > kLine) {
+          size_t cut = kLine;
+          while (cut > 0 && (static_cast<unsigned char>(why[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+          why = why.substr(0, cut) + " …";
+        }
+        fmt::print(stderr, "  {}: {}\n", f.start, why);
+      }
+      fmt::print(stderr, "  (the whole account: \"message\" in {})\n", (out / "summary.json").string());
+    }
     fmt::print(stderr, "{}", uncarried);
     if (dry_column_stands(scene))
       fmt::print(stderr, "  note: this dry column is below yield (tan θ = {:.3f} ≤ sin φ = {:.3f}): it can stand at rest, and "

@@ -994,8 +994,9 @@ constexpr double kCoarseStartCarryRatios[] = {1.4142135623730951, 1.189207115002
 // every other has failed, and can afford it; the grid check, run on every steady flow, does not use it.
 constexpr int kCoarseStartPseudoTransientIterations = 2000;
 
+// `why_short`: the failure in one clause, for SolveReport::failed_starts.
 bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
-                  const SolveOptions& options, std::string& why) {
+                  const SolveOptions& options, std::string& why, std::string& why_short) {
   const int cells = problem.grid().cells(), coarse_cells = (cells + 1) / 2;
   auto grid_problem = [&](int n) { return steady_problem_on(target, n); };
   auto add = [&](const SolveReport& r) {
@@ -1013,6 +1014,11 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
     report.uncarried_flow_cells = r.uncarried_flow_cells;
     report.uncarried_flow = r.uncarried_flow;
     why = fmt::format("on {} cells: {}", coarse_cells, r.message);
+    why_short = r.failed_starts.empty() ? fmt::format("on {} cells: {}", coarse_cells, r.message)
+                : r.uncarried_flow_cells > 0
+                    ? fmt::format("no start converged on {} cells either; {} cells had a flow that did not carry to {}",
+                                  coarse_cells, r.uncarried_flow_cells, coarse_cells)
+                    : fmt::format("no start converged on {} cells either", coarse_cells);
     return false;
   }
   // Straight to this grid first; where that fails, through finer grids in between (measured on
@@ -1060,6 +1066,8 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
   report.uncarried_flow_cells = coarse_cells;
   report.uncarried_flow = xc;
   why = fmt::format("solved on {} cells ({}), but {}", coarse_cells, r.message, failures);
+  why_short = fmt::format("solved on {} cells, but no way tried carried it to {} (straight, and through grids in between)",
+                          coarse_cells, cells);
   return false;
 }
 }  // namespace
@@ -1331,10 +1339,10 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
             }
           }
           // Last of all, the scene on a coarser grid, carried here.
-          std::string why_coarse;
+          std::string why_coarse, why_coarse_short;
           if (target.numerics.coarse_start && problem.grid().cells() >= 2 * kCoarsestCoarseStart) {
             Vector xc;
-            if (coarse_start(problem, target, xc, report, options, why_coarse)) {
+            if (coarse_start(problem, target, xc, report, options, why_coarse, why_coarse_short)) {
               take(xc, report.coarse_start,
                    fmt::format("from the flow on {} cells, carried to {}: {}", report.coarse_start_cells,
                                problem.grid().cells(), why_coarse));
@@ -1347,11 +1355,18 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
             report.path_parameter = lambda_failed;
             report.message = path_failure;
           }
+          report.failed_starts.push_back({"the path from the easy scene", report.message});
           if (!why.empty()) report.message += "; the transient start: " + why;
           if (!why_depth.empty()) report.message += "; the depth start: " + why_depth;
           if (!why_homotopy.empty()) report.message += "; Newton's homotopy from the column's last state: " + why_homotopy;
           if (!why_resumed.empty()) report.message += "; the column resumed: " + why_resumed;
           if (!why_coarse.empty()) report.message += "; the coarse start: " + why_coarse;
+          for (const auto& [name, w] : {std::pair<const char*, const std::string*>{"the transient start", &why},
+                                         {"the depth start", &why_depth},
+                                         {"Newton's homotopy from the column's last state", &why_homotopy},
+                                         {"the column resumed", &why_resumed},
+                                         {"the coarse start", &why_coarse_short}})
+            if (!w->empty()) report.failed_starts.push_back({name, *w});
           return finish(report);
         }
         if (follow(problem, x, 0.0, 2.0)) {

@@ -225,6 +225,13 @@ struct SolveReport {
   // state. "" / −1: not run.
   std::string transient_column;
   int transient_inverted_layers = -1;
+  // When every start of the cold path failed: each start tried, in order, and why it failed, in
+  // a clause short enough for a line of `gwflow solve`'s error (the whole account is `message`).
+  struct FailedStart {
+    std::string start;  // "the path from the easy scene", "the transient start", "the depth start", …
+    std::string why;
+  };
+  std::vector<FailedStart> failed_starts;
   std::string message;
 };
 

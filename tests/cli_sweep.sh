@@ -27,15 +27,19 @@ awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($38 == "nan" || ($35 == "na
 awk -F, 'NR>1 { t += $14; if ($38 != "nan") g += $38 } END { printf "solver time %.0f s, of it the grid check %.0f s\n", t, g }' "$tmp/sweep.csv"
 # The depth-only spectrum (depth_stability) runs on every steady row, on its 100 cells, and on a
 # failure only where the coarse start found a flow on fewer cells; unstable exactly where a mode
-# grows (a leading λ within the spectrum's round-off of 0 is not growing). Nowhere else, and no
-# error: with the balanced pencil the whole sweep's 665 steady flows all gave a spectrum.
-awk -F, 'NR>1 { if ($12 == "steady") { if ($39 !~ /^(stable|unstable|error)$/ || $40 != 100) bad++; steady++; if ($39 == "error") err++ }
+# grows (a leading λ within the spectrum's round-off of 0 is not growing) and the check's spectrum
+# (the Jacobian differenced at 10× the step) leads with the same growth rate to 10 %; unresolved
+# where the two disagree, saying so. Nowhere else, and no error: with the balanced pencil the
+# whole sweep's 665 steady flows all gave a spectrum.
+awk -F, 'NR>1 { if ($12 == "steady") { if ($39 !~ /^(stable|unstable|unresolved|error)$/ || $40 != 100 || $45 == "nan") bad++; steady++; if ($39 == "error") err++ }
                 else if ($12 == "failed" && $39 != "") { if ($40 < 25 || $40 >= 100) bad++ }
-                else if ($39 != "" || $40 != 0 || $44 != "nan") bad++
+                else if ($39 != "" || $40 != 0 || $44 != "nan" || $45 != "nan") bad++
                 if ($39 == "stable" && $41 != 0) bad++
-                if ($39 == "unstable") { if ($12 == "steady") unstable++; if ($41 < 1 || $42 + 0 <= 0) bad++ } }
+                if ($39 == "unstable") { if ($12 == "steady") unstable++; if ($41 < 1 || $42 + 0 <= 0) bad++
+                                         d = $45 - $42; if (d < 0) d = -d; if (d > 0.1 * ($42 > $45 ? $42 : $45)) bad++ }
+                if ($39 == "unresolved") { unresolved++; if ($0 !~ /depends on the Jacobian.s difference step/) bad++ } }
          END { if (bad > 0 || err > 0) { print "depth-only rows wrong:", bad, "errors:", err; exit 1 }
-               print "depth-only spectrum:", unstable, "of", steady, "steady flows unstable" }' "$tmp/sweep.csv"
+               print "depth-only spectrum:", unstable, "of", steady, "steady flows unstable,", unresolved + 0, "unresolved" }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++
                 if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }

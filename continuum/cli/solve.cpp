@@ -197,11 +197,13 @@ int run_solve(const SolveArgs& args) {
     summary["uncarried_flow"] = {{"cells", d.cells}, {"surface_solid_velocity_m_s", us},
                                  {"depth_verdict", d.verdict}, {"depth_unstable_modes", d.unstable_modes},
                                  {"depth_max_growth_rate_1_s", d.max_growth_rate},
+                                 {"depth_check_growth_rate_1_s", d.check_growth_rate},
                                  {"depth_equilibrium_residual", d.equilibrium_residual}};
     uncarried = fmt::format("  note: the coarse start found a steady flow on {} cells (surface u_s {:.4g} m/s) that it "
                             "could not carry to {}; its depth-only spectrum: {}\n",
                             d.cells, us, problem.grid().cells(),
-                            d.verdict == "error" ? "not computed (" + d.message + ")"
+                            d.verdict == "error"        ? "not computed (" + d.message + ")"
+                            : d.verdict == "unresolved" ? "unresolved (" + d.message + ")"
                             : d.verdict == "unstable"
                                 ? fmt::format("unstable, {} growing mode(s), the fastest at {:.3g} 1/s", d.unstable_modes,
                                               d.max_growth_rate)

@@ -8,18 +8,20 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <fmt/core.h>
+
 namespace gwflow {
 
 namespace {
-// ∂F/∂y at (0, y) by central differences (step 1e-7 of each unknown's scale).
-Eigen::MatrixXd state_jacobian(const TransientProblem& problem, const Vector& y) {
+// ∂F/∂y at (0, y) by central differences (`step` of each unknown's scale).
+Eigen::MatrixXd state_jacobian(const TransientProblem& problem, const Vector& y, double step) {
   const int n = problem.size();
   const Vector yp = Vector::Zero(n);
   const std::vector<double> sc = problem.scales();
   Eigen::MatrixXd A(n, n);
   Vector Fp(n), Fm(n);
   for (int j = 0; j < n; ++j) {
-    const double e = 1e-7 * sc[j];
+    const double e = step * sc[j];
     Vector y1 = y;
     y1[j] = y[j] + e;
     const bool ok_p = problem.residual(y1.data(), yp.data(), Fp.data());
@@ -32,7 +34,8 @@ Eigen::MatrixXd state_jacobian(const TransientProblem& problem, const Vector& y)
 }
 }  // namespace
 
-StabilityResult linear_stability(const TransientProblem& problem, const Vector& y_given, int n_modes, bool balance) {
+StabilityResult linear_stability(const TransientProblem& problem, const Vector& y_given, int n_modes, bool balance,
+                                 double jacobian_step) {
   const int n = problem.size();
   const Vector yp = Vector::Zero(n);
   Vector F0(n), Fp(n), Fm(n);
@@ -42,7 +45,7 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   out.equilibrium_residual = F0.cwiseAbs().maxCoeff();
   Vector y = y_given;
   for (int it = 0; it < 4 && F0.cwiseAbs().maxCoeff() > 1e-13; ++it) {
-    const Vector step = state_jacobian(problem, y).partialPivLu().solve(F0);
+    const Vector step = state_jacobian(problem, y, jacobian_step).partialPivLu().solve(F0);
     const Vector trial = y - step;
     Vector Ft(n);
     if (!problem.residual(trial.data(), yp.data(), Ft.data()) || !(Ft.cwiseAbs().maxCoeff() < F0.cwiseAbs().maxCoeff()))
@@ -53,7 +56,7 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   out.polished_residual = F0.cwiseAbs().maxCoeff();
   out.equilibrium = y;
   // ∂F/∂y by central differences; ∂F/∂y' exactly, F being linear in y'.
-  const Eigen::MatrixXd A = state_jacobian(problem, y);
+  const Eigen::MatrixXd A = state_jacobian(problem, y, jacobian_step);
   Eigen::MatrixXd B(n, n);
   const std::vector<double> sc = problem.scales();
   for (int j = 0; j < n; ++j) {
@@ -158,13 +161,33 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
   out.cells = problem.grid().cells();
   try {
     const TransientProblem tp(problem.scene(), problem.grid());
-    const StabilityResult r = linear_stability(tp, tp.from_steady(problem, x), 0);
+    const Vector y = tp.from_steady(problem, x);
+    const StabilityResult r = linear_stability(tp, y, 0);
     if (r.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue");
     out.unstable_modes = r.unstable;
     out.equilibrium_residual = r.polished_residual;
     out.max_growth_rate = r.eigenvalues.front().real();
     out.angular_frequency = std::abs(r.eigenvalues.front().imag());
-    out.verdict = r.unstable > 0 ? "unstable" : "stable";
+    // The check: ∂F/∂y differenced at 10× the step. Where the flow's own growth leads the spectrum
+    // it does not move (measured on wet flows: to 1e-3 between steps 1e-5 and 1e-8); where the
+    // leading eigenvalues are the difference quotient's round-off — dry erodible columns under an
+    // atmosphere, whose equilibrium the polish leaves at ~1e-7 — they move by their own size.
+    const StabilityResult q = linear_stability(tp, y, 0, false, kDepthStabilityCheckStep);
+    if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
+    out.check_growth_rate = q.eigenvalues.front().real();
+    const bool agree = std::abs(out.check_growth_rate - out.max_growth_rate) <=
+                       0.1 * std::max(std::abs(out.check_growth_rate), std::abs(out.max_growth_rate));
+    if (r.unstable == 0 && q.unstable == 0) {
+      out.verdict = "stable";
+    } else if (r.unstable > 0 && q.unstable > 0 && agree) {
+      out.verdict = "unstable";
+    } else {
+      out.verdict = "unresolved";
+      out.message = fmt::format("the leading eigenvalue depends on the Jacobian's difference step: Re λ = {:.4g} 1/s "
+                                "({} growing) at {:g} of each unknown's scale, {:.4g} 1/s ({} growing) at {:g}",
+                                out.max_growth_rate, r.unstable, kStabilityJacobianStep, out.check_growth_rate,
+                                q.unstable, kDepthStabilityCheckStep);
+    }
   } catch (const std::exception& e) {
     out.verdict = "error";
     out.message = e.what();

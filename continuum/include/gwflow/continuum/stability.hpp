@@ -33,18 +33,26 @@ struct StabilityResult {
 
 // Eigen's QZ does not balance the pencil; where it does not converge, the pencil balanced by powers
 // of 2 is solved instead (`balance` = true: balanced from the start, for a test).
+// ∂F/∂y is differenced centrally at `jacobian_step` of each unknown's scale.
+constexpr double kStabilityJacobianStep = 1e-7;
 StabilityResult linear_stability(const TransientProblem& problem, const Vector& equilibrium, int modes = 6,
-                                 bool balance = false);
+                                 bool balance = false, double jacobian_step = kStabilityJacobianStep);
 
 // The depth-only spectrum of a steady state x of the steady solver, on its grid and at its scene's
 // own yield regularisation (not the transient's Ŝ_r): whether the flow the solver reports can be
 // seen at all. The stress sweep reports it for each steady flow, and for a failure, for the flow
 // the coarse start found on a coarser grid and could not carry (SolveReport::uncarried_flow).
+// The spectrum is computed twice, with ∂F/∂y differenced at kStabilityJacobianStep and at 10× it:
+// "stable" where neither has a growing mode; "unstable" where both have, with leading growth rates
+// within 10 % of each other; else "unresolved" — the leading eigenvalues are the difference
+// quotient's round-off, not the flow's, and the depth-only question is not answered.
+constexpr double kDepthStabilityCheckStep = 1e-6;
 struct DepthStability {
-  std::string verdict;       // "stable", "unstable", or "error" (message says why)
+  std::string verdict;       // "stable", "unstable", "unresolved", or "error" (message says why)
   int cells = 0;
   int unstable_modes = 0;    // eigenvalues with Re λ > 0 (beyond the spectrum's round-off)
   double max_growth_rate = NAN, angular_frequency = NAN;  // the leading λ [1/s]
+  double check_growth_rate = NAN;  // the leading Re λ with the check's difference step [1/s]
   // max |F(0, y)| of the transient's equilibrium after Newton's polish (StabilityResult): ~1e-11
   // where the steady state is the transient's to round-off; larger where the transient's floors of
   // αs and Θ move it (a dry atmosphere at αs ~ 1e-33), and the polish cannot take it there.

@@ -96,6 +96,7 @@ struct SweepRow {
   std::string depth_verdict;
   int depth_cells = 0, depth_unstable_modes = 0;
   double depth_max_growth_rate = NAN, depth_angular_frequency = NAN, depth_seconds = NAN;  // [1/s], [s]
+  double depth_check_growth_rate = NAN;  // the leading Re λ with the check's difference step [1/s]
   std::string message;
 };
 

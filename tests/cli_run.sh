@@ -41,6 +41,10 @@ e = json.load(open(f"{sys.argv[1]}/se/stability.json")); r = json.load(open(f"{s
 assert e["unstable_modes"] >= 1 and e["leading_growth_rate_1_s"] > 0, e
 assert r["unstable_modes"] == 0 and r["leading_growth_rate_1_s"] < 0, r
 assert e["polished_residual"] < 1e-10 and r["polished_residual"] < 1e-10
+# The check's spectrum (the Jacobian differenced at 10x the step) says the same of both, the
+# erodible case's leading growth rate to 10 %.
+assert e["check_unstable"] >= 1 and abs(e["check_leading_growth_rate_1_s"] / e["leading_growth_rate_1_s"] - 1) < 0.1, e
+assert r["check_unstable"] == 0 and r["check_leading_growth_rate_1_s"] < 0, r
 print("stability: erodible unstable, rigid stable")
 # Long downslope waves (the depth-averaged reduction, long_wave.hpp): each has a verdict, "ill-posed"
 # exactly when the reduction is not hyperbolic; a failed subcharacteristic condition (Whitham) is

@@ -272,6 +272,7 @@ int run_stability(const RunArgs& args) {
   j["cells"] = problem.grid().cells();
   j["strain_rate_regularisation"] = scene.numerics.strain_rate_regularisation;
   StabilityResult r;
+  std::string check_line;
   if (!args.long_waves_only) {
     try {
       r = linear_stability(problem, y, args.modes);
@@ -280,6 +281,21 @@ int run_stability(const RunArgs& args) {
       return 1;
     }
     write_depth_modes(r, problem, out, j);
+    // The same spectrum with ∂F/∂y differenced at 10× the step (depth_stability's check): a leading
+    // eigenvalue that moves with it is the difference quotient's round-off, not the flow's.
+    try {
+      const StabilityResult q = linear_stability(problem, y, 0, false, kDepthStabilityCheckStep);
+      if (!q.eigenvalues.empty()) {
+        j["check_jacobian_step"] = kDepthStabilityCheckStep;
+        j["check_leading_growth_rate_1_s"] = q.eigenvalues.front().real();
+        j["check_unstable"] = q.unstable;
+        check_line = fmt::format("  check, ∂F/∂y differenced at {:g} instead of {:g}: {} unstable; leading Re λ = {:.5g} 1/s\n",
+                                 kDepthStabilityCheckStep, kStabilityJacobianStep, q.unstable,
+                                 q.eigenvalues.front().real());
+      }
+    } catch (const std::exception& e) {
+      check_line = fmt::format("  check, ∂F/∂y differenced at {:g}: not computed ({})\n", kDepthStabilityCheckStep, e.what());
+    }
   } else {
     // A stale depth spectrum beside this run's long waves would be read as this run's.
     for (const char* f : {"spectrum.csv", "modes.csv", "stability.png"}) fs::remove(out / f);
@@ -301,7 +317,8 @@ int run_stability(const RunArgs& args) {
     fmt::print("{}: {} finite eigenvalues, {} unstable; leading λ = {:.5g} {:+.5g}i 1/s (equilibrium residual {:.1e})\n",
                scene.name, r.eigenvalues.size(), r.unstable, j["leading_growth_rate_1_s"].get<double>(),
                j["leading_angular_frequency_1_s"].get<double>(), r.equilibrium_residual);
-  else
+  if (!args.long_waves_only) fmt::print("{}", check_line);
+  if (args.long_waves_only)
     fmt::print("{}: long waves only (no depth-only spectrum)\n", scene.name);
   if (long_wave_error.empty()) {
     auto speeds = [](const std::vector<std::complex<double>>& v) {

@@ -156,6 +156,12 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   return out;
 }
 
+std::string depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate) {
+  if (unstable == 0 && check_unstable == 0) return "stable";
+  const bool agree = std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(std::abs(check_growth_rate), std::abs(growth_rate));
+  return unstable > 0 && check_unstable > 0 && agree ? "unstable" : "unresolved";
+}
+
 DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
   DepthStability out;
   out.cells = problem.grid().cells();
@@ -175,14 +181,8 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     const StabilityResult q = linear_stability(tp, y, 0, false, kDepthStabilityCheckStep);
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
     out.check_growth_rate = q.eigenvalues.front().real();
-    const bool agree = std::abs(out.check_growth_rate - out.max_growth_rate) <=
-                       0.1 * std::max(std::abs(out.check_growth_rate), std::abs(out.max_growth_rate));
-    if (r.unstable == 0 && q.unstable == 0) {
-      out.verdict = "stable";
-    } else if (r.unstable > 0 && q.unstable > 0 && agree) {
-      out.verdict = "unstable";
-    } else {
-      out.verdict = "unresolved";
+    out.verdict = depth_verdict(r.unstable, out.max_growth_rate, q.unstable, out.check_growth_rate);
+    if (out.verdict == "unresolved") {
       out.message = fmt::format("the leading eigenvalue depends on the Jacobian's difference step: Re λ = {:.4g} 1/s "
                                 "({} growing) at {:g} of each unknown's scale, {:.4g} 1/s ({} growing) at {:g}",
                                 out.max_growth_rate, r.unstable, kStabilityJacobianStep, out.check_growth_rate,

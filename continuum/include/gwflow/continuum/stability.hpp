@@ -60,5 +60,7 @@ struct DepthStability {
   std::string message;
 };
 DepthStability depth_stability(const SteadyProblem& problem, const Vector& x);
+// The rule above, from each spectrum's count of growing modes and its leading Re λ.
+std::string depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate);
 
 }  // namespace gwflow

@@ -9,7 +9,8 @@ import sys
 
 from sweep_panels import finish, panels, read_rows, title
 
-STYLE = {"stable": ("tab:green", "o"), "unstable": ("tab:red", "^"), "error": ("black", "s")}
+STYLE = {"stable": ("tab:green", "o"), "unstable": ("tab:red", "^"), "unresolved": ("tab:orange", "D"),
+         "error": ("black", "s")}
 
 
 def main():

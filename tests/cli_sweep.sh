@@ -27,9 +27,9 @@ awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($38 == "nan" || ($35 == "na
 awk -F, 'NR>1 { t += $14; if ($38 != "nan") g += $38 } END { printf "solver time %.0f s, of it the grid check %.0f s\n", t, g }' "$tmp/sweep.csv"
 # The depth-only spectrum (depth_stability) runs on every steady row, on its 100 cells, and on a
 # failure only where the coarse start found a flow on fewer cells; unstable exactly where a mode
-# grows (a leading λ within the spectrum's round-off of 0 is not growing) and the check's spectrum
-# (the Jacobian differenced at 10× the step) leads with the same growth rate to 10 %; unresolved
-# where the two disagree, saying so. Nowhere else, and no error: with the balanced pencil the
+# grows and the check's spectrum (the Jacobian differenced at 10× the step) leads with the same
+# growth rate to 10 %; stable where neither grows beyond its round-off, so with no mode counted;
+# unresolved where the two disagree, saying so. Nowhere else, and no error: with the balanced pencil the
 # whole sweep's 665 steady flows all gave a spectrum.
 awk -F, 'NR>1 { if ($12 == "steady") { if ($39 !~ /^(stable|unstable|unresolved|error)$/ || $40 != 100 || $45 == "nan") bad++; steady++; if ($39 == "error") err++ }
                 else if ($12 == "failed" && $39 != "") { if ($40 < 25 || $40 >= 100) bad++ }

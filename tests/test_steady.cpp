@@ -691,14 +691,18 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
 // balanced pencil has the same spectrum, and eigenvectors scaled back right, is checked where both
 // converge, on case 89's 50-cell flow (FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum).
 // depth_stability's verdict from its two spectra (the Jacobian differenced at 1e-7 and 1e-6 of
-// each unknown's scale): growing in both with leading rates within 10 % is unstable; growing in
-// neither is stable, whatever the leading rates (both within round-off of 0); anything else says
-// the spectrum's lead is the difference quotient's, not the flow's. The values are the measured
-// ones of sweep cases 756 (0.034356 at both steps) and 300 (0.178867 and 0.178124), and of the
-// stable case 234 (6.86e-6 and 5.22e-6, within round-off); the disagreeing pairs are made up.
+// each unknown's scale): leading with positive growth rates within 10 % of each other is
+// unstable, even where one spectrum's round-off bound counts no growing mode; growing in neither
+// is stable, whatever the leading rates (both within round-off of 0); anything else says the
+// spectrum's lead is the difference quotient's, not the flow's. The values are the measured ones
+// of sweep cases 756 (0.034356 at both steps), 300 (0.178867 and 0.178124), 126 (7.34416 and
+// 7.30099, no growing mode counted at 1e-7), 524 (749,141 and 5.8552, 11 counted at 1e-7) and of
+// the stable case 234 (6.86e-6 and 5.22e-6, within round-off); the other pairs are made up.
 TEST(DepthStability, VerdictNeedsBothSpectraToAgree) {
   EXPECT_EQ(depth_verdict(2, 0.034356, 2, 0.034356), "unstable");
   EXPECT_EQ(depth_verdict(1, 0.178867, 1, 0.178124), "unstable");
+  EXPECT_EQ(depth_verdict(0, 7.34416, 2, 7.30099), "unstable");
+  EXPECT_EQ(depth_verdict(11, 749141.0, 3, 5.8552), "unresolved");
   EXPECT_EQ(depth_verdict(0, 6.86e-6, 0, 5.22e-6), "stable");
   EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.2), "unresolved");   // 17 % apart
   EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.09), "unstable");    // 8 % apart

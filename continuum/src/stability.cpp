@@ -158,8 +158,13 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
 
 std::string depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate) {
   if (unstable == 0 && check_unstable == 0) return "stable";
-  const bool agree = std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(std::abs(check_growth_rate), std::abs(growth_rate));
-  return unstable > 0 && check_unstable > 0 && agree ? "unstable" : "unresolved";
+  // Each spectrum's own count is thresholded at 1e-10 of its largest |λ|, which the regularised
+  // plug's stiff modes make large and the difference step moves; the leading rate itself, where
+  // both spectra give it, is the better witness (the difference quotient's error, ~1e-9 of the
+  // Jacobian's terms, is far above the QZ's round-off).
+  const bool agree = growth_rate > 0 && check_growth_rate > 0 &&
+                     std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(check_growth_rate, growth_rate);
+  return agree ? "unstable" : "unresolved";
 }
 
 DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
@@ -182,6 +187,7 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
     out.check_growth_rate = q.eigenvalues.front().real();
     out.verdict = depth_verdict(r.unstable, out.max_growth_rate, q.unstable, out.check_growth_rate);
+    if (out.verdict == "unstable") out.unstable_modes = std::max(r.unstable, 1);  // the leading one at least
     if (out.verdict == "unresolved") {
       out.message = fmt::format("the leading eigenvalue depends on the Jacobian's difference step: Re λ = {:.4g} 1/s "
                                 "({} growing) at {:g} of each unknown's scale, {:.4g} 1/s ({} growing) at {:g}",

@@ -43,14 +43,16 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
 // seen at all. The stress sweep reports it for each steady flow, and for a failure, for the flow
 // the coarse start found on a coarser grid and could not carry (SolveReport::uncarried_flow).
 // The spectrum is computed twice, with ∂F/∂y differenced at kStabilityJacobianStep and at 10× it:
-// "stable" where neither has a growing mode; "unstable" where both have, with leading growth rates
-// within 10 % of each other; else "unresolved" — the leading eigenvalues are the difference
-// quotient's round-off, not the flow's, and the depth-only question is not answered.
+// "stable" where neither has a growing mode (Re λ above 1e-10 of its largest |λ|); "unstable" where
+// both lead with a positive growth rate, the two within 10 % of each other (though one spectrum's
+// round-off bound may call it 0); else "unresolved" — the leading eigenvalues move with the
+// difference step, so they are the difference quotient's round-off, not the flow's, and the
+// depth-only question is not answered.
 constexpr double kDepthStabilityCheckStep = 1e-6;
 struct DepthStability {
   std::string verdict;       // "stable", "unstable", "unresolved", or "error" (message says why)
   int cells = 0;
-  int unstable_modes = 0;    // eigenvalues with Re λ > 0 (beyond the spectrum's round-off)
+  int unstable_modes = 0;    // eigenvalues with Re λ > 0 (beyond the spectrum's round-off; ≥ 1 when unstable)
   double max_growth_rate = NAN, angular_frequency = NAN;  // the leading λ [1/s]
   double check_growth_rate = NAN;  // the leading Re λ with the check's difference step [1/s]
   // max |F(0, y)| of the transient's equilibrium after Newton's polish (StabilityResult): ~1e-11

@@ -45,6 +45,7 @@ assert e["polished_residual"] < 1e-10 and r["polished_residual"] < 1e-10
 # erodible case's leading growth rate to 10 %.
 assert e["check_unstable"] >= 1 and abs(e["check_leading_growth_rate_1_s"] / e["leading_growth_rate_1_s"] - 1) < 0.1, e
 assert r["check_unstable"] == 0 and r["check_leading_growth_rate_1_s"] < 0, r
+assert e["verdict"] == "unstable" and r["verdict"] == "stable", (e["verdict"], r["verdict"])
 print("stability: erodible unstable, rigid stable")
 # Long downslope waves (the depth-averaged reduction, long_wave.hpp): each has a verdict, "ill-posed"
 # exactly when the reduction is not hyperbolic; a failed subcharacteristic condition (Whitham) is

@@ -289,9 +289,15 @@ int run_stability(const RunArgs& args) {
         j["check_jacobian_step"] = kDepthStabilityCheckStep;
         j["check_leading_growth_rate_1_s"] = q.eigenvalues.front().real();
         j["check_unstable"] = q.unstable;
-        check_line = fmt::format("  check, ∂F/∂y differenced at {:g} instead of {:g}: {} unstable; leading Re λ = {:.5g} 1/s\n",
+        // The sweep's verdict from the two spectra (depth_verdict): whether the leading rate is the flow's.
+        const std::string verdict = r.eigenvalues.empty() ? "unresolved"
+                                    : depth_verdict(r.unstable, r.eigenvalues.front().real(), q.unstable,
+                                                    q.eigenvalues.front().real());
+        j["verdict"] = verdict;
+        check_line = fmt::format("  check, ∂F/∂y differenced at {:g} instead of {:g}: {} unstable; leading Re λ = {:.5g} 1/s; "
+                                 "verdict from both: {}\n",
                                  kDepthStabilityCheckStep, kStabilityJacobianStep, q.unstable,
-                                 q.eigenvalues.front().real());
+                                 q.eigenvalues.front().real(), verdict);
       }
     } catch (const std::exception& e) {
       check_line = fmt::format("  check, ∂F/∂y differenced at {:g}: not computed ({})\n", kDepthStabilityCheckStep, e.what());

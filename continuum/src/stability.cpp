@@ -179,10 +179,11 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     out.equilibrium_residual = r.polished_residual;
     out.max_growth_rate = r.eigenvalues.front().real();
     out.angular_frequency = std::abs(r.eigenvalues.front().imag());
-    // The check: ∂F/∂y differenced at 10× the step. Where the flow's own growth leads the spectrum
-    // it does not move (measured on wet flows: to 1e-3 between steps 1e-5 and 1e-8); where the
-    // leading eigenvalues are the difference quotient's round-off — dry erodible columns under an
-    // atmosphere, whose equilibrium the polish leaves at ~1e-7 — they move by their own size.
+    // The check: ∂F/∂y differenced at 10× the step (the polish too, so each spectrum is about its
+    // own polished equilibrium). Where the flow's own growth leads the spectrum it does not move
+    // (measured on wet flows: to 1e-3 between steps 1e-5 and 1e-8); where the leading eigenvalues
+    // are the difference quotient's error they move by their own size (measured on the stress
+    // sweep: 30 of its 103 rigid dry columns, on the regularised plug and the Johnson–Jackson wall).
     const StabilityResult q = linear_stability(tp, y, 0, false, kDepthStabilityCheckStep);
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
     out.check_growth_rate = q.eigenvalues.front().real();

@@ -160,8 +160,11 @@ std::string depth_verdict(int unstable, double growth_rate, int check_unstable, 
   if (unstable == 0 && check_unstable == 0) return "stable";
   // Each spectrum's own count is thresholded at 1e-10 of its largest |λ|, which the regularised
   // plug's stiff modes make large and the difference step moves; the leading rate itself, where
-  // both spectra give it, is the better witness (the difference quotient's error, ~1e-9 of the
-  // Jacobian's terms, is far above the QZ's round-off).
+  // both spectra give it, is the better witness. What would make it wrong moves with the step: the
+  // difference quotient's error (~1e-9 of the Jacobian's terms), and the plain QZ's on a badly
+  // scaled pencil that it does converge on (measured by hand on sweep cases 808 and 810, rigid and
+  // dry: 5.2 and 6.7 1/s at step 1e-7, −2.3e-5 and −2.5e-7 at 1e-6; the balanced pencil leads with
+  // −1.7e-5 to −1.0e-5 and ±7e-7 1/s at every step from 1e-5 to 1e-8).
   const bool agree = growth_rate > 0 && check_growth_rate > 0 &&
                      std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(check_growth_rate, growth_rate);
   return agree ? "unstable" : "unresolved";
@@ -182,8 +185,9 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     // The check: ∂F/∂y differenced at 10× the step (the polish too, so each spectrum is about its
     // own polished equilibrium). Where the flow's own growth leads the spectrum it does not move
     // (measured on wet flows: to 1e-3 between steps 1e-5 and 1e-8); where the leading eigenvalues
-    // are the difference quotient's error they move by their own size (measured on the stress
-    // sweep: 30 of its 103 rigid dry columns, on the regularised plug and the Johnson–Jackson wall).
+    // are an error of the computation they move by their own size (measured on the stress sweep:
+    // 30 of its 103 rigid dry columns, whose plain QZ converges to wrong leading eigenvalues; see
+    // depth_verdict).
     const StabilityResult q = linear_stability(tp, y, 0, false, kDepthStabilityCheckStep);
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
     out.check_growth_rate = q.eigenvalues.front().real();

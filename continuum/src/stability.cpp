@@ -164,7 +164,7 @@ std::string depth_verdict(int unstable, double growth_rate, int check_unstable, 
   // difference quotient's error (~1e-9 of the Jacobian's terms), and the plain QZ's on a badly
   // scaled pencil that it does converge on (measured by hand on sweep cases 808 and 810, rigid and
   // dry: 5.2 and 6.7 1/s at step 1e-7, −2.3e-5 and −2.5e-7 at 1e-6; the balanced pencil leads with
-  // −1.7e-5 to −1.0e-5 and ±7e-7 1/s at every step from 1e-5 to 1e-8).
+  // −2.3e-5 to −1.0e-5 and within ±7e-7 1/s at every step from 1e-5 to 1e-8).
   const bool agree = growth_rate > 0 && check_growth_rate > 0 &&
                      std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(check_growth_rate, growth_rate);
   return agree ? "unstable" : "unresolved";

@@ -1355,18 +1355,21 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
             report.path_parameter = lambda_failed;
             report.message = path_failure;
           }
+          // The whole account in `message`, and each start in a clause (the coarse start's nested
+          // account cut short) in `failed_starts`.
           report.failed_starts.push_back({"the path from the easy scene", report.message});
-          if (!why.empty()) report.message += "; the transient start: " + why;
-          if (!why_depth.empty()) report.message += "; the depth start: " + why_depth;
-          if (!why_homotopy.empty()) report.message += "; Newton's homotopy from the column's last state: " + why_homotopy;
-          if (!why_resumed.empty()) report.message += "; the column resumed: " + why_resumed;
-          if (!why_coarse.empty()) report.message += "; the coarse start: " + why_coarse;
-          for (const auto& [name, w] : {std::pair<const char*, const std::string*>{"the transient start", &why},
-                                         {"the depth start", &why_depth},
-                                         {"Newton's homotopy from the column's last state", &why_homotopy},
-                                         {"the column resumed", &why_resumed},
-                                         {"the coarse start", &why_coarse_short}})
-            if (!w->empty()) report.failed_starts.push_back({name, *w});
+          struct Tried {
+            const char* start;
+            const std::string &why, &in_short;
+          };
+          for (const Tried& t : {Tried{"the transient start", why, why}, Tried{"the depth start", why_depth, why_depth},
+                                 Tried{"Newton's homotopy from the column's last state", why_homotopy, why_homotopy},
+                                 Tried{"the column resumed", why_resumed, why_resumed},
+                                 Tried{"the coarse start", why_coarse, why_coarse_short}}) {
+            if (t.why.empty()) continue;
+            report.message += fmt::format("; {}: {}", t.start, t.why);
+            report.failed_starts.push_back({t.start, t.in_short});
+          }
           return finish(report);
         }
         if (follow(problem, x, 0.0, 2.0)) {

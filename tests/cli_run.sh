@@ -46,6 +46,12 @@ assert e["polished_residual"] < 1e-10 and r["polished_residual"] < 1e-10
 assert e["check_unstable"] >= 1 and abs(e["check_leading_growth_rate_1_s"] / e["leading_growth_rate_1_s"] - 1) < 0.1, e
 assert r["check_unstable"] == 0 and r["check_leading_growth_rate_1_s"] < 0, r
 assert e["verdict"] == "unstable" and r["verdict"] == "stable", (e["verdict"], r["verdict"])
+# Each mode's share in the weakly sheared cells is a share; the erodible case's growth is the flow's, not the
+# regularised plug's: the same rate at Ŝ_r / √10 to 5 % (measured on 40 cells: 0.654 and 0.659 1/s).
+assert all(0 <= m["in_weak_shear"] <= 1 for m in e["modes"] + r["modes"]), (e["modes"], r["modes"])
+sharp = e["sharper_regularisation"]
+assert sharp["error"] == "" and abs(sharp["leading_growth_rate_1_s"] / e["leading_growth_rate_1_s"] - 1) < 0.05, sharp
+assert "sharper_regularisation" not in r
 print("stability: erodible unstable, rigid stable")
 # Long downslope waves (the depth-averaged reduction, long_wave.hpp): each has a verdict, "ill-posed"
 # exactly when the reduction is not hyperbolic; a failed subcharacteristic condition (Whitham) is

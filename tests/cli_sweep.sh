@@ -37,7 +37,13 @@ awk -F, 'NR>1 { if ($12 == "steady") { if ($39 !~ /^(stable|unstable|unresolved|
                 if ($39 == "stable" && $41 != 0) bad++
                 if ($39 == "unstable") { if ($12 == "steady") unstable++; if ($41 < 1 || $42 + 0 <= 0) bad++
                                          d = $45 - $42; if (d < 0) d = -d; if (d > 0.1 * ($42 > $45 ? $42 : $45)) bad++ }
-                if ($39 == "unresolved") { unresolved++; if ($0 !~ /depends on the Jacobian.s difference step/) bad++ } }
+                if ($39 == "unresolved") { unresolved++; if ($0 !~ /depends on the Jacobian.s difference step/) bad++ }
+                # The share of the leading mode in the plug wherever a spectrum was solved; the rate
+                # at a sharper Ŝ_r only where unstable, or the message says why not.
+                if ($39 != "" && $39 != "error" && !($46 >= 0 && $46 <= 1)) bad++
+                if ($39 == "" && $46 != "nan") bad++
+                if ($39 == "unstable" && $47 == "nan" && $0 !~ /at Ŝ_r \/ 3.162/) bad++
+                if ($39 != "unstable" && $47 != "nan") bad++ }
          END { if (bad > 0 || err > 0) { print "depth-only rows wrong:", bad, "errors:", err; exit 1 }
                print "depth-only spectrum:", unstable, "of", steady, "steady flows unstable,", unresolved + 0, "unresolved" }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++

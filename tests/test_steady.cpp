@@ -669,14 +669,17 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
   EXPECT_NEAR(std::abs(lambda.imag()), d.angular_frequency, 1e-8 * std::abs(lambda));
   const double relative = eigenpair_residual(tp, st);
   EXPECT_LT(relative, 1e-4);
-  // The pencil balanced from the start (what linear_stability falls back on where the QZ stalls):
-  // the same leading eigenvalue, and its eigenvector, scaled back, an eigenvector of the linearisation.
-  const StabilityResult balanced = linear_stability(tp, tp.from_steady(*coarse, rep.uncarried_flow), 1, true);
-  ASSERT_EQ(balanced.modes.size(), 1u);
-  const std::complex<double> b = balanced.modes[0].rate;  // of a complex pair, either may come first
+  // The plain pencil (what linear_stability solved before it balanced every pencil), where its QZ
+  // converges: the same leading eigenvalue, and its eigenvector an eigenvector of the linearisation,
+  // so the balanced one's, scaled back, is right.
+  const StabilityResult plain = linear_stability(tp, tp.from_steady(*coarse, rep.uncarried_flow), 1, false);
+  ASSERT_EQ(plain.modes.size(), 1u);
+  EXPECT_TRUE(st.balanced);
+  EXPECT_FALSE(plain.balanced);
+  const std::complex<double> b = plain.modes[0].rate;  // of a complex pair, either may come first
   EXPECT_NEAR(std::min(std::abs(b - lambda), std::abs(b - std::conj(lambda))), 0.0, 1e-8 * std::abs(lambda));
-  EXPECT_EQ(balanced.unstable, st.unstable);
-  EXPECT_LT(eigenpair_residual(tp, balanced), 1e-4);
+  EXPECT_EQ(plain.unstable, st.unstable);
+  EXPECT_LT(eigenpair_residual(tp, plain), 1e-4);
   std::printf("case 89: the uncarried 50-cell flow (surface u_s %.3f m/s): %d growing depth-only modes, the fastest "
               "λ = %.4g %+.4gi 1/s; eigenpair residual %.1e\n",
               summarize(*coarse, rep.uncarried_flow).surface_solid_velocity, d.unstable_modes, lambda.real(),
@@ -685,11 +688,14 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
 
 // Sweep case 10 (exact inputs), 103 mm of dry grains on an erodible bed at 29.8°, with an
 // atmosphere down to αs ~ 1e-33 and Θ ~ 5e-14: its spectrum's pencil has rows and columns some 30
-// decades apart, on which Eigen's QZ (no balancing) does not converge (the first sweep with the
-// depth-only spectrum: 11 of its first 309 steady flows, all dry, erodible). linear_stability then
-// balances the pencil by powers of 2 and solves that: the spectrum must come back. That the
-// balanced pencil has the same spectrum, and eigenvectors scaled back right, is checked where both
-// converge, on case 89's 50-cell flow (FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum).
+// decades apart. linear_stability balances every pencil by powers of 2; on this one the plain QZ
+// loses eigenvalues (measured: 307 finite of the pencil's 398, the atmosphere's β below the
+// 1e-10 cut; on other dry columns, 101, 891 and 525, it does not converge at all). The balanced
+// pencil must have as many finite eigenvalues as ∂F/∂y' has nonzero rows: the transient's
+// unknowns less its algebraic rows (the bed conditions), counted here from ∂F/∂y' itself, which
+// the residual gives exactly (F is linear in y'). That the balanced pencil's eigenvalues and
+// eigenvectors, scaled back, are right is checked where both converge, on case 89's 50-cell flow
+// (FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum).
 // depth_stability's verdict from its two spectra (the Jacobian differenced at 1e-7 and 1e-6 of
 // each unknown's scale): leading with positive growth rates within 10 % of each other is
 // unstable, even where one spectrum's round-off bound counts no growing mode; growing in neither
@@ -697,13 +703,17 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
 // spectrum's lead is the difference quotient's, not the flow's. The values are the measured ones
 // of sweep cases 756 (0.034356 at both steps), 300 (0.178867 and 0.178124), 126 (7.34416 and
 // 7.30099, no growing mode counted at 1e-7), 524 (749,141 and 5.8552, 11 counted at 1e-7) and of
-// the stable case 234 (6.86e-6 and 5.22e-6, within round-off); the other pairs are made up.
+// the stable case 234 (6.86e-6 and 5.22e-6, within round-off), all with the plain QZ and its old
+// 1e-10 |λ|max bound; then balanced, with the n ε |λ|max bound: 524 (14,306 and 0.0018746, 14 and
+// 1 counted) and 644 (0.199634 at both, 67 counted at both); the other pairs are made up.
 TEST(DepthStability, VerdictNeedsBothSpectraToAgree) {
   EXPECT_EQ(depth_verdict(2, 0.034356, 2, 0.034356), "unstable");
   EXPECT_EQ(depth_verdict(1, 0.178867, 1, 0.178124), "unstable");
   EXPECT_EQ(depth_verdict(0, 7.34416, 2, 7.30099), "unstable");
   EXPECT_EQ(depth_verdict(11, 749141.0, 3, 5.8552), "unresolved");
   EXPECT_EQ(depth_verdict(0, 6.86e-6, 0, 5.22e-6), "stable");
+  EXPECT_EQ(depth_verdict(14, 14306.4, 1, 0.00187459), "unresolved");
+  EXPECT_EQ(depth_verdict(67, 0.199634, 67, 0.199634), "unstable");
   EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.2), "unresolved");   // 17 % apart
   EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.09), "unstable");    // 8 % apart
   EXPECT_EQ(depth_verdict(2, 0.2, 0, -0.1), "unresolved");  // grows in one only
@@ -715,11 +725,86 @@ TEST(SteadyErodible, DepthSpectrumOfADryColumnUnderAnAtmosphereNeedsTheBalancedP
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
+  const TransientProblem tp(p->scene(), p->grid());
+  const Vector y = tp.from_steady(*p, x);
+  const int n = tp.size();
+  const Vector zero = Vector::Zero(n);
+  Vector f0(n), f1(n);
+  ASSERT_TRUE(tp.residual(y.data(), zero.data(), f0.data()));
+  std::vector<bool> differential(n, false);
+  for (int j = 0; j < n; ++j) {
+    Vector e = zero;
+    e[j] = 1.0;
+    tp.residual(y.data(), e.data(), f1.data());
+    for (int i = 0; i < n; ++i)
+      if (f1[i] != f0[i]) differential[i] = true;
+  }
+  const int rows = static_cast<int>(std::count(differential.begin(), differential.end(), true));
+  const StabilityResult st = linear_stability(tp, y, 0);
+  EXPECT_TRUE(st.balanced);
+  EXPECT_EQ(static_cast<int>(st.eigenvalues.size()), rows);
+  EXPECT_LT(rows, n);  // the bed conditions are algebraic
   const DepthStability d = depth_stability(*p, x);
   ASSERT_NE(d.verdict, "error") << d.message;
-  EXPECT_GT(d.cells, 0);
-  std::printf("case 10: %s, %d growing modes, leading λ = %.4g %+.4gi 1/s; equilibrium residual %.1e\n",
-              d.verdict.c_str(), d.unstable_modes, d.max_growth_rate, d.angular_frequency, d.equilibrium_residual);
+  std::printf("case 10: %d finite eigenvalues of %d unknowns (%d differential rows); %s, %d growing modes, leading "
+              "λ = %.4g %+.4gi 1/s; equilibrium residual %.1e\n",
+              static_cast<int>(st.eigenvalues.size()), n, rows, d.verdict.c_str(), d.unstable_modes, d.max_growth_rate,
+              d.angular_frequency, d.equilibrium_residual);
+}
+
+// Sweep case 644 (exact inputs), 131 mm of 1.1 mm dry grains on a rigid bed at 29.5° (φ = 38.6°),
+// most of it a plug creeping at the regularisation's rate. Its depth-only spectrum has a band of
+// growing modes (measured: 67, at 0.18–0.20 1/s) that the plain QZ's round-off bound hid; they lie
+// in the plug (the leading mode wholly in its cells sheared below 10 Ŝ_r) and grow faster as Ŝ_r falls
+// (measured, the flow solved at each: 0.10, 0.11, 0.20, 0.48 and 1.23 1/s at Ŝ_r = 1e-2, 3e-3,
+// 1e-3, 3e-4 and 1e-4): the Coulomb limit of the regularised plug has no bounded growth rate. Sweep
+// case 126 (rigid, wet, 7.34 1/s), the other way: its leading mode is in the sheared layer and the
+// same at the sharper Ŝ_r to 1e-3 (measured: 7.34416 and 7.34438 1/s).
+TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
+  {
+    auto p = stress_sweep_case(644);
+    Vector x;
+    ASSERT_TRUE(solve_steady(*p, x).converged);
+    const DepthStability d = depth_stability(*p, x);
+    ASSERT_EQ(d.verdict, "unstable") << d.message;
+    EXPECT_GT(d.unstable_modes, 10);
+    EXPECT_NEAR(d.check_growth_rate, d.max_growth_rate, 1e-4 * d.max_growth_rate);
+    EXPECT_GT(d.mode_in_weak_shear, 0.99);
+    ASSERT_TRUE(std::isfinite(d.sharper_growth_rate)) << d.message;
+    EXPECT_GT(d.sharper_growth_rate, 1.5 * d.max_growth_rate);
+    std::printf("case 644: %d growing, leading %.5g 1/s (%.3f weakly sheared), %.5g 1/s at Ŝ_r / √10\n", d.unstable_modes,
+                d.max_growth_rate, d.mode_in_weak_shear, d.sharper_growth_rate);
+  }
+  {
+    auto p = stress_sweep_case(126);
+    Vector x;
+    ASSERT_TRUE(solve_steady(*p, x).converged);
+    const DepthStability d = depth_stability(*p, x);
+    ASSERT_EQ(d.verdict, "unstable") << d.message;
+    EXPECT_LT(d.mode_in_weak_shear, 0.5);
+    ASSERT_TRUE(std::isfinite(d.sharper_growth_rate)) << d.message;
+    EXPECT_NEAR(d.sharper_growth_rate, d.max_growth_rate, 1e-3 * d.max_growth_rate);
+    std::printf("case 126: leading %.5g 1/s (%.3f weakly sheared), %.5g 1/s at Ŝ_r / √10\n", d.max_growth_rate,
+                d.mode_in_weak_shear, d.sharper_growth_rate);
+  }
+}
+
+// Sweep case 808 (rigid, dry, 155 mm of 7.7 mm grains at 28.3°): the plain QZ led its spectrum with
+// 5.2, 0.055 and 1.7 1/s at difference steps 1e-7, 3e-8 and 1e-8 and with −2.3e-5 at 1e-6 (the
+// sweep called it unstable, then unresolved). Balanced, it must be stable at every step from 1e-5
+// to 1e-8: no growth rate above the QZ's round-off (measured: leading −2.3e-5 … −1.0e-5 1/s).
+TEST(DepthStability, BalancedPencilOfARigidDryColumnIsStableAtEveryDifferenceStep) {
+  auto p = stress_sweep_case(808);
+  Vector x;
+  ASSERT_TRUE(solve_steady(*p, x).converged);
+  const TransientProblem tp(p->scene(), p->grid());
+  const Vector y = tp.from_steady(*p, x);
+  for (double step : {1e-5, 1e-6, 1e-7, 1e-8}) {
+    const StabilityResult st = linear_stability(tp, y, 0, true, step);
+    EXPECT_EQ(st.unstable, 0) << "step " << step << ": leading " << st.eigenvalues.front().real();
+    std::printf("case 808, step %g: leading %.4g 1/s (|λ|max %.3g)\n", step, st.eigenvalues.front().real(), st.largest_rate);
+  }
+  EXPECT_EQ(depth_stability(*p, x).verdict, "stable");
 }
 
 }  // namespace

@@ -3,14 +3,37 @@
 one panel per bed and fluid, each steady case at its depth in grain diameters against its slope,
 marked by the verdict of its depth-only spectrum (depth_stability in
 continuum/include/gwflow/continuum/stability.hpp); a failure whose coarse start found a flow on a
-coarser grid is drawn by that flow's verdict, with an open marker.
+coarser grid is drawn by that flow's verdict, with an open marker. An unstable flow whose leading
+growth rate grows as the yield regularisation Ŝ_r sharpens (by at least 10^0.05, 12 %, from Ŝ_r to
+Ŝ_r / √10: depth_sharper_growth_rate; exponent p ≥ 0.1 in rate ∝ Ŝ_r^-p) is the regularised plug's,
+drawn apart from those whose rate is the flow's.
 usage: plot_depth_stability.py sweep.csv out.png"""
+import math
 import sys
 
 from sweep_panels import finish, panels, read_rows, title
 
-STYLE = {"stable": ("tab:green", "o"), "unstable": ("tab:red", "^"), "unresolved": ("tab:orange", "D"),
-         "error": ("black", "s")}
+STYLE = {"stable": ("tab:green", "o"), "unstable": ("tab:red", "^"), "unstable (the plug's)": ("tab:purple", "v"),
+         "unresolved": ("tab:orange", "D"), "error": ("black", "s")}
+PLUG_EXPONENT = 0.1  # p in rate ∝ Ŝ_r^-p, from the rates at Ŝ_r and Ŝ_r / √10
+
+
+def regularisation_exponent(row):
+    """p in rate ∝ Ŝ_r^-p; NaN where the sharper rate is not there."""
+    try:
+        rate, sharper = float(row["depth_max_growth_rate"]), float(row["depth_sharper_growth_rate"])
+    except (KeyError, ValueError):
+        return math.nan
+    if not (rate > 0 and sharper > 0):
+        return math.nan
+    return math.log(sharper / rate) / math.log(math.sqrt(10.0))
+
+
+def verdict_of(row):
+    v = row["depth_verdict"]
+    if v == "unstable" and regularisation_exponent(row) >= PLUG_EXPONENT:
+        return "unstable (the plug's)"
+    return v
 
 
 def main():
@@ -20,7 +43,7 @@ def main():
         steady = [r for r in rs if r["outcome"] == "steady"]
         for verdict, (colour, marker) in STYLE.items():
             for failed in (False, True):
-                sel = [r for r in rs if r["depth_verdict"] == verdict and (r["outcome"] == "failed") == failed]
+                sel = [r for r in rs if verdict_of(r) == verdict and (r["outcome"] == "failed") == failed]
                 if not sel:
                     continue
                 label = (f"failed; its coarse flow {verdict} ({len(sel)})" if failed else f"{verdict} ({len(sel)})")

@@ -87,7 +87,9 @@ void write_depth_modes(const StabilityResult& r, const TransientProblem& problem
   j["leading_angular_frequency_1_s"] = r.eigenvalues.empty() ? 0.0 : r.eigenvalues.front().imag();
   for (size_t m = 0; m < r.modes.size(); ++m) {
     for (const auto& [name, v] : r.modes[m].shape.columns) modes.add(fmt::format("mode{}_{}", m, name), v);
-    j["modes"].push_back({{"growth_rate_1_s", r.modes[m].rate.real()}, {"angular_frequency_1_s", r.modes[m].rate.imag()}});
+    j["modes"].push_back({{"growth_rate_1_s", r.modes[m].rate.real()},
+                          {"angular_frequency_1_s", r.modes[m].rate.imag()},
+                          {"in_weak_shear", mode_in_weak_shear(problem, r.equilibrium, r.modes[m].vector)}});
   }
   modes.write_csv((out / "modes.csv").string());
 }
@@ -272,7 +274,7 @@ int run_stability(const RunArgs& args) {
   j["cells"] = problem.grid().cells();
   j["strain_rate_regularisation"] = scene.numerics.strain_rate_regularisation;
   StabilityResult r;
-  std::string check_line;
+  std::string check_line, sharper_line;
   if (!args.long_waves_only) {
     try {
       r = linear_stability(problem, y, args.modes);
@@ -284,7 +286,7 @@ int run_stability(const RunArgs& args) {
     // The same spectrum with ∂F/∂y differenced at 10× the step (depth_stability's check): a leading
     // eigenvalue that moves with it is the difference quotient's round-off, not the flow's.
     try {
-      const StabilityResult q = linear_stability(problem, y, 0, false, kDepthStabilityCheckStep);
+      const StabilityResult q = linear_stability(problem, y, 0, true, kDepthStabilityCheckStep);
       if (!q.eigenvalues.empty()) {
         j["check_jacobian_step"] = kDepthStabilityCheckStep;
         j["check_leading_growth_rate_1_s"] = q.eigenvalues.front().real();
@@ -294,6 +296,19 @@ int run_stability(const RunArgs& args) {
                                     : depth_verdict(r.unstable, r.eigenvalues.front().real(), q.unstable,
                                                     q.eigenvalues.front().real());
         j["verdict"] = verdict;
+        // Unstable: whether the leading rate is the flow's or the regularised plug's (it grows as
+        // Ŝ_r → 0), from the same flow at a sharper Ŝ_r (depth_stability's sharper_growth_rate).
+        if (verdict == "unstable") {
+          std::string why;
+          const double sharper = sharper_regularisation_growth_rate(SteadyProblem(scene, problem.grid()), x_steady, why);
+          j["sharper_regularisation"] = {{"strain_rate_regularisation", scene.numerics.strain_rate_regularisation / kSharperRegularisation},
+                                         {"leading_growth_rate_1_s", why.empty() ? nlohmann::json(sharper) : nlohmann::json(nullptr)},
+                                         {"error", why}};
+          sharper_line = why.empty() ? fmt::format("  at Ŝ_r / √10 = {:g} 1/s: leading Re λ = {:.5g} 1/s ({:.3g}× the rate at Ŝ_r)\n",
+                                                   scene.numerics.strain_rate_regularisation / kSharperRegularisation,
+                                                   sharper, sharper / r.eigenvalues.front().real())
+                                     : fmt::format("  at Ŝ_r / √10: not computed ({})\n", why);
+        }
         check_line = fmt::format("  check, ∂F/∂y differenced at {:g} instead of {:g}: {} unstable; leading Re λ = {:.5g} 1/s; "
                                  "verdict from both: {}\n",
                                  kDepthStabilityCheckStep, kStabilityJacobianStep, q.unstable,
@@ -323,7 +338,10 @@ int run_stability(const RunArgs& args) {
     fmt::print("{}: {} finite eigenvalues, {} unstable; leading λ = {:.5g} {:+.5g}i 1/s (equilibrium residual {:.1e})\n",
                scene.name, r.eigenvalues.size(), r.unstable, j["leading_growth_rate_1_s"].get<double>(),
                j["leading_angular_frequency_1_s"].get<double>(), r.equilibrium_residual);
-  if (!args.long_waves_only) fmt::print("{}", check_line);
+  if (!args.long_waves_only && !r.modes.empty())
+    fmt::print("  the leading mode's share in the weakly sheared cells (below {:g} Ŝ_r = {:g} 1/s): {:.3f}\n", kWeakShearRate,
+               kWeakShearRate * scene.numerics.strain_rate_regularisation, j["modes"][0]["in_weak_shear"].get<double>());
+  if (!args.long_waves_only) fmt::print("{}{}", check_line, sharper_line);
   if (args.long_waves_only)
     fmt::print("{}: long waves only (no depth-only spectrum)\n", scene.name);
   if (long_wave_error.empty()) {

@@ -1,4 +1,5 @@
 #include "gwflow/continuum/stability.hpp"
+#include "gwflow/continuum/nonlinear.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -65,16 +66,24 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     problem.residual(y.data(), yp1.data(), Fp.data());
     B.col(j) = Fp - F0;
   }
-  // Eigenvectors only where modes are asked for (QZ without them costs about half).
-  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges;
-  if (!balance) ges.compute(A, -B, n_modes > 0);
-  // Where Eigen's QZ (which does not balance) stalls — measured on the stress sweep: dry erodible
-  // columns with an atmosphere at αs ~ 1e-33 and Θ ~ 1e-14, their rows and columns 30 decades
-  // apart — once more on the pencil balanced by powers of 2, D_r (A, B) D_c (as LAPACK's dggbal
-  // scales): the same eigenvalues, and its eigenvectors v' give the pencil's as v = D_c v'.
+  // The pencil balanced by powers of 2, D_r (A, B) D_c (as LAPACK's dggbal scales; Eigen's QZ does
+  // not balance): the same eigenvalues, exact in binary, and its eigenvectors v' give the pencil's as
+  // v = D_c v'. Why every pencil: its rows and columns lie up to 30 decades apart (a dry atmosphere at
+  // αs ~ 1e-33, Θ ~ 1e-14; the regularised plug's ~1e5 Pa s rows), and on such pencils the plain
+  // QZ either stalls or converges to wrong leading eigenvalues — measured on the stress sweep's rigid
+  // dry columns 808 and 810: 5.2 and 6.7 1/s plain at step 1e-7, −2.3e-5 and within ±7e-7 1/s
+  // balanced at every step from 1e-5 to 1e-8.
   Eigen::VectorXd col_scale = Eigen::VectorXd::Ones(n);
-  double bscale = B.cwiseAbs().maxCoeff();  // of the pencil solved: the finite eigenvalues' β are above 1e-10 of it
-  if (balance || ges.info() != Eigen::Success) {
+  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges;
+  ges.setMaxIterations(4000);
+  double bscale = 0.0;  // of the pencil solved: the finite eigenvalues' β are above 1e-10 of it
+  auto solve_plain = [&] {
+    col_scale.setOnes();
+    bscale = B.cwiseAbs().maxCoeff();
+    ges.compute(A, -B, n_modes > 0);  // eigenvectors only where modes are asked for (they cost about half)
+    out.balanced = false;
+  };
+  if (balance) {
     Eigen::VectorXd row_scale = Eigen::VectorXd::Ones(n);
     auto entry = [&](int i, int j) { return std::abs(A(i, j)) + std::abs(B(i, j)); };
     for (int sweep = 0; sweep < 10; ++sweep) {
@@ -92,8 +101,11 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     const Eigen::MatrixXd As = row_scale.asDiagonal() * A * col_scale.asDiagonal();
     const Eigen::MatrixXd Bs = row_scale.asDiagonal() * B * col_scale.asDiagonal();
     bscale = Bs.cwiseAbs().maxCoeff();
-    ges.setMaxIterations(4000);
     ges.compute(As, -Bs, n_modes > 0);
+    out.balanced = true;
+    if (ges.info() != Eigen::Success) solve_plain();  // the other way round from before; not met on the sweep
+  } else {
+    solve_plain();
   }
   if (ges.info() != Eigen::Success) throw std::runtime_error("linear_stability: the QZ iteration did not converge");
   const auto alphas = ges.alphas();
@@ -105,11 +117,16 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   std::sort(finite.begin(), finite.end(), [&](int a, int b) { return lambda(a).real() > lambda(b).real(); });
   double largest = 0.0;
   for (int k : finite) largest = std::max(largest, std::abs(lambda(k)));
+  out.largest_rate = largest;
   for (int k : finite) {
     out.eigenvalues.push_back(lambda(k));
-    // Round-off of the spectrum: |λ| up to ~1e8 1/s (the regularised plug) gives absolute errors
-    // of ~1e-10 |λ|max in the small ones.
-    if (lambda(k).real() > 1e-10 * largest) ++out.unstable;
+    // Round-off of the balanced pencil's QZ: a backward error of n ε of the pencil, so the error of
+    // a well-conditioned eigenvalue is up to n ε |λ|max (|λ|max up to ~1e10 1/s, the regularised
+    // plug's stiff modes). Measured on the stress sweep: the smallest leading rates it gives (cases
+    // 889, 152 and 860: 1e-11 … 3e-15 1/s at both difference steps) are 1e-20 … 1e-24 |λ|max; the
+    // plain QZ's errors, up to ~1e-10 |λ|max (the old bound here), are gone with the balancing.
+    // An ill-conditioned eigenvalue's larger error is what depth_stability's check sees.
+    if (lambda(k).real() > kSpectrumRoundOff * n * largest) ++out.unstable;
   }
   if (n_modes <= 0) return out;
   const Eigen::MatrixXcd V = ges.eigenvectors();
@@ -170,14 +187,69 @@ std::string depth_verdict(int unstable, double growth_rate, int check_unstable, 
   return agree ? "unstable" : "unresolved";
 }
 
+double mode_in_weak_shear(const TransientProblem& problem, const Vector& equilibrium, const Eigen::VectorXcd& v) {
+  const Grid& g = problem.grid();
+  const int N = g.cells();
+  const auto cells = problem.cell_states(equilibrium.data());
+  const std::vector<double> sc = problem.scales();
+  const int per_cell = problem.size() / N;
+  const double weak_rate = kWeakShearRate * problem.scene().numerics.strain_rate_regularisation;
+  double in_weak = 0.0, total = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const int lo = std::max(i - 1, 0), hi = std::min(i + 1, N - 1);
+    const double shear = std::abs(cells[hi].us - cells[lo].us) / (g.centres[hi] - g.centres[lo]);
+    double a = 0.0;
+    for (int k = i * per_cell; k < (i + 1) * per_cell; ++k) a += std::norm(v[k] / sc[k]);
+    total += a;
+    if (shear < weak_rate) in_weak += a;
+  }
+  return total > 0 ? in_weak / total : NAN;
+}
+
+double sharper_regularisation_growth_rate(const SteadyProblem& problem, const Vector& x, std::string& why) {
+  why.clear();
+  try {
+    // Continued from x in log Ŝ_r (a Newton step straight there fails on plugs: sweep case 644).
+    SteadyProblem sp = problem;
+    const Scene base = problem.scene();
+    auto sharpened = [&](double m) {
+      Scene s = base;
+      s.numerics.strain_rate_regularisation = base.numerics.strain_rate_regularisation * std::pow(10.0, m);
+      return s;
+    };
+    ParameterFamily family{&sp, [&](double m) { sp.set_scene(sharpened(m)); }};
+    ContinuationOptions o;
+    o.final_tolerance = base.numerics.tolerance;
+    o.accept_stagnated_end = true;  // a plug's rows stagnate at ~1e-7 (as the steady solver accepts)
+    o.max_step = 0.1;
+    Vector xs = x;
+    const double to = -std::log10(kSharperRegularisation);
+    const ContinuationReport rep = arclength_continuation(family, xs, 0.0, to, o);
+    if (!rep.reached) {
+      why = fmt::format("the flow was not continued to Ŝ_r / {:.4g}: {}", kSharperRegularisation, rep.message.substr(0, 200));
+      return NAN;
+    }
+    const Scene sharp = sharpened(to);
+    sp.set_scene(sharp);
+    const TransientProblem ts(sharp, problem.grid());
+    const StabilityResult rs = linear_stability(ts, ts.from_steady(sp, xs), 0);
+    if (rs.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue");
+    return rs.eigenvalues.front().real();
+  } catch (const std::exception& e) {
+    why = fmt::format("the spectrum at Ŝ_r / {:.4g}: {}", kSharperRegularisation, e.what());
+    return NAN;
+  }
+}
+
 DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
   DepthStability out;
   out.cells = problem.grid().cells();
   try {
     const TransientProblem tp(problem.scene(), problem.grid());
     const Vector y = tp.from_steady(problem, x);
-    const StabilityResult r = linear_stability(tp, y, 0);
+    const StabilityResult r = linear_stability(tp, y, 1);
     if (r.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue");
+    out.mode_in_weak_shear = mode_in_weak_shear(tp, r.equilibrium, r.modes.front().vector);
     out.unstable_modes = r.unstable;
     out.equilibrium_residual = r.polished_residual;
     out.max_growth_rate = r.eigenvalues.front().real();
@@ -188,11 +260,16 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     // are an error of the computation they move by their own size (measured on the stress sweep:
     // 30 of its 103 rigid dry columns, whose plain QZ converges to wrong leading eigenvalues; see
     // depth_verdict).
-    const StabilityResult q = linear_stability(tp, y, 0, false, kDepthStabilityCheckStep);
+    const StabilityResult q = linear_stability(tp, y, 0, true, kDepthStabilityCheckStep);
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
     out.check_growth_rate = q.eigenvalues.front().real();
     out.verdict = depth_verdict(r.unstable, out.max_growth_rate, q.unstable, out.check_growth_rate);
-    if (out.verdict == "unstable") out.unstable_modes = std::max(r.unstable, 1);  // the leading one at least
+    if (out.verdict == "unstable") {
+      out.unstable_modes = std::max(r.unstable, 1);  // the leading one at least
+      std::string why;
+      out.sharper_growth_rate = sharper_regularisation_growth_rate(problem, x, why);
+      if (!why.empty()) out.message = why;
+    }
     if (out.verdict == "unresolved") {
       out.message = fmt::format("the leading eigenvalue depends on the Jacobian's difference step: Re λ = {:.4g} 1/s "
                                 "({} growing) at {:g} of each unknown's scale, {:.4g} 1/s ({} growing) at {:g}",

@@ -138,6 +138,8 @@ void run_depth_case(const SteadyProblem& problem, const Vector& x, SweepRow& row
   row.depth_max_growth_rate = d.max_growth_rate;
   row.depth_angular_frequency = d.angular_frequency;
   row.depth_check_growth_rate = d.check_growth_rate;
+  row.depth_mode_in_weak_shear = d.mode_in_weak_shear;
+  row.depth_sharper_growth_rate = d.sharper_growth_rate;
   if (!d.message.empty()) row.message += " | depth-only spectrum: " + d.message;
   row.depth_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -269,7 +271,8 @@ std::string sweep_csv_header() {
          "transient_surface_velocity,transient_inventory_error,long_wave_verdict,froude,long_wave_max_growth_rate,"
          "long_wave_seconds,transient_start_column,inverted_layers,grid_change_coarse,grid_change_fine,grid_profile_change_coarse,"
          "grid_profile_change_fine,grid_check_seconds,depth_verdict,depth_cells,depth_unstable_modes,depth_max_growth_rate,"
-         "depth_angular_frequency,depth_seconds,depth_check_growth_rate,message";
+         "depth_angular_frequency,depth_seconds,depth_check_growth_rate,depth_mode_in_weak_shear,"
+         "depth_sharper_growth_rate,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -277,7 +280,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.3g},{:.3g},{:.4f},{},{},{},{:.6g},{:.6g},{:.4f},{:.6g},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.3g},{:.3g},{:.4f},{},{},{},{:.6g},{:.6g},{:.4f},{:.6g},{:.3g},{:.6g},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
@@ -289,7 +292,8 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      r.long_wave_seconds, r.transient_start_column, r.inverted_layers, r.grid_change_coarse,
                      r.grid_change_fine, r.grid_profile_change_coarse, r.grid_profile_change_fine,
                      r.grid_check_seconds, r.depth_verdict, r.depth_cells, r.depth_unstable_modes,
-                     r.depth_max_growth_rate, r.depth_angular_frequency, r.depth_seconds, r.depth_check_growth_rate, msg);
+                     r.depth_max_growth_rate, r.depth_angular_frequency, r.depth_seconds, r.depth_check_growth_rate,
+                     r.depth_mode_in_weak_shear, r.depth_sharper_growth_rate, msg);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {

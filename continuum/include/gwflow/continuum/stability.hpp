@@ -24,19 +24,24 @@ struct StabilityMode {
 
 struct StabilityResult {
   std::vector<std::complex<double>> eigenvalues;  // finite ones, largest real part first
-  int unstable = 0;                               // Re λ > 0 (beyond round-off of the spectrum)
+  int unstable = 0;                               // Re λ > 0 (beyond round-off: kSpectrumRoundOff n |λ|max)
+  double largest_rate = 0.0;                      // |λ|max of the finite eigenvalues [1/s]
   double equilibrium_residual = 0.0;              // max |F(0, y)| of the state given
   double polished_residual = 0.0;                 // … and of the equilibrium after Newton's polish
   Vector equilibrium;                             // the polished equilibrium (the transient's own, to round-off)
+  bool balanced = true;                           // whether the QZ solved the balanced pencil
   std::vector<StabilityMode> modes;               // the leading ones
 };
 
-// Eigen's QZ does not balance the pencil; where it does not converge, the pencil balanced by powers
-// of 2 is solved instead (`balance` = true: balanced from the start, for a test).
+// The pencil is balanced by powers of 2 before the QZ (Eigen's does not balance), where it does not
+// converge balanced, solved plain; `balance` = false: plain only (to compare, in a test).
 // ∂F/∂y is differenced centrally at `jacobian_step` of each unknown's scale.
 constexpr double kStabilityJacobianStep = 1e-7;
+// A growth rate counts where Re λ > kSpectrumRoundOff n |λ|max (n the pencil's size): the QZ's
+// backward error, machine epsilon times n, carried to a well-conditioned eigenvalue.
+constexpr double kSpectrumRoundOff = 2.220446049250313e-16;
 StabilityResult linear_stability(const TransientProblem& problem, const Vector& equilibrium, int modes = 6,
-                                 bool balance = false, double jacobian_step = kStabilityJacobianStep);
+                                 bool balance = true, double jacobian_step = kStabilityJacobianStep);
 
 // The depth-only spectrum of a steady state x of the steady solver, on its grid and at its scene's
 // own yield regularisation (not the transient's Ŝ_r): whether the flow the solver reports can be
@@ -55,6 +60,17 @@ struct DepthStability {
   int unstable_modes = 0;    // eigenvalues with Re λ > 0 (beyond the spectrum's round-off; ≥ 1 when unstable)
   double max_growth_rate = NAN, angular_frequency = NAN;  // the leading λ [1/s]
   double check_growth_rate = NAN;  // the leading Re λ with the check's difference step [1/s]
+  // The leading mode's share (of its squared amplitude, each unknown in its own scale) in the
+  // cells sheared at less than kWeakShearRate times Ŝ_r, where Eq. 18's regularisation shapes the
+  // frictional stress: a creeping bed or plug, and also a dilute top, which has no frictional
+  // stress to shape (mode_in_weak_shear). Near 0, the mode is the sheared layer's.
+  double mode_in_weak_shear = NAN;
+  // Where unstable: the leading Re λ of the same flow with Eq. 18's regularisation Ŝ_r divided by
+  // kSharperRegularisation (solved by Newton from x) [1/s]; NaN where not unstable or where that
+  // solve does not converge (message says). A rate the sharper regularisation leaves alone is the
+  // flow's; one that grows with it (as Ŝ_r → 0) is the regularised plug's, whose Coulomb limit has
+  // no bounded growth rate.
+  double sharper_growth_rate = NAN;
   // max |F(0, y)| of the transient's equilibrium after Newton's polish (StabilityResult): ~1e-11
   // where the steady state is the transient's to round-off; larger where the transient's floors of
   // αs and Θ move it (a dry atmosphere at αs ~ 1e-33), and the polish cannot take it there.
@@ -62,6 +78,14 @@ struct DepthStability {
   std::string message;
 };
 DepthStability depth_stability(const SteadyProblem& problem, const Vector& x);
+constexpr double kSharperRegularisation = 3.1622776601683795;  // √10
+constexpr double kWeakShearRate = 10.0;  // × Ŝ_r: √(Ŝ² + Ŝ_r²) is within 0.5 % of Ŝ above it
+// The share of mode `v` (in the transient's unknowns) in the cells of `equilibrium` whose shear
+// rate |∂u_s/∂z| is below kWeakShearRate Ŝ_r (the scene's).
+double mode_in_weak_shear(const TransientProblem& problem, const Vector& equilibrium, const Eigen::VectorXcd& v);
+// The leading Re λ of the steady flow x of `problem` with Ŝ_r divided by kSharperRegularisation,
+// the flow continued there in log Ŝ_r; NaN where it was not, `why` saying why ("" otherwise).
+double sharper_regularisation_growth_rate(const SteadyProblem& problem, const Vector& x, std::string& why);
 // The rule above, from each spectrum's count of growing modes and its leading Re λ.
 std::string depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate);
 

@@ -97,6 +97,8 @@ struct SweepRow {
   int depth_cells = 0, depth_unstable_modes = 0;
   double depth_max_growth_rate = NAN, depth_angular_frequency = NAN, depth_seconds = NAN;  // [1/s], [s]
   double depth_check_growth_rate = NAN;  // the leading Re λ with the check's difference step [1/s]
+  double depth_mode_in_weak_shear = NAN;       // the leading mode's share in cells sheared below 10 Ŝ_r (DepthStability)
+  double depth_sharper_growth_rate = NAN;  // unstable: the leading Re λ at Ŝ_r / √10 (DepthStability) [1/s]
   std::string message;
 };
 

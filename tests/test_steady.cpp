@@ -761,32 +761,26 @@ TEST(SteadyErodible, DepthSpectrumOfADryColumnUnderAnAtmosphereNeedsTheBalancedP
 // case 126 (rigid, wet, 7.34 1/s), the other way: its leading mode is in the sheared layer and the
 // same at the sharper Ŝ_r to 1e-3 (measured: 7.34416 and 7.34438 1/s).
 TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
-  {
-    auto p = stress_sweep_case(644);
+  // The sweep's depth-only answer for its steady flow, printed.
+  auto unstable_case = [](int index) {
+    auto p = stress_sweep_case(index);
     Vector x;
-    ASSERT_TRUE(solve_steady(*p, x).converged);
+    EXPECT_TRUE(solve_steady(*p, x).converged);
     const DepthStability d = depth_stability(*p, x);
-    ASSERT_EQ(d.verdict, "unstable") << d.message;
-    EXPECT_GT(d.unstable_modes, 10);
-    EXPECT_NEAR(d.check_growth_rate, d.max_growth_rate, 1e-4 * d.max_growth_rate);
-    EXPECT_GT(d.mode_in_weak_shear, 0.99);
-    ASSERT_TRUE(std::isfinite(d.sharper_growth_rate)) << d.message;
-    EXPECT_GT(d.sharper_growth_rate, 1.5 * d.max_growth_rate);
-    std::printf("case 644: %d growing, leading %.5g 1/s (%.3f weakly sheared), %.5g 1/s at Ŝ_r / √10\n", d.unstable_modes,
-                d.max_growth_rate, d.mode_in_weak_shear, d.sharper_growth_rate);
-  }
-  {
-    auto p = stress_sweep_case(126);
-    Vector x;
-    ASSERT_TRUE(solve_steady(*p, x).converged);
-    const DepthStability d = depth_stability(*p, x);
-    ASSERT_EQ(d.verdict, "unstable") << d.message;
-    EXPECT_LT(d.mode_in_weak_shear, 0.5);
-    ASSERT_TRUE(std::isfinite(d.sharper_growth_rate)) << d.message;
-    EXPECT_NEAR(d.sharper_growth_rate, d.max_growth_rate, 1e-3 * d.max_growth_rate);
-    std::printf("case 126: leading %.5g 1/s (%.3f weakly sheared), %.5g 1/s at Ŝ_r / √10\n", d.max_growth_rate,
-                d.mode_in_weak_shear, d.sharper_growth_rate);
-  }
+    EXPECT_EQ(d.verdict, "unstable") << d.message;
+    EXPECT_TRUE(std::isfinite(d.sharper_growth_rate)) << d.message;
+    std::printf("case %d: %d growing, leading %.5g 1/s (%.3f weakly sheared), %.5g 1/s at Ŝ_r / √10\n", index,
+                d.unstable_modes, d.max_growth_rate, d.mode_in_weak_shear, d.sharper_growth_rate);
+    return d;
+  };
+  const DepthStability plug = unstable_case(644);
+  EXPECT_GT(plug.unstable_modes, 10);
+  EXPECT_NEAR(plug.check_growth_rate, plug.max_growth_rate, 1e-4 * plug.max_growth_rate);
+  EXPECT_GT(plug.mode_in_weak_shear, 0.99);
+  EXPECT_GT(plug.sharper_growth_rate, 1.5 * plug.max_growth_rate);
+  const DepthStability flow = unstable_case(126);
+  EXPECT_LT(flow.mode_in_weak_shear, 0.5);
+  EXPECT_NEAR(flow.sharper_growth_rate, flow.max_growth_rate, 1e-3 * flow.max_growth_rate);
 }
 
 // Sweep case 808 (rigid, dry, 155 mm of 7.7 mm grains at 28.3°): the plain QZ led its spectrum with

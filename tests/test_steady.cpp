@@ -636,6 +636,41 @@ double eigenpair_residual(const TransientProblem& tp, const StabilityResult& st)
   return (jv + lambda * mv).norm() / jv.norm();
 }
 
+// The componentwise backward error of the leading mode of `st` as an eigenpair of the pencil
+// linear_stability solves (∂F/∂y by central differences at kStabilityJacobianStep of each
+// unknown's scale, ∂F/∂y' exactly): max_i |(A v + λ B v)_i| / (|A| |v| + |λ| |B| |v|)_i, which no
+// scaling of rows or columns changes (Oettli–Prager).
+double pencil_backward_error(const TransientProblem& tp, const StabilityResult& st) {
+  const int n = tp.size();
+  const std::vector<double> sc = tp.scales();
+  const Vector& y = st.equilibrium;
+  const Vector zero = Vector::Zero(n);
+  Eigen::MatrixXd A(n, n), B(n, n);
+  Vector fp(n), fm(n), f0(n);
+  tp.residual(y.data(), zero.data(), f0.data());
+  for (int j = 0; j < n; ++j) {
+    Vector y1 = y;
+    const double e = kStabilityJacobianStep * sc[j];
+    y1[j] += e;
+    tp.residual(y1.data(), zero.data(), fp.data());
+    y1[j] -= 2.0 * e;
+    tp.residual(y1.data(), zero.data(), fm.data());
+    A.col(j) = (fp - fm) / (2.0 * e);
+    Vector e_j = zero;
+    e_j[j] = 1.0;
+    tp.residual(y.data(), e_j.data(), fp.data());
+    B.col(j) = fp - f0;
+  }
+  const std::complex<double> lambda = st.modes.at(0).rate;
+  const Eigen::VectorXcd& v = st.modes[0].vector;
+  const Eigen::VectorXcd r = A.cast<std::complex<double>>() * v + lambda * (B.cast<std::complex<double>>() * v);
+  const Eigen::VectorXd bound = A.cwiseAbs() * v.cwiseAbs() + std::abs(lambda) * (B.cwiseAbs() * v.cwiseAbs());
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (bound[i] > 0) worst = std::max(worst, std::abs(r[i]) / bound[i]);
+  return worst;
+}
+
 // Sweep case 89 (exact inputs) on the sweep's 100 cells, the transient and depth starts off (so
 // that it fails in seconds, as the full cold path does in 234 s): the coarse start solves it on 50
 // cells (from 25) and cannot carry that flow to 100. The failure must hand the 50-cell flow back
@@ -759,7 +794,10 @@ TEST(SteadyErodible, DepthSpectrumOfADryColumnUnderAnAtmosphereNeedsTheBalancedP
 // (measured, the flow solved at each: 0.10, 0.11, 0.20, 0.48 and 1.23 1/s at Ŝ_r = 1e-2, 3e-3,
 // 1e-3, 3e-4 and 1e-4): the Coulomb limit of the regularised plug has no bounded growth rate. Sweep
 // case 126 (rigid, wet, 7.34 1/s), the other way: its leading mode is in the sheared layer and the
-// same at the sharper Ŝ_r to 1e-3 (measured: 7.34416 and 7.34438 1/s).
+// same at the sharper Ŝ_r to 1e-3 (measured: 7.34416 and 7.34438 1/s). The plug band's eigenvectors
+// are ill-conditioned (644's leading one: componentwise backward error 0.05 even refined, 0.27 as
+// the QZ gives it); its eigenvalue is not (σ_min of the balanced A + λB at it: 0 to round-off,
+// against 1.3e-5 at λ/2, measured).
 TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
   // The sweep's depth-only answer for its steady flow, printed.
   auto unstable_case = [](int index) {
@@ -781,6 +819,33 @@ TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
   const DepthStability flow = unstable_case(126);
   EXPECT_LT(flow.mode_in_weak_shear, 0.5);
   EXPECT_NEAR(flow.sharper_growth_rate, flow.max_growth_rate, 1e-3 * flow.max_growth_rate);
+}
+
+// Sweep case 135 (rigid, wet): the plain QZ's spectrum led with 2.22 ± 5.71i 1/s at both difference
+// steps; the balanced one leads with 118.5 ± 626i 1/s at both, a pair the plain spectrum does not
+// have. Both pairs satisfy the pencil (componentwise backward errors, measured: 4.4e-9 balanced,
+// 2.9e-7 plain, each refined), so the plain QZ lost an eigenvalue, not found a wrong one. The QZ's
+// own eigenvector of the 118.5 pair does not satisfy it (4.2e-3, measured); two steps of inverse
+// iteration (linear_stability) make it.
+TEST(DepthStability, BalancedPencilHasTheModeThePlainQzLost) {
+  auto p = stress_sweep_case(135);
+  Vector x;
+  ASSERT_TRUE(solve_steady(*p, x).converged);
+  const TransientProblem tp(p->scene(), p->grid());
+  const Vector y = tp.from_steady(*p, x);
+  const StabilityResult balanced = linear_stability(tp, y, 1);
+  const StabilityResult plain = linear_stability(tp, y, 1, false);
+  const std::complex<double> lead = balanced.modes.at(0).rate;
+  EXPECT_GT(lead.real(), 100.0);
+  double nearest = INFINITY;
+  for (const auto& l : plain.eigenvalues) nearest = std::min(nearest, std::min(std::abs(l - lead), std::abs(l - std::conj(lead))));
+  EXPECT_GT(nearest, 0.01 * std::abs(lead));
+  const double error = pencil_backward_error(tp, balanced), plain_error = pencil_backward_error(tp, plain);
+  EXPECT_LT(error, 1e-6);
+  EXPECT_LT(plain_error, 1e-4);
+  std::printf("case 135: balanced leads with %.5g %+.5gi 1/s (backward error %.1e), plain with %.5g %+.5gi (%.1e); "
+              "the plain spectrum's nearest to the balanced lead %.3g 1/s away\n",
+              lead.real(), lead.imag(), error, plain.modes[0].rate.real(), plain.modes[0].rate.imag(), plain_error, nearest);
 }
 
 // Sweep case 808 (rigid, dry, 155 mm of 7.7 mm grains at 28.3°): the plain QZ led its spectrum with

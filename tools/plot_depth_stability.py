@@ -15,6 +15,7 @@ from sweep_panels import finish, panels, read_rows, title
 
 STYLE = {"stable": ("tab:green", "o"), "unstable": ("tab:red", "^"), "unstable (the plug's)": ("tab:purple", "v"),
          "unresolved": ("tab:orange", "D"), "error": ("black", "s")}
+LABEL = {"unstable": "unstable (the flow's)"}
 PLUG_EXPONENT = 0.1  # p in rate ∝ Ŝ_r^-p, from the rates at Ŝ_r and Ŝ_r / √10
 
 
@@ -46,7 +47,8 @@ def main():
                 sel = [r for r in rs if verdict_of(r) == verdict and (r["outcome"] == "failed") == failed]
                 if not sel:
                     continue
-                label = (f"failed; its coarse flow {verdict} ({len(sel)})" if failed else f"{verdict} ({len(sel)})")
+                name = LABEL.get(verdict, verdict)
+                label = (f"failed; its coarse flow {name} ({len(sel)})" if failed else f"{name} ({len(sel)})")
                 ax.scatter([float(r["depth"]) / float(r["diameter"]) for r in sel],
                            [float(r["slope_deg"]) for r in sel], s=40 if failed else 14,
                            facecolors="none" if failed else colour, edgecolors=colour, marker=marker, label=label)

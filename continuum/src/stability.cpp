@@ -73,18 +73,18 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   // QZ either stalls or converges to wrong leading eigenvalues — measured on the stress sweep's rigid
   // dry columns 808 and 810: 5.2 and 6.7 1/s plain at step 1e-7, −2.3e-5 and within ±7e-7 1/s
   // balanced at every step from 1e-5 to 1e-8.
-  Eigen::VectorXd col_scale = Eigen::VectorXd::Ones(n);
+  Eigen::VectorXd col_scale = Eigen::VectorXd::Ones(n), row_scale = Eigen::VectorXd::Ones(n);
   Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges;
   ges.setMaxIterations(4000);
   double bscale = 0.0;  // of the pencil solved: the finite eigenvalues' β are above 1e-10 of it
   auto solve_plain = [&] {
     col_scale.setOnes();
+    row_scale.setOnes();
     bscale = B.cwiseAbs().maxCoeff();
     ges.compute(A, -B, n_modes > 0);  // eigenvectors only where modes are asked for (they cost about half)
     out.balanced = false;
   };
   if (balance) {
-    Eigen::VectorXd row_scale = Eigen::VectorXd::Ones(n);
     auto entry = [&](int i, int j) { return std::abs(A(i, j)) + std::abs(B(i, j)); };
     for (int sweep = 0; sweep < 10; ++sweep) {
       for (int i = 0; i < n; ++i) {
@@ -133,7 +133,22 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   const Grid& g = problem.grid();
   const int N = g.cells();
   for (int m = 0; m < std::min<int>(n_modes, static_cast<int>(finite.size())); ++m) {
-    const Eigen::VectorXcd v = col_scale.cast<std::complex<double>>().asDiagonal() * V.col(finite[m]);
+    // The QZ's eigenvector, refined by two steps of inverse iteration on the pencil it solved:
+    // within a band of close eigenvalues (a regularised plug's: sweep case 644's 67 at 0.18–0.20
+    // 1/s) Eigen's back-substituted eigenvector does not satisfy the pencil (measured: componentwise
+    // backward error 0.27), while its eigenvalue does (σ_min(A + λB) = 0 to round-off).
+    const std::complex<double> lam = lambda(finite[m]);
+    const Eigen::MatrixXcd Ps = (row_scale.asDiagonal() * (A + lam.real() * B) * col_scale.asDiagonal()).cast<std::complex<double>>() +
+                                std::complex<double>(0.0, lam.imag()) * (row_scale.asDiagonal() * B * col_scale.asDiagonal()).cast<std::complex<double>>();
+    const Eigen::MatrixXcd Bs = (row_scale.asDiagonal() * B * col_scale.asDiagonal()).cast<std::complex<double>>();
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Ps + (1e-12 * (std::abs(lam) + 1.0)) * Bs);
+    Eigen::VectorXcd w = V.col(finite[m]);
+    for (int it = 0; it < 2; ++it) {
+      Eigen::VectorXcd next = lu.solve(Bs * w);
+      if (!next.allFinite() || next.norm() == 0.0) break;
+      w = next / next.norm();
+    }
+    const Eigen::VectorXcd v = col_scale.cast<std::complex<double>>().asDiagonal() * w;
     // Phase: make the largest scaled component real.
     int kmax = 0;
     double vmax = 0.0;

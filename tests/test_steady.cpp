@@ -636,6 +636,23 @@ double eigenpair_residual(const TransientProblem& tp, const StabilityResult& st)
   return (jv + lambda * mv).norm() / jv.norm();
 }
 
+// A stress-sweep case's steady flow, and the same state as the transient column's equilibrium.
+struct SweepEquilibrium {
+  std::unique_ptr<SteadyProblem> problem;
+  Vector x;
+  std::unique_ptr<TransientProblem> transient;
+  Vector y;
+};
+SweepEquilibrium sweep_equilibrium(int index) {
+  SweepEquilibrium e;
+  e.problem = stress_sweep_case(index);
+  const SolveReport rep = solve_steady(*e.problem, e.x);
+  if (!rep.converged) throw std::runtime_error(fmt::format("sweep case {} did not converge: {}", index, rep.message));
+  e.transient = std::make_unique<TransientProblem>(e.problem->scene(), e.problem->grid());
+  e.y = e.transient->from_steady(*e.problem, e.x);
+  return e;
+}
+
 // The componentwise backward error of the leading mode of `st` as an eigenpair of the pencil
 // linear_stability solves (∂F/∂y by central differences at kStabilityJacobianStep of each
 // unknown's scale, ∂F/∂y' exactly): max_i |(A v + λ B v)_i| / (|A| |v| + |λ| |B| |v|)_i, which no
@@ -828,11 +845,9 @@ TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
 // own eigenvector of the 118.5 pair does not satisfy it (4.2e-3, measured); two steps of inverse
 // iteration (linear_stability) make it.
 TEST(DepthStability, BalancedPencilHasTheModeThePlainQzLost) {
-  auto p = stress_sweep_case(135);
-  Vector x;
-  ASSERT_TRUE(solve_steady(*p, x).converged);
-  const TransientProblem tp(p->scene(), p->grid());
-  const Vector y = tp.from_steady(*p, x);
+  const SweepEquilibrium e = sweep_equilibrium(135);
+  const TransientProblem& tp = *e.transient;
+  const Vector& y = e.y;
   const StabilityResult balanced = linear_stability(tp, y, 1);
   const StabilityResult plain = linear_stability(tp, y, 1, false);
   const std::complex<double> lead = balanced.modes.at(0).rate;
@@ -853,17 +868,15 @@ TEST(DepthStability, BalancedPencilHasTheModeThePlainQzLost) {
 // sweep called it unstable, then unresolved). Balanced, it must be stable at every step from 1e-5
 // to 1e-8: no growth rate above the QZ's round-off (measured: leading −2.3e-5 … −1.0e-5 1/s).
 TEST(DepthStability, BalancedPencilOfARigidDryColumnIsStableAtEveryDifferenceStep) {
-  auto p = stress_sweep_case(808);
-  Vector x;
-  ASSERT_TRUE(solve_steady(*p, x).converged);
-  const TransientProblem tp(p->scene(), p->grid());
-  const Vector y = tp.from_steady(*p, x);
+  const SweepEquilibrium e = sweep_equilibrium(808);
+  const TransientProblem& tp = *e.transient;
+  const Vector& y = e.y;
   for (double step : {1e-5, 1e-6, 1e-7, 1e-8}) {
     const StabilityResult st = linear_stability(tp, y, 0, true, step);
     EXPECT_EQ(st.unstable, 0) << "step " << step << ": leading " << st.eigenvalues.front().real();
     std::printf("case 808, step %g: leading %.4g 1/s (|λ|max %.3g)\n", step, st.eigenvalues.front().real(), st.largest_rate);
   }
-  EXPECT_EQ(depth_stability(*p, x).verdict, "stable");
+  EXPECT_EQ(depth_stability(*e.problem, e.x).verdict, "stable");
 }
 
 }  // namespace

@@ -132,16 +132,15 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   const Eigen::MatrixXcd V = ges.eigenvectors();
   const Grid& g = problem.grid();
   const int N = g.cells();
+  const Eigen::MatrixXcd As = (row_scale.asDiagonal() * A * col_scale.asDiagonal()).cast<std::complex<double>>();
+  const Eigen::MatrixXcd Bs = (row_scale.asDiagonal() * B * col_scale.asDiagonal()).cast<std::complex<double>>();
   for (int m = 0; m < std::min<int>(n_modes, static_cast<int>(finite.size())); ++m) {
     // The QZ's eigenvector, refined by two steps of inverse iteration on the pencil it solved:
     // within a band of close eigenvalues (a regularised plug's: sweep case 644's 67 at 0.18–0.20
     // 1/s) Eigen's back-substituted eigenvector does not satisfy the pencil (measured: componentwise
     // backward error 0.27), while its eigenvalue does (σ_min(A + λB) = 0 to round-off).
     const std::complex<double> lam = lambda(finite[m]);
-    const Eigen::MatrixXcd Ps = (row_scale.asDiagonal() * (A + lam.real() * B) * col_scale.asDiagonal()).cast<std::complex<double>>() +
-                                std::complex<double>(0.0, lam.imag()) * (row_scale.asDiagonal() * B * col_scale.asDiagonal()).cast<std::complex<double>>();
-    const Eigen::MatrixXcd Bs = (row_scale.asDiagonal() * B * col_scale.asDiagonal()).cast<std::complex<double>>();
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Ps + (1e-12 * (std::abs(lam) + 1.0)) * Bs);
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(As + (lam + 1e-12 * (std::abs(lam) + 1.0)) * Bs);
     Eigen::VectorXcd w = V.col(finite[m]);
     for (int it = 0; it < 2; ++it) {
       Eigen::VectorXcd next = lu.solve(Bs * w);
@@ -190,13 +189,14 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
 
 std::string depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate) {
   if (unstable == 0 && check_unstable == 0) return "stable";
-  // Each spectrum's own count is thresholded at 1e-10 of its largest |λ|, which the regularised
+  // Each spectrum's own count is thresholded at n ε of its largest |λ|, which the regularised
   // plug's stiff modes make large and the difference step moves; the leading rate itself, where
   // both spectra give it, is the better witness. What would make it wrong moves with the step: the
-  // difference quotient's error (~1e-9 of the Jacobian's terms), and the plain QZ's on a badly
-  // scaled pencil that it does converge on (measured by hand on sweep cases 808 and 810, rigid and
-  // dry: 5.2 and 6.7 1/s at step 1e-7, −2.3e-5 and −2.5e-7 at 1e-6; the balanced pencil leads with
-  // −2.3e-5 to −1.0e-5 and within ±7e-7 1/s at every step from 1e-5 to 1e-8).
+  // difference quotient's error (~1e-9 of the Jacobian's terms), and, before every pencil was
+  // balanced, the plain QZ's on a badly scaled pencil that it does converge on (measured by hand on
+  // sweep cases 808 and 810, rigid and dry: 5.2 and 6.7 1/s at step 1e-7, −2.3e-5 and −2.5e-7 at
+  // 1e-6; the balanced pencil leads with −2.3e-5 to −1.0e-5 and within ±7e-7 1/s at every step
+  // from 1e-5 to 1e-8).
   const bool agree = growth_rate > 0 && check_growth_rate > 0 &&
                      std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(check_growth_rate, growth_rate);
   return agree ? "unstable" : "unresolved";
@@ -273,7 +273,8 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     // own polished equilibrium). Where the flow's own growth leads the spectrum it does not move
     // (measured on wet flows: to 1e-3 between steps 1e-5 and 1e-8); where the leading eigenvalues
     // are an error of the computation they move by their own size (measured on the stress sweep:
-    // 30 of its 103 rigid dry columns, whose plain QZ converges to wrong leading eigenvalues; see
+    // 30 of its 103 rigid dry columns while the pencils were not balanced, whose plain QZ converged
+    // to wrong leading eigenvalues; balanced, 2 of its 665 steady flows, 524 and 822; see
     // depth_verdict).
     const StabilityResult q = linear_stability(tp, y, 0, true, kDepthStabilityCheckStep);
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");

@@ -48,7 +48,7 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
 // seen at all. The stress sweep reports it for each steady flow, and for a failure, for the flow
 // the coarse start found on a coarser grid and could not carry (SolveReport::uncarried_flow).
 // The spectrum is computed twice, with ∂F/∂y differenced at kStabilityJacobianStep and at 10× it:
-// "stable" where neither has a growing mode (Re λ above 1e-10 of its largest |λ|); "unstable" where
+// "stable" where neither has a growing mode (Re λ above kSpectrumRoundOff n |λ|max); "unstable" where
 // both lead with a positive growth rate, the two within 10 % of each other (though one spectrum's
 // round-off bound may call it 0); else "unresolved" — the leading eigenvalues move with the
 // difference step, so they are the difference quotient's round-off, not the flow's, and the

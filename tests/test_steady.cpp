@@ -604,6 +604,39 @@ TEST(SteadyCarry, PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot) {
               profile_difference(back, coarse, true));
 }
 
+// Sweep case 700 (exact inputs), 68 mm of 0.80 mm grains in water on a rigid bed at 13.8°: the
+// cold path solves it on 50 cells (from a resolved atmosphere) and on no finer grid, and its
+// 50-cell flow has bands of αs near the drag's switch at 0.2 (Eq. 6). Carried to 100 cells, Newton
+// from the interpolated state and the soft route both fail (the grid check's carry, without the
+// last resorts); the coarse start's carry gets there by its wide drag switch: widened to ±0.05 on
+// 50 cells, solved on 100 and sharpened back there. Before that route the sweep counted the case a
+// numerical failure (d412cc2's docs/sweep.csv). The carried flow must close its budgets on 100
+// cells, and its surface velocity must lie within 2 % of the 50-cell flow's (measured: 40.813
+// against 41.413 m/s; on the sweep's 188 steady wet flows deeper than 50 ds that the grid check
+// carried to half their cells, docs/sweep.csv's median change of u_s is 2.7 %).
+TEST(SteadyCarry, WideDragSwitchRouteCarriesWhatTheSharpSwitchStops) {
+  const Scene s = stress_sweep_case(700)->scene();
+  auto coarse = steady_problem_on(s, 50);
+  Vector xc;
+  const SolveReport r = solve_steady(*coarse, xc);
+  ASSERT_TRUE(r.converged) << r.message;
+  auto fine = steady_problem_on(s, 100);
+  Vector x;
+  const SolveReport plain = carry_to_grid(*coarse, xc, *fine, x);
+  EXPECT_FALSE(plain.converged);
+  EXPECT_EQ(plain.message.find("drag switch"), std::string::npos) << plain.message;
+  const SolveReport wide = carry_to_grid(*coarse, xc, *fine, x, false, 2000);
+  ASSERT_TRUE(wide.converged) << wide.message;
+  EXPECT_EQ(wide.message, "carried at the drag switch ±0.05");
+  EXPECT_EQ(fine->scene().numerics.drag_switch_width, s.numerics.drag_switch_width);
+  EXPECT_LT(budget_residual(*fine, x), kBudgetTolerance);
+  const double u_coarse = summarize(*coarse, xc).surface_solid_velocity;
+  const double u_fine = summarize(*fine, x).surface_solid_velocity;
+  EXPECT_NEAR(u_fine, u_coarse, 0.02 * u_coarse);
+  std::printf("case 700: surface u_s %.3f m/s on 50 cells, %.3f carried to 100 at the wide switch (%d iterations)\n",
+              u_coarse, u_fine, wide.newton_iterations);
+}
+
 // ‖(∂F/∂y + λ ∂F/∂y') v‖ / ‖∂F/∂y v‖ of the leading mode of `st` (linear_stability with its
 // eigenvector), with ∂F/∂y v by central differences along v's real and imaginary parts and
 // ∂F/∂y' v exactly (F is linear in y'): the eigenpair checked against the linearised residual

@@ -990,8 +990,9 @@ constexpr int kCoarsestCoarseStart = 25;
 // stress sweep's 22 failures: the √2 chain carried 5 flows the straight carry did not, and the
 // 2^(1/4) chain, 50 → 59 → 70 → 83 → 99 → 100, 2 more, cases 443 and 513).
 constexpr double kCoarseStartCarryRatios[] = {1.4142135623730951, 1.189207115002721};
-// The carry's pseudo-transient route (carry_to_grid): the coarse start is the last start, after
-// every other has failed, and can afford it; the grid check, run on every steady flow, does not use it.
+// The carry's last resorts (carry_to_grid: its wide drag switch, then its pseudo-transient route,
+// of this many iterations): the coarse start is the last start, after every other has failed, and
+// can afford them; the grid check, run on every steady flow, does not use them.
 constexpr int kCoarseStartPseudoTransientIterations = 2000;
 
 // `why_short`: the failure in one clause, for SolveReport::failed_starts.
@@ -1443,8 +1444,9 @@ SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem&
     s.numerics.strain_rate_regularisation = base.numerics.strain_rate_regularisation * std::pow(kSoftening, m);
     return s;
   };
-  auto leg = [&](SteadyProblem& p, const Scene& base, Vector& xp, double from, double to) {
-    ParameterFamily family{&p, [&](double m) { p.set_scene(regularised(base, m)); }};
+  // `member(m)`: the scene at m along the leg.
+  auto leg = [&](SteadyProblem& p, const std::function<Scene(double)>& member, Vector& xp, double from, double to) {
+    ParameterFamily family{&p, [&](double m) { p.set_scene(member(m)); }};
     ContinuationOptions o = copt;
     o.accept_stagnated_end = to == 0.0;
     const ContinuationReport c = arclength_continuation(family, xp, from, to, o);
@@ -1453,33 +1455,63 @@ SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem&
     report.folds += c.folds;
     return c;
   };
-  // The soft route; "" when it carried the flow, else why not.
-  auto soft_route = [&]() -> std::string {
+  // A route through a relaxed member of the scene (`relaxed(base, m)`, the base at m = 0): relaxed
+  // by continuation on `coarse` to m = 1, the state interpolated and solved on `fine` at m = 1, and
+  // taken back to m = 0 by continuation there. "" when it carried the flow, else why not, in the
+  // words `relaxing` ("softening the regularisation"), `at` and `what` ("the regularisation").
+  auto relaxed_route = [&](const std::function<Scene(const Scene&, double)>& relaxed, const std::string& relaxing,
+                           const std::string& at, const std::string& what) -> std::string {
     Vector xc = x;
-    if (const auto c = leg(coarse, coarse_target, xc, 0.0, 1.0); !c.reached)
-      return "softening the regularisation on the coarse grid failed: " + c.message;
-    fine.set_scene(regularised(target, 1.0));
+    if (const auto c = leg(coarse, [&](double m) { return relaxed(coarse_target, m); }, xc, 0.0, 1.0); !c.reached)
+      return relaxing + " on the coarse grid failed: " + c.message;
+    fine.set_scene(relaxed(target, 1.0));
     x_fine = fine.interpolate_from(coarse, xc, true);
     const NewtonReport r = newton_solve(fine, x_fine, carry);
     report.newton_iterations += r.iterations;
-    if (!accept(x_fine, r)) return "at the softened regularisation: " + r.message;
-    if (const auto c = leg(fine, target, x_fine, 1.0, 0.0); !c.reached)
-      return "sharpening the regularisation on the fine grid failed: " + c.message;
+    if (!accept(x_fine, r)) return at + ": " + r.message;
+    if (const auto c = leg(fine, [&](double m) { return relaxed(target, m); }, x_fine, 1.0, 0.0); !c.reached)
+      return "sharpening " + what + " on the fine grid failed: " + c.message;
     fine.set_scene(target);
     Vector res;
     fine.residual(x_fine, res);
     report.residual_norm = res.cwiseAbs().maxCoeff();
     if (res.allFinite() && report.residual_norm < std::sqrt(target.numerics.tolerance)) return "";
-    return "sharpened back, the final residual above tolerance";
+    return what + " sharpened back, the final residual above tolerance";
   };
   std::string why = "Newton from the interpolated state: " + r0.message;
-  const std::string soft = soft_route();
+  const std::string soft = relaxed_route(regularised, "softening the regularisation", "at the softened regularisation",
+                                         "the regularisation");
   if (soft.empty()) {
     report.converged = true;
     report.message = "carried at a softened yield regularisation";
     return finish();
   }
   why += "; " + soft;
+  // The last resorts (pseudo_transient_iterations > 0, the coarse start's): first the wide drag
+  // switch of the depth start (±kEasyDragSwitchWidth about αs = 0.2), widened by continuation on
+  // `coarse`, the state interpolated and solved on `fine`, and sharpened back there. A deep wet
+  // flow's bands of αs near 0.2 sit on the scene's ±1e-3 switch, a near-jump of the drag that a
+  // band's interpolated edge lands on (measured on the stress sweep's 9 failures with d412cc2:
+  // case 700's flow on 50 cells carried to 100 this way, u_s 41.41 → 40.81 m/s; cases 89, 606 and
+  // 998 were not carried at the wide switch either, by Newton, Newton's homotopy or the
+  // pseudo-transient, straight or through grids 2^(1/4) apart; 559's coarse flow folds back
+  // before the switch is wide).
+  if (pseudo_transient_iterations > 0 && target.has_fluid() && target.numerics.drag_switch_width < kEasyDragSwitchWidth) {
+    auto switched = [](const Scene& base, double m) {
+      Scene s = base;
+      s.numerics.drag_switch_width = base.numerics.drag_switch_width +
+                                     (kEasyDragSwitchWidth - base.numerics.drag_switch_width) * m;
+      return s;
+    };
+    const std::string wide = relaxed_route(switched, "widening the drag switch",
+                                           fmt::format("at the drag switch ±{:g}", kEasyDragSwitchWidth), "the drag switch");
+    if (wide.empty()) {
+      report.converged = true;
+      report.message = fmt::format("carried at the drag switch ±{:g}", kEasyDragSwitchWidth);
+      return finish();
+    }
+    why += "; " + wide;
+  }
   // Last, a pseudo-transient from the interpolated state (Δτ₀ = 0.1, as the cold path's Newton):
   // its small first steps relax the interpolation's error where the full steps overshoot (measured
   // on sweep case 443's flow on 25 cells, carried to 50: 1,792 iterations).

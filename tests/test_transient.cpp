@@ -257,6 +257,44 @@ TEST(Transient, RigidBedFromRestRecoversFromCorrectorFailures) {
   EXPECT_GT(h.mean_solid_velocity, 0.0);
 }
 
+// Regression (sweep case 58 of the stress test, its exact inputs as `gwflow sweep --print-cases`
+// gives them, run as the sweep runs its transient sample): 43 mm of 0.62 mm grains in water on a
+// rigid bed at 5.6°, from rest. The corrector failed at t = 5.9e-4 s, and the restart's
+// IDACalcIC failed at that state too (IDA_LINESEARCH_FAIL), which ended the run there (d412cc2's
+// docs/sweep.csv: transient "failed"). Started afresh one step earlier, it runs to the end. The
+// run must complete, through that route (TransientReport::restarts_one_step_back), with the
+// inventory exact. Two laws bound what it reaches at 5 s: the grains have settled on the bed
+// (their terminal velocity, Ferguson & Church 2004, ~0.05 m/s, hindered by Richardson–Zaki's
+// (1 − α0)^4 ≈ 0.23 to ~0.012 m/s, brings the top grains the 22 mm down to the bed's top,
+// α0 h / α_max, in about 2 s: the bed cell's αs above 0.6, near α_max), and the water over the bed has spun up
+// from rest by at most free acceleration down the slope, g sinθ t = 4.8 m/s, since the laminar
+// stress over it (spin-up time h²/ν ~ 1,900 s) only slows it; the surface grains ride in it
+// (measured: 4.56 m/s).
+TEST(Transient, RestartOneStepBackWhereTheConsistentValuesFail) {
+  const Scene s = table1("rigid_bed.toml", 100,
+                         {"scene.fluid=water", "scene.slope_deg=5.6252283276022297", "scene.depth=0.043136828192640649",
+                          "grains.diameter=0.00061723872099240336", "grains.density=1752.5674712461703",
+                          "scene.mean_solid_fraction=0.31032718192513814", "grains.restitution_dry=0.78559878461966459",
+                          "grains.friction_angle_deg=22.046815656493038", "wall.friction_angle_deg=22.046815656493038",
+                          "scene.channel_width=0.020209940539839388"});
+  TransientProblem tp(s, grid_of(s));
+  Vector y = tp.state_at_rest(tp.rest_temperature());
+  TransientOptions o;  // as run_transient_case (sweep.cpp)
+  o.until = 5.0;
+  o.output_interval = 0.5;
+  o.steady_tolerance = 1e-6;
+  o.max_steps = 20000;
+  const TransientReport r = integrate_transient(tp, y, o);
+  std::printf("  %ld steps, %ld restarts (%ld one step back), t = %.4g s: %s\n", r.steps, r.restarts,
+              r.restarts_one_step_back, r.end_time, r.message.c_str());
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_GE(r.restarts_one_step_back, 1);  // the class is still exercised
+  const TransientHistory h = history_of(tp, r.end_time, y.data());
+  EXPECT_NEAR(h.solid_volume, s.mean_solid_fraction * s.depth, 1e-12 * s.depth);
+  EXPECT_GT(tp.solid_fractions(y.data()).front(), 0.6);
+  EXPECT_GT(h.surface_velocity, 0.0);
+  EXPECT_LT(h.surface_velocity, s.gravity * std::sin(s.slope) * r.end_time);
+}
 
 // Regression (sweep case 3 of the stress test): a dry column from rest, α0 = 0.641 near α_max,
 // below yield, compacts and leaves a plug sliding on a shear band whose Θ is ~0. With face means

@@ -225,6 +225,7 @@ int run_transient(const RunArgs& args) {
   j["error_test_failures"] = rep.error_test_failures;
   j["convergence_failures"] = rep.convergence_failures;
   j["restarts"] = rep.restarts;
+  j["restarts_one_step_back"] = rep.restarts_one_step_back;
   j["wall_time_s"] = rep.wall_seconds;
   j["cells"] = problem.grid().cells();
   j["message"] = rep.message;
@@ -238,7 +239,12 @@ int run_transient(const RunArgs& args) {
   const TransientHistory h = history_of(problem, rep.end_time, y.data());
   fmt::print("{}: t = {:.4g} s in {} steps ({} residuals, {} Jacobians{}), {:.2f} s wall{}\n", scene.name, rep.end_time,
              rep.steps, rep.residual_evaluations, rep.jacobian_evaluations,
-             rep.restarts ? fmt::format(", {} restarts", rep.restarts) : "", rep.wall_seconds,
+             rep.restarts ? fmt::format(", {} restarts{}", rep.restarts,
+                                        rep.restarts_one_step_back
+                                            ? fmt::format(" ({} from one step back)", rep.restarts_one_step_back)
+                                            : "")
+                          : "",
+             rep.wall_seconds,
              rep.reached_steady ? fmt::format(", steady at {:.4g} s", rep.steady_time) : "");
   fmt::print("  mean u_s {:.4f} m/s, surface u_s {:.4f} m/s, solid discharge {:.4e} m²/s, max |w_s| {:.2e} m/s\n",
              h.mean_solid_velocity, h.surface_velocity, h.solid_discharge, h.max_normal_velocity);

@@ -520,6 +520,13 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
     int out_k = 1;
     double last_restart_time = -1.0;
     double t = 0.0;
+    // The accepted state one step before the last (t < 0: none since the last fresh start), for a
+    // restart whose consistent values fail at the last one.
+    struct Accepted {
+      double t = -1.0;
+      std::vector<double> y, yp;
+    } earlier, latest;
+    auto forget_accepted = [&]() { earlier.t = latest.t = -1.0; };
     while (t < opt.until) {
       double next_out = std::min(opt.until, out_k * opt.output_interval);
       double stop = next_out;
@@ -543,16 +550,43 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
           try {
             consistent(t);
           } catch (const std::runtime_error& e) {
-            std::copy(accepted.begin(), accepted.end(), N_VGetArrayPointer(yy));  // report the last accepted state
-            rep.message = fmt::format("IDA stopped at t = {:.6g} s: {} (after {} restarts)", t, e.what(), rep.restarts);
-            break;
+            // Where IDACalcIC's line search fails at the last accepted state, a fresh start one
+            // step earlier takes other steps past it (measured: sweep case 58's column from rest,
+            // rigid and wet, failed so at t = 5.9e-4 s; started afresh at 1e-4, 3e-4 or 5.5e-4 s it
+            // runs to 5 s without a restart).
+            bool resumed = false;
+            if (earlier.t >= 0.0 && earlier.t < t) {
+              t = earlier.t;
+              std::copy(earlier.y.begin(), earlier.y.end(), N_VGetArrayPointer(yy));
+              std::copy(earlier.yp.begin(), earlier.yp.end(), N_VGetArrayPointer(yp));
+              forget_accepted();
+              check_ida(IDAReInit(mem, t, yy, yp), "IDAReInit");
+              try {
+                consistent(t);
+                resumed = true;
+                ++rep.restarts_one_step_back;
+              } catch (const std::runtime_error&) {
+              }
+            }
+            if (!resumed) {
+              std::copy(accepted.begin(), accepted.end(), N_VGetArrayPointer(yy));  // report the last accepted state
+              rep.message = fmt::format("IDA stopped at t = {:.6g} s: {} (after {} restarts)", last_restart_time,
+                                        e.what(), rep.restarts);
+              t = last_restart_time;
+              break;
+            }
           }
+          forget_accepted();
           continue;
         }
         if (flag < 0) {
           rep.message = fmt::format("IDA stopped at t = {:.6g} s: {}", t, IDAGetReturnFlagName(flag));
           break;
         }
+        std::swap(earlier, latest);
+        latest.t = t;
+        latest.y.assign(N_VGetArrayPointer(yy), N_VGetArrayPointer(yy) + n);
+        latest.yp.assign(N_VGetArrayPointer(yp), N_VGetArrayPointer(yp) + n);
         if (++rep.steps > opt.max_steps) {
           rep.message = fmt::format("stopped after {} steps at t = {:.6g} s (transient.max_steps)", opt.max_steps, t);
           break;
@@ -606,6 +640,7 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
         add_counters();
         check_ida(IDAReInit(mem, t, yy, yp), "IDAReInit");
         consistent(t);
+        forget_accepted();
       }
       if (t >= next_out) {
         if (opt.on_output) opt.on_output(t, N_VGetArrayPointer(yy));

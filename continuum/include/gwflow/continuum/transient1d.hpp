@@ -146,6 +146,9 @@ struct TransientReport {
   // Fresh starts after a corrector failure (see integrate_transient): each one re-solves the
   // algebraic unknowns from the last accepted state and drops IDA's history.
   long restarts = 0;
+  // Of those, the ones whose consistent values failed at the last accepted state and that started
+  // afresh from the state one step before it instead.
+  long restarts_one_step_back = 0;
   double wall_seconds = 0.0;
   std::string message;
 };

@@ -1491,7 +1491,7 @@ SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem&
   // switch of the depth start (±kEasyDragSwitchWidth about αs = 0.2), widened by continuation on
   // `coarse`, the state interpolated and solved on `fine`, and sharpened back there. A deep wet
   // flow's bands of αs near 0.2 sit on the scene's ±1e-3 switch, a near-jump of the drag that a
-  // band's interpolated edge lands on (measured on the stress sweep's 9 failures with d412cc2:
+  // band's interpolated edge lands on (measured on the 9 failures of d412cc2's stress sweep:
   // case 700's flow on 50 cells carried to 100 this way, u_s 41.41 → 40.81 m/s; cases 89, 606 and
   // 998 were not carried at the wide switch either, by Newton, Newton's homotopy or the
   // pseudo-transient, straight or through grids 2^(1/4) apart; 559's coarse flow folds back

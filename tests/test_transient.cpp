@@ -324,5 +324,34 @@ TEST(Transient, DryPlugOverAShearBandKeepsItsTemperaturePositive) {
   EXPECT_NEAR(h.solid_volume, s.mean_solid_fraction * s.depth, 1e-12 * s.depth);
 }
 
+
+// A cell the grains have left sits a little below αs = 0 (inside the tolerance on V), its buoyant
+// weight w < 0 and its pressure p ≪ |w| (the closures see the floored αs). The face pressures
+// P_below − P_above = w, P_below P_above = p² were formed as w/2 + √(w²/4 + p²), which cancels
+// to 0 there and made P_above = p²/0 infinite: IDA's corrector iterates were refused and its step
+// fell to 5e-14 s (sweep case 69's dry column from rest at t = 3.13 s, a cell at αs = −3e-4). The
+// residual must be finite at such a state, and continuous as αs crosses 0 (the pair is smooth in
+// w: the change from αs = −δ to +δ must be O(δ), here below 1e-9 in every scaled row).
+TEST(Transient, ResidualStaysFiniteInACellTheGrainsHaveLeft) {
+  const Scene s = table1("erodible_bed.toml", 30, {"scene.fluid=none", "scene.slope_deg=0", "scene.mean_solid_fraction=0.3"});
+  TransientProblem tp(s, grid_of(s));
+  const double theta_min = 1e-10 * s.gravity * s.grains.diameter;
+  const int k = 15;
+  auto with_cell_at = [&](double alpha) {
+    Vector y = tp.state_at_rest(tp.rest_temperature());
+    // The grains the cell gives up go to the cell above it.
+    y[tp.index_volume(k + 1)] = y[tp.index_volume(k)] + alpha * tp.grid().widths[k];
+    y[tp.index_log_theta(k)] = std::log(theta_min);
+    Vector F(tp.size()), yp = Vector::Zero(tp.size());
+    EXPECT_TRUE(tp.residual(y.data(), yp.data(), F.data())) << "αs = " << alpha;
+    EXPECT_TRUE(F.allFinite()) << "αs = " << alpha;
+    return F;
+  };
+  for (double alpha : {-5e-4, -1e-5}) with_cell_at(alpha);
+  const double delta = 1e-12;
+  const Vector below = with_cell_at(-delta), above = with_cell_at(delta);
+  EXPECT_LT((below - above).cwiseAbs().maxCoeff(), 1e-9);
+}
+
 }  // namespace
 }  // namespace gwflow

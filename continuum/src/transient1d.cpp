@@ -34,14 +34,24 @@ void TransientProblem::set_scene(const Scene& scene) {
 
 namespace {
 // The face pressures a cell implies: P_below − P_above = w (its buoyant weight per unit area) and
-// P_below P_above = p² (the steady problem's geometric mean), both positive.
+// P_below P_above = p² (the steady problem's geometric mean), both positive. The root r ± w/2
+// whose terms add is formed first and the other is p²/it: the difference cancels where |w| ≫ p,
+// and w < 0 in a cell the grains have left (αs a little below 0, inside the tolerance on V, or
+// Θ falling off upward), where P_below = w/2 + r rounded to 0 and P_above = p²/P_below to ∞
+// (measured: sweep case 69's dry column from rest, 5 mm grains, at t = 3.13 s, a cell at
+// αs = −3e-4 between the bed and its dilute top; every corrector iterate with its ln Θ 1 lower
+// gave a non-finite residual, and IDA's step fell to 5e-14 s).
 struct FacePressures {
   double below, above;
 };
 FacePressures face_pressures(double p, double w) {
   const double root = std::sqrt(0.25 * w * w + p * p);
-  const double below = 0.5 * w + root;
-  return {below, p * p / below};
+  if (w >= 0.0) {
+    const double below = 0.5 * w + root;
+    return {below, p * p / below};
+  }
+  const double above = root - 0.5 * w;
+  return {p * p / above, above};
 }
 
 // A cell that the grains leave (the top of a settling column) empties exponentially; IDA's

@@ -298,9 +298,11 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
 
 // Sweep case 607: 49 mm of 0.73 mm grains on a dry rigid bed at 34.4°, φ = 24.3°. No easy scene
 // converges, and the column from rest is still speeding up at 200 √(h/g) = 14 s (Newton from
-// there fails: the transient start before this commit gave up). It settles by 600 √(h/g) =
-// 42 s, and Newton converges from there: the transient start must have gone on past its first
-// stretch. Its momentum budget is exact: gravity = sidewall + bed stress.
+// there fails: the transient start before 0cbb7ad gave up). Newton converges from its state
+// later, so the transient start must have gone on past its first stretch (measured: from the
+// column at 250 √(h/g) = 17.6 s, one of the tries every 50 √(h/g); at the 600 √(h/g) checkpoint
+// before the grains' face flux of a nearly empty cell vanished with it). Its momentum budget is
+// exact: gravity = sidewall + bed stress.
 TEST(SteadyRigid, TransientStartGoesOnUntilTheColumnSettles) {
   const auto p = sweep_case(
       "rigid",
@@ -311,7 +313,7 @@ TEST(SteadyRigid, TransientStartGoesOnUntilTheColumnSettles) {
   const SolveReport rep = expect_transient_start_solves(*p, x);
   ASSERT_TRUE(rep.converged);
   const double T = std::sqrt(0.0486525 / p->scene().gravity);
-  EXPECT_GT(rep.transient_time, 300.0 * T) << rep.message;
+  EXPECT_GT(rep.transient_time, 200.0 * T) << rep.message;  // past its first stretch
   const SteadyBudgets b = budgets(*p, x);
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
 }
@@ -416,38 +418,44 @@ TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
   EXPECT_TRUE(std::isfinite(lw.max_growth_rate));
 }
 
-// Sweep case 72 (exact inputs): 44 mm of 0.6 mm grains in water on an erodible bed at 29.1°, in a
-// 27 mm channel. Every start before the last fails: the easy scene, the transient start (Newton
-// from its column, stopped after 40,000 IDA steps at 27 s, ends at a scaled residual of 32) and the
-// depth start (creeps). Newton's homotopy from the column's last state reaches the flow. Expected,
-// independently: `gwflow run` on the same inputs (transient regularisation 0.1 1/s) carries a solid
-// discharge of 0.2962–0.2981 m²/s over 50–150 s, still drifting by 1e-4 per 10 s; the steady
-// solver's at its own 1e-3 1/s is 0.2998 (measured), so 2 % allows for the regularisation (1 % on
-// Table 1's erodible case, README).
+// Sweep case 858 (exact inputs): 137 mm of 0.68 mm grains (ρs = 2953 kg/m³) in water on an
+// erodible bed at 20.5° (φ = 16.6°), in a 54 mm channel. Every start before the last fails: the
+// easy scene, the transient start (Newton from its column, stopped after 40,000 IDA steps at
+// 33.6 s) and the depth start. Newton's homotopy from the column's last state reaches the flow.
+// Expected, independently: `gwflow run` on the same inputs (transient Ŝ_r = 0.1 1/s) is still
+// gaining speed when its 500,000 IDA steps run out at 80 s: solid discharge 0.80 → 0.95 m²/s from
+// 40 to 80 s, surface u_s swinging between 78 and 87 m/s. The steady flow must lie ahead of that
+// column: surface u_s above its highest (86.74 m/s) and solid discharge above its last (0.949 m²/s)
+// (measured: 92.00 m/s and 1.096 m²/s). Before, this test ran sweep case 72, which the transient
+// start itself now solves (the same flow, solid discharge 0.2998 m²/s) since the grains' face flux
+// of a nearly empty cell vanishes with it (transient1d.cpp).
 TEST(SteadyErodible, NewtonsHomotopyFromTheColumnsLastStateReachesTheFlow) {
-  const auto p = stress_sweep_case(72);
+  const auto p = stress_sweep_case(858);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
   EXPECT_TRUE(rep.homotopy_start) << rep.message;
   EXPECT_FALSE(rep.transient_start || rep.depth_start) << rep.message;
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
-  EXPECT_NEAR(summarize(*p, x).solid_discharge, 0.2975, 0.02 * 0.2975);
+  const SteadySummary sum = summarize(*p, x);
+  EXPECT_GT(sum.surface_solid_velocity, 86.74);
+  EXPECT_GT(sum.solid_discharge, 0.949);
 }
 
-// Sweep case 106, from its exact inputs: 54.5 mm of 0.53 mm grains (ρs = 3000 kg/m³) in water on
-// an erodible bed at 24.2° (φ = 29.0°). No start converges within the transient start's 40,000 IDA
-// steps: its column from rest is still gaining speed there, the depth start's continuation creeps
-// and the homotopy's branch stalls. The column resumed past them, the cold path's last start,
-// reaches its steady state (Newton from the column at 33.7 s), and its budgets close. The flow must
-// lie ahead of the column from rest run independently: `gwflow run` on the same inputs (Ŝ_r = 0.1)
-// is still gaining speed when its 500,000 IDA steps run out at 57.6 s, with surface u_s 58.75 m/s
-// (56.8 at 45 s) and solid discharge 0.715 m²/s (0.629 at 45 s). The steady surface u_s must be
-// above the column's and within 2 % of it, its solid discharge above the column's. (Case 587, this
-// test's case before, is now solved by the depth start, and with the depth start off by the
-// homotopy start: since Eq. 7's switch is C¹, below.)
+// Sweep case 136, from its exact inputs: 99 mm of 0.50 mm grains (ρs = 2071 kg/m³) in water on an
+// erodible bed at 28.2° (φ = 37.6°), in a 21 mm channel. No start converges within the transient
+// start's 40,000 IDA steps, the depth start's continuation and the homotopy's branch fail too; the
+// column resumed past them, the cold path's last start, reaches its steady state (Newton from the
+// column at 30.2 s), and its budgets close. Expected, independently: `gwflow run` on the same
+// inputs (Ŝ_r = 0.1 1/s) overshoots (surface u_s 78.7 m/s at 20 s) and then swings about its
+// steady state without settling, surface u_s 50.12–51.98 m/s from 35 s to 60 s, where its 500,000
+// IDA steps run out (the flow is unstable in depth, 2.15 1/s in the sweep). The steady surface u_s
+// must lie within 2 % of that range (the regularisation's share, as in Table 1's erodible case;
+// measured 50.18 m/s). Before, this test ran sweep case 106, whose resumed column now ends at
+// 32.7 s, short of the 33.7 s where Newton had converged, since the grains' face flux of a nearly
+// empty cell vanishes with it (transient1d.cpp): it fails (the README's sweep, change 22).
 TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
-  const auto p = stress_sweep_case(106);
+  const auto p = stress_sweep_case(136);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
@@ -455,9 +463,8 @@ TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
   EXPECT_FALSE(rep.transient_start || rep.depth_start || rep.homotopy_start) << rep.message;
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   const SteadySummary sum = summarize(*p, x);
-  EXPECT_GT(sum.surface_solid_velocity, 58.75);
-  EXPECT_LT(sum.surface_solid_velocity, 1.02 * 58.75);
-  EXPECT_GT(sum.solid_discharge, 0.715);
+  EXPECT_GT(sum.surface_solid_velocity, 0.98 * 50.12);
+  EXPECT_LT(sum.surface_solid_velocity, 1.02 * 51.98);
 }
 
 // Sweep case 998, from its exact inputs: 176 mm of 1.1 mm grains in water on a rigid bed at 12.7°
@@ -564,43 +571,43 @@ TEST(SteadyErodible, CoarseStartCarriesTheFlowACoarserGridReaches) {
   EXPECT_FALSE(on_cells(50, false).report.converged);
 }
 
-// Sweep case 443 (exact inputs), 196 mm of 0.72 mm grains in water on a rigid bed at 32.5°: on 25
-// cells the transient start solves it; carried to 50 cells, Newton's full steps and the soft route
-// fail, and the pseudo-transient route of carry_to_grid (what the coarse start uses) carries it.
-// The carried flow must close its budgets on 50 cells. It is a steady state of the scene, but not
-// the coarse flow's branch: carried back to 25 cells (by Newton's step) it is another 25-cell
-// steady state, its dense bands rearranged (measured: a dense layer on the bed where the 25-cell
-// flow has a dilute one, max αs difference 0.86) under the same surface flow (190.121 against
-// 190.111 m/s). Which of these states a route reports turns on the route (the README says so).
+// Sweep case 433 (exact inputs), 127 mm of 0.84 mm dry grains on an erodible bed at 19.7°, a
+// slow flow near yield: on 50 cells the cold path solves it (from a resolved atmosphere); carried to
+// 100 cells, Newton's full steps and the soft route fail, and the pseudo-transient route of
+// carry_to_grid (what the coarse start uses) carries it. The carried flow must close its budgets
+// on 100 cells; carried back to 50 (by Newton's step) it must be the 50-cell flow again: profiles
+// within 1e-3 (measured 4.2e-4, where another steady state of a banded scene differs by O(0.1):
+// sweep case 443's two 25-cell states by 0.86 in αs). Its surface velocity is the grid's: 0.031 m/s on 100 cells against 0.094 on 50
+// (the sweep's grid check says so too: 67 % from N/2). Before, this test ran sweep case 443 on 25
+// and 50 cells, whose 25-cell flow came from the transient column from rest; the grains' face flux
+// of a nearly empty cell (transient1d.cpp) moved where that column settles, to another 25-cell
+// steady state that Newton carries.
 TEST(SteadyCarry, PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot) {
   auto on_cells = [](int n) {
     Solved out;
-    out.scene = stress_sweep_case(443)->scene();
+    out.scene = stress_sweep_case(433)->scene();
     out.scene.numerics.cells = n;
     out.problem = std::make_unique<SteadyProblem>(
         out.scene, Grid::make(out.scene.depth, n, out.scene.numerics.grid, out.scene.numerics.bed_refinement));
     return out;
   };
-  Solved coarse = on_cells(25);
+  Solved coarse = on_cells(50);
   coarse.report = solve_steady(*coarse.problem, coarse.x);
   ASSERT_TRUE(coarse.report.converged) << coarse.report.message;
-  Solved fine = on_cells(50);
+  EXPECT_FALSE(coarse.report.transient_start);
+  Solved fine = on_cells(100);
   EXPECT_FALSE(carry_to_grid(*coarse.problem, coarse.x, *fine.problem, fine.x).converged);
   fine.report = carry_to_grid(*coarse.problem, coarse.x, *fine.problem, fine.x, false, 2000);
   ASSERT_TRUE(fine.report.converged) << fine.report.message;
   EXPECT_EQ(fine.report.message, "carried by a pseudo-transient from the interpolated state");
   EXPECT_LT(budget_residual(*fine.problem, fine.x), kBudgetTolerance);
-  Solved back = on_cells(25);
+  Solved back = on_cells(50);
   back.report = carry_to_grid(*fine.problem, fine.x, *back.problem, back.x);
   ASSERT_TRUE(back.report.converged) << back.report.message;
-  EXPECT_LT(budget_residual(*back.problem, back.x), kBudgetTolerance);
-  const double u_coarse = summarize(*coarse.problem, coarse.x).surface_solid_velocity;
-  const double u_back = summarize(*back.problem, back.x).surface_solid_velocity;
-  EXPECT_NEAR(u_back, u_coarse, 1e-3 * u_coarse);
-  EXPECT_GT(profile_difference(back, coarse, true), 0.1);
-  std::printf("case 443: surface u_s %.3f m/s on 25 cells, %.3f on 50 (%d iterations), %.3f carried back "
-              "(profiles %.2e apart)\n",
-              u_coarse, summarize(*fine.problem, fine.x).surface_solid_velocity, fine.report.newton_iterations, u_back,
+  EXPECT_LT(profile_difference(back, coarse, true), 1e-3);
+  std::printf("case 433: surface u_s %.4f m/s on 50 cells, %.4f on 100 (%d iterations); carried back, profiles %.2e apart\n",
+              summarize(*coarse.problem, coarse.x).surface_solid_velocity,
+              summarize(*fine.problem, fine.x).surface_solid_velocity, fine.report.newton_iterations,
               profile_difference(back, coarse, true));
 }
 

@@ -353,5 +353,46 @@ TEST(Transient, ResidualStaysFiniteInACellTheGrainsHaveLeft) {
   EXPECT_LT((below - above).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+
+// Sweep case 69 (exact inputs), 17 mm of 5 mm dry grains on an erodible bed at 3.4°, far below
+// yield (φ = 24.8°; the steady outcome is static), run from rest as the sweep runs it. The grains
+// settle and leave the cell between the bed's top and the dilute grains above it nearly empty.
+// There the smooth upwind face value (w_s ~ 1e-5 m/s ≪ numerics.sign_velocity) went on taking
+// grains out of that cell: it fell to αs = −1e-3, the refused fraction, at t = 3.16 s, and IDA's
+// step to 1e-13 s (the sweep's only failed transient on 27d33b4). With the face value vanishing
+// with the giving cell's αs, the run must end at 5 s within the sweep's 20,000 steps (measured:
+// 1,456), no cell below αs = −1e-4 at any step (IDA's absolute tolerance on V, 1e-6 h, in one
+// cell's αs at N = 100; measured −6.6e-5), the inventory exact, and the column at rest: below
+// yield the grains' kinetic energy per area must be below 1e-6 of ρs g sinθ α0 h² (measured
+// 1e-7: the surface creeps at 8e-5 m/s under the transient's yield regularisation, Ŝ_r = 0.1 1/s).
+TEST(Transient, EmptiedCellStopsGivingGrains) {
+  const Scene s = table1("erodible_bed.toml", 100,
+                         {"scene.fluid=none", "scene.slope_deg=3.4419390366912563", "scene.depth=0.017381887249916142",
+                          "grains.diameter=0.0050691285566249987", "grains.density=1645.3802466831405",
+                          "scene.mean_solid_fraction=0.27232775774670748", "grains.restitution_dry=0.74592073726764818",
+                          "grains.friction_angle_deg=24.788712433964672", "scene.channel_width=0.033544183637883189"});
+  TransientProblem tp(s, grid_of(s));
+  Vector y = tp.state_at_rest(tp.rest_temperature());
+  TransientOptions o;  // as run_transient_case (sweep.cpp)
+  o.until = 5.0;
+  o.output_interval = 0.5;
+  o.steady_tolerance = 1e-6;
+  o.max_steps = 20000;
+  double alpha_low = INFINITY;
+  o.on_step = [&](double, const double* yy) {
+    for (double a : tp.solid_fractions(yy)) alpha_low = std::min(alpha_low, a);
+    return true;
+  };
+  const TransientReport r = integrate_transient(tp, y, o);
+  const TransientHistory h = history_of(tp, r.end_time, y.data());
+  const double drop = s.grains.density * s.gravity * std::sin(s.slope) * s.mean_solid_fraction * s.depth * s.depth;
+  std::printf("  %ld steps, t = %.4g s, lowest αs %.3e, kinetic energy %.3e J/m² (%.2e of ρs g sinθ α0 h²), surface u_s %.3e m/s\n",
+              r.steps, r.end_time, alpha_low, h.kinetic_energy, h.kinetic_energy / drop, h.surface_velocity);
+  ASSERT_TRUE(r.completed) << r.message;
+  EXPECT_GT(alpha_low, -1e-4);
+  EXPECT_NEAR(h.solid_volume, s.mean_solid_fraction * s.depth, 1e-12 * s.depth);
+  EXPECT_LT(h.kinetic_energy, 1e-6 * drop);
+}
+
 }  // namespace
 }  // namespace gwflow

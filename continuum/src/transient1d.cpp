@@ -175,12 +175,28 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
   thread_local std::vector<double> flux, upwind;  // (αs w_s) at faces
   flux.assign(N + 1, 0.0);
   upwind.assign(N + 1, 0.0);
+  // How far a cell holds grains to give: α_eff/(α_eff + α_r), 0 where it is empty, 1 where αs ≫ α_r.
+  auto holding = [](double a) {
+    const double e = effective_fraction(a).value;
+    return e / (e + kResidualFraction);
+  };
   auto face_value = [&](int f, double below, double above) {
     return 0.5 * (below + above) + 0.5 * upwind[f] * (below - above);
   };
   for (int f = 1; f < N; ++f) {
     upwind[f] = std::tanh(ws[f] / w_eps);
-    flux[f] = face_value(f, alpha[f - 1], alpha[f]) * ws[f];
+    // The smooth upwind value is (1 − |t|) × the mean + |t| × the giving cell's αs. Where |w_s| <
+    // w_eps its mean part let a cell next to a dense one go on giving grains it did not hold
+    // (measured: sweep case 69's dry column from rest, the cell between the settling bed at
+    // αs = 0.32 and the dilute top fell to αs = −1e-3, the refused fraction, at w_s ≈ −1e-5 m/s
+    // and t = 3.16 s, and IDA's step to 1e-13 s). The mean part is scaled by how far both cells
+    // hold grains, so the face value vanishes with the giver's αs; between cells with
+    // αs ≫ α_r = 1e-6 nothing changes, nor does ∂(flux)/∂w_s at w_s = 0 (the mean's), so neither
+    // do the equilibria nor, but for nearly empty cells, their linearisation.
+    const double a_below = alpha[f - 1], a_above = alpha[f];
+    const double t = std::abs(upwind[f]);
+    const double mean = 0.5 * (a_below + a_above) * holding(a_below) * holding(a_above);
+    flux[f] = ws[f] * ((1.0 - t) * mean + t * (ws[f] > 0.0 ? a_below : a_above));
   }
 
   double out[6];

@@ -21,6 +21,16 @@ Scene table1(const std::string& file, int cells, std::vector<std::string> sets =
 
 Grid grid_of(const Scene& s) { return Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement); }
 
+// The column from rest as the sweep runs it (run_transient_case, sweep.cpp).
+TransientOptions sweep_transient_options() {
+  TransientOptions o;
+  o.until = 5.0;
+  o.output_interval = 0.5;
+  o.steady_tolerance = 1e-6;
+  o.max_steps = 20000;
+  return o;
+}
+
 struct Equilibrium {
   Scene scene;
   Grid grid;
@@ -279,11 +289,7 @@ TEST(Transient, RestartOneStepBackWhereTheConsistentValuesFail) {
                           "scene.channel_width=0.020209940539839388"});
   TransientProblem tp(s, grid_of(s));
   Vector y = tp.state_at_rest(tp.rest_temperature());
-  TransientOptions o;  // as run_transient_case (sweep.cpp)
-  o.until = 5.0;
-  o.output_interval = 0.5;
-  o.steady_tolerance = 1e-6;
-  o.max_steps = 20000;
+  TransientOptions o = sweep_transient_options();
   const TransientReport r = integrate_transient(tp, y, o);
   std::printf("  %ld steps, %ld restarts (%ld one step back), t = %.4g s: %s\n", r.steps, r.restarts,
               r.restarts_one_step_back, r.end_time, r.message.c_str());
@@ -373,11 +379,7 @@ TEST(Transient, EmptiedCellStopsGivingGrains) {
                           "grains.friction_angle_deg=24.788712433964672", "scene.channel_width=0.033544183637883189"});
   TransientProblem tp(s, grid_of(s));
   Vector y = tp.state_at_rest(tp.rest_temperature());
-  TransientOptions o;  // as run_transient_case (sweep.cpp)
-  o.until = 5.0;
-  o.output_interval = 0.5;
-  o.steady_tolerance = 1e-6;
-  o.max_steps = 20000;
+  TransientOptions o = sweep_transient_options();
   double alpha_low = INFINITY;
   o.on_step = [&](double, const double* yy) {
     for (double a : tp.solid_fractions(yy)) alpha_low = std::min(alpha_low, a);

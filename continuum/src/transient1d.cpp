@@ -190,7 +190,8 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     // (measured: sweep case 69's dry column from rest, the cell between the settling bed at
     // αs = 0.32 and the dilute top fell to αs = −1e-3, the refused fraction, at w_s ≈ −1e-5 m/s
     // and t = 3.16 s, and IDA's step to 1e-13 s). The mean part is scaled by how far both cells
-    // hold grains, so the face value vanishes with the giver's αs; between cells with
+    // hold grains, so the face value vanishes as the giver's αs falls through 0 (the mean part
+    // halved at αs = 0, 1 % of it left at −1e-4, inside the tolerance on V); between cells with
     // αs ≫ α_r = 1e-6 nothing changes, nor does ∂(flux)/∂w_s at w_s = 0 (the mean's), so neither
     // do the equilibria nor, but for nearly empty cells, their linearisation.
     const double a_below = alpha[f - 1], a_above = alpha[f];

@@ -6,9 +6,10 @@ set -eu
 gwflow=$1; cases=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # 100 cases (the default suite's share of the 1,000-case sweep, long.sweep_full), the first 8 also
-# through the transient column from rest for 1 s. A transient row must have a known outcome and
+# through the transient column from rest for 1 s; each cold path's column from rest gets the case
+# files' 160,000 IDA steps (the full sweep's 640,000 would cost each failure minutes). A transient row must have a known outcome and
 # never `invalid` (a broken inventory or αs out of range in an accepted state).
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --transient-samples 8 --transient-until 1 --grid-check --out "$tmp"
+"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --transient-samples 8 --transient-until 1 --grid-check --out "$tmp"
 test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq 100
 # Every steady row carries a long-wave verdict (long_wave.hpp), no other row does.
 awk -F, 'NR>1 { if ($12 == "steady" && $28 !~ /^(stable|unstable|ill-posed|error)$/) bad++; if ($12 != "steady" && $28 != "") bad++
@@ -54,13 +55,13 @@ awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) ba
 # come back with the same inputs, outcome and surface velocity (the solver is deterministic).
 pick=$(awk -F, 'NR>1 && $12 == "steady" && $14 < 1 { print $1 }' "$tmp/sweep.csv" | head -2 | paste -sd,)
 test -n "$pick"
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
+"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
 test "$(($(wc -l < "$tmp/only/sweep.csv") - 1))" -eq 2
 key() { awk -F, -v pick=",$pick," 'NR>1 && index(pick, "," $1 ",") { s = ""; for (k = 1; k <= 12; k++) s = s $k ","; print s $21 }' "$1"; }
 test "$(key "$tmp/sweep.csv")" = "$(key "$tmp/only/sweep.csv")"
 # --print-cases gives a case as a gwflow solve command with its exact inputs: solved as printed,
 # the first pick must have the CSV's surface velocity (to the CSV's 6 digits).
-cmd=$("$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --only "${pick%%,*}" --print-cases)
+cmd=$("$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --only "${pick%%,*}" --print-cases)
 test "${cmd%% *}" = gwflow
 "$gwflow" ${cmd#gwflow } --out "$tmp/one" --no-plot > /dev/null
 want=$(awk -F, -v i="${pick%%,*}" 'NR>1 && $1 == i { print $21 }' "$tmp/sweep.csv")
@@ -81,7 +82,7 @@ grep -q "^  the path from the easy scene: " "$tmp/f89.err"
 grep -q "^  the coarse start: solved on 50 cells, but no way tried carried it to 100" "$tmp/f89.err"
 /usr/bin/python3 -c "import json,sys; f=json.load(open('$tmp/f89/summary.json'))['failed_starts']; sys.exit([s['start'] for s in f] != ['the path from the easy scene', 'the coarse start'])"
 /usr/bin/python3 -c "import json,sys; u=json.load(open('$tmp/f89/summary.json'))['uncarried_flow']; sys.exit(not (u['cells'] == 50 and u['depth_verdict'] == 'unstable' and u['depth_unstable_modes'] > 0))"
-set +e; "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --only 100 --out "$tmp/x" 2>/dev/null; rc=$?; set -e
+set +e; "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --only 100 --out "$tmp/x" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2
 # A bad spec is refused with status 2.
 printf '[sweep]\nsamples = 10\nbogus = 1\n' > "$tmp/bad.toml"
@@ -93,4 +94,13 @@ printf '[sweep]\nsamples = 10\nerodible_case = "%s"\nrigid_case = "%s"\ngrid_che
 set +e; "$gwflow" sweep "$tmp/bad2.toml" --out "$tmp/x" 2> "$tmp/bad2.err"; rc=$?; set -e
 test $rc -eq 2
 grep -q "'sweep.grid_check' must be true or false" "$tmp/bad2.err"
+# The column from rest's budget: the spec's column_steps (640,000) goes into every case, as the
+# printed command says, --column-steps overrides it, and a budget of 0 steps is refused by name.
+"$gwflow" sweep "$cases/sweeps/stress.toml" --only 3 --print-cases | grep -q -- "--set numerics.column_steps=640000$"
+"$gwflow" sweep "$cases/sweeps/stress.toml" --only 3 --column-steps 1000 --print-cases | grep -q -- "--set numerics.column_steps=1000$"
+printf '[sweep]\nsamples = 10\nerodible_case = "%s"\nrigid_case = "%s"\ncolumn_steps = 0\n' \
+  "$cases/erodible_bed.toml" "$cases/rigid_bed.toml" > "$tmp/bad3.toml"
+set +e; "$gwflow" sweep "$tmp/bad3.toml" --out "$tmp/x" 2> "$tmp/bad3.err"; rc=$?; set -e
+test $rc -eq 2
+grep -q "'sweep.column_steps' must be an integer in \[1, 1000000000\]" "$tmp/bad3.err"
 echo "sweep ok"

@@ -467,19 +467,27 @@ TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
   EXPECT_LT(sum.surface_solid_velocity, 1.02 * 51.98);
 }
 
-// Sweep case 998, from its exact inputs: 176 mm of 1.1 mm grains in water on a rigid bed at 12.7°
-// (φ = 24.6°). No start converges: the column from rest is still gaining speed when the transient
-// start's steps run out and still when the resumed column's do (13 → 17.4 m/s over its last 17 s),
-// and its coarse start's flow (solved on 25 cells) does not carry to 50. The failure must say what
-// the column was doing, with a finite state, and each start's attempt after it. (Case 135, this test's case before, converges since Eq. 7's switch is C¹, below;
-// case 106 before it since the depth start's grid is exact.)
+// Sweep case 998, from its exact inputs but with the case files' budget for the column from rest
+// (numerics.column_steps = 160,000; the sweep's 640,000 solves it, the next test): 176 mm of 1.1 mm
+// grains in water on a rigid bed at 12.7° (φ = 24.6°). No start converges: the column from rest is
+// still gaining speed when the transient start's steps run out and still when the resumed column's
+// do (13 → 17.4 m/s over its last 17 s), and its coarse start's flow (solved on 25 cells) does not
+// carry to 50. The failure must say what the column was doing, with a finite state, each start's
+// attempt after it, and which key lets the column run on. (Case 135, this test's case before,
+// converges since Eq. 7's switch is C¹, below; case 106 before it since the depth start's grid is
+// exact.)
 TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
-  const auto p = stress_sweep_case(998);
+  Scene s = stress_sweep_case(998)->scene();
+  s.numerics.column_steps = 160000;
+  const auto p = steady_problem_on(s, s.numerics.cells);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_FALSE(rep.converged) << rep.message;
   EXPECT_EQ(rep.transient_column, "accelerating") << rep.message;
   EXPECT_NE(rep.message.find("the column was still gaining speed"), std::string::npos) << rep.message;
+  EXPECT_NE(rep.message.find("(numerics.column_steps = 160000 ran out; a larger one lets the column run on)"),
+            std::string::npos)
+      << rep.message;
   EXPECT_NE(rep.message.find("the depth start"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("Newton's homotopy"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("the column resumed"), std::string::npos) << rep.message;
@@ -499,6 +507,27 @@ TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
     }
   }
   EXPECT_EQ(rep.failed_starts.back().why, "no start converged on 50 cells either; 25 cells had a flow that did not carry to 50");
+}
+
+// The same case 998 with the stress sweep's budget (numerics.column_steps = 640,000, its spec): the
+// column from rest, resumed past its 160,000 steps, settles after about 150 s (2,000 √(h/g) is its
+// last checkpoint, 268 s) and Newton converges from it. A failure class of the sweep on 78068b4
+// (one of its 9 failures; with 4× the steps, 2 of them converge, 998 and 716). Independent checks:
+// the flow closes its budgets, it is the resumed column's (no later start ran), and its
+// depth-only spectrum is stable (measured: leading Re λ = −0.020 1/s): a column from rest can
+// settle only on a flow that small perturbations do not leave.
+TEST(SteadyRigid, ColumnFromRestResumedToTheSweepsBudgetSettles) {
+  const auto p = stress_sweep_case(998);
+  ASSERT_EQ(p->scene().numerics.column_steps, 640000);
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_TRUE(rep.converged) << rep.message;
+  EXPECT_TRUE(rep.resumed_column) << rep.message;
+  EXPECT_FALSE(rep.coarse_start) << rep.message;
+  EXPECT_GT(rep.transient_time, 100.0) << rep.message;  // 160,000 steps end at 53.4 s (docs/sweep.csv on 78068b4)
+  EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
+  const DepthStability d = depth_stability(*p, x);
+  EXPECT_EQ(d.verdict, "stable") << d.message;
 }
 
 // Sweep case 549, from its exact inputs (a failure class: a cell on Eq. 7's jump at Re = 1000):

@@ -29,6 +29,7 @@ struct SweepArgs {
   int samples = 0;
   int transient_samples = -1;
   double transient_until = -1.0;
+  long column_steps = 0;
   std::vector<int> only;  // case indices to run (empty: all)
   bool print_cases = false;
   bool grid_check = false;
@@ -57,6 +58,7 @@ int run_sweep(const SweepArgs& args) {
     if (args.transient_samples >= 0) spec.transient_samples = args.transient_samples;
     if (args.transient_until > 0.0) spec.transient_until = args.transient_until;
     if (args.grid_check) spec.grid_check = true;
+    if (args.column_steps > 0) spec.column_steps = args.column_steps;
     cases = latin_hypercube(spec);
     if (!args.only.empty()) {
       // The sample is drawn whole and then filtered, so a case run alone has the same inputs to the
@@ -167,6 +169,10 @@ void add_sweep_command(CLI::App& app) {
                   "override sweep.transient_samples: the first N cases also run the transient column from rest");
   cmd->add_option("--transient-until", args->transient_until, "override sweep.transient_until [s]")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--column-steps", args->column_steps,
+                  "override sweep.column_steps: every case's numerics.column_steps (the cold path's column from rest, "
+                  "its IDA steps in all)")
+      ->check(CLI::Range(1L, 1000000000L));
   cmd->add_option("--only", args->only,
                   "run only these cases of the sample (indices as in sweep.csv, e.g. --only 12,32,63), with the "
                   "full sweep's inputs to the bit")

@@ -75,6 +75,7 @@ const std::vector<KeySpec>& case_schema() {
       text_key("transient.changes", false, "", {}, "gwflow run: parameter changes during the run, \"T: key=value; T2: key=value\" (T in s)"),
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
       KeySpec{"numerics.transient_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every easy start fails: run the transient column from rest and solve from where it settles", ""},
+      KeySpec{"numerics.column_steps", KeySpec::integer, false, "160000", 1, 1e9, false, false, {}, "the transient start's column from rest: its IDA steps in all (the first 40,000, and where every other start fails, resumed to this)", ""},
       KeySpec{"numerics.depth_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when the transient start fails too (h > 30 ds): solve the column 20 ds deep and continue it in depth", ""},
       KeySpec{"numerics.coarse_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every other start fails (N ≥ 50): solve the scene on N/2 cells and carry it to N", ""},
   };
@@ -180,6 +181,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.continuation = in.boolean("numerics.continuation");
   s.numerics.grid_sequencing = in.boolean("numerics.grid_sequencing");
   s.numerics.transient_start = in.boolean("numerics.transient_start");
+  s.numerics.column_steps = in.integer("numerics.column_steps");
   s.numerics.depth_start = in.boolean("numerics.depth_start");
   s.numerics.coarse_start = in.boolean("numerics.coarse_start");
   s.transient.until = in.number("transient.until");
@@ -261,6 +263,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.continuation", s.numerics.continuation ? "true" : "false"},
       {"numerics.grid_sequencing", s.numerics.grid_sequencing ? "true" : "false"},
       {"numerics.transient_start", s.numerics.transient_start ? "true" : "false"},
+      {"numerics.column_steps", std::to_string(s.numerics.column_steps)},
       {"numerics.depth_start", s.numerics.depth_start ? "true" : "false"},
       {"numerics.coarse_start", s.numerics.coarse_start ? "true" : "false"},
       {"transient.until", g(s.transient.until)},

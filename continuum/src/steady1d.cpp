@@ -616,10 +616,11 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
 namespace {
 constexpr int kCoarsestSequencedGrid = 50;
 constexpr double kDepthStartGrains = 20.0;  // the depth start's column [ds]
-// The transient start's IDA steps, and the resumed column's in all (measured on the 31 failures of
-// the stress sweep on e2bb0bc: resumed to 160,000, 5 of them converge, cases 12, 136, 406, 587 and
-// 896, at twice the 31 rows' solver time).
-constexpr long kTransientStartSteps = 40000, kResumedColumnSteps = 160000;
+// The transient start's IDA steps; the resumed column's in all are the scene's
+// numerics.column_steps (160,000 by default: measured on the 31 failures of the stress sweep on
+// e2bb0bc, 5 of them converge, cases 12, 136, 406, 587 and 896, at twice the 31 rows' solver time;
+// the stress sweep's spec gives 640,000, README).
+constexpr long kTransientStartSteps = 40000;
 // The drag's switch at αs = 0.2 (Eq. 6, and OpenFOAM's GidaspowErgunWenYu) is smoothed over ±0.05
 // in αs where a path moves the profile a long way: the easy scenes' physics half, and the depth
 // start's continuation in depth.
@@ -678,7 +679,7 @@ std::string describe_column(const ColumnVerdict& c, int inverted) {
 // yield regularisation, where IDA takes sensible steps) runs until it settles, Newton trying from
 // its state at 200, 600 and 2000 √(h/g), and with its own step alone every 50 √(h/g) from 100 on
 // (within kTransientStartSteps IDA steps in all, and, where they ran out and every other start
-// failed, resumed to kResumedColumnSteps); the state Newton converges from, solved at that
+// failed, resumed to numerics.column_steps); the state Newton converges from, solved at that
 // regularisation, is then sharpened by continuation to the scene's. Deep flows of fine grains take
 // that long: on the stress sweep's failures at 200 √(h/g) (h/d ≈ 50–200, u_s ≈ 20–50 m/s) the
 // column from rest was still gaining speed, and reached its steady state at 500–1000 √(h/g). A flow
@@ -1293,7 +1294,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
             bool solved = false;
             try {
               column.emplace(problem, target, newton, copt);
-              solved = column->run(kTransientStartSteps, xt, report, why);
+              solved = column->run(std::min(kTransientStartSteps, target.numerics.column_steps), xt, report, why);
             } catch (const std::exception& e) {
               why = std::string("the transient column failed: ") + e.what();
               column.reset();
@@ -1328,10 +1329,13 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           // Last, the column resumed where its steps ran out: deep wet columns still gaining speed
           // at 40,000 steps reach their steady state later (Cold start in the README).
           std::string why_resumed;
-          if (column && column->out_of_steps()) {
+          if (column && column->out_of_steps() && target.numerics.column_steps > kTransientStartSteps) {
             Vector xr;
-            const bool solved = column->run(kResumedColumnSteps, xr, report, why_resumed);
+            const bool solved = column->run(target.numerics.column_steps, xr, report, why_resumed);
             problem.set_scene(target);
+            if (!solved && column->out_of_steps())
+              why_resumed += fmt::format(" (numerics.column_steps = {} ran out; a larger one lets the column run on)",
+                                         target.numerics.column_steps);
             if (solved) {
               take(xr, report.resumed_column,
                    fmt::format("from the transient column from rest, resumed past {} IDA steps and run for {:.3g} s",

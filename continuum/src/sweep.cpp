@@ -66,6 +66,7 @@ std::vector<SweepCase> latin_hypercube(const SweepSpec& spec) {
     s.fluid = u[9][i] < 0.5 ? FluidType::water : FluidType::none;
     if (s.has_fluid() && !(s.fluid_properties.density < s.grains.density)) s.fluid = FluidType::none;
     s.numerics.cells = spec.cells;
+    if (spec.column_steps > 0) s.numerics.column_steps = spec.column_steps;
     out.push_back({i, s, i < spec.transient_samples, spec.transient_until, spec.grid_check});
   }
   return out;
@@ -261,6 +262,7 @@ std::string sweep_case_command(const SweepSpec& spec, const SweepCase& c) {
   if (s.bed == BedType::rigid) set("wall.friction_angle_deg", degrees(s.wall.friction_angle));
   set("scene.channel_width", std::isinf(s.channel_width) ? std::string("inf") : fmt::format("{:.17g}", s.channel_width));
   set("numerics.cells", std::to_string(s.numerics.cells));
+  set("numerics.column_steps", std::to_string(s.numerics.column_steps));
   return cmd;
 }
 
@@ -317,12 +319,12 @@ SweepSpec load_sweep_spec(const std::string& path) {
   const toml::table* sw = need_table("sweep");
   if (!sw) throw CaseError(fmt::format("{}: missing section [sweep]", path));
   const char* sweep_keys[] = {"samples", "seed", "cells", "erodible_case", "rigid_case", "transient_samples",
-                              "transient_until", "grid_check"};
+                              "transient_until", "grid_check", "column_steps"};
   for (const auto& [k, v] : *sw) {
     if (std::find_if(std::begin(sweep_keys), std::end(sweep_keys), [&](const char* s) { return k.str() == s; }) ==
         std::end(sweep_keys))
       throw CaseError(fmt::format("{}: unknown key 'sweep.{}'; valid keys in [sweep]: samples, seed, cells, "
-                                  "erodible_case, rigid_case, transient_samples, transient_until, grid_check", path, k.str()));
+                                  "erodible_case, rigid_case, transient_samples, transient_until, grid_check, column_steps", path, k.str()));
   }
   auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t fallback) {
     const auto n = (*sw)[key];
@@ -336,6 +338,7 @@ SweepSpec load_sweep_spec(const std::string& path) {
   spec.seed = static_cast<std::uint64_t>(integer("seed", 0, INT64_MAX, 1));
   spec.cells = static_cast<int>(integer("cells", 4, 100000, 100));
   spec.transient_samples = static_cast<int>(integer("transient_samples", 0, 10000000, 0));
+  spec.column_steps = static_cast<long>(integer("column_steps", 1, 1000000000, 0));
   if (const auto n = (*sw)["transient_until"]) {
     const auto v = n.value<double>();
     if (!v || !(*v > 0.0)) throw CaseError(fmt::format("{}: 'sweep.transient_until' must be a number > 0 [s]", path));

@@ -99,6 +99,7 @@ struct Numerics {
   bool continuation = true;                  // reach the scene from an easy one (see steady1d)
   bool grid_sequencing = true;               // cold starts: solve on a coarse grid first, then refine
   bool transient_start = true;               // cold path's last start: the transient column from rest (steady1d)
+  long column_steps = 160000;                // … its IDA steps in all: the first 40,000, then resumed to this (steady1d)
   bool depth_start = true;                   // … and after it: a column 20 ds deep continued in depth (steady1d)
   bool coarse_start = true;                  // … and last: the scene on N/2 cells, carried to N (steady1d)
 };

@@ -33,6 +33,9 @@ struct SweepSpec {
   // Each steady flow is carried to N/2 and 2N cells (run_grid_check): how far the sweep's grid can
   // be trusted, case by case.
   bool grid_check = false;
+  // The cold path's column from rest: its IDA steps in all for every case (numerics.column_steps;
+  // 0 keeps the base cases').
+  long column_steps = 0;
   SweepRanges ranges;
 };
 

@@ -296,6 +296,25 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
   EXPECT_FALSE(solve_steady(*q, y).converged);
 }
 
+// The same case 808 with a budget the transient start spends whole (numerics.column_steps = 50,
+// below its own 40,000, so nothing is resumed) and the depth and coarse starts off: the solve
+// fails, and the transient start's clause must say the budget ran out and name the key.
+TEST(SteadyRigid, TransientStartSpendingTheWholeBudgetNamesIt) {
+  Scene s = stress_sweep_case(808)->scene();
+  s.numerics.column_steps = 50;
+  s.numerics.depth_start = s.numerics.coarse_start = false;
+  const auto p = steady_problem_on(s, s.numerics.cells);
+  Vector x;
+  const SolveReport rep = solve_steady(*p, x);
+  ASSERT_FALSE(rep.converged) << rep.message;
+  ASSERT_GE(rep.failed_starts.size(), 2u) << rep.message;
+  EXPECT_EQ(rep.failed_starts[1].start, "the transient start");
+  EXPECT_NE(rep.failed_starts[1].why.find("(numerics.column_steps = 50 ran out; a larger one lets the column run on)"),
+            std::string::npos)
+      << rep.message;
+  EXPECT_EQ(rep.message.find("the column resumed"), std::string::npos) << rep.message;
+}
+
 // Sweep case 607: 49 mm of 0.73 mm grains on a dry rigid bed at 34.4°, φ = 24.3°. No easy scene
 // converges, and the column from rest is still speeding up at 200 √(h/g) = 14 s (Newton from
 // there fails: the transient start before 0cbb7ad gave up). Newton converges from its state

@@ -1329,13 +1329,15 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           // Last, the column resumed where its steps ran out: deep wet columns still gaining speed
           // at 40,000 steps reach their steady state later (Cold start in the README).
           std::string why_resumed;
+          const std::string budget_spent = fmt::format(
+              " (numerics.column_steps = {} ran out; a larger one lets the column run on)", target.numerics.column_steps);
+          if (column && column->out_of_steps() && target.numerics.column_steps <= kTransientStartSteps)
+            why += budget_spent;  // the transient start had the whole budget: nothing to resume
           if (column && column->out_of_steps() && target.numerics.column_steps > kTransientStartSteps) {
             Vector xr;
             const bool solved = column->run(target.numerics.column_steps, xr, report, why_resumed);
             problem.set_scene(target);
-            if (!solved && column->out_of_steps())
-              why_resumed += fmt::format(" (numerics.column_steps = {} ran out; a larger one lets the column run on)",
-                                         target.numerics.column_steps);
+            if (!solved && column->out_of_steps()) why_resumed += budget_spent;
             if (solved) {
               take(xr, report.resumed_column,
                    fmt::format("from the transient column from rest, resumed past {} IDA steps and run for {:.3g} s",

@@ -1331,9 +1331,9 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           std::string why_resumed;
           const std::string budget_spent = fmt::format(
               " (numerics.column_steps = {} ran out; a larger one lets the column run on)", target.numerics.column_steps);
-          if (column && column->out_of_steps() && target.numerics.column_steps <= kTransientStartSteps)
+          if (column && column->out_of_steps() && target.numerics.column_steps <= kTransientStartSteps) {
             why += budget_spent;  // the transient start had the whole budget: nothing to resume
-          if (column && column->out_of_steps() && target.numerics.column_steps > kTransientStartSteps) {
+          } else if (column && column->out_of_steps()) {
             Vector xr;
             const bool solved = column->run(target.numerics.column_steps, xr, report, why_resumed);
             problem.set_scene(target);

@@ -78,5 +78,18 @@ PY
 import json, sys
 j = json.load(open(sys.argv[1]))
 assert "unstable_modes" not in j and abs(j["long_wave"]["froude"] - float(sys.argv[2])) < 1e-9 * float(sys.argv[2]), j
+assert j["long_wave"]["derivatives"] == "tangent" and j["long_wave"]["steady_solves"] == 0, j["long_wave"]
 print("long waves only:", j["long_wave"]["verdict"])
+PY
+# --family-differences: the family by solved neighbours (the tangent's check) gives the same verdict
+# and, to the ±0.1 % differences' truncation, the same maximum growth rate (measured 8e-4 apart on 50 cells).
+cp "$tmp/sr/stability.json" "$tmp/sr_tangent.json"
+"$gwflow" stability "$cases/rigid_bed.toml" --cells 50 --out "$tmp/sr" --no-plot --long-waves-only --family-differences
+/usr/bin/python3 - "$tmp/sr/stability.json" "$tmp/sr_tangent.json" <<'PY'
+import json, sys
+d, t = (json.load(open(f))["long_wave"] for f in sys.argv[1:3])
+assert d["derivatives"] == "differences" and d["steady_solves"] == 6, d
+assert d["verdict"] == t["verdict"], (d["verdict"], t["verdict"])
+assert abs(d["max_growth_rate_1_s"] - t["max_growth_rate_1_s"]) <= 2e-3 * abs(t["max_growth_rate_1_s"]) + 1e-9, (d, t)
+print("long waves by solved neighbours:", d["verdict"], d["max_growth_rate_1_s"], "against the tangent's", t["max_growth_rate_1_s"])
 PY

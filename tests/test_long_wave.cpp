@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include <fmt/core.h>
+
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/long_wave.hpp"
 
@@ -114,7 +116,7 @@ Solved sweep_flow(const std::string& bed, std::vector<std::string> sets) {
 
 // The dry rigid case (Table 1's rigid bed without water or sidewalls): at k → 0 the mass mode is
 // neutral and travels at dq_s/dS, measured here by two cold steady solves at ±0.5 % of the depth —
-// independent of the reduction's own warm-started ±0.1 % differences and of its assembly of A and H.
+// independent of the reduction's tangent of the family and of its assembly of A and H.
 // (At +2 % the cold path lands on another branch: the whole column flows at twice the speed.)
 TEST(LongWave, DryFlowLongWavesTravelAtTheKinematicSpeed) {
   const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf"}));
@@ -136,13 +138,17 @@ TEST(LongWave, DryFlowLongWavesTravelAtTheKinematicSpeed) {
   EXPECT_LT(std::abs(neutral.real()), 1e-3 * k * kinematic);
   EXPECT_NEAR(lw.kinematic.front().real(), kinematic, 2e-3 * kinematic);
   EXPECT_GT(lw.froude, 0.0);
-  EXPECT_EQ(lw.steady_solves, 4);
-  // The family's differences are converged in their step: ×4 moves the kinematic speed < 1e-3.
-  LongWaveOptions coarse;
-  coarse.relative_step = 4e-3;
-  const LongWaveResult lw4 = long_wave_stability(b.problem, b.x, coarse);
-  EXPECT_NEAR(lw4.kinematic.front().real(), lw.kinematic.front().real(), 1e-3 * kinematic);
-  EXPECT_EQ(lw4.unstable_wavenumbers > 0, lw.unstable_wavenumbers > 0);
+  EXPECT_EQ(lw.steady_solves, 0);  // the tangent solves no neighbour
+  // Solved neighbours at ±0.1 % and ±0.4 % give the same kinematic speed to < 1e-3 and the same verdict.
+  for (double step : {1e-3, 4e-3}) {
+    LongWaveOptions d;
+    d.derivatives = FamilyDerivatives::differences;
+    d.relative_step = step;
+    const LongWaveResult ld = long_wave_stability(b.problem, b.x, d);
+    EXPECT_EQ(ld.steady_solves, 4);
+    EXPECT_NEAR(ld.kinematic.front().real(), lw.kinematic.front().real(), 1e-3 * kinematic) << step;
+    EXPECT_EQ(ld.unstable_wavenumbers > 0, lw.unstable_wavenumbers > 0) << step;
+  }
 }
 
 // Wet (Table 1's rigid bed): two masses, so two kinematic speeds; at k → 0 the two neutral modes of
@@ -162,7 +168,15 @@ TEST(LongWave, WetFlowHasTwoKinematicSpeeds) {
     const double c = lw.kinematic[j].real();
     EXPECT_NEAR(speeds[j], c, 1e-5 * std::abs(lw.kinematic[1].real())) << j;
   }
-  EXPECT_EQ(lw.steady_solves, 6);
+  EXPECT_EQ(lw.steady_solves, 0);
+}
+
+// The neighbours' differences, which the three tests below exercise (FamilyDerivatives::differences).
+LongWaveOptions differences(double step = 1e-3) {
+  LongWaveOptions o;
+  o.derivatives = FamilyDerivatives::differences;
+  o.relative_step = step;
+  return o;
 }
 
 // Stress-sweep case 628 (dry erodible, 28.8°): Q(S) is stationary at the flow, so at ±0.1 % the
@@ -174,16 +188,17 @@ TEST(LongWave, RetriesAtATenthOfTheStep) {
                                            "grains.diameter=0.00437247", "grains.density=2093.65",
                                            "scene.mean_solid_fraction=0.302284", "grains.restitution_dry=0.706419",
                                            "grains.friction_angle_deg=15.7659", "scene.channel_width=0.0266059"});
-  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x, differences());
   EXPECT_DOUBLE_EQ(lw.relative_step, 1e-4);
   EXPECT_EQ(lw.steady_solves, 6);  // 2 refused at ±0.1 %, then 4
-  LongWaveOptions fine;
-  fine.relative_step = 1e-4;
-  const LongWaveResult direct = long_wave_stability(b.problem, b.x, fine);
+  const LongWaveResult direct = long_wave_stability(b.problem, b.x, differences(1e-4));
   EXPECT_EQ(direct.steady_solves, 4);
   EXPECT_EQ(direct.kinematic.front(), lw.kinematic.front());
   EXPECT_EQ(direct.verdict(), lw.verdict());
   EXPECT_NE(lw.verdict(), "ill-posed");
+  const LongWaveResult t = long_wave_stability(b.problem, b.x);  // the tangent: no step to refuse
+  EXPECT_EQ(t.verdict(), lw.verdict());
+  EXPECT_NEAR(t.kinematic.front().real(), lw.kinematic.front().real(), 1e-3 * std::abs(lw.mean_velocity));
 }
 
 // Stress-sweep case 85 (dry erodible, 31.8°, inputs as the sweep's CSV prints them): Q(S) is
@@ -197,7 +212,7 @@ TEST(LongWave, AStationaryFamilyPassesTheRetryByItsSecondDifference) {
                                            "grains.diameter=0.00760169", "grains.density=2691.01",
                                            "scene.mean_solid_fraction=0.2943", "grains.restitution_dry=0.796359",
                                            "grains.friction_angle_deg=19.6427", "scene.channel_width=0.044909"});
-  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x, differences());
   EXPECT_DOUBLE_EQ(lw.relative_step, 1e-4);
   EXPECT_EQ(lw.steady_solves, 6);  // 2 refused at ±0.1 %, then 4
   ASSERT_EQ(lw.kinematic.size(), 1u);
@@ -218,7 +233,7 @@ TEST(LongWave, NeighboursTheWarmStartMissesAreContinuedToOnTheBranch) {
                                       "grains.friction_angle_deg=24.2622", "scene.channel_width=3.66905",
                                       "wall.friction_angle_deg=24.2622"};
   const Solved b = sweep_flow("rigid", sets);
-  const LongWaveResult lw = long_wave_stability(b.problem, b.x);
+  const LongWaveResult lw = long_wave_stability(b.problem, b.x, differences());
   EXPECT_DOUBLE_EQ(lw.relative_step, 1e-3);
   EXPECT_EQ(lw.steady_solves, 4);
   EXPECT_GE(lw.continued_solves, 1);
@@ -231,14 +246,90 @@ TEST(LongWave, NeighboursTheWarmStartMissesAreContinuedToOnTheBranch) {
   }
   const double kinematic = (q[1] - q[0]) / (0.01 * lw.base.solid_volume);
   EXPECT_NEAR(lw.kinematic.front().real(), kinematic, 1e-4 * kinematic);  // measured 2.8e-6
+  // The tangent (the default), which solves no neighbour, to the same bar.
+  const LongWaveResult t = long_wave_stability(b.problem, b.x);
+  EXPECT_EQ(t.steady_solves, 0);
+  EXPECT_NEAR(t.kinematic.front().real(), kinematic, 1e-4 * kinematic);
+  EXPECT_EQ(t.verdict(), lw.verdict());
+}
+
+// The largest |a − b| over the reduction's three matrices, relative to each matrix's largest entry.
+double system_difference(const LongWaveSystem& a, const LongWaveSystem& b) {
+  double d = 0.0;
+  for (auto [m, n] : {std::pair{&a.flux_jacobian, &b.flux_jacobian}, std::pair{&a.source_jacobian, &b.source_jacobian},
+                      std::pair{&a.kinematic_jacobian, &b.kinematic_jacobian}})
+    d = std::max(d, (*m - *n).cwiseAbs().maxCoeff() / m->cwiseAbs().maxCoeff());
+  return d;
+}
+
+// The tangent of the family at the flow (J ẋ = −∂r/∂(S, F, tanθ), no neighbour solved) must be
+// what the solved neighbours' central differences converge to as their step shrinks, Table 1's
+// wet and dry rigid-bed flows. Measured: against ±0.1 % the matrices differ by 1.4e-4 (wet) and
+// 2.7e-2 (dry: ∂Q/∂tanθ, −1.593 there, −1.553 at ±0.03 %, −1.5501 at ±0.01 %, the tangent's
+// −1.5499): the family bends on the scale of ±0.1 %, the default of the differences, and the
+// tangent has no step to bend over. At ±0.01 % they agree to 9.7e-9 (wet) and 8.6e-5 (dry).
+TEST(LongWave, TangentIsTheLimitOfSolvedNeighbours) {
+  for (const auto& sets : {std::vector<std::string>{}, std::vector<std::string>{"scene.fluid=none", "scene.channel_width=inf"}}) {
+    const Solved b = solve(table1("rigid_bed.toml", sets));
+    const LongWaveResult t = long_wave_stability(b.problem, b.x);
+    ASSERT_EQ(t.derivatives, FamilyDerivatives::tangent);
+    const double coarse = system_difference(long_wave_stability(b.problem, b.x, differences(1e-3)).system, t.system);
+    const double fine = system_difference(long_wave_stability(b.problem, b.x, differences(1e-4)).system, t.system);
+    EXPECT_LT(fine, sets.empty() ? 1e-7 : 1e-3);
+    EXPECT_LT(fine, 0.1 * coarse);  // converging at least linearly in the step
+  }
+}
+
+// Stress-sweep cases 23, 53 and 905 (wet; the inputs as `gwflow sweep --print-cases` prints them):
+// their solved neighbours fail at ±0.1 % and at ±0.01 % (23: Q by S jumps 2.8 kg/(m s) on one side
+// and 0.8 on the other; 53 and 905: a neighbour's continuation from the flow stalls, or turns back
+// after a fold), and the sweep reported an error. The tangent must answer. Independently, solved
+// neighbours at ±0.001 % exist for all three, and must give the tangent's verdict and matrices to
+// 1e-2 (measured 2.2e-6, 5.8e-4 and 2.3e-3: the neighbours are solved to the steady solver's
+// acceptance, and at that step it shows).
+TEST(LongWave, SweepFlowsWhoseNeighboursFailGetTheTangentsVerdict) {
+  struct Case {
+    const char* bed;
+    std::vector<std::string> sets;
+    const char* verdict;
+  };
+  const std::vector<Case> cases{
+      {"rigid",
+       {"scene.fluid=water", "scene.slope_deg=15.153403042178182", "scene.depth=0.14635956251972387",
+        "grains.diameter=0.0011093622941042529", "grains.density=2682.3169184226017",
+        "scene.mean_solid_fraction=0.48630714485995863", "grains.restitution_dry=0.82454527168621616",
+        "grains.friction_angle_deg=26.507078548724891", "wall.friction_angle_deg=26.507078548724891",
+        "scene.channel_width=0.11319945285878436"},
+       "ill-posed"},
+      {"erodible",
+       {"scene.fluid=water", "scene.slope_deg=9.6224920614486962", "scene.depth=0.030408534954448379",
+        "grains.diameter=0.0011339954558625017", "grains.density=1878.4034416701384",
+        "scene.mean_solid_fraction=0.23193682012248254", "grains.restitution_dry=0.64384736188947689",
+        "grains.friction_angle_deg=37.340884769551238", "scene.channel_width=0.045950315702066868"},
+       "unstable"},
+      {"rigid",
+       {"scene.fluid=water", "scene.slope_deg=19.943441650704816", "scene.depth=0.059444046194092881",
+        "grains.diameter=0.00070863852552845901", "grains.density=1501.3848652585709",
+        "scene.mean_solid_fraction=0.51031687747743237", "grains.restitution_dry=0.90795008970705293",
+        "grains.friction_angle_deg=28.381377937541846", "wall.friction_angle_deg=28.381377937541846",
+        "scene.channel_width=0.022172296167519791"},
+       "unstable"}};
+  for (const Case& c : cases) {
+    const Solved b = sweep_flow(c.bed, c.sets);
+    EXPECT_THROW(long_wave_stability(b.problem, b.x, differences()), std::runtime_error) << c.sets[1];
+    const LongWaveResult t = long_wave_stability(b.problem, b.x);
+    EXPECT_EQ(t.verdict(), c.verdict) << c.sets[1];
+    const LongWaveResult d = long_wave_stability(b.problem, b.x, differences(1e-5));
+    EXPECT_EQ(d.verdict(), t.verdict()) << c.sets[1];
+    EXPECT_LT(system_difference(d.system, t.system), 1e-2) << c.sets[1];
+  }
 }
 
 TEST(LongWave, RefusesAStaticColumnAndABadStep) {
   // Table 1's rigid bed dry at 10°, below tan θ = sin φ: the column stands.
   const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=10"}));
   EXPECT_THROW(long_wave_stability(b.problem, b.x), std::runtime_error);
-  LongWaveOptions bad;
-  bad.relative_step = 0.5;
+  LongWaveOptions bad = differences(0.5);
   const Solved f = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf"}));
   EXPECT_THROW(long_wave_stability(f.problem, f.x, bad), std::invalid_argument);
 }

@@ -432,7 +432,9 @@ TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   EXPECT_GT(summarize(*p, x).surface_solid_velocity, 10.0);  // the plug slides (measured 10.76 m/s)
   // Its long-wave neighbours stagnate alike (3e-8): continued to, they take the same rule.
-  const LongWaveResult lw = long_wave_stability(*p, x);
+  LongWaveOptions neighbours;
+  neighbours.derivatives = FamilyDerivatives::differences;
+  const LongWaveResult lw = long_wave_stability(*p, x, neighbours);
   EXPECT_GE(lw.continued_solves, 1);
   EXPECT_TRUE(std::isfinite(lw.max_growth_rate));
 }

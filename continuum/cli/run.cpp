@@ -30,6 +30,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   bool from_steady = false;
   bool long_waves_only = false;
+  bool family_differences = false;
   bool plot = true;
   int modes = 6;
 };
@@ -128,6 +129,7 @@ nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, con
   j["max_growth_rate_1_s"] = lw.max_growth_rate;
   j["relaxation_rate_1_s"] = -lw.system.source_jacobian(lw.system.source_jacobian.rows() - 1, lw.system.source_jacobian.cols() - 1);
   j["relative_step"] = lw.relative_step;
+  j["derivatives"] = lw.derivatives == FamilyDerivatives::tangent ? "tangent" : "differences";
   j["steady_solves"] = lw.steady_solves;
   j["continued_solves"] = lw.continued_solves;
   j["wall_time_s"] = lw.wall_seconds;
@@ -331,7 +333,9 @@ int run_stability(const RunArgs& args) {
   std::string long_wave_error;
   LongWaveResult lw;
   try {
-    lw = long_wave_stability(SteadyProblem(scene, problem.grid()), x_steady);
+    LongWaveOptions lo;
+    if (args.family_differences) lo.derivatives = FamilyDerivatives::differences;
+    lw = long_wave_stability(SteadyProblem(scene, problem.grid()), x_steady, lo);
     j["long_wave"] = write_long_wave(lw, scene, out);
   } catch (const std::exception& e) {
     long_wave_error = e.what();
@@ -398,6 +402,9 @@ void add_stability_command(CLI::App& app) {
   cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv");
   cmd->add_flag("--long-waves-only", args->long_waves_only,
                 "only the long downslope waves (0.02–0.04 s: no depth-only spectrum), e.g. for a slope scan");
+  cmd->add_flag("--family-differences", args->family_differences,
+                "long waves: the steady family's derivatives by solved neighbours at ±0.1 % (the check), not by its "
+                "tangent at the flow");
   cmd->callback([args]() { throw CLI::RuntimeError(run_stability(*args)); });
 }
 

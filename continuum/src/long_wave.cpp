@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -149,6 +150,35 @@ DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, con
         m.S, m.F, std::atan(m.t) * 180.0 / M_PI, r.message, c.message));
   return depth_integrals(p, x);
 }
+
+// The members at ±h·(dS, dF, dt) along the family's tangent at the base, not solved: the implicit
+// function theorem's J ẋ = −∂r/∂e at the flow, with ∂r/∂e by a central difference of the residual
+// at the base state (the member's scene changes; the state does not), and the integrals at
+// x ± h ẋ. The family's first derivatives from the flow alone, exact to O(h²) for a C¹ family,
+// however sharp its closures' switches; no neighbour is solved, so none can leave the branch.
+std::pair<DepthIntegrals, DepthIntegrals> tangent_members(const SteadyProblem& base, const Vector& x,
+                                                          Eigen::SparseLU<SparseMatrix>& jacobian_lu,
+                                                          const Member& m0, const Member& direction, double h) {
+  const bool wet = base.terms().fluid_phase;
+  SteadyProblem p = base;
+  auto at = [&](double e) {
+    p.set_scene(member_scene(base.scene(), wet,
+                             {m0.S + e * direction.S, m0.F + e * direction.F, m0.t + e * direction.t}));
+  };
+  Vector rp, rm;
+  at(h);
+  p.residual(x, rp);
+  at(-h);
+  p.residual(x, rm);
+  const Vector x_dot = -jacobian_lu.solve((rp - rm) / (2.0 * h));
+  if (!x_dot.allFinite())
+    throw std::runtime_error("long-wave stability: the family's tangent at the flow is not finite");
+  at(h);
+  const DepthIntegrals plus = depth_integrals(p, x + h * x_dot);
+  at(-h);
+  const DepthIntegrals minus = depth_integrals(p, x - h * x_dot);
+  return {plus, minus};
+}
 }  // namespace
 
 namespace {
@@ -157,17 +187,22 @@ using SecondDifferences = std::array<double, 3>;
 
 // `counts` counts the steady solves across tries; `seconds` receives this step's second
 // differences, and `coarser` (on the retry) holds those of the step ten times larger.
+// With `tangent`, the members come from the family's tangent at the flow (tangent_members), at
+// kTangentStep, and none is solved.
+constexpr double kTangentStep = 1e-6;  // relative: the integrals are smooth in the state, so only round-off bounds it (measured: the same matrices to 4 digits from 1e-3 to 1e-8)
+
 LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options,
                                  std::chrono::steady_clock::time_point t0, SolveCounts& counts, SecondDifferences& seconds,
-                                 const SecondDifferences* coarser) {
+                                 const SecondDifferences* coarser, bool tangent = false) {
   const Scene& s = problem.scene();
   const bool wet = problem.terms().fluid_phase;
   const double g = s.gravity, cos_t = std::cos(s.slope), tan_t = std::tan(s.slope);
-  if (!(options.relative_step > 0.0 && options.relative_step < 0.1))
+  if (!tangent && !(options.relative_step > 0.0 && options.relative_step < 0.1))
     throw std::invalid_argument(fmt::format("long-wave stability: relative_step = {} must lie in (0, 0.1)", options.relative_step));
   if (!(tan_t > 0.0)) throw std::invalid_argument("long-wave stability: the slope must be positive (no downslope drive at θ = 0)");
   LongWaveResult out;
-  out.relative_step = options.relative_step;
+  out.relative_step = tangent ? kTangentStep : options.relative_step;
+  out.derivatives = tangent ? FamilyDerivatives::tangent : FamilyDerivatives::differences;
   out.base = depth_integrals(problem, x);
   const DepthIntegrals& b = out.base;
   // A column that stands creeps under the regularised yield stress at u ~ Ŝ_r h; its "waves" would
@@ -190,6 +225,28 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   };
   const Derived d0 = derived(b);
   const Member base_member{b.solid_volume, b.fluid_volume, tan_t};
+  Eigen::SparseLU<SparseMatrix> jacobian_lu;
+  if (tangent) {
+    Vector r;
+    SparseMatrix J;
+    problem.jacobian(x, r, J);
+    jacobian_lu.compute(J);
+    if (jacobian_lu.info() != Eigen::Success)
+      throw std::runtime_error("long-wave stability: the steady Jacobian is singular at this flow (a fold or a branch "
+                               "point of the family): it has no tangent there");
+  }
+  // The members at ±h·direction: solved from the flow, or along the tangent.
+  auto members = [&](const Member& direction, double h) -> std::pair<Derived, Derived> {
+    if (tangent) {
+      const auto [plus, minus] = tangent_members(problem, x, jacobian_lu, base_member, direction, h);
+      return {derived(plus), derived(minus)};
+    }
+    const auto shifted = [&](double e) {
+      return Member{base_member.S + e * direction.S, base_member.F + e * direction.F, base_member.t + e * direction.t};
+    };
+    return {derived(solve_member(problem, x, base_member, shifted(h), counts)),
+            derived(solve_member(problem, x, base_member, shifted(-h), counts))};
+  };
   // A member off the base branch shows as a one-sided jump: the second difference comparable to
   // the first. So does a Q stationary in the mass (the first difference ~ 0); the retry at a tenth
   // of the step tells the two apart by the second difference itself, which shrinks with the step
@@ -198,6 +255,7 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   // at every step (measured: sweep case 85, dry erodible, Q's second difference 8.9e-5 at ±0.1 %
   // and 8e-7 at ±0.01 %, its first 4.9e-6 and 6e-7).
   auto check_branch = [&](double minus, double zero, double plus, int which, const char* what) {
+    if (tangent) return;  // on the tangent there is no neighbour to leave the branch
     const double first = std::abs(plus - minus), second = std::abs(plus - 2.0 * zero + minus);
     seconds[which] = second;
     const bool shrank = coarser && std::isfinite((*coarser)[which]) && second <= 0.1 * (*coarser)[which];
@@ -209,12 +267,8 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   };
   Eigen::MatrixXd dQ_dm(1, nm), dq_dm(nm, nm), dr_dm(nm, nm), dphi_dm(1, nm), dPi_dm(1, nm);
   for (int i = 0; i < nm; ++i) {
-    const double h = options.relative_step * masses[i];
-    Member mp = base_member, mm = mp;
-    (i == 0 ? mp.S : mp.F) += h;
-    (i == 0 ? mm.S : mm.F) -= h;
-    const Derived p = derived(solve_member(problem, x, base_member, mp, counts));
-    const Derived m = derived(solve_member(problem, x, base_member, mm, counts));
+    const double h = out.relative_step * masses[i];
+    const auto [p, m] = members(i == 0 ? Member{1.0, 0.0, 0.0} : Member{0.0, 1.0, 0.0}, h);
     check_branch(m.Q, d0.Q, p.Q, i, i == 0 ? "the grains' volume" : "the water's volume");
     dQ_dm(0, i) = (p.Q - m.Q) / (2 * h);
     for (int j = 0; j < nm; ++j) {
@@ -226,9 +280,8 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   }
   double dQ_dt;
   {
-    const double h = options.relative_step * tan_t;
-    const Derived p = derived(solve_member(problem, x, base_member, {b.solid_volume, b.fluid_volume, tan_t + h}, counts));
-    const Derived m = derived(solve_member(problem, x, base_member, {b.solid_volume, b.fluid_volume, tan_t - h}, counts));
+    const double h = out.relative_step * tan_t;
+    const auto [p, m] = members(Member{0.0, 0.0, 1.0}, h);
     check_branch(m.Q, d0.Q, p.Q, 2, "the slope");
     dQ_dt = (p.Q - m.Q) / (2 * h);
   }
@@ -295,6 +348,8 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
   SecondDifferences coarse, fine;
   coarse.fill(NAN);
   fine.fill(NAN);
+  if (options.derivatives == FamilyDerivatives::tangent)
+    return long_wave_at_step(problem, x, options, t0, counts, coarse, nullptr, true);
   try {
     return long_wave_at_step(problem, x, options, t0, counts, coarse, nullptr);
   } catch (const FamilyError& first) {

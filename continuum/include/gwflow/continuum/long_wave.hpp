@@ -78,8 +78,21 @@ std::vector<std::complex<double>> kinematic_speeds(const LongWaveSystem& system)
 // stability at every k when n = 2.
 bool subcharacteristic(const LongWaveSystem& system);
 
+// How the steady family's derivatives in (S, F, tanθ) are taken.
+enum class FamilyDerivatives {
+  // The family's tangent at the flow, by the implicit function theorem: J ẋ = −∂r/∂e with the
+  // steady problem's own Jacobian, no neighbour solved. Exact for a C¹ family however sharp its
+  // closures' switches; refused where J is singular (a fold of the family: no tangent in e).
+  tangent,
+  // Central differences of warm-started steady solves at ±relative_step (a member the warm start
+  // misses is continued to from the flow), retried once at a tenth of the step. Kept as the
+  // independent check of the tangent (test LongWave.TangentIsTheLimitOfSolvedNeighbours).
+  differences,
+};
+
 struct LongWaveOptions {
-  double relative_step = 1e-3;  // of S, F (and of tanθ) in the central differences of the family
+  FamilyDerivatives derivatives = FamilyDerivatives::tangent;
+  double relative_step = 1e-3;  // differences: of S, F (and of tanθ) in the central differences of the family
   std::vector<double> wavenumbers;  // [1/m]; empty: 61 log-spaced from kh = 1e-3 to 1e3
 };
 
@@ -97,18 +110,18 @@ struct LongWaveResult {
   double max_growth_rate = 0.0;     // over the wavenumbers [1/s]
   int steady_solves = 0;
   int continued_solves = 0;         // of those, members the warm start missed, found by continuation from the flow
-  double relative_step = 0.0;       // the family's difference step used (the option's, or a tenth of it)
+  FamilyDerivatives derivatives = FamilyDerivatives::tangent;
+  double relative_step = 0.0;       // differences: the step used (the option's, or a tenth of it); tangent: its own
   double wall_seconds = 0.0;
   // "stable", "unstable", or "ill-posed": A has complex eigenvalues, so the growth rate rises
   // without bound in k and the reduction has no answer at this flow (it is no verdict on the model).
   std::string verdict() const { return !hyperbolic ? "ill-posed" : unstable_wavenumbers > 0 ? "unstable" : "stable"; }
 };
 
-// The family's derivatives by central differences of warm-started steady solves about `x` (the
-// scene's own solution on `problem`'s grid; a member the warm start misses is continued to from
-// it), then the dispersion relation. When a neighbouring member is not found or leaves the
-// branch, it tries once more at a tenth of the step; then it throws std::runtime_error, saying
-// both.
+// The family's derivatives about `x` (the scene's own solution on `problem`'s grid), by
+// options.derivatives, then the dispersion relation. Throws std::runtime_error where they cannot
+// be had: a singular Jacobian (tangent), or neighbours not found or off the branch at both steps
+// (differences), saying why.
 LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options = {});
 
 }  // namespace gwflow

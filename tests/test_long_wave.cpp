@@ -325,6 +325,33 @@ TEST(LongWave, SweepFlowsWhoseNeighboursFailGetTheTangentsVerdict) {
   }
 }
 
+// Stress-sweep case 430 (rigid, wet, 86.6 mm of 1.0 mm grains at 12.9°, α0 = 0.61): the solved
+// neighbours at the default ±0.1 % find the flow unstable in long waves (as the sweep did before
+// change 24), the tangent finds it stable. The differences must come round to the tangent as their
+// step shrinks, verdict and all (measured: their matrices 0.45 off at ±0.1 %, 0.051 at ±0.01 %,
+// 4.1e-4 at ±0.001 %, 4.0e-6 at ±1e-6, falling as the step squared; kinematic speeds −3.66 / 6.21
+// m/s at ±0.1 % against the tangent's −5.262 / 4.307). So the old verdict was the differences'.
+TEST(LongWave, SweepFlowTheDifferencesMisjudgedComesRoundToTheTangent) {
+  const Solved b = sweep_flow(
+      "rigid", {"scene.fluid=water", "scene.slope_deg=12.8805066521474", "scene.depth=0.086609838314890691",
+                "grains.diameter=0.0010018369674668554", "grains.density=1556.9964244207129",
+                "scene.mean_solid_fraction=0.60521251525031416", "grains.restitution_dry=0.93643918944810867",
+                "grains.friction_angle_deg=22.517174382231307", "wall.friction_angle_deg=22.517174382231307",
+                "scene.channel_width=0.031521911477365272"});
+  const LongWaveResult t = long_wave_stability(b.problem, b.x);
+  EXPECT_EQ(t.verdict(), "stable");
+  EXPECT_EQ(long_wave_stability(b.problem, b.x, differences()).verdict(), "unstable");
+  double last = INFINITY;
+  for (double step : {1e-4, 1e-5, 1e-6}) {
+    const LongWaveResult d = long_wave_stability(b.problem, b.x, differences(step));
+    EXPECT_EQ(d.verdict(), "stable") << step;
+    const double gap = system_difference(d.system, t.system);
+    EXPECT_LT(gap, 0.3 * last) << step;  // a step 10× smaller: the gap falls ≥ 3× (measured 10–120×)
+    last = gap;
+  }
+  EXPECT_LT(last, 1e-4);
+}
+
 TEST(LongWave, RefusesAStaticColumnAndABadStep) {
   // Table 1's rigid bed dry at 10°, below tan θ = sin φ: the column stands.
   const Solved b = solve(table1("rigid_bed.toml", {"scene.fluid=none", "scene.channel_width=inf", "scene.slope_deg=10"}));

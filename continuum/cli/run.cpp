@@ -401,7 +401,7 @@ void add_stability_command(CLI::App& app) {
   common_options(cmd, *args);
   cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv");
   cmd->add_flag("--long-waves-only", args->long_waves_only,
-                "only the long downslope waves (0.02–0.04 s: no depth-only spectrum), e.g. for a slope scan");
+                "only the long downslope waves (the steady solve and ~10 ms: no depth-only spectrum), e.g. for a slope scan");
   cmd->add_flag("--family-differences", args->family_differences,
                 "long waves: the steady family's derivatives by solved neighbours at ±0.1 % (the check), not by its "
                 "tangent at the flow");

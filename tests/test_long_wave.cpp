@@ -7,8 +7,6 @@
 
 #include <cmath>
 
-#include <fmt/core.h>
-
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/long_wave.hpp"
 
@@ -114,6 +112,16 @@ Solved sweep_flow(const std::string& bed, std::vector<std::string> sets) {
   return solve(load_case(std::string(GWFLOW_CASES_DIR) + "/" + bed + "_bed.toml", sets));
 }
 
+// The family's derivatives by solved neighbours (FamilyDerivatives::differences) at ±step: the
+// tangent's check, and the method whose retry and continuation the tests of sweep cases 628, 85 and
+// 607 below exercise.
+LongWaveOptions differences(double step = 1e-3) {
+  LongWaveOptions o;
+  o.derivatives = FamilyDerivatives::differences;
+  o.relative_step = step;
+  return o;
+}
+
 // The dry rigid case (Table 1's rigid bed without water or sidewalls): at k → 0 the mass mode is
 // neutral and travels at dq_s/dS, measured here by two cold steady solves at ±0.5 % of the depth —
 // independent of the reduction's tangent of the family and of its assembly of A and H.
@@ -141,10 +149,7 @@ TEST(LongWave, DryFlowLongWavesTravelAtTheKinematicSpeed) {
   EXPECT_EQ(lw.steady_solves, 0);  // the tangent solves no neighbour
   // Solved neighbours at ±0.1 % and ±0.4 % give the same kinematic speed to < 1e-3 and the same verdict.
   for (double step : {1e-3, 4e-3}) {
-    LongWaveOptions d;
-    d.derivatives = FamilyDerivatives::differences;
-    d.relative_step = step;
-    const LongWaveResult ld = long_wave_stability(b.problem, b.x, d);
+    const LongWaveResult ld = long_wave_stability(b.problem, b.x, differences(step));
     EXPECT_EQ(ld.steady_solves, 4);
     EXPECT_NEAR(ld.kinematic.front().real(), lw.kinematic.front().real(), 1e-3 * kinematic) << step;
     EXPECT_EQ(ld.unstable_wavenumbers > 0, lw.unstable_wavenumbers > 0) << step;
@@ -169,14 +174,6 @@ TEST(LongWave, WetFlowHasTwoKinematicSpeeds) {
     EXPECT_NEAR(speeds[j], c, 1e-5 * std::abs(lw.kinematic[1].real())) << j;
   }
   EXPECT_EQ(lw.steady_solves, 0);
-}
-
-// The neighbours' differences, which the three tests below exercise (FamilyDerivatives::differences).
-LongWaveOptions differences(double step = 1e-3) {
-  LongWaveOptions o;
-  o.derivatives = FamilyDerivatives::differences;
-  o.relative_step = step;
-  return o;
 }
 
 // Stress-sweep case 628 (dry erodible, 28.8°): Q(S) is stationary at the flow, so at ±0.1 % the

@@ -82,10 +82,6 @@ const std::vector<KeySpec>& case_schema() {
   return schema;
 }
 
-namespace {
-
-}  // namespace
-
 Scene parse_case(const std::string& toml_text, const std::string& source, const std::vector<std::string>& overrides) {
   toml::table root = parse_toml(toml_text, source);
   for (const auto& o : overrides) apply_override(root, o);

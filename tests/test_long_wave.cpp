@@ -343,7 +343,7 @@ TEST(LongWave, SweepFlowTheDifferencesMisjudgedComesRoundToTheTangent) {
     const LongWaveResult d = long_wave_stability(b.problem, b.x, differences(step));
     EXPECT_EQ(d.verdict(), "stable") << step;
     const double gap = system_difference(d.system, t.system);
-    EXPECT_LT(gap, 0.3 * last) << step;  // a step 10× smaller: the gap falls ≥ 3× (measured 10–120×)
+    EXPECT_LT(gap, 0.3 * last) << step;  // a step 10× smaller: the gap falls ≥ 3× (measured 102× and 125×, as the step squared)
     last = gap;
   }
   EXPECT_LT(last, 1e-4);

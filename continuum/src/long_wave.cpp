@@ -189,7 +189,7 @@ using SecondDifferences = std::array<double, 3>;
 // differences, and `coarser` (on the retry) holds those of the step ten times larger.
 // With `tangent`, the members come from the family's tangent at the flow (tangent_members), at
 // kTangentStep, and none is solved.
-constexpr double kTangentStep = 1e-6;  // relative: the integrals are smooth in the state, so only round-off bounds it (measured: the same matrices to 4 digits from 1e-3 to 1e-8)
+constexpr double kTangentStep = 1e-6;  // relative: the integrals are smooth in the state, so only round-off bounds it (measured on Table 1's rigid bed: their gap to the ±0.1 % differences the same to 4 digits at every step from 1e-3 to 1e-8)
 
 LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options,
                                  std::chrono::steady_clock::time_point t0, SolveCounts& counts, SecondDifferences& seconds,

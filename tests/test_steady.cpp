@@ -218,6 +218,57 @@ TEST(SteadyRigid, ContinuationInDepthEndsOnTheDirectSolution) {
   EXPECT_LT(profile_difference(continued, direct, true), 1e-6);
 }
 
+// Grid::equidistributing against what it promises, checked by integrating the density afresh.
+// The density is linear between the given faces, so Simpson's rule on each piece between the
+// grids' faces is exact; the expected share of every cell is the total over N.
+double integral_of_linear_density(const Grid& over, const std::vector<double>& rho, double a, double b) {
+  auto at = [&](double z) {
+    const int j = std::clamp(static_cast<int>(std::upper_bound(over.faces.begin(), over.faces.end(), z) - over.faces.begin()) - 1, 0,
+                             over.cells() - 1);
+    const double t = (z - over.faces[j]) / over.widths[j];
+    return (1.0 - t) * rho[j] + t * rho[j + 1];
+  };
+  std::vector<double> cuts{a, b};
+  for (double f : over.faces)
+    if (f > a && f < b) cuts.push_back(f);
+  std::sort(cuts.begin(), cuts.end());
+  double sum = 0.0;
+  for (size_t k = 0; k + 1 < cuts.size(); ++k)
+    sum += (cuts[k + 1] - cuts[k]) / 6.0 * (at(cuts[k]) + 4.0 * at(0.5 * (cuts[k] + cuts[k + 1])) + at(cuts[k + 1]));
+  return sum;
+}
+
+TEST(Grid, EquidistributingAUniformDensityGivesUniformCells) {
+  const Grid over = Grid::make(0.05, 37, GridKind::bed_refined, 4.0);
+  const Grid g = Grid::equidistributing(over, std::vector<double>(38, 2.5), 20);
+  ASSERT_EQ(g.cells(), 20);
+  for (double w : g.widths) EXPECT_NEAR(w, 0.05 / 20, 1e-15);
+  EXPECT_EQ(g.faces.back(), 0.05);
+}
+
+TEST(Grid, EquidistributingPutsTheSameIntegralInEveryCell) {
+  // A bed-refined grid and a density peaked at a front at 30 mm of 50 (as αs's jump at a granular
+  // surface makes a monitor |dαs/dz| peak), 1 + 200 exp(−((z − z0)/1 mm)²).
+  const Grid over = Grid::make(0.05, 100, GridKind::bed_refined, 4.0);
+  std::vector<double> rho;
+  for (double z : over.faces) rho.push_back(1.0 + 200.0 * std::exp(-std::pow((z - 0.03) / 0.001, 2)));
+  const Grid g = Grid::equidistributing(over, rho, 60);
+  const double total = integral_of_linear_density(over, rho, 0.0, 0.05);
+  for (int i = 0; i < g.cells(); ++i)
+    EXPECT_NEAR(integral_of_linear_density(over, rho, g.faces[i], g.faces[i + 1]), total / 60, 1e-12 * total) << "cell " << i;
+  // The cells crowd at the front: the one holding it is over 30× narrower than the bed's.
+  const int at_front = static_cast<int>(std::upper_bound(g.faces.begin(), g.faces.end(), 0.03) - g.faces.begin()) - 1;
+  EXPECT_LT(30.0 * g.widths[at_front], g.widths[0]);
+}
+
+TEST(Grid, FacesThatDoNotIncreaseAreRefused) {
+  EXPECT_THROW(Grid::from_faces({0.0, 0.01, 0.01, 0.02, 0.03}), std::invalid_argument);
+  EXPECT_THROW(Grid::from_faces({0.001, 0.01, 0.015, 0.02, 0.03}), std::invalid_argument);
+  EXPECT_THROW(Grid::equidistributing(Grid::make(0.05, 10, GridKind::uniform, 1.0), std::vector<double>(11, -1.0), 10),
+               std::invalid_argument);
+  EXPECT_NO_THROW(Grid::from_faces({0.0, 0.01, 0.015, 0.02, 0.03}));
+}
+
 // A depth continuation that comes back to the scene's depth (the depth start: from 20 ds down the
 // column to the scene's h; a long-wave neighbour continued to and back) must come back to the
 // grid the problem was built with, to the bit, and so to the same residual: the solve after it

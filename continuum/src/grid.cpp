@@ -1,5 +1,6 @@
 #include "gwflow/continuum/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -7,8 +8,6 @@ namespace gwflow {
 
 Grid Grid::make(double depth, int cells, GridKind kind, double refinement) {
   if (cells < 4) throw std::invalid_argument("grid needs at least 4 cells");
-  Grid g;
-  g.faces.resize(cells + 1);
   std::vector<double> w(cells, 1.0);
   if (kind == GridKind::bed_refined && refinement != 1.0) {
     const double ratio = std::pow(refinement, 1.0 / (cells - 1));
@@ -16,9 +15,20 @@ Grid Grid::make(double depth, int cells, GridKind kind, double refinement) {
   }
   double total = 0.0;
   for (double v : w) total += v;
-  g.faces[0] = 0.0;
-  for (int i = 0; i < cells; ++i) g.faces[i + 1] = g.faces[i] + depth * w[i] / total;
-  g.faces[cells] = depth;  // exact top despite round-off
+  std::vector<double> faces(cells + 1, 0.0);
+  for (int i = 0; i < cells; ++i) faces[i + 1] = faces[i] + depth * w[i] / total;
+  faces[cells] = depth;  // exact top despite round-off
+  return from_faces(std::move(faces));
+}
+
+Grid Grid::from_faces(std::vector<double> faces) {
+  const int cells = static_cast<int>(faces.size()) - 1;
+  if (cells < 4) throw std::invalid_argument("grid needs at least 4 cells");
+  if (faces[0] != 0.0) throw std::invalid_argument("grid: the first face must be the bed, z = 0");
+  for (int i = 0; i < cells; ++i)
+    if (!(faces[i + 1] > faces[i])) throw std::invalid_argument("grid: faces must increase strictly");
+  Grid g;
+  g.faces = std::move(faces);
   g.centres.resize(cells);
   g.widths.resize(cells);
   for (int i = 0; i < cells; ++i) {
@@ -30,6 +40,30 @@ Grid Grid::make(double depth, int cells, GridKind kind, double refinement) {
   for (int j = 1; j < cells; ++j) g.face_spacing[j] = g.centres[j] - g.centres[j - 1];
   g.face_spacing[cells] = 0.5 * g.widths[cells - 1];
   return g;
+}
+
+Grid Grid::equidistributing(const Grid& over, const std::vector<double>& density, int cells) {
+  const int n = over.cells();
+  if (static_cast<int>(density.size()) != n + 1) throw std::invalid_argument("equidistributing: one density per face");
+  for (double d : density)
+    if (!(d > 0.0) || !std::isfinite(d)) throw std::invalid_argument("equidistributing: the density must be positive");
+  // The cumulative ∫ρ dz at `over`'s faces (exact for ρ linear between them).
+  std::vector<double> F(n + 1, 0.0);
+  for (int j = 0; j < n; ++j) F[j + 1] = F[j] + 0.5 * (density[j] + density[j + 1]) * over.widths[j];
+  std::vector<double> faces(cells + 1);
+  faces[0] = 0.0;
+  faces[cells] = over.faces[n];
+  int j = 0;
+  for (int i = 1; i < cells; ++i) {
+    const double target = F[n] * i / cells;
+    while (j < n - 1 && F[j + 1] < target) ++j;
+    // Within `over`'s cell j, ∫ρ from its lower face to ζ is a ζ² + b ζ, ρ being linear; its root
+    // in the form without cancellation (a → 0 included).
+    const double a = 0.5 * (density[j + 1] - density[j]) / over.widths[j], b = density[j], c = F[j] - target;
+    const double zeta = -2.0 * c / (b + std::sqrt(std::max(0.0, b * b - 4.0 * a * c)));
+    faces[i] = over.faces[j] + std::clamp(zeta, 0.0, over.widths[j]);
+  }
+  return from_faces(std::move(faces));
 }
 
 }  // namespace gwflow

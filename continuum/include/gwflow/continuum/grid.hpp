@@ -18,6 +18,11 @@ struct Grid {
 
   // Uniform, or geometric with the top cell `refinement` times the bed cell.
   static Grid make(double depth, int cells, GridKind kind, double refinement);
+  // The grid on these faces (bed first at z = 0, strictly increasing, at least 4 cells).
+  static Grid from_faces(std::vector<double> faces);
+  // `cells` cells over `over`'s depth that equidistribute a density ρ(z) > 0 given at `over`'s
+  // faces and linear between them: ∫ρ dz is the same over every cell (de Boor's equidistribution).
+  static Grid equidistributing(const Grid& over, const std::vector<double>& density_at_faces, int cells);
 };
 
 }  // namespace gwflow

@@ -266,6 +266,8 @@ TEST(Grid, FacesThatDoNotIncreaseAreRefused) {
   EXPECT_THROW(Grid::from_faces({0.001, 0.01, 0.015, 0.02, 0.03}), std::invalid_argument);
   EXPECT_THROW(Grid::equidistributing(Grid::make(0.05, 10, GridKind::uniform, 1.0), std::vector<double>(11, -1.0), 10),
                std::invalid_argument);
+  EXPECT_THROW(Grid::equidistributing(Grid::make(0.05, 10, GridKind::uniform, 1.0), std::vector<double>(11, 1.0), -1),
+               std::invalid_argument);  // checked before any face is written
   EXPECT_NO_THROW(Grid::from_faces({0.0, 0.01, 0.015, 0.02, 0.03}));
 }
 

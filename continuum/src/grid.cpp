@@ -44,6 +44,7 @@ Grid Grid::from_faces(std::vector<double> faces) {
 
 Grid Grid::equidistributing(const Grid& over, const std::vector<double>& density, int cells) {
   const int n = over.cells();
+  if (cells < 4) throw std::invalid_argument("grid needs at least 4 cells");
   if (static_cast<int>(density.size()) != n + 1) throw std::invalid_argument("equidistributing: one density per face");
   for (double d : density)
     if (!(d > 0.0) || !std::isfinite(d)) throw std::invalid_argument("equidistributing: the density must be positive");

@@ -29,7 +29,12 @@ add_test(NAME long.foam_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam_
 set_tests_properties(long.foam_agree PROPERTIES LABELS long TIMEOUT 3600)
 # The full stress test (1,000 cases, minutes): ctest -L long
 add_test(NAME long.sweep_full COMMAND $<TARGET_FILE:gwflow> sweep ${PROJECT_SOURCE_DIR}/cases/sweeps/stress.toml --grid-check --out ${CMAKE_BINARY_DIR}/sweep_full)
-set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 18000)  # ~2.1 h on one core since its columns from rest get 640,000 steps (estimated from docs/sweep.csv's solver time; README)
+# ~4 h on one core: its columns from rest get 640,000 steps, and the front-following start takes
+# each wet failure 10–25 min (estimated from docs/sweep.csv's solver time; README).
+set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 28800)
+# The front-following start on sweep case 106 (about 12 min).
+add_test(NAME long.front_following COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(long.front_following PROPERTIES LABELS long TIMEOUT 3600)
 if(TARGET gwflow_python)
   add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py ${PROJECT_SOURCE_DIR}/cases)
   set_tests_properties(python.module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")

@@ -7,9 +7,11 @@ gwflow=$1; cases=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 # 100 cases (the default suite's share of the 1,000-case sweep, long.sweep_full), the first 8 also
 # through the transient column from rest for 1 s; each cold path's column from rest gets the case
-# files' 160,000 IDA steps (the full sweep's 640,000 would cost each failure minutes). A transient row must have a known outcome and
+# files' 160,000 IDA steps (the full sweep's 640,000 would cost each failure minutes), and the
+# front-following start is off (--front-following-legs 0: its 500 legs cost a failure 10–25 min;
+# test SteadyFront.* checks it). A transient row must have a known outcome and
 # never `invalid` (a broken inventory or αs out of range in an accepted state).
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --transient-samples 8 --transient-until 1 --grid-check --out "$tmp"
+"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --front-following-legs 0 --transient-samples 8 --transient-until 1 --grid-check --out "$tmp"
 test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq 100
 # Every steady row carries a long-wave verdict (long_wave.hpp), no other row does.
 awk -F, 'NR>1 { if ($12 == "steady" && $28 !~ /^(stable|unstable|ill-posed|error)$/) bad++; if ($12 != "steady" && $28 != "") bad++
@@ -55,7 +57,7 @@ awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) ba
 # come back with the same inputs, outcome and surface velocity (the solver is deterministic).
 pick=$(awk -F, 'NR>1 && $12 == "steady" && $14 < 1 { print $1 }' "$tmp/sweep.csv" | head -2 | paste -sd,)
 test -n "$pick"
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
+"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --front-following-legs 0 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
 test "$(($(wc -l < "$tmp/only/sweep.csv") - 1))" -eq 2
 key() { awk -F, -v pick=",$pick," 'NR>1 && index(pick, "," $1 ",") { s = ""; for (k = 1; k <= 12; k++) s = s $k ","; print s $21 }' "$1"; }
 test "$(key "$tmp/sweep.csv")" = "$(key "$tmp/only/sweep.csv")"
@@ -71,7 +73,8 @@ awk -v a="$want" -v b="$got" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 
 # spectrum (summary.json: uncarried_flow): the full sweep's case 89 without the transient and depth
 # starts (SteadyErodible.FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum: unstable on 50 cells).
 cmd=$("$gwflow" sweep "$cases/sweeps/stress.toml" --only 89 --print-cases)
-set +e; "$gwflow" ${cmd#gwflow } --set numerics.transient_start=false --set numerics.depth_start=false --out "$tmp/f89" \
+set +e; "$gwflow" ${cmd#gwflow } --set numerics.transient_start=false --set numerics.depth_start=false \
+  --set numerics.front_following_start=false --out "$tmp/f89" \
   --no-plot > /dev/null 2> "$tmp/f89.err"; rc=$?; set -e
 test $rc -eq 1
 grep -q "the coarse start found a steady flow on 50 cells" "$tmp/f89.err"
@@ -89,6 +92,9 @@ printf '[sweep]\nsamples = 10\nbogus = 1\n' > "$tmp/bad.toml"
 set +e; "$gwflow" sweep "$tmp/bad.toml" --out "$tmp/x" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2
 # A boolean key given a number is refused, by name.
+# The front-following start's legs likewise; 0 turns the start off, in the printed command too.
+"$gwflow" sweep "$cases/sweeps/stress.toml" --only 106 --print-cases | grep -q -- "--set numerics.front_following_start=true --set numerics.front_following_legs=500 "
+"$gwflow" sweep "$cases/sweeps/stress.toml" --only 106 --front-following-legs 0 --print-cases | grep -q -- "--set numerics.front_following_start=false "
 printf '[sweep]\nsamples = 10\nerodible_case = "%s"\nrigid_case = "%s"\ngrid_check = 1\n' \
   "$cases/erodible_bed.toml" "$cases/rigid_bed.toml" > "$tmp/bad2.toml"
 set +e; "$gwflow" sweep "$tmp/bad2.toml" --out "$tmp/x" 2> "$tmp/bad2.err"; rc=$?; set -e

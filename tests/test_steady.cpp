@@ -271,6 +271,42 @@ TEST(Grid, FacesThatDoNotIncreaseAreRefused) {
   EXPECT_NO_THROW(Grid::from_faces({0.0, 0.01, 0.015, 0.02, 0.03}));
 }
 
+// A grid resampled to twice its cells keeps its point density: on a geometric grid (ratio r per
+// cell) each cell's ∫ρ, with ρ at a face the mean of its cells' 1/Δz, is (r + 2 + 1/r)/4 = 1 + 2e-4
+// for r = 4^(1/49), so every second new face falls on an old one to within 1e-2 of a cell's width
+// (the drift summed over 50 cells). A uniform grid stays uniform.
+TEST(Grid, ResampledKeepsAGridsPointDensity) {
+  const Grid g = Grid::make(0.05, 50, GridKind::bed_refined, 4.0);
+  const Grid fine = g.resampled(100);
+  ASSERT_EQ(fine.cells(), 100);
+  EXPECT_EQ(fine.faces.back(), 0.05);
+  for (int j = 0; j <= 50; ++j)
+    EXPECT_NEAR(fine.faces[2 * j], g.faces[j], 1e-2 * g.widths[std::min(j, 49)]) << "face " << j;
+  const Grid uniform = Grid::make(0.05, 40, GridKind::uniform, 1.0).resampled(20);
+  for (double w : uniform.widths) EXPECT_NEAR(w, 0.05 / 20, 1e-15);
+}
+
+// A jump of 0.54 in αs at one face of a uniform 100-cell grid over 50 mm (at 30 mm, as a dense
+// layer's surface over a dilute one): |dαs/dz| there, smoothed by 4 passes of [¼ ½ ¼], spreads
+// over the faces 28–32 mm and keeps its sum, so ∫ρ = h + (h/0.6) 0.54 = 1.9 h, of which
+// 4 mm + 0.9 h = 49 mm lies within 28–32 mm: 100 × 49/95 = 51.6 of the cells.
+TEST(Grid, FollowingPutsTheCellsAJumpDrawsIntoIt) {
+  const Grid g = Grid::make(0.05, 100, GridKind::uniform, 1.0);
+  std::vector<double> alpha(100, 0.06);
+  std::fill(alpha.begin(), alpha.begin() + 60, 0.6);
+  const Grid f = g.following(alpha, 0.6, g, 4);
+  ASSERT_EQ(f.cells(), 100);
+  EXPECT_EQ(f.faces.back(), 0.05);
+  int inside = 0;
+  for (double z : f.centres) inside += z > 0.028 && z < 0.032;
+  EXPECT_GE(inside, 51);
+  EXPECT_LE(inside, 52);
+  // No field gradient: the base grid's own density, the same grid back.
+  const Grid same = g.following(std::vector<double>(100, 0.3), 0.6, g, 4);
+  for (int i = 0; i <= 100; ++i) EXPECT_NEAR(same.faces[i], g.faces[i], 1e-15);
+  EXPECT_THROW(g.following(alpha, 0.0, g, 4), std::invalid_argument);
+}
+
 // A depth continuation that comes back to the scene's depth (the depth start: from 20 ds down the
 // column to the scene's h; a long-wave neighbour continued to and back) must come back to the
 // grid the problem was built with, to the bit, and so to the same residual: the solve after it
@@ -344,6 +380,7 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
   Scene without = p->scene();
   // The claim is the transient start's.
   without.numerics.transient_start = without.numerics.depth_start = without.numerics.coarse_start = false;
+  without.numerics.front_following_start = false;
   const auto q = steady_problem_on(without, without.numerics.cells);
   Vector y;
   EXPECT_FALSE(solve_steady(*q, y).converged);
@@ -355,7 +392,7 @@ TEST(SteadyRigid, TransientStartSolvesWhatNoEasySceneReaches) {
 TEST(SteadyRigid, TransientStartSpendingTheWholeBudgetNamesIt) {
   Scene s = stress_sweep_case(808)->scene();
   s.numerics.column_steps = 50;
-  s.numerics.depth_start = s.numerics.coarse_start = false;
+  s.numerics.depth_start = s.numerics.coarse_start = s.numerics.front_following_start = false;
   const auto p = steady_problem_on(s, s.numerics.cells);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
@@ -553,6 +590,7 @@ TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
 TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   Scene s = stress_sweep_case(998)->scene();
   s.numerics.column_steps = 160000;
+  s.numerics.front_following_start = false;  // the account ends with the coarse start, as it did
   const auto p = steady_problem_on(s, s.numerics.cells);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
@@ -646,7 +684,7 @@ TEST(SteadyErodible, CoarseStartCarriesTheFlowACoarserGridReaches) {
   auto on_cells = [](int n, bool coarse_start) {
     Scene s = stress_sweep_case(89)->scene();
     s.numerics.cells = n;
-    s.numerics.transient_start = s.numerics.depth_start = false;
+    s.numerics.transient_start = s.numerics.depth_start = s.numerics.front_following_start = false;
     s.numerics.coarse_start = coarse_start;
     Solved out;
     out.scene = s;
@@ -841,7 +879,7 @@ double pencil_backward_error(const TransientProblem& tp, const StabilityResult& 
 // differences and not the QZ: ‖(∂F/∂y + λ ∂F/∂y') v‖ ≪ ‖∂F/∂y v‖.
 TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
   Scene s = stress_sweep_case(89)->scene();
-  s.numerics.transient_start = s.numerics.depth_start = false;
+  s.numerics.transient_start = s.numerics.depth_start = s.numerics.front_following_start = false;
   auto fine = steady_problem_on(s, 100);
   Vector x;
   const SolveReport rep = solve_steady(*fine, x);
@@ -1524,3 +1562,34 @@ TEST(Continuation, NewtonsHomotopyPassesTheFoldsWhereNewtonStalls) {
   }
 }
 
+
+// The front-following start alone on the paper's Table 1 erodible case (wet), whose ordinary cold
+// path converges: it must find the same flow, on its own grid. The reference is the same case on
+// 400 uniform cells, whose own error is 1/16 of the 100 cells' (second order). The grid that
+// follows αs's jumps puts its cells where the profile bends most (the granular surface), so its
+// surface velocity on 100 cells must lie nearer the reference than the uniform 100 cells' does
+// (measured: 7.3e-5 relative against 1.6e-3, 18 regrids; below half of it is asserted, the
+// reference's own error being about 1e-4).
+TEST(SteadyFront, FollowingGridFindsTheTableOneFlow) {
+  const Solved& uniform = cached("erodible_bed.toml");
+  ASSERT_TRUE(uniform.report.converged);
+  const Solved fine = solve("erodible_bed.toml", {"numerics.cells=400"});
+  ASSERT_TRUE(fine.report.converged);
+  SteadyProblem p(uniform.scene, uniform.problem->grid());
+  Vector x;
+  const SolveReport r = solve_on_following_grid(p, x);
+  ASSERT_TRUE(r.converged) << r.message;
+  const double u = summarize(p, x).surface_solid_velocity, u100 = summarize(*uniform.problem, uniform.x).surface_solid_velocity,
+               u400 = summarize(*fine.problem, fine.x).surface_solid_velocity;
+  const auto [narrow, broad] = std::minmax_element(p.grid().widths.begin(), p.grid().widths.end());
+  EXPECT_GT(r.regrids, 0);
+  EXPECT_LT(*narrow, 0.5 * p.grid().faces.back() / p.grid().cells());
+  EXPECT_LT(std::abs(u - u400), 0.5 * std::abs(u100 - u400));
+  EXPECT_LT(budget_residual(p, x), kBudgetTolerance);
+  EXPECT_NEAR(summarize(p, x).mean_solid_fraction, uniform.scene.mean_solid_fraction, 1e-9);
+  // The grid check takes the same kind of grid (its point density on 2N cells): the change there is
+  // about ¾ of the 100 cells' own error, so below the uniform 100 cells' error too.
+  const GridCheck g = check_on_grid(p, x, 200);
+  ASSERT_TRUE(g.converged) << g.message;
+  EXPECT_LT(g.relative_change, std::abs(u100 - u400) / u400);
+}

@@ -56,8 +56,10 @@ LoadedCase load(const RunArgs& a) {
 Grid grid_of(const Scene& s) { return Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement); }
 
 // The steady solver's solution of the scene (same grid), as the transient's state; `x_steady`,
-// when given, receives it in the steady problem's unknowns.
-bool steady_state(const Scene& scene, const TransientProblem& tp, Vector& y, std::string& message,
+// when given, receives it in the steady problem's unknowns. Where the front-following start found
+// it on a grid of its own, `tp` is moved to that grid: the column runs, and is linearised, where
+// the steady state lies.
+bool steady_state(const Scene& scene, TransientProblem& tp, Vector& y, std::string& message,
                   Vector* x_steady = nullptr) {
   SteadyProblem sp(scene, tp.grid());
   Vector x;
@@ -65,6 +67,10 @@ bool steady_state(const Scene& scene, const TransientProblem& tp, Vector& y, std
   if (!r.converged) {
     message = r.message;
     return false;
+  }
+  if (r.front_following_start) {
+    tp = TransientProblem(scene, sp.grid());
+    fmt::print("the steady state lies on a grid following αs's jumps ({}); the column is on it\n", r.message);
   }
   y = tp.from_steady(sp, x);
   if (x_steady) *x_steady = x;

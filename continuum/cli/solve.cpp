@@ -62,6 +62,10 @@ nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s
     for (const auto& f : rep.failed_starts) j["failed_starts"].push_back({{"start", f.start}, {"why", f.why}});
   }
   j["cells"] = problem.grid().cells();
+  // The grid the answer lies on: the scene's, or the front-following start's own (profiles.csv's z
+  // are its centres).
+  j["grid"] = rep.front_following_start ? "front_following" : "scene";
+  if (rep.front_following_start) j["regrids"] = rep.regrids;
   nlohmann::json params;
   for (const auto& [k, v] : resolved_parameters(problem.scene())) params[k] = v;
   j["parameters"] = params;

@@ -30,6 +30,7 @@ struct SweepArgs {
   int transient_samples = -1;
   double transient_until = -1.0;
   long column_steps = 0;
+  int front_following_legs = -1;
   std::vector<int> only;  // case indices to run (empty: all)
   bool print_cases = false;
   bool grid_check = false;
@@ -59,6 +60,7 @@ int run_sweep(const SweepArgs& args) {
     if (args.transient_until > 0.0) spec.transient_until = args.transient_until;
     if (args.grid_check) spec.grid_check = true;
     if (args.column_steps > 0) spec.column_steps = args.column_steps;
+    if (args.front_following_legs >= 0) spec.front_following_legs = args.front_following_legs;
     cases = latin_hypercube(spec);
     if (!args.only.empty()) {
       // The sample is drawn whole and then filtered, so a case run alone has the same inputs to the
@@ -90,6 +92,7 @@ int run_sweep(const SweepArgs& args) {
     for (size_t i = rank; i < cases.size(); i += size) {
       const SweepRow row = run_sweep_case(cases[i]);
       f.print("{}\n", sweep_csv_row(cases[i], row));
+      f.flush();  // a sweep stopped early keeps its rank's finished rows (a failure can take 25 min)
       ++done;
       if (tty) fmt::print(stderr, "\rsweep: {}/{} cases on rank 0 ({} ranks)", done, mine, size);
     }
@@ -173,6 +176,10 @@ void add_sweep_command(CLI::App& app) {
                   "override sweep.column_steps: every case's numerics.column_steps (the cold path's column from rest, "
                   "its IDA steps in all)")
       ->check(CLI::Range(1L, 1000000000L));
+  cmd->add_option("--front-following-legs", args->front_following_legs,
+                  "override sweep.front_following_legs: every wet case's numerics.front_following_legs (the cold "
+                  "path's last start); 0 turns that start off")
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--only", args->only,
                   "run only these cases of the sample (indices as in sweep.csv, e.g. --only 12,32,63), with the "
                   "full sweep's inputs to the bit")

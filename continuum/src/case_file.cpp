@@ -78,6 +78,8 @@ const std::vector<KeySpec>& case_schema() {
       KeySpec{"numerics.column_steps", KeySpec::integer, false, "160000", 1, 1e9, false, false, {}, "the transient start's column from rest: its IDA steps in all (the first 40,000, and where every other start fails, resumed to this)", ""},
       KeySpec{"numerics.depth_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when the transient start fails too (h > 30 ds): solve the column 20 ds deep and continue it in depth", ""},
       KeySpec{"numerics.coarse_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every other start fails (N ≥ 50): solve the scene on N/2 cells and carry it to N", ""},
+      KeySpec{"numerics.front_following_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "wet scenes, when every other start fails: the water's viscosity from 100× on a grid whose cells follow αs's jumps; the answer is on that grid", ""},
+      KeySpec{"numerics.front_following_legs", KeySpec::integer, false, "500", 1, 1e6, false, false, {}, "the front-following start: its legs of 20 continuation steps, each followed by a regrid", ""},
   };
   return schema;
 }
@@ -180,6 +182,8 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.column_steps = in.integer("numerics.column_steps");
   s.numerics.depth_start = in.boolean("numerics.depth_start");
   s.numerics.coarse_start = in.boolean("numerics.coarse_start");
+  s.numerics.front_following_start = in.boolean("numerics.front_following_start");
+  s.numerics.front_following_legs = in.integer("numerics.front_following_legs");
   s.transient.until = in.number("transient.until");
   s.transient.output_interval = in.number("transient.output_interval");
   s.transient.tolerance = in.number("transient.tolerance");
@@ -262,6 +266,8 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.column_steps", std::to_string(s.numerics.column_steps)},
       {"numerics.depth_start", s.numerics.depth_start ? "true" : "false"},
       {"numerics.coarse_start", s.numerics.coarse_start ? "true" : "false"},
+      {"numerics.front_following_start", s.numerics.front_following_start ? "true" : "false"},
+      {"numerics.front_following_legs", std::to_string(s.numerics.front_following_legs)},
       {"transient.until", g(s.transient.until)},
       {"transient.output_interval", g(s.transient.output_interval)},
       {"transient.tolerance", g(s.transient.tolerance)},

@@ -67,4 +67,38 @@ Grid Grid::equidistributing(const Grid& over, const std::vector<double>& density
   return from_faces(std::move(faces));
 }
 
+Grid Grid::resampled(int n) const {
+  const int m = cells();
+  std::vector<double> density(m + 1);
+  density[0] = 1.0 / widths[0];
+  density[m] = 1.0 / widths[m - 1];
+  for (int j = 1; j < m; ++j) density[j] = 0.5 * (1.0 / widths[j - 1] + 1.0 / widths[j]);
+  return equidistributing(*this, density, n);
+}
+
+Grid Grid::following(const std::vector<double>& f, double scale, const Grid& base, int smoothing_passes) const {
+  const int n = cells();
+  if (static_cast<int>(f.size()) != n) throw std::invalid_argument("following: one value per cell");
+  if (!(scale > 0.0)) throw std::invalid_argument("following: the field's scale must be positive");
+  const double h = faces[n];
+  std::vector<double> slope(n + 1, 0.0);
+  for (int j = 1; j < n; ++j) slope[j] = std::abs(f[j] - f[j - 1]) / face_spacing[j];
+  slope[0] = slope[1];
+  slope[n] = slope[n - 1];
+  for (int pass = 0; pass < smoothing_passes; ++pass) {
+    const std::vector<double> s = slope;
+    for (int j = 1; j < n; ++j) slope[j] = 0.25 * s[j - 1] + 0.5 * s[j] + 0.25 * s[j + 1];
+  }
+  // base's density at z: its cells' 1/Δz over the mean h/N (the top face belongs to the top cell).
+  const double base_mean_width = h / base.cells();
+  std::vector<double> density(n + 1);
+  for (int j = 0; j <= n; ++j) {
+    const double z = faces[j] * base.faces.back() / h;
+    const auto above = std::upper_bound(base.faces.begin(), base.faces.end(), z);
+    const int i = std::clamp(static_cast<int>(above - base.faces.begin()) - 1, 0, base.cells() - 1);
+    density[j] = base_mean_width / (base.widths[i] * h / base.faces.back()) + slope[j] * h / scale;
+  }
+  return equidistributing(*this, density, n);
+}
+
 }  // namespace gwflow

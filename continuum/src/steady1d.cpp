@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <optional>
 
 namespace gwflow {
@@ -67,6 +68,14 @@ void SteadyProblem::set_scene(const Scene& scene) {
   params_ = ClosureParams::of(scene_);
   nv_ = terms_.fluid_phase ? 4 : 3;
   n_ = cells_ * nv_ + 3;
+}
+
+void SteadyProblem::set_grid(Grid grid) {
+  if (grid.cells() != cells_) throw std::invalid_argument("set_grid: the grid must have the problem's cells");
+  if (std::abs(grid.faces.back() - scene_.depth) > 1e-12 * scene_.depth)
+    throw std::invalid_argument("set_grid: the grid must span the scene's depth");
+  reference_grid_ = grid;
+  grid_ = std::move(grid);
 }
 
 template <class T>
@@ -431,6 +440,8 @@ Vector SteadyProblem::interpolate_from(const SteadyProblem& other, const Vector&
 }
 
 std::vector<CellState<double>> SteadyProblem::cell_states(const Vector& x) const {
+  if (x.size() != size())
+    throw std::invalid_argument(fmt::format("cell_states: a state of {} unknowns for a problem of {}", x.size(), size()));
   std::vector<CellState<double>> out(cells_);
   for (int i = 0; i < cells_; ++i) {
     const double lnp = 0.5 * (x[index_log_pressure(i)] + x[index_log_pressure(i + 1)]);
@@ -911,7 +922,9 @@ bool depth_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveRe
   if (sharpen) shallow.numerics.drag_switch_width = wide;
   problem.set_scene(shallow);
   Vector xs;
-  const SolveReport r = solve_steady(problem, xs);
+  SolveOptions sub;
+  sub.front_following_start = false;  // it would move this problem's grid; the scene's start runs it
+  const SolveReport r = solve_steady(problem, xs, sub);
   report.newton_iterations += r.newton_iterations;
   report.continuation_steps += r.continuation_steps;
   if (!r.converged) {
@@ -1010,6 +1023,7 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
   Vector xc;
   SolveOptions sub;
   sub.verbose = options.verbose;
+  sub.front_following_start = false;  // the scene's own start runs it, once, last
   const SolveReport r = solve_steady(*coarse, xc, sub);
   add(r);
   if (!r.converged) {
@@ -1073,6 +1087,233 @@ bool coarse_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
   return false;
 }
 }  // namespace
+
+namespace {
+// The front-following start, the cold path's last (wet scenes, once per solve): the scene at
+// kFrontViscosityFactor × the water's viscosity, solved by the easy starts alone, then legs of
+// kFrontLegSteps pseudo-arclength steps in m, μf = μ F^(1 − m), down to the water's, on the drag
+// switch at ±kEasyDragSwitchWidth. After each leg the faces move kFrontMove of the way toward
+// those that follow αs's jumps (Grid::following), a move Newton cannot solve from is halved down
+// to kFrontSmallestMove, and where none converges the grid is kept; last, the drag switch is
+// sharpened to the scene's. The answer is on that grid, and `problem` is moved to it.
+// Why (README, change 25): the stress sweep's 7 failures are steady at 100× the water's viscosity
+// (0.25–9.3 s each), and on the scene's uniform grid their paths in μf fold where αs's jump at the
+// granular surface (0.60 → 0.06 within one cell, a cell being a grain wide) passes from one cell
+// to the next; the folds moved with N (case 106: 0.076 Pa s on 100 cells, 0.089 on 200, 11 folds
+// down to 0.035 on 50). With the faces following the jump, case 106 reached the water's viscosity
+// (237 regrids, about 10 min), a steady state that the uniform grid does not carry.
+constexpr double kFrontViscosityFactor = 100.0;
+constexpr int kFrontLegSteps = 20;
+constexpr double kFrontMove = 0.5;
+constexpr double kFrontSmallestMove = 1.0 / 16.0;
+constexpr int kFrontSmoothingPasses = 4;
+// αs's scale in the density: ρ = 1 + h |dαs/dz| / 0.6, so a jump of a dense layer to a dilute one
+// (Δαs ≈ 0.6) draws about as many cells as the rest of the column.
+constexpr double kFrontSolidFractionScale = 0.6;
+// From m > kFrontDirect on (μf within 1.1× the water's), Newton tries the water's viscosity
+// straight from each leg's end, in at most kFrontDirectIterations (then kFrontDirectPseudoIterations
+// of the pseudo-transient).
+constexpr double kFrontDirect = 0.98;
+constexpr int kFrontDirectIterations = 60, kFrontDirectPseudoIterations = 500;
+// A path that stops above kFrontLastTry (μf within 1.2× the water's) gets one such try at its end.
+constexpr double kFrontLastTry = 0.96;
+// A path whose m gains less than kFrontStallGain over kFrontStallLegs legs has stalled.
+constexpr int kFrontStallLegs = 50;
+constexpr double kFrontStallGain = 1e-3;
+
+bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                           const ContinuationOptions& copt, const SolveOptions& options, std::string& why) {
+  const double water = target.fluid_properties.viscosity;
+  const double wide = std::max(kEasyDragSwitchWidth, target.numerics.drag_switch_width);
+  auto scene_at = [&](double m) {
+    Scene s = target;
+    s.fluid_properties.viscosity = water * std::pow(kFrontViscosityFactor, 1.0 - m);
+    s.numerics.drag_switch_width = wide;
+    return s;
+  };
+  auto add = [&](int iterations, int steps, int folds) {
+    report.newton_iterations += iterations;
+    report.continuation_steps += steps;
+    report.folds += folds;
+  };
+  // The viscous scene by the easy starts only: the other last starts are for scenes this one is not.
+  Scene viscous = scene_at(0.0);
+  viscous.numerics.transient_start = viscous.numerics.depth_start = viscous.numerics.coarse_start = false;
+  const Grid base = problem.grid();
+  auto p = std::make_unique<SteadyProblem>(viscous, base);
+  Vector xp;
+  SolveOptions sub;
+  sub.verbose = options.verbose;
+  sub.front_following_start = false;
+  const SolveReport r = solve_steady(*p, xp, sub);
+  add(r.newton_iterations, r.continuation_steps, r.folds);
+  if (!r.converged) {
+    why = fmt::format("at {:g}× the water's viscosity: {}", kFrontViscosityFactor, r.message);
+    return false;
+  }
+  NewtonOptions newton;
+  newton.tolerance = target.numerics.tolerance;
+  newton.max_iterations = target.numerics.max_iterations;
+  newton.initial_pseudo_time = 1e4;
+  newton.verbose = options.verbose;
+  NewtonOptions pseudo = newton;  // the carry's pseudo-transient route (carry_to_grid)
+  pseudo.initial_pseudo_time = 0.1;
+  pseudo.max_iterations = kCoarseStartPseudoTransientIterations;
+  double m = 0.0;
+  // Move p's faces toward those that follow xp's αs, solved at m.
+  auto regrid = [&] {
+    std::vector<double> alpha;
+    for (const auto& c : p->cell_states(xp)) alpha.push_back(c.alpha);
+    const Grid aim = p->grid().following(alpha, kFrontSolidFractionScale, base, kFrontSmoothingPasses);
+    for (double move = kFrontMove; move >= kFrontSmallestMove; move *= 0.5) {
+      std::vector<double> faces = p->grid().faces;
+      for (size_t k = 0; k < faces.size(); ++k) faces[k] += move * (aim.faces[k] - faces[k]);
+      auto q = std::make_unique<SteadyProblem>(scene_at(m), Grid::from_faces(std::move(faces)));
+      Vector y = q->interpolate_from(*p, xp);
+      NewtonReport nr = newton_solve(*q, y, newton);
+      add(nr.iterations, 0, 0);
+      if (!nr.converged) {
+        y = q->interpolate_from(*p, xp);
+        nr = newton_solve(*q, y, pseudo);
+        add(nr.iterations, 0, 0);
+      }
+      if (nr.converged) {
+        p = std::move(q);
+        xp = std::move(y);
+        ++report.regrids;
+        return;
+      }
+    }
+  };
+  // Newton on p (at the water's viscosity) from y: its own steps, then the pseudo-transient.
+  auto direct_to_water = [&](Vector& y) {
+    const Vector from = y;
+    NewtonOptions direct = newton;
+    direct.max_iterations = kFrontDirectIterations;
+    NewtonReport nr = newton_solve(*p, y, direct);
+    add(nr.iterations, 0, 0);
+    if (!nr.converged) {
+      y = from;
+      direct = pseudo;
+      direct.max_iterations = kFrontDirectPseudoIterations;
+      nr = newton_solve(*p, y, direct);
+      add(nr.iterations, 0, 0);
+    }
+    return nr.converged;
+  };
+  regrid();
+  ContinuationOptions leg = copt;
+  leg.initial_step = 0.01;
+  leg.max_step = 0.05;
+  leg.max_steps = kFrontLegSteps;
+  std::vector<double> after_leg;
+  const int legs = target.numerics.front_following_legs;
+  std::string stopped = fmt::format("{} legs (numerics.front_following_legs) ran out", legs);
+  for (int k = 0; k < legs && m < 1.0; ++k) {
+    double last = m;
+    Vector x_last = xp;
+    const ContinuationReport c =
+        arclength_continuation(ParameterFamily{p.get(), [&](double v) { p->set_scene(scene_at(v)); }}, xp, m, 1.0, leg,
+                               [&](const BranchPoint& b) {
+                                 last = b.parameter;
+                                 x_last = b.state;
+                               });
+    add(c.total_corrector_iterations, c.steps, c.folds);
+    if (c.reached) {
+      m = 1.0;
+      break;
+    }
+    if (c.steps == 0) {
+      // Tried: regridding and trying the leg again, up to 4 times; on sweep cases 322 and 606 every
+      // regrid there failed to converge, the grid stayed, and the start stopped at the same μf.
+      xp = std::move(x_last);
+      stopped = "a leg took no step: " + c.message;
+      break;
+    }
+    m = last;
+    xp = std::move(x_last);
+    p->set_scene(scene_at(m));
+    after_leg.push_back(m);
+    if (after_leg.size() > kFrontStallLegs && m - after_leg[after_leg.size() - 1 - kFrontStallLegs] < kFrontStallGain) {
+      stopped = fmt::format("the path stalled (m gained < {:g} in {} legs)", kFrontStallGain, kFrontStallLegs);
+      break;
+    }
+    regrid();
+    if (m > kFrontDirect) {
+      Vector y = xp;
+      p->set_scene(scene_at(1.0));
+      if (direct_to_water(y)) {
+        xp = std::move(y);
+        m = 1.0;
+        break;
+      }
+      p->set_scene(scene_at(m));
+    }
+  }
+  if (m < 1.0 && m > kFrontLastTry) {
+    // Where the path stopped near the water's viscosity, Newton tries it straight once.
+    Vector y = xp;
+    p->set_scene(scene_at(1.0));
+    if (direct_to_water(y)) {
+      xp = std::move(y);
+      m = 1.0;
+    } else {
+      p->set_scene(scene_at(m));
+    }
+  }
+  if (m < 1.0) {
+    why = fmt::format("{}, at μf = {:.3g} Pa s (from {:.3g}), after {} regrids", stopped,
+                      scene_at(m).fluid_properties.viscosity, scene_at(0.0).fluid_properties.viscosity, report.regrids);
+    return false;
+  }
+  if (wide != target.numerics.drag_switch_width) {
+    ContinuationOptions sharpen = copt;
+    sharpen.accept_stagnated_end = true;
+    const ContinuationReport c = arclength_continuation(
+        ParameterFamily{p.get(),
+                        [&](double q) {
+                          Scene s = target;
+                          s.numerics.drag_switch_width = wide + (target.numerics.drag_switch_width - wide) * q;
+                          p->set_scene(s);
+                        }},
+        xp, 0.0, 1.0, sharpen);
+    add(c.total_corrector_iterations, c.steps, c.folds);
+    if (!c.reached) {
+      why = fmt::format("reached the water's viscosity after {} regrids, but sharpening the drag switch from ±{:g} failed: {}",
+                        report.regrids, wide, c.message);
+      return false;
+    }
+  }
+  problem.set_scene(target);
+  problem.set_grid(p->grid());
+  x = std::move(xp);
+  return true;
+}
+}  // namespace
+
+SolveReport solve_on_following_grid(SteadyProblem& problem, Vector& x, const SolveOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Scene target = problem.scene();
+  SolveReport report;
+  if (!target.has_fluid()) throw std::invalid_argument("the front-following start needs a wet scene (it continues in μf)");
+  ContinuationOptions copt;
+  copt.final_tolerance = target.numerics.tolerance;
+  copt.verbose = options.verbose;
+  std::string why;
+  report.front_following_start = front_following_start(problem, target, x, report, copt, options, why);
+  problem.set_scene(target);
+  if (report.front_following_start) {
+    Vector r;
+    problem.residual(x, r);
+    report.residual_norm = r.cwiseAbs().maxCoeff();
+    report.converged = r.allFinite() && report.residual_norm < std::sqrt(target.numerics.tolerance);
+  }
+  report.path_parameter = report.converged ? 2.0 : NAN;
+  report.message = report.converged ? fmt::format("converged on a grid following αs's jumps ({} regrids)", report.regrids)
+                                    : "the front-following start failed: " + why;
+  report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
 
 std::unique_ptr<SteadyProblem> steady_problem_on(const Scene& scene, int cells) {
   Scene s = scene;
@@ -1357,6 +1598,20 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
             }
             problem.set_scene(target);
           }
+          // Last of all for a wet scene, the viscosity path on a grid that follows αs's jumps.
+          std::string why_front;
+          if (target.numerics.front_following_start && options.front_following_start && target.has_fluid()) {
+            Vector xf;
+            if (front_following_start(problem, target, xf, report, copt, options, why_front)) {
+              const auto [narrow, broad] = std::minmax_element(problem.grid().widths.begin(), problem.grid().widths.end());
+              take(xf, report.front_following_start,
+                   fmt::format("on a grid following αs's jumps (cells {:.3g}–{:.3g} mm, {} regrids), from {:g}× the "
+                               "water's viscosity",
+                               1e3 * *narrow, 1e3 * *broad, report.regrids, kFrontViscosityFactor));
+              break;
+            }
+            problem.set_scene(target);
+          }
           if (!path_failure.empty()) {
             x = x_failed;
             report.path_parameter = lambda_failed;
@@ -1372,7 +1627,8 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
           for (const Tried& t : {Tried{"the transient start", why, why}, Tried{"the depth start", why_depth, why_depth},
                                  Tried{"Newton's homotopy from the column's last state", why_homotopy, why_homotopy},
                                  Tried{"the column resumed", why_resumed, why_resumed},
-                                 Tried{"the coarse start", why_coarse, why_coarse_short}}) {
+                                 Tried{"the coarse start", why_coarse, why_coarse_short},
+                                 Tried{"the front-following start", why_front, why_front}}) {
             if (t.why.empty()) continue;
             report.message += fmt::format("; {}: {}", t.start, t.why);
             report.failed_starts.push_back({t.start, t.in_short});

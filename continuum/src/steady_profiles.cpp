@@ -39,7 +39,17 @@ Profiles steady_profiles(const SteadyProblem& problem, const Vector& x, bool clo
 GridCheck check_on_grid(const SteadyProblem& problem, const Vector& x, int cells, bool verbose) {
   GridCheck g;
   g.cells = cells;
-  const std::unique_ptr<SteadyProblem> other = steady_problem_on(problem.scene(), cells);
+  // The same kind of grid: the scene's, or where the answer lies on a grid of its own (the
+  // front-following start's), that grid's point density on `cells` cells.
+  const Scene& scene = problem.scene();
+  const bool scene_grid =
+      problem.grid().faces ==
+      Grid::make(scene.depth, problem.grid().cells(), scene.numerics.grid, scene.numerics.bed_refinement).faces;
+  Scene on_cells = scene;
+  on_cells.numerics.cells = cells;
+  const std::unique_ptr<SteadyProblem> other =
+      scene_grid ? steady_problem_on(scene, cells)
+                 : std::make_unique<SteadyProblem>(on_cells, problem.grid().resampled(cells));
   SteadyProblem from(problem.scene(), problem.grid());  // carry_to_grid re-sets its scene on the way
   Vector xo;
   const SolveReport rep = carry_to_grid(from, x, *other, xo, verbose);

@@ -67,6 +67,8 @@ std::vector<SweepCase> latin_hypercube(const SweepSpec& spec) {
     if (s.has_fluid() && !(s.fluid_properties.density < s.grains.density)) s.fluid = FluidType::none;
     s.numerics.cells = spec.cells;
     if (spec.column_steps > 0) s.numerics.column_steps = spec.column_steps;
+    if (spec.front_following_legs == 0) s.numerics.front_following_start = false;
+    if (spec.front_following_legs > 0) s.numerics.front_following_legs = spec.front_following_legs;
     out.push_back({i, s, i < spec.transient_samples, spec.transient_until, spec.grid_check});
   }
   return out;
@@ -180,6 +182,7 @@ SweepRow run_sweep_case(const SweepCase& c) {
     row.iterations = rep.newton_iterations;
     row.path_parameter = rep.path_parameter;
     row.message = rep.message;
+    row.solved_grid = rep.front_following_start ? "front_following" : "scene";
     const auto cells = problem.cell_states(x);
     row.alpha_min = INFINITY;
     row.alpha_max = -INFINITY;
@@ -262,6 +265,10 @@ std::string sweep_case_command(const SweepSpec& spec, const SweepCase& c) {
   if (s.bed == BedType::rigid) set("wall.friction_angle_deg", degrees(s.wall.friction_angle));
   set("scene.channel_width", std::isinf(s.channel_width) ? std::string("inf") : fmt::format("{:.17g}", s.channel_width));
   set("numerics.cells", std::to_string(s.numerics.cells));
+  if (s.has_fluid()) {
+    set("numerics.front_following_start", s.numerics.front_following_start ? "true" : "false");
+    set("numerics.front_following_legs", std::to_string(s.numerics.front_following_legs));
+  }
   set("numerics.column_steps", std::to_string(s.numerics.column_steps));
   return cmd;
 }
@@ -274,7 +281,7 @@ std::string sweep_csv_header() {
          "long_wave_seconds,transient_start_column,inverted_layers,grid_change_coarse,grid_change_fine,grid_profile_change_coarse,"
          "grid_profile_change_fine,grid_check_seconds,depth_verdict,depth_cells,depth_unstable_modes,depth_max_growth_rate,"
          "depth_angular_frequency,depth_seconds,depth_check_growth_rate,depth_mode_in_weak_shear,"
-         "depth_sharper_growth_rate,message";
+         "depth_sharper_growth_rate,solved_grid,message";
 }
 
 std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
@@ -282,7 +289,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
   std::string msg = r.message;
   std::replace(msg.begin(), msg.end(), ',', ';');
   std::replace(msg.begin(), msg.end(), '\n', ' ');
-  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.3g},{:.3g},{:.4f},{},{},{},{:.6g},{:.6g},{:.4f},{:.6g},{:.3g},{:.6g},\"{}\"",
+  return fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f},{:.4g},{:.6g},{:.6g},{:.4g},{:.3g},{},{:.6g},{},{:.4f},{},{:.6g},{:.6g},{:.3g},{},{:.6g},{:.6g},{:.4f},{},{},{:.3g},{:.3g},{:.3g},{:.3g},{:.4f},{},{},{},{:.6g},{:.6g},{:.4f},{:.6g},{:.3g},{:.6g},{},\"{}\"",
                      r.index, s.bed == BedType::rigid ? "rigid" : "erodible", s.has_fluid() ? "water" : "none",
                      radians_to_degrees(s.slope), s.depth, s.grains.diameter, s.grains.density, s.mean_solid_fraction,
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
@@ -295,7 +302,7 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      r.grid_change_fine, r.grid_profile_change_coarse, r.grid_profile_change_fine,
                      r.grid_check_seconds, r.depth_verdict, r.depth_cells, r.depth_unstable_modes,
                      r.depth_max_growth_rate, r.depth_angular_frequency, r.depth_seconds, r.depth_check_growth_rate,
-                     r.depth_mode_in_weak_shear, r.depth_sharper_growth_rate, msg);
+                     r.depth_mode_in_weak_shear, r.depth_sharper_growth_rate, r.solved_grid, msg);
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {
@@ -319,12 +326,14 @@ SweepSpec load_sweep_spec(const std::string& path) {
   const toml::table* sw = need_table("sweep");
   if (!sw) throw CaseError(fmt::format("{}: missing section [sweep]", path));
   const char* sweep_keys[] = {"samples", "seed", "cells", "erodible_case", "rigid_case", "transient_samples",
-                              "transient_until", "grid_check", "column_steps"};
+                              "transient_until", "grid_check", "column_steps",
+                              "front_following_legs"};
   for (const auto& [k, v] : *sw) {
     if (std::find_if(std::begin(sweep_keys), std::end(sweep_keys), [&](const char* s) { return k.str() == s; }) ==
         std::end(sweep_keys))
       throw CaseError(fmt::format("{}: unknown key 'sweep.{}'; valid keys in [sweep]: samples, seed, cells, "
-                                  "erodible_case, rigid_case, transient_samples, transient_until, grid_check, column_steps", path, k.str()));
+                                  "erodible_case, rigid_case, transient_samples, transient_until, grid_check, column_steps, "
+                                  "front_following_legs", path, k.str()));
   }
   auto integer = [&](const char* key, int64_t lo, int64_t hi, int64_t fallback) {
     const auto n = (*sw)[key];
@@ -339,6 +348,7 @@ SweepSpec load_sweep_spec(const std::string& path) {
   spec.cells = static_cast<int>(integer("cells", 4, 100000, 100));
   spec.transient_samples = static_cast<int>(integer("transient_samples", 0, 10000000, 0));
   spec.column_steps = static_cast<long>(integer("column_steps", 1, 1000000000, 0));
+  spec.front_following_legs = static_cast<int>(integer("front_following_legs", 0, 1000000, -1));
   if (const auto n = (*sw)["transient_until"]) {
     const auto v = n.value<double>();
     if (!v || !(*v > 0.0)) throw CaseError(fmt::format("{}: 'sweep.transient_until' must be a number > 0 [s]", path));

@@ -23,6 +23,16 @@ struct Grid {
   // `cells` cells over `over`'s depth that equidistribute a density ρ(z) > 0 given at `over`'s
   // faces and linear between them: ∫ρ dz is the same over every cell (de Boor's equidistribution).
   static Grid equidistributing(const Grid& over, const std::vector<double>& density_at_faces, int cells);
+  // `cells` cells with this grid's own point density (its 1/Δz, at a face the mean of its two
+  // cells'): the same kind of grid, coarser or finer (the grid check of a grid that is not one
+  // Grid::make gives).
+  Grid resampled(int cells) const;
+  // The grid of the same cells whose faces follow the jumps of a field f given at the centres:
+  // they equidistribute ρ = ρ_base + |df/dz| h / scale, where ρ_base is `base`'s point density
+  // (normalised to 1 on a uniform grid) and |df/dz| the face differences smoothed by
+  // `smoothing_passes` passes of [¼ ½ ¼] (one jump spread over a few cells, not one cell).
+  Grid following(const std::vector<double>& field_at_centres, double scale, const Grid& base,
+                 int smoothing_passes) const;
 };
 
 }  // namespace gwflow

@@ -101,7 +101,9 @@ struct Numerics {
   bool transient_start = true;               // cold path's last start: the transient column from rest (steady1d)
   long column_steps = 160000;                // … its IDA steps in all: the first 40,000, then resumed to this (steady1d)
   bool depth_start = true;                   // … and after it: a column 20 ds deep continued in depth (steady1d)
-  bool coarse_start = true;                  // … and last: the scene on N/2 cells, carried to N (steady1d)
+  bool coarse_start = true;                  // … and after it: the scene on N/2 cells, carried to N (steady1d)
+  bool front_following_start = true;         // … and last (wet): the viscosity path on a grid following αs's jumps (steady1d)
+  int front_following_legs = 500;            // … its legs of continuation steps, each followed by a regrid
 };
 
 // `gwflow run` (the transient column) and `gwflow stability`.

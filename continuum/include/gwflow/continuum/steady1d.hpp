@@ -41,6 +41,9 @@ class SteadyProblem : public NonlinearProblem {
   SteadyProblem(const Scene& scene, Grid grid);
 
   void set_scene(const Scene& scene);  // same grid; the family member a continuation moves to
+  // Another grid of the same cells over the scene's depth, which later depths scale from (the
+  // front-following start's answer lies on a grid of its own); the scene is kept.
+  void set_grid(Grid grid);
   const Scene& scene() const { return scene_; }
   const Grid& grid() const { return grid_; }
   const Terms& terms() const { return terms_; }
@@ -191,6 +194,9 @@ struct SolveOptions {
   // false: a warm start that does not converge ends the solve (its caller has a better path than
   // the cold one, e.g. a continuation from the flow it started from).
   bool cold_path = true;
+  // The front-following start (numerics.front_following_start) may run: off in the solves the
+  // coarse start and the front-following start make themselves, so that it runs once, last.
+  bool front_following_start = true;
 };
 
 struct SolveReport {
@@ -211,6 +217,10 @@ struct SolveReport {
   bool resumed_column = false;     // cold path: the transient column, resumed where its steps ran out
   bool coarse_start = false;       // cold path: the scene solved on coarse_start_cells and carried here
   int coarse_start_cells = 0;
+  // cold path: the water's viscosity reached from 100× it on a grid whose faces followed αs's
+  // jumps (regridded this many times); the answer, and the problem, are on that grid.
+  bool front_following_start = false;
+  int regrids = 0;
   // A failure whose coarse start found a steady state on a coarser grid and could not carry it
   // here: that flow and its cells (N/2, or N/4 where N/2 had no flow of its own and its coarse
   // start found one there); 0 / empty otherwise. Its depth-only spectrum (depth_stability) tells
@@ -241,6 +251,12 @@ struct SolveReport {
 // numerics.grid_sequencing is on. From a warm start: Newton with a little pseudo time, falling
 // back to the cold path if that fails.
 SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& options = {});
+
+// The cold path's last start alone, which solve_steady runs where every other fails (a wet scene
+// only): the scene at 100× the water's viscosity, then continued down to it on a grid whose faces
+// follow αs's jumps, regridded every 20 steps (steady1d.cpp says how and why). On success
+// `problem` is on that grid, of its cells (SolveReport::front_following_start, regrids).
+SolveReport solve_on_following_grid(SteadyProblem& problem, Vector& x, const SolveOptions& options = {});
 
 // The scene's steady problem on `cells` cells of the grid its numerics ask for (kind, bed
 // refinement): the grid sequence's levels, the coarse start's grids and the grid check's.

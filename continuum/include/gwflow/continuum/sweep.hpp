@@ -36,6 +36,9 @@ struct SweepSpec {
   // The cold path's column from rest: its IDA steps in all for every case (numerics.column_steps;
   // 0 keeps the base cases').
   long column_steps = 0;
+  // The front-following start's legs for every case (numerics.front_following_legs): −1 keeps the
+  // base cases', 0 turns the start off (numerics.front_following_start = false).
+  int front_following_legs = -1;
   SweepRanges ranges;
 };
 
@@ -98,6 +101,9 @@ struct SweepRow {
   // unstable or error; empty, with 0 cells and NaNs, where there was no flow to look at.
   std::string depth_verdict;
   int depth_cells = 0, depth_unstable_modes = 0;
+  // The grid the steady state lies on: "scene" (numerics.grid, numerics.cells) or
+  // "front_following" (the front-following start's own grid of those cells; SolveReport).
+  std::string solved_grid = "scene";
   double depth_max_growth_rate = NAN, depth_angular_frequency = NAN, depth_seconds = NAN;  // [1/s], [s]
   double depth_check_growth_rate = NAN;  // the leading Re λ with the check's difference step [1/s]
   double depth_mode_in_weak_shear = NAN;       // the leading mode's share in cells sheared below 10 Ŝ_r (DepthStability)

@@ -14,7 +14,7 @@ add_test(NAME cli.sweep_small COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep
 # The suite's long pole (about 500 s of its test time on 2 cores): a high COST starts it first
 # under ctest -j, with the other tests beside it, where in declaration order it would start
 # after the unit tests and the suite would take their time on top of it.
-set_tests_properties(cli.sweep_small PROPERTIES TIMEOUT 900 COST 10000)
+set_tests_properties(cli.sweep_small PROPERTIES TIMEOUT 1500 COST 10000)  # 881 s measured beside a one-core sweep run
 # gwflow run (the transient case with its slope change) and gwflow stability on both Table 1 cases.
 add_test(NAME cli.run_stability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 # gwflow foam: the OpenFOAM twin written and checked (default); run to steady state (long: minutes).

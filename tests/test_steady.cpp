@@ -1568,7 +1568,7 @@ TEST(Continuation, NewtonsHomotopyPassesTheFoldsWhereNewtonStalls) {
 // 400 uniform cells, whose own error is 1/16 of the 100 cells' (second order). The grid that
 // follows αs's jumps puts its cells where the profile bends most (the granular surface), so its
 // surface velocity on 100 cells must lie nearer the reference than the uniform 100 cells' does
-// (measured: 7.3e-5 relative against 1.6e-3, 18 regrids; below half of it is asserted, the
+// (measured: 5.0e-5 relative against 1.6e-3, 17 regrids; below half of it is asserted, the
 // reference's own error being about 1e-4).
 TEST(SteadyFront, FollowingGridFindsTheTableOneFlow) {
   const Solved& uniform = cached("erodible_bed.toml");

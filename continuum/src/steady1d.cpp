@@ -41,6 +41,16 @@ BedHalfCell<T> bed_half_cell(const Scene& s, const ClosureParams& cp, const Cell
                      T((c.theta - b.theta_w) / delta));
   return b;
 }
+
+// The steady solver's acceptance of an end point, at the problem's scene: its scaled residual
+// finite and below the square root of the tolerance (where Newton stagnated on a frictional plug's
+// round-off). `residual_norm` receives the residual's max norm.
+bool accepted_steady_state(const SteadyProblem& problem, const Vector& x, double& residual_norm) {
+  Vector r;
+  problem.residual(x, r);
+  residual_norm = r.cwiseAbs().maxCoeff();
+  return r.allFinite() && residual_norm < std::sqrt(problem.scene().numerics.tolerance);
+}
 }  // namespace
 
 SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(grid)), reference_grid_(grid_) {
@@ -1302,12 +1312,7 @@ SolveReport solve_on_following_grid(SteadyProblem& problem, Vector& x, const Sol
   std::string why;
   report.front_following_start = front_following_start(problem, target, x, report, copt, options, why);
   problem.set_scene(target);
-  if (report.front_following_start) {
-    Vector r;
-    problem.residual(x, r);
-    report.residual_norm = r.cwiseAbs().maxCoeff();
-    report.converged = r.allFinite() && report.residual_norm < std::sqrt(target.numerics.tolerance);
-  }
+  if (report.front_following_start) report.converged = accepted_steady_state(problem, x, report.residual_norm);
   report.path_parameter = report.converged ? 2.0 : NAN;
   report.message = report.converged ? fmt::format("converged on a grid following αs's jumps ({} regrids)", report.regrids)
                                     : "the front-following start failed: " + why;
@@ -1649,11 +1654,7 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
     }
   }
   problem.set_scene(target);
-  Vector r;
-  problem.residual(x, r);
-  report.residual_norm = r.cwiseAbs().maxCoeff();
-  report.converged = (report.residual_norm < target.numerics.tolerance ||
-                      report.residual_norm < std::sqrt(target.numerics.tolerance)) && r.allFinite();
+  report.converged = accepted_steady_state(problem, x, report.residual_norm);
   if (report.viscous_start) report.message += report.message.empty() ? "from a viscous start" : "; from a viscous start";
   if (report.resolved_atmosphere)
     report.message += report.message.empty() ? "from a resolved atmosphere" : "; from a resolved atmosphere";
@@ -1676,10 +1677,8 @@ SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem&
   // Accepted as the steady solver accepts its end point: below the tolerance, or below its square
   // root where Newton stagnated (a frictional plug's round-off).
   auto accept = [&](const Vector& xf, const NewtonReport& r) {
-    if (r.converged) return true;
-    Vector res;
-    fine.residual(xf, res);
-    return res.allFinite() && res.cwiseAbs().maxCoeff() < std::sqrt(target.numerics.tolerance);
+    double norm;
+    return r.converged || accepted_steady_state(fine, xf, norm);
   };
   NewtonOptions carry;
   carry.tolerance = target.numerics.tolerance;
@@ -1734,10 +1733,7 @@ SolveReport carry_to_grid(SteadyProblem& coarse, const Vector& x, SteadyProblem&
     if (const auto c = leg(fine, [&](double m) { return relaxed(target, m); }, x_fine, 1.0, 0.0); !c.reached)
       return "sharpening " + what + " on the fine grid failed: " + c.message;
     fine.set_scene(target);
-    Vector res;
-    fine.residual(x_fine, res);
-    report.residual_norm = res.cwiseAbs().maxCoeff();
-    if (res.allFinite() && report.residual_norm < std::sqrt(target.numerics.tolerance)) return "";
+    if (accepted_steady_state(fine, x_fine, report.residual_norm)) return "";
     return what + " sharpened back, the final residual above tolerance";
   };
   std::string why = "Newton from the interpolated state: " + r0.message;

@@ -16,6 +16,7 @@
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/steady_profiles.hpp"
 #include "gwflow/continuum/sweep.hpp"
+#include "gwflow/continuum/transient1d.hpp"
 
 using namespace gwflow;
 
@@ -1563,33 +1564,63 @@ TEST(Continuation, NewtonsHomotopyPassesTheFoldsWhereNewtonStalls) {
 }
 
 
-// The front-following start alone on the paper's Table 1 erodible case (wet), whose ordinary cold
-// path converges: it must find the same flow, on its own grid. The reference is the same case on
-// 400 uniform cells, whose own error is 1/16 of the 100 cells' (second order). The grid that
-// follows αs's jumps puts its cells where the profile bends most (the granular surface), so its
-// surface velocity on 100 cells must lie nearer the reference than the uniform 100 cells' does
-// (measured: 5.0e-5 relative against 1.6e-3, 17 regrids; below half of it is asserted, the
-// reference's own error being about 1e-4).
+// The front-following start alone on the paper's Table 1 erodible case (wet, the case's own 200
+// uniform cells), whose ordinary cold path converges: it must find the same flow, on its own grid
+// of as many cells. The reference is the same case on 400 uniform cells. The grid that follows
+// αs's jumps puts its cells where the profile bends most (the granular surface), so its surface
+// velocity must lie nearer the reference than the uniform 200 cells' does (measured: 5.0e-5
+// relative against 1.6e-3, 17 regrids; below half of it is asserted). The uniform grids are not in
+// the second-order range here (README: 6.4e-4 from 100 to 200 cells, 1.6e-3 from 200 to 400), so
+// the reference's own error is not known; what is asserted is that the following grid lands nearer
+// the finer grid's flow, and that its own grid check (the same kind of grid on 2N cells) changes
+// it less than the uniform grid's doubling does.
 TEST(SteadyFront, FollowingGridFindsTheTableOneFlow) {
   const Solved& uniform = cached("erodible_bed.toml");
   ASSERT_TRUE(uniform.report.converged);
-  const Solved fine = solve("erodible_bed.toml", {"numerics.cells=400"});
+  const int cells = uniform.problem->grid().cells();
+  const Solved fine = solve("erodible_bed.toml", {fmt::format("numerics.cells={}", 2 * cells)});
   ASSERT_TRUE(fine.report.converged);
   SteadyProblem p(uniform.scene, uniform.problem->grid());
   Vector x;
   const SolveReport r = solve_on_following_grid(p, x);
   ASSERT_TRUE(r.converged) << r.message;
-  const double u = summarize(p, x).surface_solid_velocity, u100 = summarize(*uniform.problem, uniform.x).surface_solid_velocity,
-               u400 = summarize(*fine.problem, fine.x).surface_solid_velocity;
+  ASSERT_EQ(p.grid().cells(), cells);
+  const double u = summarize(p, x).surface_solid_velocity,
+               u_uniform = summarize(*uniform.problem, uniform.x).surface_solid_velocity,
+               u_fine = summarize(*fine.problem, fine.x).surface_solid_velocity;
   const auto [narrow, broad] = std::minmax_element(p.grid().widths.begin(), p.grid().widths.end());
   EXPECT_GT(r.regrids, 0);
-  EXPECT_LT(*narrow, 0.5 * p.grid().faces.back() / p.grid().cells());
-  EXPECT_LT(std::abs(u - u400), 0.5 * std::abs(u100 - u400));
+  EXPECT_LT(*narrow, 0.5 * p.grid().faces.back() / cells);
+  EXPECT_LT(std::abs(u - u_fine), 0.5 * std::abs(u_uniform - u_fine));
   EXPECT_LT(budget_residual(p, x), kBudgetTolerance);
   EXPECT_NEAR(summarize(p, x).mean_solid_fraction, uniform.scene.mean_solid_fraction, 1e-9);
-  // The grid check takes the same kind of grid (its point density on 2N cells): the change there is
-  // about ¾ of the 100 cells' own error, so below the uniform 100 cells' error too.
-  const GridCheck g = check_on_grid(p, x, 200);
+  const GridCheck g = check_on_grid(p, x, 2 * cells);
   ASSERT_TRUE(g.converged) << g.message;
-  EXPECT_LT(g.relative_change, std::abs(u100 - u400) / u400);
+  EXPECT_LT(g.relative_change, std::abs(u_uniform - u_fine) / u_fine);
+  std::printf("following grid: u_s %.8g (uniform %.8g, 2N uniform %.8g); its check on 2N cells: %.3g\n", u, u_uniform,
+              u_fine, g.relative_change);
+  // The column moved onto that grid (cli/run.cpp's steady_state, for gwflow run --from-steady and
+  // gwflow stability) rests there: the transient's residual at y' = 0 is the uniform column's
+  // round-off, IDA over 20 √(h/g) keeps u_s and (conservation) the solid inventory, and the depth
+  // spectrum has the uniform grid's unstable modes. The leading rate moves with the grid (measured:
+  // 0.55 1/s here, 0.52 on the uniform 200 cells, 0.57 on 400, 0.63 on 100, and 0.28 on the grid
+  // that follows the 100-cell flow), so only the count is asserted.
+  TransientProblem on_following(p.scene(), p.grid());
+  const TransientProblem on_uniform(uniform.scene, uniform.problem->grid());
+  Vector y = on_following.from_steady(p, x);
+  const StabilityResult sf = linear_stability(on_following, y, 1);
+  const StabilityResult su = linear_stability(on_uniform, on_uniform.from_steady(*uniform.problem, uniform.x), 1);
+  EXPECT_LT(sf.equilibrium_residual, 10.0 * su.equilibrium_residual);
+  EXPECT_EQ(sf.unstable, su.unstable);
+  std::printf("leading growth rate: %.4g 1/s on the following grid, %.4g on the uniform one\n",
+              sf.eigenvalues.front().real(), su.eigenvalues.front().real());
+  TransientOptions o;
+  o.until = 20.0 * std::sqrt(p.scene().depth / p.scene().gravity);
+  o.output_interval = o.until;
+  const TransientHistory before = history_of(on_following, 0.0, y.data());
+  const TransientReport tr = integrate_transient(on_following, y, o);
+  ASSERT_TRUE(tr.completed) << tr.message;
+  const TransientHistory after = history_of(on_following, tr.end_time, y.data());
+  EXPECT_NEAR(after.surface_velocity, before.surface_velocity, 1e-9 * before.surface_velocity);
+  EXPECT_NEAR(after.solid_volume, before.solid_volume, 1e-12 * before.solid_volume);
 }

@@ -1624,3 +1624,23 @@ TEST(SteadyFront, FollowingGridFindsTheTableOneFlow) {
   EXPECT_NEAR(after.surface_velocity, before.surface_velocity, 1e-9 * before.surface_velocity);
   EXPECT_NEAR(after.solid_volume, before.solid_volume, 1e-12 * before.solid_volume);
 }
+
+// The failure class the front-following start leaves (stress-sweep cases 89 and 964, README's stress
+// section): a wet column 155 mm deep of 0.50 mm grains of 1127 kg/m³ on a rigid bed at 9.5°, whose
+// path from 100× the water's viscosity rides the viscous fluid's laminar flow (u_s ≈ 190 m/s =
+// g sinθ h² / 2ν at 0.1 Pa s) down to about 0.046 Pa s and stalls there, every leg passing a fold,
+// m going back and forth (measured: 20 s, 72 regrids; the same stall at 0.045 Pa s on 50 cells and
+// at 0.044–0.046 with the slope smoothed over a grain; on 200 cells a leg with no step at 0.030).
+// It must say so, in the start's terms, and leave the caller's problem on its own grid; where a
+// change carries it on, this test says which.
+TEST(SteadyFront, DeepColumnOfFineLightGrainsStallsAndSaysWhere) {
+  const auto p = stress_sweep_case(964);
+  const Grid scene_grid = p->grid();
+  Vector x;
+  const SolveReport r = solve_on_following_grid(*p, x);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("the path stalled"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("at μf = 0.04"), std::string::npos) << r.message;
+  EXPECT_GT(r.regrids, 0);
+  EXPECT_EQ(p->grid().faces, scene_grid.faces);
+}

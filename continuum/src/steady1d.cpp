@@ -1130,6 +1130,10 @@ constexpr double kFrontLastTry = 0.96;
 // A path whose m gains less than kFrontStallGain over kFrontStallLegs legs has stalled.
 constexpr int kFrontStallLegs = 50;
 constexpr double kFrontStallGain = 1e-3;
+// Where a leg takes no step, Newton at m + each of kFrontNudgeSizes in turn, at most kFrontNudges
+// times a path.
+constexpr int kFrontNudges = 8;
+constexpr double kFrontNudgeSizes[] = {1e-3, -1e-3, 1e-2, -1e-2};
 
 bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
                            const ContinuationOptions& copt, const SolveOptions& options, std::string& why) {
@@ -1211,6 +1215,23 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
     }
     return nr.converged;
   };
+  // Newton at m a little on either side (kFrontNudges), from a point a leg could not leave: true
+  // with xp and m there.
+  auto nudge = [&] {
+    for (const double dm : kFrontNudgeSizes) {
+      Vector y = xp;
+      p->set_scene(scene_at(m + dm));
+      const NewtonReport nr = newton_solve(*p, y, newton);
+      add(nr.iterations, 0, 0);
+      if (nr.converged) {
+        xp = std::move(y);
+        m += dm;
+        return true;
+      }
+    }
+    p->set_scene(scene_at(m));
+    return false;
+  };
   regrid();
   ContinuationOptions leg = copt;
   leg.initial_step = 0.01;
@@ -1218,6 +1239,7 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
   leg.max_steps = kFrontLegSteps;
   std::vector<double> after_leg;
   const int legs = target.numerics.front_following_legs;
+  int nudges = 0;  // kFrontNudges
   std::string stopped = fmt::format("{} legs (numerics.front_following_legs) ran out", legs);
   for (int k = 0; k < legs && m < 1.0; ++k) {
     double last = m;
@@ -1234,9 +1256,17 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
       break;
     }
     if (c.steps == 0) {
-      // Tried: regridding and trying the leg again, up to 4 times; on sweep cases 322 and 606 every
-      // regrid there failed to converge, the grid stayed, and the start stopped at the same μf.
+      // A leg that takes no step starts where the regridded branch folds (the corrector fails for
+      // every step size from it); Newton a little to one side moves the start off the fold
+      // (measured on sweep cases 322 and 606: their paths had stopped there, at m = 0.62 and 0.35;
+      // each went on past it after 3 nudges, all to m − 0.001, the first try, m + 0.001, failing).
+      // Tried: regridding and trying the leg again, up to 4 times; every regrid there failed to
+      // converge, the grid stayed, and the start stopped at the same μf.
       xp = std::move(x_last);
+      if (nudges < kFrontNudges && nudge()) {
+        ++nudges;
+        continue;
+      }
       stopped = "a leg took no step: " + c.message;
       break;
     }

@@ -1258,8 +1258,9 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
     if (c.steps == 0) {
       // A leg that takes no step starts where the regridded branch folds (the corrector fails for
       // every step size from it); Newton a little to one side moves the start off the fold
-      // (measured on sweep cases 322 and 606: their paths had stopped there, at m = 0.62 and 0.35;
-      // each went on past it after 3 nudges, all to m − 0.001, the first try, m + 0.001, failing).
+      // (measured on sweep cases 322 and 606: their paths had stopped there, at m = 0.62 and 0.35,
+      // and went on past it after 3 and 2 nudges, each to m − 0.001, m + 0.001 failing; 322 spent
+      // its other 5 at a fold at m = 0.81, going back to it each time, and ends there).
       // Tried: regridding and trying the leg again, up to 4 times; every regrid there failed to
       // converge, the grid stayed, and the start stopped at the same μf.
       xp = std::move(x_last);

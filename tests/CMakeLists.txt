@@ -35,6 +35,7 @@ set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 28800)
 # The front-following start on sweep case 106 (about 12 min).
 add_test(NAME long.front_following COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(long.front_following PROPERTIES LABELS long TIMEOUT 3600)
+# The nudge after a leg with no step, on sweep case 606 (about 11 min alone).
 add_test(NAME long.front_following_nudge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_nudge_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(long.front_following_nudge PROPERTIES LABELS long TIMEOUT 3600)
 if(TARGET gwflow_python)

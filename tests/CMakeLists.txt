@@ -38,6 +38,9 @@ set_tests_properties(long.front_following PROPERTIES LABELS long TIMEOUT 3600)
 # The nudge after a leg with no step, on sweep case 606 (about 11 min alone).
 add_test(NAME long.front_following_nudge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_nudge_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(long.front_following_nudge PROPERTIES LABELS long TIMEOUT 3600)
+# The second path, in ρs, on sweep case 964 (the sweep's command as is, about 35 min alone).
+add_test(NAME long.front_following_density COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_density_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
+set_tests_properties(long.front_following_density PROPERTIES LABELS long TIMEOUT 5400)
 if(TARGET gwflow_python)
   add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py ${PROJECT_SOURCE_DIR}/cases)
   set_tests_properties(python.module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")

@@ -1632,15 +1632,24 @@ TEST(SteadyFront, FollowingGridFindsTheTableOneFlow) {
 // m going back and forth (measured: 20 s, 72 regrids; the same stall at 0.045 Pa s on 50 cells and
 // at 0.044–0.046 with the slope smoothed over a grain; on 200 cells a leg with no step at 0.030).
 // It must say so, in the start's terms, and leave the caller's problem on its own grid; where a
-// change carries it on, this test says which.
+// change carries it on, this test says which. Where it stalls the column is one front, not a stack
+// of layers (measured from the state there: αs falls 0.52 → 0.10 within 0.1 mm, across cells of
+// 3–30 µm, and goes up nowhere by more than 0.05 above a low, short of inverted_layers' 0.15), so
+// its message counts no dense layer on a dilute one; sweep case 322 ends on 9 (README).
 TEST(SteadyFront, DeepColumnOfFineLightGrainsStallsAndSaysWhere) {
   const auto p = stress_sweep_case(964);
+  // The path in μf alone: the start's second path, in ρs, answers this case (long.front_following_density).
+  Scene viscosity_only = p->scene();
+  viscosity_only.numerics.front_following_grain_density = 0.0;
+  p->set_scene(viscosity_only);
   const Grid scene_grid = p->grid();
   Vector x;
   const SolveReport r = solve_on_following_grid(*p, x);
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.message.find("the path stalled"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("at μf = 0.04"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("its last state has 0 dense layer(s) lying on dilute ones"), std::string::npos)
+      << r.message;
   EXPECT_GT(r.regrids, 0);
   EXPECT_EQ(p->grid().faces, scene_grid.faces);
 }

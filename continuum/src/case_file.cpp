@@ -80,6 +80,7 @@ const std::vector<KeySpec>& case_schema() {
       KeySpec{"numerics.coarse_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every other start fails (N ≥ 50): solve the scene on N/2 cells and carry it to N", ""},
       KeySpec{"numerics.front_following_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "wet scenes, when every other start fails: the water's viscosity from 100× on a grid whose cells follow αs's jumps; the answer is on that grid", ""},
       KeySpec{"numerics.front_following_legs", KeySpec::integer, false, "500", 1, 1e6, false, false, {}, "the front-following start: its legs of 20 continuation steps, each followed by a regrid", ""},
+      number_key("numerics.front_following_grain_density", false, "2650", 0, false, kInf, true, "the front-following start's second path, where its viscosity path fails on grains lighter than this: from grains this dense [kg/m³] down to the scene's, at the water's viscosity (0: none)"),
   };
   return schema;
 }
@@ -184,6 +185,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.numerics.coarse_start = in.boolean("numerics.coarse_start");
   s.numerics.front_following_start = in.boolean("numerics.front_following_start");
   s.numerics.front_following_legs = in.integer("numerics.front_following_legs");
+  s.numerics.front_following_grain_density = in.number("numerics.front_following_grain_density");
   s.transient.until = in.number("transient.until");
   s.transient.output_interval = in.number("transient.output_interval");
   s.transient.tolerance = in.number("transient.tolerance");
@@ -268,6 +270,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"numerics.coarse_start", s.numerics.coarse_start ? "true" : "false"},
       {"numerics.front_following_start", s.numerics.front_following_start ? "true" : "false"},
       {"numerics.front_following_legs", std::to_string(s.numerics.front_following_legs)},
+      {"numerics.front_following_grain_density", g(s.numerics.front_following_grain_density)},
       {"transient.until", g(s.transient.until)},
       {"transient.output_interval", g(s.transient.output_interval)},
       {"transient.tolerance", g(s.transient.tolerance)},

@@ -1120,12 +1120,12 @@ constexpr int kFrontSmoothingPasses = 4;
 // αs's scale in the density: ρ = 1 + h |dαs/dz| / 0.6, so a jump of a dense layer to a dilute one
 // (Δαs ≈ 0.6) draws about as many cells as the rest of the column.
 constexpr double kFrontSolidFractionScale = 0.6;
-// From m > kFrontDirect on (μf within 1.1× the water's), Newton tries the water's viscosity
-// straight from each leg's end, in at most kFrontDirectIterations (then kFrontDirectPseudoIterations
+// From m > kFrontDirect on (on the path in μf, within 1.1× the water's viscosity), Newton tries the
+// scene itself straight from each leg's end, in at most kFrontDirectIterations (then kFrontDirectPseudoIterations
 // of the pseudo-transient).
 constexpr double kFrontDirect = 0.98;
 constexpr int kFrontDirectIterations = 60, kFrontDirectPseudoIterations = 500;
-// A path that stops above kFrontLastTry (μf within 1.2× the water's) gets one such try at its end.
+// A path that stops above kFrontLastTry (in μf, within 1.2× the water's) gets one such try at its end.
 constexpr double kFrontLastTry = 0.96;
 // A path whose m gains less than kFrontStallGain over kFrontStallLegs legs has stalled.
 constexpr int kFrontStallLegs = 50;
@@ -1135,26 +1135,33 @@ constexpr double kFrontStallGain = 1e-3;
 constexpr int kFrontNudges = 8;
 constexpr double kFrontNudgeSizes[] = {1e-3, -1e-3, 1e-2, -1e-2};
 
-bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
-                           const ContinuationOptions& copt, const SolveOptions& options, std::string& why) {
-  const double water = target.fluid_properties.viscosity;
+// One path of the front-following start: the scenes m ∈ [0, 1] it follows, the scene itself at
+// m = 1 (with the drag switch widened on the way), and how it names a member.
+struct FrontPath {
+  std::function<Scene(double)> scene_at;
+  std::string from;                           // its start, in a message: "100× the water's viscosity"
+  std::function<std::string(double)> where;   // a member, in a message: "μf = 0.0119 Pa s"
+  bool easy_starts_only;                      // solve its start by the easy starts alone
+};
+
+bool front_following_path(SteadyProblem& problem, const Scene& target, const FrontPath& path, Vector& x,
+                          SolveReport& report, const ContinuationOptions& copt, const SolveOptions& options,
+                          std::string& why) {
   const double wide = std::max(kEasyDragSwitchWidth, target.numerics.drag_switch_width);
-  auto scene_at = [&](double m) {
-    Scene s = target;
-    s.fluid_properties.viscosity = water * std::pow(kFrontViscosityFactor, 1.0 - m);
-    s.numerics.drag_switch_width = wide;
-    return s;
-  };
+  const auto& scene_at = path.scene_at;
+  const int regrids_before = report.regrids;
   auto add = [&](int iterations, int steps, int folds) {
     report.newton_iterations += iterations;
     report.continuation_steps += steps;
     report.folds += folds;
   };
-  // The viscous scene by the easy starts only: the other last starts are for scenes this one is not.
-  Scene viscous = scene_at(0.0);
-  viscous.numerics.transient_start = viscous.numerics.depth_start = viscous.numerics.coarse_start = false;
+  // The path's start; the viscous scene by the easy starts only: the other last starts are for
+  // scenes that one is not (the scene of heavy grains needs them: 964's, the transient start).
+  Scene first = scene_at(0.0);
+  if (path.easy_starts_only)
+    first.numerics.transient_start = first.numerics.depth_start = first.numerics.coarse_start = false;
   const Grid base = problem.grid();
-  auto p = std::make_unique<SteadyProblem>(viscous, base);
+  auto p = std::make_unique<SteadyProblem>(first, base);
   Vector xp;
   SolveOptions sub;
   sub.verbose = options.verbose;
@@ -1162,7 +1169,7 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
   const SolveReport r = solve_steady(*p, xp, sub);
   add(r.newton_iterations, r.continuation_steps, r.folds);
   if (!r.converged) {
-    why = fmt::format("at {:g}× the water's viscosity: {}", kFrontViscosityFactor, r.message);
+    why = fmt::format("at {}: {}", path.from, r.message);
     return false;
   }
   NewtonOptions newton;
@@ -1199,8 +1206,8 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
       }
     }
   };
-  // Newton on p (at the water's viscosity) from y: its own steps, then the pseudo-transient.
-  auto direct_to_water = [&](Vector& y) {
+  // Newton on p (at the scene itself) from y: its own steps, then the pseudo-transient.
+  auto direct_to_scene = [&](Vector& y) {
     const Vector from = y;
     NewtonOptions direct = newton;
     direct.max_iterations = kFrontDirectIterations;
@@ -1283,7 +1290,7 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
     if (m > kFrontDirect) {
       Vector y = xp;
       p->set_scene(scene_at(1.0));
-      if (direct_to_water(y)) {
+      if (direct_to_scene(y)) {
         xp = std::move(y);
         m = 1.0;
         break;
@@ -1292,10 +1299,10 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
     }
   }
   if (m < 1.0 && m > kFrontLastTry) {
-    // Where the path stopped near the water's viscosity, Newton tries it straight once.
+    // Where the path stopped near the scene, Newton tries it straight once.
     Vector y = xp;
     p->set_scene(scene_at(1.0));
-    if (direct_to_water(y)) {
+    if (direct_to_scene(y)) {
       xp = std::move(y);
       m = 1.0;
     } else {
@@ -1303,8 +1310,12 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
     }
   }
   if (m < 1.0) {
-    why = fmt::format("{}, at μf = {:.3g} Pa s (from {:.3g}), after {} regrids", stopped,
-                      scene_at(m).fluid_properties.viscosity, scene_at(0.0).fluid_properties.viscosity, report.regrids);
+    // The state where the path ended, stacked in dense and dilute layers, is the usual cause
+    // (README, change 27: sweep case 322's path in μf ends on 9 dense layers, each 1–5 cells thick).
+    std::vector<double> alpha;
+    for (const auto& c : p->cell_states(xp)) alpha.push_back(c.alpha);
+    why = fmt::format("{}, at {} (from {}), after {} regrids; its last state has {} dense layer(s) lying on dilute ones",
+                      stopped, path.where(m), path.where(0.0), report.regrids - regrids_before, inverted_layers(alpha));
     return false;
   }
   if (wide != target.numerics.drag_switch_width) {
@@ -1320,8 +1331,8 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
         xp, 0.0, 1.0, sharpen);
     add(c.total_corrector_iterations, c.steps, c.folds);
     if (!c.reached) {
-      why = fmt::format("reached the water's viscosity after {} regrids, but sharpening the drag switch from ±{:g} failed: {}",
-                        report.regrids, wide, c.message);
+      why = fmt::format("reached {} after {} regrids, but sharpening the drag switch from ±{:g} failed: {}",
+                        path.where(1.0), report.regrids - regrids_before, wide, c.message);
       return false;
     }
   }
@@ -1329,6 +1340,57 @@ bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& 
   problem.set_grid(p->grid());
   x = std::move(xp);
   return true;
+}
+
+// The front-following start: the path in μf, then, where it fails on grains lighter than
+// numerics.front_following_grain_density, the path in ρs from grains that dense down to the
+// scene's, at the water's viscosity. Why the second (README, change 27): sweep case 964's path in
+// μf stalls at 0.046 Pa s, every leg passing a fold, whatever its grid does; from 2,650 kg/m³ its
+// path in ρs comes to 1,174 kg/m³ (m = 0.97) in 500 legs, and Newton goes straight from there to
+// its own 1,127 kg/m³.
+bool front_following_start(SteadyProblem& problem, const Scene& target, Vector& x, SolveReport& report,
+                           const ContinuationOptions& copt, const SolveOptions& options, std::string& why) {
+  const double wide = std::max(kEasyDragSwitchWidth, target.numerics.drag_switch_width);
+  const double water = target.fluid_properties.viscosity;
+  const FrontPath viscosity{[=](double m) {
+                              Scene s = target;
+                              s.fluid_properties.viscosity = water * std::pow(kFrontViscosityFactor, 1.0 - m);
+                              s.numerics.drag_switch_width = wide;
+                              return s;
+                            },
+                            fmt::format("{:g}× the water's viscosity", kFrontViscosityFactor),
+                            [=](double m) {
+                              return fmt::format("μf = {:.3g} Pa s", water * std::pow(kFrontViscosityFactor, 1.0 - m));
+                            },
+                            true};
+  const int regrids = report.regrids;
+  std::string why_viscosity;
+  report.front_following_from = viscosity.from;
+  if (front_following_path(problem, target, viscosity, x, report, copt, options, why_viscosity)) return true;
+  const double dense = target.numerics.front_following_grain_density;
+  const double grains = target.grains.density;
+  if (!(dense > grains)) {
+    why = why_viscosity;
+    return false;
+  }
+  // The regrids a solve reports are those of the path that answers.
+  report.regrids = regrids;
+  problem.set_scene(target);
+  const FrontPath density{[=](double m) {
+                            Scene s = target;
+                            s.grains.density = dense + (grains - dense) * m;
+                            s.numerics.drag_switch_width = wide;
+                            return s;
+                          },
+                          fmt::format("grains of {:g} kg/m³", dense),
+                          [=](double m) { return fmt::format("ρs = {:.4g} kg/m³", dense + (grains - dense) * m); },
+                          false};
+  std::string why_density;
+  report.front_following_from = density.from;
+  if (front_following_path(problem, target, density, x, report, copt, options, why_density)) return true;
+  report.front_following_from.clear();
+  why = fmt::format("in μf: {}; in ρs: {}", why_viscosity, why_density);
+  return false;
 }
 }  // namespace
 
@@ -1345,7 +1407,8 @@ SolveReport solve_on_following_grid(SteadyProblem& problem, Vector& x, const Sol
   problem.set_scene(target);
   if (report.front_following_start) report.converged = accepted_steady_state(problem, x, report.residual_norm);
   report.path_parameter = report.converged ? 2.0 : NAN;
-  report.message = report.converged ? fmt::format("converged on a grid following αs's jumps ({} regrids)", report.regrids)
+  report.message = report.converged ? fmt::format("converged on a grid following αs's jumps ({} regrids, from {})",
+                                                  report.regrids, report.front_following_from)
                                     : "the front-following start failed: " + why;
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
@@ -1641,9 +1704,8 @@ SolveReport solve_steady(SteadyProblem& problem, Vector& x, const SolveOptions& 
             if (front_following_start(problem, target, xf, report, copt, options, why_front)) {
               const auto [narrow, broad] = std::minmax_element(problem.grid().widths.begin(), problem.grid().widths.end());
               take(xf, report.front_following_start,
-                   fmt::format("on a grid following αs's jumps (cells {:.3g}–{:.3g} mm, {} regrids), from {:g}× the "
-                               "water's viscosity",
-                               1e3 * *narrow, 1e3 * *broad, report.regrids, kFrontViscosityFactor));
+                   fmt::format("on a grid following αs's jumps (cells {:.3g}–{:.3g} mm, {} regrids), from {}",
+                               1e3 * *narrow, 1e3 * *broad, report.regrids, report.front_following_from));
               break;
             }
             problem.set_scene(target);

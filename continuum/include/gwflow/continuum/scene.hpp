@@ -104,6 +104,9 @@ struct Numerics {
   bool coarse_start = true;                  // … and after it: the scene on N/2 cells, carried to N (steady1d)
   bool front_following_start = true;         // … and last (wet): the viscosity path on a grid following αs's jumps (steady1d)
   int front_following_legs = 500;            // … its legs of continuation steps, each followed by a regrid
+  // … its second path, where the viscosity path fails on lighter grains: from grains this dense
+  // [kg/m³] down to the scene's (0: none)
+  double front_following_grain_density = 2650.0;
 };
 
 // `gwflow run` (the transient column) and `gwflow stability`.

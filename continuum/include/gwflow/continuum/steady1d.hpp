@@ -221,6 +221,8 @@ struct SolveReport {
   // jumps (regridded this many times); the answer, and the problem, are on that grid.
   bool front_following_start = false;
   int regrids = 0;
+  // … the path's start: "100× the water's viscosity", or "grains of 2650 kg/m³" (its second path)
+  std::string front_following_from;
   // A failure whose coarse start found a steady state on a coarser grid and could not carry it
   // here: that flow and its cells (N/2, or N/4 where N/2 had no flow of its own and its coarse
   // start found one there); 0 / empty otherwise. Its depth-only spectrum (depth_stability) tells

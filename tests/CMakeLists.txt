@@ -29,8 +29,9 @@ add_test(NAME long.foam_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam_
 set_tests_properties(long.foam_agree PROPERTIES LABELS long TIMEOUT 3600)
 # The full stress test (1,000 cases, minutes): ctest -L long
 add_test(NAME long.sweep_full COMMAND $<TARGET_FILE:gwflow> sweep ${PROJECT_SOURCE_DIR}/cases/sweeps/stress.toml --grid-check --out ${CMAKE_BINARY_DIR}/sweep_full)
-# ~4 h on one core: its columns from rest get 640,000 steps, and the front-following start takes
-# each wet failure 10–25 min (estimated from docs/sweep.csv's solver time; README).
+# ~4.5 h on one core: its columns from rest get 640,000 steps, and the front-following start takes
+# each wet failure 10–25 min in μf and up to ~30 more in ρs (estimated from docs/sweep.csv's solver
+# time; README).
 set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 28800)
 # The front-following start on sweep case 106 (about 12 min).
 add_test(NAME long.front_following COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)

@@ -53,9 +53,13 @@ awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) ba
                 if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }
          END { if (bad > 0 || ok < 10 || moved < 2) { print "invalid rows:", bad, "steady:", ok, "transients run:", moved; exit 1 } }' "$tmp/sweep.csv"
-# --only reruns chosen cases with the full sample's inputs to the bit: two quick steady cases must
-# come back with the same inputs, outcome and surface velocity (the solver is deterministic).
-pick=$(awk -F, 'NR>1 && $12 == "steady" && $14 < 1 { print $1 }' "$tmp/sweep.csv" | head -2 | paste -sd,)
+# --only reruns chosen cases with the full sample's inputs to the bit: the two quickest steady cases
+# must come back with the same inputs, outcome and surface velocity (the solver is deterministic).
+# Chosen by their time in this run, not below a fixed 1 s as before: on a loaded machine that can
+# pick none, and the test fails without a word (the likely cause of its one failure, in a CI run
+# beside two sweep runs, change 27, whose solver time was 1.9× its usual).
+pick=$(awk -F, 'NR>1 && $12 == "steady" { print $14, $1 }' "$tmp/sweep.csv" | sort -g | head -2 | awk '{ print $2 }' | sort -n | paste -sd,)
+echo "--only and --print-cases on cases $pick (the quickest steady ones)"
 test -n "$pick"
 "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --front-following-legs 0 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
 test "$(($(wc -l < "$tmp/only/sweep.csv") - 1))" -eq 2

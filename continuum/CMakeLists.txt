@@ -10,6 +10,7 @@ add_library(gwflow_continuum
   src/steady_profiles.cpp
   src/transient1d.cpp
   src/stability.cpp
+  src/wave_stability.cpp
   src/long_wave.cpp
   src/foam_case.cpp
 )

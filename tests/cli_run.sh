@@ -70,7 +70,32 @@ for name, j in (("se", e), ("sr", r)):
         for c in lw["kinematic_speeds_m_s"]:
             assert min(abs(c - v) for v in speeds) < 1e-3 * abs(c) + 1e-9, (c, speeds)
 print(f"long waves: erodible {e['long_wave']['verdict']}, rigid {r['long_wave']['verdict']} (Fr = {r['long_wave']['froude']:.2f})")
+# Downslope waves in the full model (wave_stability.hpp): one row per wavenumber, the summary the
+# rows' own (verdict, largest growth), and continuous at k -> 0: the erodible case's depth-only
+# mode grows on at the smallest k at its k = 0 rate (to 2 %; measured 0.3 % on 40 cells), the rigid
+# case's leading growth there is the neutral volume modes' O(k^2), far below its depth-only decay.
+for name, j in (("se", e), ("sr", r)):
+    wv = j["waves"]
+    rows = list(csv.DictReader(open(f"{sys.argv[1]}/{name}/waves.csv")))
+    assert len(rows) == wv["wavenumbers"] == 16, (len(rows), wv)
+    growth = [float(x["growth_rate_1_s"]) for x in rows]
+    unstable = [int(x["unstable_modes"]) for x in rows]
+    assert wv["verdict"] == ("unstable" if any(unstable) else "stable"), wv
+    assert wv["unstable_wavenumbers"] == sum(u > 0 for u in unstable), wv
+    assert abs(wv["max_growth_rate_1_s"] - max(growth)) <= 1e-9 * abs(max(growth)), wv
+    assert abs(float(rows[0]["kh"]) - 1e-3) < 1e-12 and abs(wv["kh_range"][1] - float(rows[-1]["kh"])) < 1e-9, wv
+    assert abs(wv["mode"]["growth_rate_1_s"] - wv["max_growth_rate_1_s"]) <= 1e-6 * abs(wv["max_growth_rate_1_s"]), wv
+    mode = list(csv.DictReader(open(f"{sys.argv[1]}/{name}/waves_mode.csv")))
+    assert len(mode) == j["cells"] and max(abs(float(x["re_u_s"])) for x in mode) <= 1 + 1e-12, len(mode)
+assert abs(float(list(csv.DictReader(open(f"{sys.argv[1]}/se/waves.csv")))[0]["growth_rate_1_s"]) / e["leading_growth_rate_1_s"] - 1) < 0.02
+assert abs(float(list(csv.DictReader(open(f"{sys.argv[1]}/sr/waves.csv")))[0]["growth_rate_1_s"])) < 1e-2 * abs(r["leading_growth_rate_1_s"])
+print(f"waves (full model): erodible {e['waves']['verdict']}, rigid {r['waves']['verdict']} "
+      f"(growth up to {r['waves']['max_growth_rate_1_s']:.3g} 1/s at k = {r['waves']['most_unstable_wavenumber_1_m']:.3g} 1/m)")
 PY
+# A dry scene: no full-model waves (no free surface in the model), said, and the rest as before.
+"$gwflow" stability "$cases/rigid_bed.toml" --cells 40 --out "$tmp/sd" --no-plot --set scene.fluid=none --set scene.channel_width=inf > "$tmp/sd.log"
+grep -q "not computed for a dry scene" "$tmp/sd.log" || { echo "FAIL: dry waves"; cat "$tmp/sd.log"; exit 1; }
+[ ! -e "$tmp/sd/waves.csv" ] || { echo "FAIL: waves.csv for a dry scene"; exit 1; }
 # --long-waves-only into the same folder: the same long waves, and no stale depth spectrum left.
 "$gwflow" stability "$cases/rigid_bed.toml" --cells 50 --out "$tmp/sr" --no-plot --long-waves-only
 [ ! -e "$tmp/sr/spectrum.csv" ] && [ ! -e "$tmp/sr/modes.csv" ] || { echo "FAIL: a stale depth spectrum"; exit 1; }

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Draw gwflow stability's output: the depth-only spectrum near the origin and the leading modes'
-shapes (spectrum.csv, modes.csv), and the long downslope waves' growth rates (long_wave.csv); with
+shapes (spectrum.csv, modes.csv), and the downslope waves' growth rates: the reduction's (long_wave.csv)
+and the full model's (waves.csv, where computed); with
 --long-waves-only there is no spectrum, and only the last panel is drawn.
 usage: plot_stability.py OUT_DIR [title]   (writes stability.png)"""
 import csv
@@ -46,12 +47,19 @@ def long_wave_panel(out, info, ax):
     kh = [float(r["kh"]) for r in lw]
     branches = sorted({k.split("_")[2] for k in lw[0] if k.startswith("growth_rate_")})
     for b in branches:
-        ax.plot(kh, [float(r[f"growth_rate_{b}_1_s"]) for r in lw], label=f"branch {b}")
+        ax.plot(kh, [float(r[f"growth_rate_{b}_1_s"]) for r in lw], label=f"reduction, branch {b}")
+    # The full model at the same wavenumbers (waves.csv): its leading growth rate.
+    waves = os.path.join(out, "waves.csv")
+    if os.path.exists(waves) and "verdict" in info.get("waves", {}):
+        with open(waves) as f:
+            wv = list(csv.DictReader(f))
+        ax.plot([float(r["kh"]) for r in wv], [float(r["growth_rate_1_s"]) for r in wv], "k.-",
+                label=f"full model ({info['waves']['verdict']})")
     ax.set_xscale("log")
     ax.set_yscale("symlog", linthresh=1e-3)
     ax.axhline(0, color="k", lw=0.6)
     lwi = info["long_wave"]
-    ax.set_title(f"long waves: Fr = {lwi['froude']:.2f}, {lwi['verdict']}")
+    ax.set_title(f"waves, Fr = {lwi['froude']:.2f}: reduction {lwi['verdict']}")
     ax.set_xlabel("k h")
     ax.set_ylabel("Re λ [1/s]")
     ax.legend(fontsize=7)

@@ -13,6 +13,7 @@
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/long_wave.hpp"
 #include "gwflow/continuum/stability.hpp"
+#include "gwflow/continuum/wave_stability.hpp"
 #include "gwflow/continuum/steady1d.hpp"
 #include "gwflow/continuum/transient1d.hpp"
 #include "gwflow/io/plot.hpp"
@@ -33,6 +34,7 @@ struct RunArgs {
   bool family_differences = false;
   bool plot = true;
   int modes = 6;
+  int waves = 16;  // wavenumbers of the full model's downslope waves (0: none)
 };
 
 // The case with --set and --cells, and the transient's regularisation of the yield stress put in.
@@ -99,6 +101,62 @@ void write_depth_modes(const StabilityResult& r, const TransientProblem& problem
                           {"in_weak_shear", mode_in_weak_shear(problem, r.equilibrium, r.modes[m].vector)}});
   }
   modes.write_csv((out / "modes.csv").string());
+}
+
+// The full model's downslope waves: waves.csv (per wavenumber, the leading eigenvalue and the count
+// of growing modes), waves_mode.csv (the leading mode where the growth is largest) and the summary.
+nlohmann::json write_waves(const WaveDispersion& wd, const TransientProblem& problem, const fs::path& out,
+                           std::string& line) {
+  const Scene& scene = problem.scene();
+  {
+    auto f = fmt::output_file((out / "waves.csv").string());
+    f.print("wavenumber_1_m,kh,wavelength_m,growth_rate_1_s,angular_frequency_1_s,phase_speed_m_s,unstable_modes\n");
+    for (const WaveSpectrum& w : wd.spectra) {
+      const auto l = w.eigenvalues.front();
+      f.print("{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{}\n", w.wavenumber, w.wavenumber * scene.depth,
+              2.0 * M_PI / w.wavenumber, l.real(), l.imag(), w.leading_phase_speed, w.unstable);
+    }
+  }
+  nlohmann::json j;
+  j["model"] = "the full model linearised at wavenumber k, with a free surface (wave_stability.hpp)";
+  j["verdict"] = wd.verdict();
+  j["wavenumbers"] = wd.spectra.size();
+  j["kh_range"] = {wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth};
+  j["unstable_wavenumbers"] = wd.unstable_wavenumbers;
+  j["max_growth_rate_1_s"] = wd.max_growth_rate;
+  j["most_unstable_wavenumber_1_m"] = wd.most_unstable_wavenumber;
+  j["seconds"] = wd.wall_seconds;
+  double kh_lo = NAN, kh_hi = NAN;
+  for (const WaveSpectrum& w : wd.spectra)
+    if (w.unstable > 0) {
+      if (std::isnan(kh_lo)) kh_lo = w.wavenumber * scene.depth;
+      kh_hi = w.wavenumber * scene.depth;
+    }
+  // The leading mode where the growth is largest, recomputed with its eigenvector.
+  const WaveOperator op = wave_operator(problem, wd.equilibrium, wd.most_unstable_wavenumber);
+  const WaveSpectrum lead = wave_spectrum(op, true);
+  double share = NAN;
+  wave_mode_profiles(problem, op, lead.leading_vector, share).write_csv((out / "waves_mode.csv").string());
+  j["mode"] = {{"wavenumber_1_m", op.wavenumber},
+               {"growth_rate_1_s", lead.eigenvalues.front().real()},
+               {"angular_frequency_1_s", lead.eigenvalues.front().imag()},
+               {"phase_speed_m_s", lead.leading_phase_speed},
+               {"surface_share", share}};
+  const double kh_best = wd.most_unstable_wavenumber * scene.depth;
+  if (wd.unstable_wavenumbers > 0) {
+    j["unstable_kh"] = {kh_lo, kh_hi};
+    line = fmt::format("  downslope waves (full model, k h = {:g} … {:g}, {} wavenumbers): unstable at {} of them, "
+                       "k h {:.3g} … {:.3g}; growth up to {:.4g} 1/s at k h = {:.3g} (wavelength {:.3g} m, phase speed {:.4g} m/s)\n",
+                       wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth,
+                       wd.spectra.size(), wd.unstable_wavenumbers, kh_lo, kh_hi, wd.max_growth_rate, kh_best,
+                       2.0 * M_PI / wd.most_unstable_wavenumber, lead.leading_phase_speed);
+  } else {
+    line = fmt::format("  downslope waves (full model, k h = {:g} … {:g}, {} wavenumbers): stable; the least damped at k h = {:.3g}, "
+                       "Re λ = {:.4g} 1/s\n",
+                       wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth,
+                       wd.spectra.size(), kh_best, wd.max_growth_rate);
+  }
+  return j;
 }
 
 // The long-wave reduction's outputs: long_wave.csv (each branch's growth rate and phase speed per
@@ -347,6 +405,23 @@ int run_stability(const RunArgs& args) {
     long_wave_error = e.what();
     j["long_wave"] = {{"error", long_wave_error}};
   }
+  // Downslope waves in the full model (not the reduction): the same column at wavenumber k.
+  std::string waves_line, waves_error;
+  if (!args.long_waves_only && args.waves > 0 && !problem.terms().fluid_phase) {
+    j["waves"] = {{"error", "dry scene: no free surface in the model (wave_stability.hpp)"}};
+    waves_line = "  downslope waves (full model): not computed for a dry scene (its top is the lid over a dilute atmosphere, no free surface)\n";
+  } else if (!args.long_waves_only && args.waves > 0) {
+    try {
+      const WaveDispersion wd = wave_dispersion(problem, y, default_wavenumbers(scene.depth, scene.grains.diameter, args.waves));
+      j["waves"] = write_waves(wd, problem, out, waves_line);
+    } catch (const std::exception& e) {
+      waves_error = e.what();
+      j["waves"] = {{"error", waves_error}};
+      waves_line = fmt::format("  downslope waves (full model): not computed ({})\n", waves_error);
+    }
+  }
+  if (args.long_waves_only || args.waves <= 0 || !problem.terms().fluid_phase)
+    for (const char* f : {"waves.csv", "waves_mode.csv"}) fs::remove(out / f);
   std::ofstream(out / "stability.json") << j.dump(2) << "\n";
   if (args.plot)
     run_plot_script("plot_stability.py", {out.string(), scene.name}, (out / "stability.png").string());
@@ -373,8 +448,10 @@ int run_stability(const RunArgs& args) {
                : verdict == "stable" ? std::string("stable")
                                      : std::string("no answer — the reduction is not hyperbolic at this flow (complex characteristic speeds)"));
   }
-  fmt::print("  wrote {}/{{{}{}stability.json{}}}\n", out.string(), args.long_waves_only ? "" : "spectrum.csv,modes.csv,",
-             long_wave_error.empty() ? "long_wave.csv," : "", args.plot ? ",stability.png" : "");
+  fmt::print("{}", waves_line);
+  fmt::print("  wrote {}/{{{}{}{}stability.json{}}}\n", out.string(), args.long_waves_only ? "" : "spectrum.csv,modes.csv,",
+             long_wave_error.empty() ? "long_wave.csv," : "", j.contains("waves") && waves_error.empty() ? "waves.csv,waves_mode.csv," : "",
+             args.plot ? ",stability.png" : "");
   if (!long_wave_error.empty()) {
     fmt::print(stderr, "error: {}\n", long_wave_error);
     return 1;
@@ -403,11 +480,16 @@ void add_run_command(CLI::App& app) {
 
 void add_stability_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
-  auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow: depth-only modes, and long downslope waves (depth-averaged)");
+  auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow: depth-only modes, downslope waves in the full model, and long waves (depth-averaged)");
   common_options(cmd, *args);
   cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv");
   cmd->add_flag("--long-waves-only", args->long_waves_only,
-                "only the long downslope waves (the steady solve and ~10 ms: no depth-only spectrum), e.g. for a slope scan");
+                "only the long downslope waves of the depth-averaged reduction (the steady solve and ~10 ms: no depth-only "
+                "spectrum, no full-model waves), e.g. for a slope scan");
+  cmd->add_option("--waves", args->waves,
+                  "downslope waves in the full model at this many wavenumbers, k h log-spaced from 1e-3 to 1e2 or to a "
+                  "wavelength of 10 grain diameters, whichever is longer (0: none)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--family-differences", args->family_differences,
                 "long waves: the steady family's derivatives by solved neighbours at ±0.1 % (the check), not by its "
                 "tangent at the flow");

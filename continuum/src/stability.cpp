@@ -35,15 +35,14 @@ Eigen::MatrixXd state_jacobian(const TransientProblem& problem, const Vector& y,
 }
 }  // namespace
 
-StabilityResult linear_stability(const TransientProblem& problem, const Vector& y_given, int n_modes, bool balance,
-                                 double jacobian_step) {
+Vector polished_equilibrium(const TransientProblem& problem, const Vector& y_given, double& residual_given,
+                            double& residual_polished, double jacobian_step) {
   const int n = problem.size();
   const Vector yp = Vector::Zero(n);
-  Vector F0(n), Fp(n), Fm(n);
+  Vector F0(n);
   if (!problem.residual(y_given.data(), yp.data(), F0.data()))
     throw std::invalid_argument("linear_stability: the equilibrium is not an admissible state");
-  StabilityResult out;
-  out.equilibrium_residual = F0.cwiseAbs().maxCoeff();
+  residual_given = F0.cwiseAbs().maxCoeff();
   Vector y = y_given;
   for (int it = 0; it < 4 && F0.cwiseAbs().maxCoeff() > 1e-13; ++it) {
     const Vector step = state_jacobian(problem, y, jacobian_step).partialPivLu().solve(F0);
@@ -54,8 +53,20 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     y = trial;
     F0 = Ft;
   }
-  out.polished_residual = F0.cwiseAbs().maxCoeff();
+  residual_polished = F0.cwiseAbs().maxCoeff();
+  return y;
+}
+
+StabilityResult linear_stability(const TransientProblem& problem, const Vector& y_given, int n_modes, bool balance,
+                                 double jacobian_step) {
+  const int n = problem.size();
+  const Vector yp = Vector::Zero(n);
+  Vector F0(n), Fp(n), Fm(n);
+  StabilityResult out;
+  const Vector y =
+      polished_equilibrium(problem, y_given, out.equilibrium_residual, out.polished_residual, jacobian_step);
   out.equilibrium = y;
+  problem.residual(y.data(), yp.data(), F0.data());
   // ∂F/∂y by central differences; ∂F/∂y' exactly, F being linear in y'.
   const Eigen::MatrixXd A = state_jacobian(problem, y, jacobian_step);
   Eigen::MatrixXd B(n, n);

@@ -63,13 +63,6 @@ constexpr double kRefusedFraction = -1e-3;  // below this the step is refused (t
 struct Effective {
   double value, slope;  // α_eff and dα_eff/dαs
 };
-// Lun's bulk viscosity as OpenFOAM's kineticTheoryModel computes it (lambda, times ρs) [Pa s].
-double bulk_viscosity_of(const CellState<double>& c, double grain_density, double grain_diameter) {
-  const double R = closures::radial_distribution_carnahan_starling(c.alpha);
-  return grain_density * 4.0 / 3.0 * c.alpha * c.alpha * grain_diameter * R * 2.0 * c.eta * std::sqrt(c.theta) /
-         std::sqrt(M_PI);
-}
-
 Effective effective_fraction(double a) {
   const double r = std::sqrt(a * a + 4.0 * kResidualFraction * kResidualFraction);
   return {0.5 * (a + r), 0.5 * (1.0 + a / r)};
@@ -96,15 +89,25 @@ std::vector<CellState<double>> TransientProblem::cell_states(const double* y) co
   return c;
 }
 
+void TransientProblem::effective_solid_fraction(double alpha, double& value, double& slope) {
+  const Effective e = effective_fraction(alpha);
+  value = e.value;
+  slope = e.slope;
+}
+
 bool TransientProblem::residual(const double* y, const double* yp, double* F) const {
+  return residual(y, yp, F, TopFace{});
+}
+
+bool TransientProblem::residual(const double* y, const double* yp, double* F, const TopFace& top) const {
   const Scene& s = scene_;
   const int N = cells_;
   const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
-  auto bulk_viscosity = [&](const CellState<double>& q) { return bulk_viscosity_of(q, rho_s, d); };
+  auto bulk_viscosity = [&](const CellState<double>& q) { return lun_bulk_viscosity(q, rho_s, d); };
   const double rho_f = terms_.fluid_phase ? s.fluid_properties.density : 0.0;
   const double gw = s.normal_buoyant_weight();
   const double alpha_max = s.friction.alpha_max;
-  const double total = s.mean_solid_fraction * s.depth;
+  const double total = std::isnan(top.volume) ? s.mean_solid_fraction * s.depth : top.volume;
   const double u_scale = std::sqrt(g * s.depth);
   const double x_scale = rho_s * g, theta_scale = rho_s * g * std::sqrt(g * d);
   const double w_eps = s.numerics.sign_velocity;
@@ -125,7 +128,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     const double lo = i == 0 ? 0.0 : y[index_volume(i)];
     const double hi = i == N - 1 ? total : y[index_volume(i + 1)];
     const double lo_dot = i == 0 ? 0.0 : yp[index_volume(i)];
-    const double hi_dot = i == N - 1 ? 0.0 : yp[index_volume(i + 1)];
+    const double hi_dot = i == N - 1 ? top.volume_rate : yp[index_volume(i + 1)];
     alpha[i] = (hi - lo) / grid_.widths[i];
     if (!(alpha[i] > kRefusedFraction && alpha[i] < alpha_max)) return false;
     const Effective e = effective_fraction(alpha[i]);
@@ -133,6 +136,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     a_eff_dot[i] = e.slope * (hi_dot - lo_dot) / grid_.widths[i];
     if (i > 0) ws[i] = y[index_ws(i)];
   }
+  ws[N] = top.velocity;
   for (int i = 0; i < N; ++i) {
     if (!std::isfinite(y[index_log_theta(i)]) || !std::isfinite(y[index_us(i)])) return false;
     c[i] = cell_state_from_solid_fraction(s, terms_, params_, a_eff[i], y[index_us(i)],
@@ -199,6 +203,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     const double mean = 0.5 * (a_below + a_above) * holding(a_below) * holding(a_above);
     flux[f] = ws[f] * ((1.0 - t) * mean + t * (ws[f] > 0.0 ? a_below : a_above));
   }
+  flux[N] = ws[N] * alpha[N - 1];
 
   double out[6];
   for (int i = 0; i < N; ++i) {
@@ -211,9 +216,9 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
     // sliding plug (measured, a dry column from rest). At an equilibrium the flux is zero, so
     // neither the steady states nor their linearisation change.
     auto advected = [&](auto get) {
-      const double top = i + 1 < N ? flux[i + 1] * face_value(i + 1, get(c[i]), get(c[i + 1])) : 0.0;
+      const double upper = i + 1 < N ? flux[i + 1] * face_value(i + 1, get(c[i]), get(c[i + 1])) : flux[N] * get(c[i]);
       const double bottom = i > 0 ? flux[i] * face_value(i, get(c[i - 1]), get(c[i])) : 0.0;
-      return (top - bottom) / dz;
+      return (upper - bottom) / dz;
     };
     // Solid x-momentum (Eq. 4): ρs ∂(αs u_s)/∂t + ∂(ρs αs w_s u_s)/∂z = the steady balance.
     const double solid_storage = rho_s * (a_eff_dot[i] * c[i].us + a_eff[i] * yp[index_us(i)]);

@@ -151,6 +151,14 @@ CellState<T> cell_state_from_solid_fraction(const Scene& s, const Terms& terms, 
   return c;
 }
 
+// Lun's bulk viscosity as OpenFOAM's kineticTheoryModel computes it (lambda, times ρs) [Pa s]: the
+// OpenFOAM preset adds it to the normal stress and to the production of Θ.
+inline double lun_bulk_viscosity(const CellState<double>& c, double grain_density, double grain_diameter) {
+  const double R = closures::radial_distribution_carnahan_starling(c.alpha);
+  return grain_density * 4.0 / 3.0 * c.alpha * c.alpha * grain_diameter * R * 2.0 * c.eta * std::sqrt(c.theta) /
+         std::sqrt(M_PI);
+}
+
 // Fluxes through a face in a depth column (x down the slope, z normal; ∂/∂x = 0):
 // solid shear stress τ = (μs^c + μs^f) du_s/dz (Eqs. 15, 17), fluid shear stress αf μf du_f/dz
 // (Eq. 8), conduction κs dΘ/dz (Eq. 12), and the collisional shear production μs^c (du_s/dz)²

@@ -40,6 +40,10 @@ constexpr double kStabilityJacobianStep = 1e-7;
 // A growth rate counts where Re λ > kSpectrumRoundOff n |λ|max (n the pencil's size): the QZ's
 // backward error, machine epsilon times n, carried to a well-conditioned eigenvalue.
 constexpr double kSpectrumRoundOff = 2.220446049250313e-16;
+// The equilibrium given, polished by up to 4 Newton steps on F(0, y) = 0 (∂F/∂y differenced at
+// `jacobian_step`); the max |F| before and after. Throws std::invalid_argument where it is not admissible.
+Vector polished_equilibrium(const TransientProblem& problem, const Vector& equilibrium, double& residual_given,
+                            double& residual_polished, double jacobian_step = kStabilityJacobianStep);
 StabilityResult linear_stability(const TransientProblem& problem, const Vector& equilibrium, int modes = 6,
                                  bool balance = true, double jacobian_step = kStabilityJacobianStep);
 

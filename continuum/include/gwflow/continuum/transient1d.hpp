@@ -61,6 +61,16 @@ class TransientProblem {
   // F(t, y, y'); false where the state is not admissible (αs outside (0, α_max), or not finite):
   // the integrator then retries with a smaller step.
   bool residual(const double* y, const double* yp, double* F) const;
+  // The column's top as the downslope-wave operator moves it (wave_stability.hpp): the grain
+  // volume below the top face (NaN: the inventory α0 h) and its rate, and the grains' normal
+  // velocity there (0 under the lid; the grains leave the top cell with the top cell's αs).
+  struct TopFace {
+    double volume = NAN, volume_rate = 0.0, velocity = 0.0;
+  };
+  bool residual(const double* y, const double* yp, double* F, const TopFace& top) const;
+  // The αs the closures and the storage see (a C¹ floor at a residual fraction 1e-6, as OpenFOAM's
+  // residualAlpha) and its slope dα_eff/dαs.
+  static void effective_solid_fraction(double alpha, double& value, double& slope);
   // 1 for a differential unknown, 0 for an algebraic one (the bed's u_w and ln Θ_w).
   std::vector<double> differential() const;
   // Scale of each unknown (h for V, √(g h) for velocities, 1 for ln Θ): absolute tolerances.

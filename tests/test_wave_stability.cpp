@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "gwflow/continuum/case_file.hpp"
@@ -59,12 +60,15 @@ TEST(WaveStability, AtZeroWavenumberIsTheDepthOnlySpectrumAndTwoNeutralVolumes) 
   for (const auto& l : w.eigenvalues) neutral += std::abs(l) < 0.01 * slowest;
   EXPECT_EQ(neutral, 2) << "slowest depth-only |λ| = " << slowest;
   // Each of the 20 leading depth-only eigenvalues is in the k = 0 spectrum (measured: to ~1e-9 relative).
+  double worst = 0.0;
   for (int q = 0; q < 20; ++q) {
     const auto l = c.depth.eigenvalues[q];
     double nearest = INFINITY;
     for (const auto& m : w.eigenvalues) nearest = std::min(nearest, std::abs(m - l));
     EXPECT_LT(nearest, 1e-7 * std::abs(l) + 1e-12 * w.largest_rate) << "depth-only λ = " << l;
+    worst = std::max(worst, nearest / std::abs(l));
   }
+  std::printf("the 20 leading depth-only eigenvalues found to %.2g relative\n", worst);
 }
 
 TEST(WaveStability, LongWavesTravelAtTheKinematicSpeedsOfTheSteadyFamily) {
@@ -85,6 +89,8 @@ TEST(WaveStability, LongWavesTravelAtTheKinematicSpeedsOfTheSteadyFamily) {
     // Neutral to first order: Re λ is even in k (λ(−k) = conj λ(k)), so O(k²).
     EXPECT_LT(std::abs(slow[m].real()), 1e-3 * k * std::abs(kinematic)) << "mode " << m;
     EXPECT_NEAR(slow2[m].real() / slow[m].real(), 4.0, 0.2) << "mode " << m;
+    std::printf("mode %d: %.5g m/s against the reduction's %.5g; Re λ(2k) / Re λ(k) = %.4f\n", m, speed, kinematic,
+                slow2[m].real() / slow[m].real());
   }
 }
 

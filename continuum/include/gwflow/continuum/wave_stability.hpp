@@ -25,8 +25,8 @@
 // depth-only rows (w = 0; its slip and Θ conditions have no x-derivative).
 // Wet scenes only: a dry column's top is the steady problem's lid over a dilute atmosphere of
 // grains, with no free surface of its own in the model (a surface carrying the lid's load made the
-// k = 0 spectrum of Table 1's dry rigid column grow at 1.39 1/s where the lid's decays; which of the
-// two is the model's answer is open, so neither is offered).
+// k = 0 spectrum of Table 1's dry rigid column grow at 1.39 1/s where the lid's decays at −0.11 1/s;
+// which of the two is the model's answer is open, so neither is offered).
 // Left out, as in the transient column: the fluid's normal deviatoric stress, the sidewall friction
 // on w_s, and the dependence of Eq. 18's μs^f on ∇·U in the shear stress.
 #include <Eigen/Core>

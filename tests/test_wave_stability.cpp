@@ -86,9 +86,10 @@ TEST(WaveStability, LongWavesTravelAtTheKinematicSpeedsOfTheSteadyFamily) {
     // with the added depth at the top: the two discretisations differ at O(Δz) (measured 0.42 % and
     // 0.16 % here, 0.28 % and 0.02 % on 100 cells).
     EXPECT_NEAR(speed, kinematic, 0.01 * std::abs(kinematic)) << "mode " << m;
-    // Neutral to first order: Re λ is even in k (λ(−k) = conj λ(k)), so O(k²).
+    // Neutral to first order: Re λ is even in k (λ(−k) = conj λ(k)), so O(k²), and its next term,
+    // O(k⁴), is (kh)² ~ 1e-12 of it here (measured: 4.0000 for both).
     EXPECT_LT(std::abs(slow[m].real()), 1e-3 * k * std::abs(kinematic)) << "mode " << m;
-    EXPECT_NEAR(slow2[m].real() / slow[m].real(), 4.0, 0.2) << "mode " << m;
+    EXPECT_NEAR(slow2[m].real() / slow[m].real(), 4.0, 0.01) << "mode " << m;
     std::printf("mode %d: %.5g m/s against the reduction's %.5g; Re λ(2k) / Re λ(k) = %.4f\n", m, speed, kinematic,
                 slow2[m].real() / slow[m].real());
   }

@@ -390,7 +390,6 @@ Profiles wave_mode_profiles(const TransientProblem& problem, const WaveOperator&
                             double& surface_share) {
   const Grid& g = problem.grid();
   const int N = g.cells();
-  const bool wet = problem.terms().fluid_phase;
   auto volume = [&](int f) { return f == 0 ? cd(0.0) : f < N ? v[problem.index_volume(f)] : v[op.index_top_volume]; };
   auto ws = [&](int f) {
     return f == 0 ? cd(0.0) : f < N ? v[problem.index_ws(f)] : cd((op.top_velocity * v).value());
@@ -399,7 +398,7 @@ Profiles wave_mode_profiles(const TransientProblem& problem, const WaveOperator&
   for (int i = 0; i < N; ++i) {
     fields[0].push_back((volume(i + 1) - volume(i)) / g.widths[i]);
     fields[1].push_back(v[problem.index_us(i)]);
-    fields[2].push_back(wet ? v[problem.index_uf(i)] : cd(NAN));
+    fields[2].push_back(v[problem.index_uf(i)]);
     fields[3].push_back(v[problem.index_log_theta(i)]);
     fields[4].push_back(0.5 * (ws(i) + ws(i + 1)));
   }

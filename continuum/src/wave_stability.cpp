@@ -220,7 +220,11 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     const double us = b.c.us.a, uf = b.c.uf.a, theta = b.c.theta.a;
     const Form dWdz = (W(i + 1) - W(i)) / dz;
     // x-momentum of the grains (Eq. 4), as LHS − RHS.
-    Form xs = rho_s * ik * (2.0 * b.a * us * U(i) + us * us * b.slope * A(i)) + ik * cell_delta(i, b.c.pressure);
+    // −∂p_s/∂x; with the alpha_only gradient closure (as the depth-only rows) only (∂p_s/∂αs)|_Θ ∂αs/∂x.
+    const Form dps = s.closures.pressure_gradient == PressureGradientModel::alpha_only
+                         ? Form((b.c.pressure.v[0] * b.slope) * A(i))
+                         : cell_delta(i, b.c.pressure);
+    Form xs = rho_s * ik * (2.0 * b.a * us * U(i) + us * us * b.slope * A(i)) + ik * dps;
     xs -= -(4.0 / 3.0) * k2 * b.mu * U(i) - (2.0 / 3.0) * ik * b.mu * dWdz;
     if (b.bulk > 0.0) xs -= ik * b.bulk * (ik * U(i) + dWdz);
     if (i + 1 < N) xs -= ik * face[i + 1].flux.solid_stress.v[8] * W(i + 1) / dz;

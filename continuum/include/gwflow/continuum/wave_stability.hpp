@@ -11,9 +11,11 @@
 //     is no longer 0 but −ik ∫₀^z (δ(αs u_s) + δ(αf u_f)) dz' (impermeable bed), so the fluid's
 //     normal velocity is w_f = (j − αs w_s)/αf;
 //   - x-momentum: advection ∂(α ρ u u)/∂x, the fluid-pressure gradient −α ik δp_f, the granular
-//     pressure gradient −ik δp_s, ∂τ_xx/∂x and the ∂w/∂x part of τ_xz (Eqs. 8, 15, 17 with the
-//     viscosity of the depth-only rows). δp_f follows from the fluid's normal momentum, integrated
-//     down from the surface, where p_f = 0 on the moved surface: δp_f(h) = ρf g cosθ η;
+//     pressure gradient −ik δp_s (with closures.granular_pressure_gradient = alpha_only, only
+//     (∂p_s/∂αs)|_Θ ik δαs, as in the depth-only rows), ∂τ_xx/∂x and the ∂w/∂x part of τ_xz
+//     (Eqs. 8, 15, 17 with the viscosity of the depth-only rows). δp_f follows from the fluid's
+//     normal momentum, integrated down from the surface, where p_f = 0 on the moved surface:
+//     δp_f(h) = ρf g cosθ η;
 //   - normal momentum (the grains', with δp_f eliminated as in the transient column): advection,
 //     ∂τ_zx/∂x, the ∂u/∂x part of τ_zz, and the inertia and drag of j;
 //   - Θ (Eq. 12): advection, conduction along x, the ∂w/∂x part of the shear production and the

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Draw gwflow stability's output: the depth-only spectrum near the origin and the leading modes'
 shapes (spectrum.csv, modes.csv), and the downslope waves' growth rates: the reduction's (long_wave.csv)
-and the full model's (waves.csv, where computed); with
+and the full model's (waves.csv, where computed) with its leading mode (waves_mode.csv); with
 --long-waves-only there is no spectrum, and only the last panel is drawn.
 usage: plot_stability.py OUT_DIR [title]   (writes stability.png)"""
 import csv
@@ -65,13 +65,32 @@ def long_wave_panel(out, info, ax):
     ax.legend(fontsize=7)
 
 
+def wave_mode_panel(out, info, ax):
+    # The full model's leading mode where its growth is largest (waves_mode.csv): real parts solid,
+    # imaginary parts dashed, each field scaled to max |.| = 1.
+    with open(os.path.join(out, "waves_mode.csv")) as f:
+        rows = list(csv.DictReader(f))
+    z = [float(r["z"]) * 1e3 for r in rows]
+    for (field, label), colour in zip([("alpha_s", "δαs"), ("u_s", "δu_s"), ("u_f", "δu_f"), ("log_theta", "δ ln Θ")],
+                                      ["C0", "C1", "C2", "C3"]):
+        ax.plot([float(r["re_" + field]) for r in rows], z, color=colour, label=label)
+        ax.plot([float(r["im_" + field]) for r in rows], z, color=colour, ls="--")
+    m = info["waves"]["mode"]
+    ax.set_title(f"full model, k = {m['wavenumber_1_m']:.3g} 1/m: λ = {m['growth_rate_1_s']:.3g} "
+                 f"{m['angular_frequency_1_s']:+.3g}i")
+    ax.set_xlabel("shape (real —, imaginary --)")
+    ax.set_ylabel("z [mm]")
+    ax.legend(fontsize=7)
+
+
 def main():
     out = sys.argv[1]
     title = sys.argv[2] if len(sys.argv) > 2 else out
     info = json.load(open(os.path.join(out, "stability.json")))
     has_depth = os.path.exists(os.path.join(out, "spectrum.csv")) and "modes" in info
     has_long = os.path.exists(os.path.join(out, "long_wave.csv")) and "verdict" in info.get("long_wave", {})
-    panels = (4 if has_depth else 0) + (1 if has_long else 0)
+    has_wave_mode = os.path.exists(os.path.join(out, "waves_mode.csv")) and "mode" in info.get("waves", {})
+    panels = (4 if has_depth else 0) + (1 if has_long else 0) + (1 if has_wave_mode else 0)
     if panels == 0:
         sys.exit("plot_stability.py: nothing to draw")
     fig, ax = plt.subplots(1, panels, figsize=(3.8 * panels + 0.5, 4), squeeze=False)
@@ -79,7 +98,9 @@ def main():
     if has_depth:
         depth_panels(out, info, ax)
     if has_long:
-        long_wave_panel(out, info, ax[-1])
+        long_wave_panel(out, info, ax[-2] if has_wave_mode else ax[-1])
+    if has_wave_mode:
+        wave_mode_panel(out, info, ax[-1])
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "stability.png"), dpi=110)

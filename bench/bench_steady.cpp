@@ -7,8 +7,8 @@
 #include <fmt/core.h>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/transient/column.hpp"
 
 using namespace gwflow;
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/continuum/transient/column.hpp"
 
 using namespace gwflow;
 

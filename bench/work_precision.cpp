@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
 
 using namespace gwflow;
 

@@ -1,20 +1,33 @@
 # gwflow_continuum: the paper's two-phase model — closures (header-only, templated for AD), the
-# scene, the steady 1D problem and the nonlinear methods, case-file parsing.
+# scene and the terms it needs (model/), grids and nonlinear methods (numerics/), the steady 1D
+# problem and its solver (steady/), the transient column (transient/), linear stability
+# (stability/), case-file parsing, the stress sweep and the OpenFOAM twin.
 add_library(gwflow_continuum
-  src/grid.cpp
-  src/local_physics.cpp
-  src/nonlinear.cpp
-  src/steady1d.cpp
+  src/model/local_physics.cpp
+  src/numerics/grid.cpp
+  src/numerics/nonlinear.cpp
+  src/steady/problem.cpp
+  src/steady/diagnostics.cpp
+  src/steady/profiles.cpp
+  src/steady/scene_family.cpp
+  src/steady/solve.cpp
+  src/steady/carry.cpp
+  src/steady/starts/column_from_rest.cpp
+  src/steady/starts/transient_start.cpp
+  src/steady/starts/depth_start.cpp
+  src/steady/starts/homotopy_start.cpp
+  src/steady/starts/coarse_start.cpp
+  src/steady/starts/front_following_start.cpp
+  src/transient/column.cpp
+  src/stability/depth_modes.cpp
+  src/stability/waves.cpp
+  src/stability/long_wave.cpp
   src/case_file.cpp
   src/sweep.cpp
-  src/steady_profiles.cpp
-  src/transient1d.cpp
-  src/stability.cpp
-  src/wave_stability.cpp
-  src/long_wave.cpp
   src/foam_case.cpp
 )
 target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(gwflow_continuum PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # the solver's internal headers
 target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)
 target_link_libraries(gwflow_continuum
   PUBLIC gwflow_io Eigen3::Eigen Ceres::ceres fmt::fmt

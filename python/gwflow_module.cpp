@@ -9,8 +9,9 @@
 #include <vector>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/steady/diagnostics.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
 #include "gwflow/io/profiles.hpp"
 
 namespace py = pybind11;

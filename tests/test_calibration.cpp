@@ -7,8 +7,8 @@
 
 #include "gwflow/calibrate/calibration.hpp"
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
 
 using namespace gwflow;
 

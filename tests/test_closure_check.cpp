@@ -9,8 +9,8 @@
 
 #include "gwflow/calibrate/closure_check.hpp"
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
 
 using namespace gwflow;
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "gwflow/continuum/local_physics.hpp"
+#include "gwflow/continuum/model/local_physics.hpp"
 
 using namespace gwflow;
 using namespace gwflow::closures;

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/long_wave.hpp"
+#include "gwflow/continuum/stability/long_wave.hpp"
 
 namespace gwflow {
 namespace {

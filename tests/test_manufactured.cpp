@@ -12,7 +12,7 @@
 #include <cmath>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
 
 using namespace gwflow;
 

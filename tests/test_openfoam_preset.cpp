@@ -10,8 +10,9 @@
 #include <cmath>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/steady/diagnostics.hpp"
+#include "gwflow/continuum/transient/column.hpp"
 
 using namespace gwflow;
 

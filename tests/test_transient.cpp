@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/stability.hpp"
-#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
+#include "gwflow/continuum/transient/column.hpp"
 
 namespace gwflow {
 namespace {

@@ -12,9 +12,9 @@
 #include <memory>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/long_wave.hpp"
-#include "gwflow/continuum/stability.hpp"
-#include "gwflow/continuum/wave_stability.hpp"
+#include "gwflow/continuum/stability/long_wave.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
+#include "gwflow/continuum/stability/waves.hpp"
 
 namespace gwflow {
 namespace {

@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
 
 namespace gwflow {
 namespace {

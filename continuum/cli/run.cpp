@@ -11,11 +11,11 @@
 #include <fstream>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/long_wave.hpp"
-#include "gwflow/continuum/stability.hpp"
-#include "gwflow/continuum/wave_stability.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/continuum/stability/long_wave.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
+#include "gwflow/continuum/stability/waves.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/transient/column.hpp"
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/progress.hpp"
 

@@ -11,9 +11,11 @@
 #include <sstream>
 
 #include "gwflow/continuum/case_file.hpp"
-#include "gwflow/continuum/stability.hpp"
-#include "gwflow/continuum/steady1d.hpp"
-#include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/steady/carry.hpp"
+#include "gwflow/continuum/steady/diagnostics.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 

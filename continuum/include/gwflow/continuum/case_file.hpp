@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "gwflow/continuum/scene.hpp"
+#include "gwflow/continuum/model/scene.hpp"
 #include "gwflow/io/schema.hpp"
 
 namespace gwflow {

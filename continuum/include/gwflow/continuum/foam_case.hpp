@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "gwflow/continuum/scene.hpp"
+#include "gwflow/continuum/model/scene.hpp"
 #include "gwflow/io/profiles.hpp"
 
 namespace gwflow {

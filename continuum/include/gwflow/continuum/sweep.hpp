@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "gwflow/continuum/scene.hpp"
+#include "gwflow/continuum/model/scene.hpp"
 
 namespace gwflow {
 

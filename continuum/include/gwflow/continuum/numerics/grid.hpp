@@ -2,7 +2,7 @@
 // A finite-volume grid over the depth: N cells between the bed (z = 0) and the top (z = h).
 #include <vector>
 
-#include "gwflow/continuum/scene.hpp"
+#include "gwflow/continuum/model/scene.hpp"
 
 namespace gwflow {
 

@@ -1,4 +1,4 @@
-#include "gwflow/continuum/wave_stability.hpp"
+#include "gwflow/continuum/stability/waves.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -11,8 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "gwflow/continuum/local_physics.hpp"
-#include "gwflow/continuum/stability.hpp"
+#include "gwflow/continuum/model/local_physics.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
 
 namespace gwflow {
 

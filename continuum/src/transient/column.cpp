@@ -1,4 +1,4 @@
-#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/continuum/transient/column.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>

@@ -1,4 +1,4 @@
-#include "gwflow/continuum/local_physics.hpp"
+#include "gwflow/continuum/model/local_physics.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "gwflow/continuum/grid.hpp"
+#include "gwflow/continuum/numerics/grid.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -42,7 +42,7 @@
 #include <string>
 #include <vector>
 
-#include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
 
 namespace gwflow {
 

@@ -1,4 +1,5 @@
-#include "gwflow/continuum/long_wave.hpp"
+#include "gwflow/continuum/stability/long_wave.hpp"
+#include "gwflow/continuum/steady/diagnostics.hpp"
 
 #include <fmt/core.h>
 

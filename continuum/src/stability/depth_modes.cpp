@@ -1,5 +1,5 @@
-#include "gwflow/continuum/stability.hpp"
-#include "gwflow/continuum/nonlinear.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
+#include "gwflow/continuum/numerics/nonlinear.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>

@@ -37,7 +37,7 @@
 #include <string>
 #include <vector>
 
-#include "gwflow/continuum/transient1d.hpp"
+#include "gwflow/continuum/transient/column.hpp"
 
 namespace gwflow {
 

@@ -1,4 +1,5 @@
-#include "gwflow/continuum/steady_profiles.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
+#include "gwflow/continuum/steady/diagnostics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -16,7 +16,7 @@
 #include "gwflow/continuum/closures/restitution.hpp"
 #include "gwflow/continuum/closures/viscosity.hpp"
 #include "gwflow/continuum/closures/wall.hpp"
-#include "gwflow/continuum/scene.hpp"
+#include "gwflow/continuum/model/scene.hpp"
 
 namespace gwflow {
 

@@ -1,4 +1,4 @@
-#include "gwflow/continuum/nonlinear.hpp"
+#include "gwflow/continuum/numerics/nonlinear.hpp"
 
 #include <Eigen/KLUSupport>
 #include <fmt/core.h>

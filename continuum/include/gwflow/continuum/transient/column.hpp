@@ -30,11 +30,11 @@
 #include <string>
 #include <vector>
 
-#include "gwflow/continuum/grid.hpp"
-#include "gwflow/continuum/local_physics.hpp"
-#include "gwflow/continuum/nonlinear.hpp"
-#include "gwflow/continuum/scene.hpp"
-#include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/numerics/grid.hpp"
+#include "gwflow/continuum/model/local_physics.hpp"
+#include "gwflow/continuum/numerics/nonlinear.hpp"
+#include "gwflow/continuum/model/scene.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/io/profiles.hpp"
 
 namespace gwflow {

@@ -11,7 +11,7 @@
 #include "gwflow/continuum/closures/frictional_stress.hpp"
 #include "gwflow/continuum/closures/restitution.hpp"
 #include "gwflow/continuum/closures/viscosity.hpp"
-#include "gwflow/continuum/constants.hpp"
+#include "gwflow/continuum/model/constants.hpp"
 
 namespace gwflow {
 

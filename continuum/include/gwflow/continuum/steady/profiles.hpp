@@ -2,7 +2,7 @@
 // A steady solution as depth profiles (the io/ Profiles type shared with the coarse-graining):
 // z,alpha_s,u_s,u_f,theta,p_s at the cell centres (u_f NaN in a dry scene), the resolved
 // parameters as attributes; with closure_fields, also the closures' values at the solution.
-#include "gwflow/continuum/steady1d.hpp"
+#include "gwflow/continuum/steady/carry.hpp"
 #include "gwflow/io/profiles.hpp"
 
 namespace gwflow {

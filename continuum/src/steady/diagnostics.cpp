@@ -1,0 +1,181 @@
+#include "gwflow/continuum/steady/diagnostics.hpp"
+#include "gwflow/continuum/steady/bed_half_cell.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gwflow {
+
+double budget_residual(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const SteadyBudgets b = budgets(problem, x);
+  const double drive = b.solid_gravity + b.fluid_gravity;
+  const double solid = std::abs(b.solid_gravity + b.drag_on_solid - b.sidewall - b.solid_bed_stress) / drive;
+  const double fluid = std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive;
+  const double g = s.gravity, rho = s.grains.density, d = s.grains.diameter;
+  // What a converged residual can leave unbalanced: each Θ row ≤ tolerance × ρs g √(g ds) Δz.
+  const double left_by_solver = s.numerics.tolerance * rho * g * std::sqrt(g * d) * s.depth;
+  const double theta = std::abs(b.theta_production + b.theta_fluid + b.theta_bed_flux - b.theta_dissipation) /
+                       std::max(b.theta_production + b.theta_dissipation, left_by_solver / kBudgetTolerance);
+  return std::max({solid, fluid, theta});
+}
+
+bool dry_column_stands(const Scene& s) {
+  if (s.has_fluid() || s.closures.frictional_stress != closures::FrictionalStressModel::paper) return false;
+  const double t = std::tan(s.slope);
+  if (t > std::sin(s.friction.friction_angle)) return false;
+  return s.bed == BedType::erodible || t <= std::tan(s.wall.friction_angle);
+}
+
+SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const Grid& g = problem.grid();
+  const auto cells = problem.cell_states(x);
+  const int N = g.cells();
+  SteadySummary out{};
+  constexpr double kSurfaceFraction = 0.01;
+  double mass = 0.0, qs = 0.0, qf = 0.0, clipped = 0.0, theta_max = 0.0;
+  const ClosureParams cp = ClosureParams::of(s);
+  for (int i = 0; i < N; ++i) {
+    const auto& c = cells[i];
+    mass += c.alpha * g.widths[i];
+    qs += c.alpha * c.us * g.widths[i];
+    qf += c.alpha_f * c.uf * g.widths[i];
+    theta_max = std::max(theta_max, c.theta);
+    if (problem.terms().stokes_restitution && closures::restitution_stokes_unclipped(c.theta, cp.restitution) < 0.0)
+      clipped += g.widths[i];
+  }
+  out.mean_solid_fraction = mass / s.depth;
+  out.solid_discharge = qs;
+  out.fluid_discharge = problem.terms().fluid_phase ? qf : 0.0;
+  out.max_granular_temperature = theta_max;
+  out.restitution_clip_fraction = clipped / s.depth;
+  // Granular surface: the top-most crossing of αs = 0.01 (interpolated in ln αs).
+  int top = N - 1;
+  while (top > 0 && cells[top].alpha < kSurfaceFraction) --top;
+  if (top == N - 1) {
+    out.granular_surface_height = s.depth;
+  } else {
+    const double a = std::log(cells[top].alpha), b = std::log(std::max(cells[top + 1].alpha, 1e-300));
+    const double t = (a - std::log(kSurfaceFraction)) / (a - b);
+    out.granular_surface_height = g.centres[top] + t * (g.centres[top + 1] - g.centres[top]);
+  }
+  out.surface_solid_velocity = cells[top].us;
+  {
+    const double half = 0.5 * cells[0].alpha;
+    out.half_concentration_height = s.depth;
+    for (int i = N - 1; i > 0; --i)
+      if (cells[i - 1].alpha >= half && cells[i].alpha < half) {
+        const double t = (cells[i - 1].alpha - half) / (cells[i - 1].alpha - cells[i].alpha);
+        out.half_concentration_height = g.centres[i - 1] + t * (g.centres[i] - g.centres[i - 1]);
+        break;
+      }
+  }
+  double umax = 0.0;
+  for (int i = 0; i <= top; ++i) umax = std::max(umax, cells[i].us);
+  double z_base = 0.0;
+  if (!(cells[0].us >= 0.01 * umax)) {
+    for (int i = 1; i <= top; ++i)
+      if (cells[i].us >= 0.01 * umax) {
+        const double t = (0.01 * umax - cells[i - 1].us) / (cells[i].us - cells[i - 1].us);
+        z_base = g.centres[i - 1] + t * (g.centres[i] - g.centres[i - 1]);
+        break;
+      }
+  }
+  out.flowing_layer_thickness = std::max(0.0, out.granular_surface_height - z_base);
+  out.jammed = umax < 100.0 * s.numerics.strain_rate_regularisation * s.depth;
+  if (out.jammed) out.flowing_layer_thickness = 0.0;
+  out.bed_normal_stress = std::exp(x[problem.index_log_pressure(0)]);
+  out.top_granular_pressure = std::exp(x[problem.index_log_pressure(N)]);
+  std::vector<double> alpha(N);
+  for (int i = 0; i < N; ++i) alpha[i] = cells[i].alpha;
+  out.inverted_layers = inverted_layers(alpha);
+  return out;
+}
+
+int inverted_layers(const std::vector<double>& solid_fraction, double contrast) {
+  int layers = 0;
+  double trough = INFINITY, peak = -INFINITY;  // lowest αs since the last layer; the layer's highest
+  bool in_layer = false;
+  for (double a : solid_fraction) {
+    if (!in_layer) {
+      trough = std::min(trough, a);
+      if (a > trough + contrast) {
+        ++layers;
+        in_layer = true;
+        peak = a;
+      }
+    } else {
+      peak = std::max(peak, a);
+      if (a < peak - contrast) {
+        in_layer = false;
+        trough = a;
+      }
+    }
+  }
+  return layers;
+}
+
+ColumnVerdict column_verdict(const std::vector<std::pair<double, double>>& samples) {
+  ColumnVerdict out;
+  if (samples.empty()) return out;
+  out.window_end = samples.back().first;
+  out.window_start = out.window_end * 2.0 / 3.0;
+  std::vector<double> u;
+  for (const auto& [t, v] : samples)
+    if (t >= out.window_start) u.push_back(v);
+  if (u.size() < 4) return out;
+  const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
+  out.lowest = *lo;
+  out.highest = *hi;
+  out.first = u.front();
+  out.last = u.back();
+  const size_t half = u.size() / 2;
+  double first = 0.0, second = 0.0, mean = 0.0;
+  for (size_t i = 0; i < u.size(); ++i) (i < half ? first : second) += u[i], mean += u[i];
+  first /= half;
+  second /= u.size() - half;
+  mean /= u.size();
+  const double range = *hi - *lo;
+  out.verdict = range <= 0.01 * std::abs(mean) ? "settled" : second - first > 0.3 * range ? "accelerating" : "unsettled";
+  return out;
+}
+
+SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const Grid& g = problem.grid();
+  const auto c = problem.cell_states(x);
+  const int N = g.cells();
+  SteadyBudgets b{};
+  const double sin_t = std::sin(s.slope);
+  for (int i = 0; i < N; ++i) {
+    const double dz = g.widths[i];
+    b.solid_gravity += c[i].alpha * s.grains.density * s.gravity * sin_t * dz;
+    if (problem.terms().fluid_phase) b.fluid_gravity += c[i].alpha_f * s.fluid_properties.density * s.gravity * sin_t * dz;
+    b.drag_on_solid += c[i].drag_K * c[i].slip * dz;
+    if (problem.terms().sidewall)
+      b.sidewall += s.sidewall_coefficient() * c[i].pressure * closures::smooth_sign(c[i].us, s.numerics.sign_velocity) * dz;
+    b.theta_dissipation += c[i].dissipation * dz;
+    b.theta_fluid += c[i].gamma * dz;
+    b.solid_fraction_integral += c[i].alpha * dz;
+    if (i > 0) {
+      const double delta = g.face_spacing[i];
+      const FaceFlux<double> f = face_flux(s, (c[i].us - c[i - 1].us) / delta, 0.5 * (c[i].mu_c + c[i - 1].mu_c),
+                                           0.5 * (c[i].p_f + c[i - 1].p_f), 0.5 * (c[i].alpha_f + c[i - 1].alpha_f),
+                                           (c[i].uf - c[i - 1].uf) / delta, 0.5 * (c[i].kappa + c[i - 1].kappa),
+                                           (c[i].theta - c[i - 1].theta) / delta);
+      b.theta_production += f.production * delta;
+    }
+  }
+  const double delta = g.face_spacing[0];
+  const FaceFlux<double> bed = bed_half_cell(s, ClosureParams::of(s), c[0], x[problem.index_log_pressure(0)],
+                                             x[problem.index_wall_slip()], x[problem.index_wall_log_theta()], delta)
+                                   .flux;
+  b.theta_production += bed.production * delta;
+  b.solid_bed_stress = bed.solid_stress;
+  b.fluid_bed_stress = problem.terms().fluid_phase ? bed.fluid_stress : 0.0;
+  b.theta_bed_flux = -bed.conduction;
+  b.pressure_drop = std::exp(x[problem.index_log_pressure(0)]) - std::exp(x[problem.index_log_pressure(N)]);
+  return b;
+}
+}  // namespace gwflow

@@ -1,0 +1,421 @@
+#include "gwflow/continuum/steady/problem.hpp"
+#include "gwflow/continuum/steady/bed_half_cell.hpp"
+
+#include <ceres/jet.h>
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace gwflow {
+
+SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(grid)), reference_grid_(grid_) {
+  cells_ = grid_.cells();
+  set_scene(scene);
+}
+
+void SteadyProblem::set_scene(const Scene& scene) {
+  // The domain is the column (z from the bed to h): a scene of another depth — a continuation in
+  // scene.depth — gets the grid the problem was built with, scaled to it, so the state's cells
+  // keep their place in z/h (once, the grid kept the first depth, and only the inventory α0 h
+  // followed the new one). It is scaled from that grid, not from the last one, so that a
+  // continuation that comes back to the first depth comes back to its grid to the bit: scaled
+  // step by step, the grid was left some ulps off after the depth start, and Newton from a fast
+  // column's state after it converged or not by that (sweep case 106).
+  grid_ = reference_grid_;
+  const double top = grid_.faces.empty() ? 0.0 : grid_.faces.back();
+  if (top > 0.0 && scene.depth > 0.0 && std::abs(scene.depth - top) > 1e-12 * top) {
+    const double f = scene.depth / top;
+    for (auto* v : {&grid_.faces, &grid_.centres, &grid_.widths, &grid_.face_spacing})
+      for (double& z : *v) z *= f;
+  }
+  scene_ = scene;
+  terms_ = Terms::of(scene_);
+  params_ = ClosureParams::of(scene_);
+  nv_ = terms_.fluid_phase ? 4 : 3;
+  n_ = cells_ * nv_ + 3;
+}
+
+void SteadyProblem::set_grid(Grid grid) {
+  if (grid.cells() != cells_) throw std::invalid_argument("set_grid: the grid must have the problem's cells");
+  if (std::abs(grid.faces.back() - scene_.depth) > 1e-12 * scene_.depth)
+    throw std::invalid_argument("set_grid: the grid must span the scene's depth");
+  reference_grid_ = grid;
+  grid_ = std::move(grid);
+}
+
+template <class T>
+void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>* b, const CellState<T>& c,
+                               const CellState<T>* a, T* out) const {
+  using std::exp;
+  using std::log;
+  using std::sinh;
+  const Scene& s = scene_;
+  const int N = cells_;
+  const double dz = grid_.widths[i];
+  const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
+  const bool has_prev = i > 0, has_next = i < N - 1;
+
+  FaceFlux<T> lower, upper;
+  BedHalfCell<T> bed;
+  T production_dz(0.0);
+  if (has_prev) {
+    const double delta = grid_.face_spacing[i];
+    lower = face_flux(s, T((c.us - b->us) / delta), T(0.5 * (c.mu_c + b->mu_c)), T(0.5 * (c.p_f + b->p_f)),
+                      T(0.5 * (c.alpha_f + b->alpha_f)), T((c.uf - b->uf) / delta), T(0.5 * (c.kappa + b->kappa)),
+                      T((c.theta - b->theta) / delta));
+    production_dz += 0.5 * delta * lower.production;
+  } else {
+    // Half cell between the bed and the first centre: wall values u_w, Θ_w.
+    const double delta = grid_.face_spacing[0];
+    bed = bed_half_cell(s, params_, c, v.log_p_lo, v.wall_slip, v.wall_log_theta, delta);
+    lower = bed.flux;
+    production_dz += delta * lower.production;
+  }
+  if (has_next) {
+    const double delta = grid_.face_spacing[i + 1];
+    upper = face_flux(s, T((a->us - c.us) / delta), T(0.5 * (c.mu_c + a->mu_c)), T(0.5 * (c.p_f + a->p_f)),
+                      T(0.5 * (c.alpha_f + a->alpha_f)), T((a->uf - c.uf) / delta), T(0.5 * (c.kappa + a->kappa)),
+                      T((a->theta - c.theta) / delta));
+    production_dz += 0.5 * delta * upper.production;
+  }  // the top face (the water surface): no shear for either phase, no flux of Θ
+
+  const double sin_t = std::sin(s.slope);
+  // Normal balance of the grains in cell i, divided by the cell pressure √(P_i P_{i+1}).
+  T weight = s.normal_buoyant_weight() * dz * c.alpha;
+  if (s.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+    // (∂p_s/∂αs)|_Θ ∂αs/∂z = ∂p_s/∂z − (p_s^c/Θ) ∂Θ/∂z (p_s^c ∝ Θ at fixed αs): over the cell,
+    // P_i − P_{i+1} = W αs Δz − (p_s^c/Θ)_i (Θ_{i+1/2} − Θ_{i−1/2}), Θ on faces by geometric means.
+    const T theta_lo = has_prev ? T(exp(0.5 * (v.log_theta + log(b->theta)))) : T(exp(v.wall_log_theta));
+    const T theta_hi = has_next ? T(exp(0.5 * (v.log_theta + log(a->theta)))) : c.theta;
+    weight -= (c.pressure - c.p_f) / c.theta * (theta_hi - theta_lo);
+  }
+  out[0] = 2.0 * sinh(0.5 * (v.log_p_lo - v.log_p_hi)) - weight * exp(-c.log_pressure);
+  const std::array<double, 4> added = sources_.empty() ? std::array<double, 4>{} : sources_[i];
+  if (!sources_.empty()) out[0] -= added[0] * exp(-c.log_pressure);
+  // Solid x-momentum (Eq. 4): sidewall friction opposes the motion (NOTES.md: the printed + is a typo).
+  T sidewall(0.0);
+  if (terms_.sidewall)
+    sidewall = s.sidewall_coefficient() * c.pressure * closures::smooth_sign(c.us, s.numerics.sign_velocity);
+  const T drag = c.drag_K * c.slip;  // F of Eq. 5, on the grains
+  // Balances are written as −(flux difference + sources) so that dx/dτ = −r is the physical
+  // direction of time (pseudo-transient continuation needs it).
+  out[1] = -(upper.solid_stress - lower.solid_stress + dz * (drag + c.alpha * rho_s * g * sin_t - sidewall) - added[1]) /
+           (dz * rho_s * g);
+  // Fluid x-momentum (Eq. 3).
+  if (terms_.fluid_phase)
+    out[2] = -(upper.fluid_stress - lower.fluid_stress +
+              dz * (-drag + c.alpha_f * s.fluid_properties.density * g * sin_t) - added[2]) /
+             (dz * rho_s * g);
+  // Fluctuation energy (Eq. 12), steady.
+  out[3] = -(upper.conduction - lower.conduction + production_dz + dz * (c.gamma - c.dissipation) - added[3]) /
+           (dz * rho_s * g * std::sqrt(g * d));
+
+  if (i == 0) {
+    const double stress_scale = rho_s * g * d, flux_scale = rho_s * std::pow(g * d, 1.5);
+    if (s.bed == BedType::erodible) {
+      out[4] = v.wall_slip / std::sqrt(g * d);  // no slip
+      out[5] = v.wall_log_theta - v.log_theta;  // zero flux of Θ
+    } else {
+      T tau_w, q_w;
+      if (s.closures.wall == WallModel::johnson_jackson) {
+        tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, v.wall_slip, T(s.homotopy.yield_weight * bed.pf_w),
+                                            params_.wall, s.numerics.sign_velocity);
+        q_w = closures::wall_fluctuation_flux(bed.alpha_w, bed.theta_w, v.wall_slip, params_.wall);
+      } else {
+        // OpenFOAM evaluates its wall patch with αs of the cell next to it (zeroGradient) and Θ_w.
+        const T mu_c_w = closures::collisional_viscosity(s.closures.viscosity, c.alpha, bed.theta_w, c.eta, rho_s, d);
+        const T mu_f_w = s.homotopy.yield_weight *
+                         closures::frictional_viscosity(s.closures.frictional_stress, c.p_f,
+                                                        T((c.us - v.wall_slip) / grid_.face_spacing[0]), T(0.0),
+                                                        s.friction, s.numerics.strain_rate_regularisation);
+        tau_w = closures::wall_shear_stress_openfoam(c.alpha, bed.theta_w, v.wall_slip, T((mu_c_w + mu_f_w) / mu_c_w),
+                                                     params_.wall);
+        q_w = closures::wall_fluctuation_flux_openfoam(c.alpha, c.theta, bed.theta_w, v.wall_slip, params_.wall);
+      }
+      out[4] = (lower.solid_stress - tau_w - wall_sources_[0]) / stress_scale;
+      out[5] = (lower.conduction + q_w - wall_sources_[1]) / flux_scale;
+    }
+  }
+}
+
+void SteadyProblem::cell_rows(int i, const BlockVars<double>& v, const CellState<double>* below,
+                              const CellState<double>& cell, const CellState<double>* above, double out[6]) const {
+  cell_block(i, v, below, cell, above, out);
+}
+
+void SteadyProblem::residual(const Vector& x, Vector& r) const {
+  r.resize(n_);
+  const std::vector<CellState<double>> states = cell_states(x);
+  double out[6];
+  for (int i = 0; i < cells_; ++i) {
+    const BlockVars<double> v{x[index_log_pressure(i)], x[index_log_pressure(i + 1)], x[index_log_theta(i)],
+                              x[index_wall_slip()], x[index_wall_log_theta()]};
+    cell_block(i, v, i > 0 ? &states[i - 1] : nullptr, states[i], i + 1 < cells_ ? &states[i + 1] : nullptr, out);
+    r[i * nv_] = out[0];
+    r[index_us(i)] = out[1];
+    if (terms_.fluid_phase) r[index_uf(i)] = out[2];
+    r[index_log_theta(i)] = out[3];
+    if (i == 0) {
+      r[cells_ * nv_ + 1] = out[4];
+      r[cells_ * nv_ + 2] = out[5];
+    }
+  }
+  if (scene_.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+    // The normal rows no longer sum to P_0 − P_N = W α0 h: the inventory is summed as it is.
+    double mass = 0.0;
+    for (int i = 0; i < cells_; ++i) mass += states[i].alpha * grid_.widths[i];
+    r[cells_ * nv_] = mass / (scene_.mean_solid_fraction * scene_.depth) - 1.0;
+    return;
+  }
+  const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
+  r[cells_ * nv_] = (std::exp(x[index_log_pressure(0)]) - std::exp(x[index_log_pressure(cells_)])) / load - 1.0;
+}
+
+namespace {
+// The unknowns the rows of cell i depend on, numbered locally: ln P on faces i−1…i+2, u_s, (u_f,)
+// ln Θ of cells i−1…i+1, then u_w and ln Θ_w — 15 in a wet scene, 12 in a dry one, whose jets
+// carry no fluid slots at all.
+template <bool Wet>
+struct Layout {
+  static constexpr int kLocal = Wet ? 15 : 12;
+  static constexpr int kCell = Wet ? 5 : 4;  // a cell's own: ln P below, ln P above, u_s, (u_f,) ln Θ
+  static constexpr int q(int k) { return k; }
+  static constexpr int us(int k) { return 4 + k; }
+  static constexpr int uf(int k) { return 7 + k; }
+  static constexpr int log_theta(int k) { return (Wet ? 10 : 7) + k; }
+  static constexpr int wall_slip = Wet ? 13 : 10;
+  static constexpr int wall_log_theta = Wet ? 14 : 11;
+};
+
+// A cell's state is differentiated once, with jets over its own unknowns, then its derivatives
+// are placed in the local numbering of each of the three blocks that use it.
+template <int M, int C>
+ceres::Jet<double, M> lift(const ceres::Jet<double, C>& v, const int* slots) {
+  ceres::Jet<double, M> out(v.a);
+  for (int k = 0; k < C; ++k) out.v[slots[k]] = v.v[k];
+  return out;
+}
+
+template <int M, int C>
+CellState<ceres::Jet<double, M>> lift(const CellState<ceres::Jet<double, C>>& c, const int* slots) {
+  CellState<ceres::Jet<double, M>> o;
+  auto L = [slots](const ceres::Jet<double, C>& v) { return lift<M, C>(v, slots); };
+  o.log_pressure = L(c.log_pressure);
+  o.pressure = L(c.pressure);
+  o.theta = L(c.theta);
+  o.restitution = L(c.restitution);
+  o.eta = L(c.eta);
+  o.alpha = L(c.alpha);
+  o.alpha_f = L(c.alpha_f);
+  o.mu_c = L(c.mu_c);
+  o.kappa = L(c.kappa);
+  o.p_f = L(c.p_f);
+  o.us = L(c.us);
+  o.uf = L(c.uf);
+  o.slip = L(c.slip);
+  o.drag_K = L(c.drag_K);
+  o.dissipation = L(c.dissipation);
+  o.gamma = L(c.gamma);
+  return o;
+}
+}  // namespace
+
+void SteadyProblem::jacobian(const Vector& x, Vector& r, SparseMatrix& J) const {
+  if (terms_.fluid_phase) jacobian_impl<true>(x, r, J);
+  else jacobian_impl<false>(x, r, J);
+}
+
+template <bool Wet>
+void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) const {
+  using Lay = Layout<Wet>;
+  constexpr int M = Lay::kLocal, C = Lay::kCell;
+  using BlockJet = ceres::Jet<double, M>;
+  using CellJet = ceres::Jet<double, C>;
+  r.resize(n_);
+  std::vector<CellState<CellJet>> states(cells_);
+  for (int i = 0; i < cells_; ++i) {
+    const CellJet lo(x[index_log_pressure(i)], 0), hi(x[index_log_pressure(i + 1)], 1);
+    const CellJet uf = Wet ? CellJet(x[index_uf(i)], 3) : CellJet(0.0);
+    states[i] = cell_state(scene_, terms_, params_, CellJet(0.5 * (lo + hi)), CellJet(x[index_us(i)], 2), uf,
+                           CellJet(x[index_log_theta(i)], C - 1));
+  }
+  int slots[3][C];
+  for (int k = 0; k < 3; ++k) {
+    slots[k][0] = Lay::q(k);
+    slots[k][1] = Lay::q(k + 1);
+    slots[k][2] = Lay::us(k);
+    if constexpr (Wet) slots[k][3] = Lay::uf(k);
+    slots[k][C - 1] = Lay::log_theta(k);
+  }
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(static_cast<size_t>(cells_) * nv_ * M + 16);
+  int cols[M];
+  BlockJet out[6];
+  auto put = [&](int row, const BlockJet& v) {
+    r[row] = v.a;
+    for (int m = 0; m < M; ++m)
+      if (cols[m] >= 0) trip.emplace_back(row, cols[m], v.v[m]);
+  };
+  CellState<BlockJet> prev, here, next;
+  for (int i = 0; i < cells_; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      const int face = i - 1 + k;
+      cols[Lay::q(k)] = (face >= 0 && face <= cells_) ? index_log_pressure(face) : -1;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const int c = i - 1 + k;
+      const bool in = c >= 0 && c < cells_;
+      cols[Lay::us(k)] = in ? index_us(c) : -1;
+      if constexpr (Wet) cols[Lay::uf(k)] = in ? index_uf(c) : -1;
+      cols[Lay::log_theta(k)] = in ? index_log_theta(c) : -1;
+    }
+    cols[Lay::wall_slip] = index_wall_slip();
+    cols[Lay::wall_log_theta] = index_wall_log_theta();
+    const BlockVars<BlockJet> v{BlockJet(x[index_log_pressure(i)], Lay::q(1)),
+                                BlockJet(x[index_log_pressure(i + 1)], Lay::q(2)),
+                                BlockJet(x[index_log_theta(i)], Lay::log_theta(1)),
+                                BlockJet(x[index_wall_slip()], Lay::wall_slip),
+                                BlockJet(x[index_wall_log_theta()], Lay::wall_log_theta)};
+    here = lift<M, C>(states[i], slots[1]);
+    if (i > 0) prev = lift<M, C>(states[i - 1], slots[0]);
+    if (i + 1 < cells_) next = lift<M, C>(states[i + 1], slots[2]);
+    cell_block(i, v, i > 0 ? &prev : nullptr, here, i + 1 < cells_ ? &next : nullptr, out);
+    put(i * nv_, out[0]);
+    put(index_us(i), out[1]);
+    if (terms_.fluid_phase) put(index_uf(i), out[2]);
+    put(index_log_theta(i), out[3]);
+    if (i == 0) {
+      put(cells_ * nv_ + 1, out[4]);
+      put(cells_ * nv_ + 2, out[5]);
+    }
+  }
+  const int row = cells_ * nv_;
+  if (scene_.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+    // A dense row: every cell's αs (of its two face pressures and its Θ).
+    const double inventory = scene_.mean_solid_fraction * scene_.depth;
+    double mass = 0.0;
+    for (int i = 0; i < cells_; ++i) {
+      const double w = grid_.widths[i] / inventory;
+      mass += states[i].alpha.a * grid_.widths[i];
+      trip.emplace_back(row, index_log_pressure(i), w * states[i].alpha.v[0]);
+      trip.emplace_back(row, index_log_pressure(i + 1), w * states[i].alpha.v[1]);
+      trip.emplace_back(row, index_log_theta(i), w * states[i].alpha.v[C - 1]);
+    }
+    r[row] = mass / inventory - 1.0;
+  } else {
+    const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
+    const double p0 = std::exp(x[index_log_pressure(0)]), pN = std::exp(x[index_log_pressure(cells_)]);
+    r[row] = (p0 - pN) / load - 1.0;
+    trip.emplace_back(row, index_log_pressure(0), p0 / load);
+    trip.emplace_back(row, index_log_pressure(cells_), -pN / load);
+  }
+  J.resize(n_, n_);
+  J.setFromTriplets(trip.begin(), trip.end());
+}
+
+Vector SteadyProblem::pseudo_time_mass() const {
+  Vector m = Vector::Zero(n_);
+  for (int i = 0; i < cells_; ++i) {
+    m[index_us(i)] = 1.0;
+    if (terms_.fluid_phase) m[index_uf(i)] = 1.0;
+    m[index_log_theta(i)] = 1.0;
+  }
+  return m;
+}
+
+double SteadyProblem::step_limit(const Vector& /*x*/, const Vector& dx) const {
+  // Logarithmic unknowns (pressure, Θ) change by at most a factor e² per step.
+  double worst = 0.0;
+  for (int face = 0; face <= cells_; ++face) worst = std::max(worst, std::abs(dx[index_log_pressure(face)]));
+  for (int i = 0; i < cells_; ++i) worst = std::max(worst, std::abs(dx[index_log_theta(i)]));
+  worst = std::max(worst, std::abs(dx[index_wall_log_theta()]));
+  return worst > 2.0 ? 2.0 / worst : 1.0;
+}
+
+Vector SteadyProblem::initial_guess(bool resolved_atmosphere) const {
+  const Scene& s = scene_;
+  Vector x(n_);
+  const double gw = s.normal_buoyant_weight(), h = s.depth, a0 = s.mean_solid_fraction;
+  const double theta0 = 0.02 * s.gravity * s.grains.diameter;
+  const double u0 = 0.1 * std::sqrt(s.gravity * h);
+  // A dilute column (α0 < α_min) starts settled: a layer at αs = (α_min + α_max)/2 holding the
+  // inventory, with the atmosphere of a uniform Θ0 above it (scale height ρs Θ0 / ((ρs − ρf) g
+  // cosθ)); from a uniform α0 its granular surface would have to cross most of the depth, which
+  // Newton does poorly. A dense one starts from its mean α0 (the Table 1 cases: measured, the
+  // settled start sends the rigid case's N ≥ 400 grid sequence onto the slow direct path).
+  const double a_settled =
+      a0 < s.friction.alpha_min ? 0.5 * (s.friction.alpha_min + s.friction.alpha_max) : a0;
+  const double h_settled = a0 * h / a_settled;
+  // The atmosphere's scale height at Θ0 is ~0.02 ds (3e-5 m for 1 mm grains in water): tens of
+  // e-folds per cell on any practical grid, a discrete normal balance far from any Newton step
+  // (stress sweep, case 0: initial residual 7e19). The resolved atmosphere has a scale height of
+  // at least half the widest cell and the Θ that makes it its own (p_s = ρs αs Θ when dilute:
+  // scale height ρs Θ / W); initial residual O(1). It is the second try, not the first: measured
+  // on 570 sweep cases as the only start, 45 failures became steady and 18 steady cases failed.
+  const double widest = *std::max_element(grid_.widths.begin(), grid_.widths.end());
+  const double scale_height =
+      std::max(s.grains.density * theta0 / gw, resolved_atmosphere ? 0.5 * widest : 0.0);
+  const double theta_atmosphere = gw * scale_height / s.grains.density;
+  const double p_surface = 1e-3 * gw * a0 * h;
+  for (int face = 0; face <= cells_; ++face) {
+    const double z = grid_.faces[face];
+    // The atmosphere's pressure falls by e per scale height, ~0.02 ds: over a deep clear layer
+    // it underflowed (e^-2500 in the stress sweep: 131 cases whose initial residual was not
+    // finite); capped at 500 e-folds (a ratio of 1e-217: empty, and still a normal double).
+    x[index_log_pressure(face)] = z < h_settled ? std::log(gw * a_settled * (h_settled - z) + p_surface)
+                                                : std::log(p_surface) - std::min((z - h_settled) / scale_height, 500.0);
+  }
+  for (int i = 0; i < cells_; ++i) {
+    x[index_us(i)] = u0 * grid_.centres[i] / h;
+    if (terms_.fluid_phase) x[index_uf(i)] = x[index_us(i)];
+    x[index_log_theta(i)] = std::log(grid_.centres[i] > h_settled ? theta_atmosphere : theta0);
+  }
+  x[index_wall_slip()] = s.bed == BedType::rigid ? 0.2 * u0 : 0.0;
+  x[index_wall_log_theta()] = std::log(theta0);
+  return x;
+}
+
+Vector SteadyProblem::interpolate_from(const SteadyProblem& other, const Vector& xo, bool extrapolate) const {
+  const Grid& go = other.grid();
+  auto interp = [extrapolate](const std::vector<double>& zs, const std::vector<double>& vs, double z) {
+    const bool end = z <= zs.front() || z >= zs.back();
+    if (end && (!extrapolate || zs.size() < 2)) return z <= zs.front() ? vs.front() : vs.back();
+    size_t k = static_cast<size_t>(std::upper_bound(zs.begin(), zs.end(), z) - zs.begin());
+    k = std::clamp<size_t>(k, 1, zs.size() - 1);
+    const double t = (z - zs[k - 1]) / (zs[k] - zs[k - 1]);
+    return (1 - t) * vs[k - 1] + t * vs[k];
+  };
+  std::vector<double> q(go.faces.size()), us(go.centres.size()), uf(go.centres.size()), st(go.centres.size());
+  for (size_t j = 0; j < go.faces.size(); ++j) q[j] = xo[other.index_log_pressure(static_cast<int>(j))];
+  for (int i = 0; i < go.cells(); ++i) {
+    us[i] = xo[other.index_us(i)];
+    uf[i] = other.terms().fluid_phase ? xo[other.index_uf(i)] : us[i];
+    st[i] = xo[other.index_log_theta(i)];
+  }
+  Vector x(n_);
+  for (int j = 0; j <= cells_; ++j) x[index_log_pressure(j)] = interp(go.faces, q, grid_.faces[j]);
+  for (int i = 0; i < cells_; ++i) {
+    x[index_us(i)] = interp(go.centres, us, grid_.centres[i]);
+    if (terms_.fluid_phase) x[index_uf(i)] = interp(go.centres, uf, grid_.centres[i]);
+    x[index_log_theta(i)] = interp(go.centres, st, grid_.centres[i]);
+  }
+  x[index_wall_slip()] = xo[other.index_wall_slip()];
+  x[index_wall_log_theta()] = xo[other.index_wall_log_theta()];
+  return x;
+}
+
+std::vector<CellState<double>> SteadyProblem::cell_states(const Vector& x) const {
+  if (x.size() != size())
+    throw std::invalid_argument(fmt::format("cell_states: a state of {} unknowns for a problem of {}", x.size(), size()));
+  std::vector<CellState<double>> out(cells_);
+  for (int i = 0; i < cells_; ++i) {
+    const double lnp = 0.5 * (x[index_log_pressure(i)] + x[index_log_pressure(i + 1)]);
+    out[i] = cell_state(scene_, terms_, params_, lnp, x[index_us(i)],
+                        terms_.fluid_phase ? x[index_uf(i)] : 0.0, x[index_log_theta(i)]);
+  }
+  return out;
+}
+}  // namespace gwflow

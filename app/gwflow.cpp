@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
   app.require_subcommand(1);
   gwflow::cli::add_solve_command(app);
-  {  // every case-file key of a schema, its range, default and meaning (the README's tables)
+  {  // every case-file key of a schema, its range, default and meaning (docs/user-guide.md's tables)
     auto* keys = app.add_subcommand("keys", "print every case-file key, its range, default and meaning");
     auto dem = std::make_shared<bool>(false);
     keys->add_flag("--dem", *dem, "the DEM case keys (gwflow dem) instead of the continuum ones");

@@ -209,8 +209,8 @@ class ModelResiduals {
   std::vector<std::vector<DataPoint>> points_;
   // Warm starts come from the solution nearest in parameter space (each parameter over its bound
   // range), not the last one: after a rejected trust-region step far away, the last solution is
-  // that step's, and the next Jacobian, back at the accepted point, then started cold (measured on
-  // the dry DEM series: the slow iterations were those).
+  // that step's, and the next Jacobian, back at the accepted point, would start cold (the slow
+  // iterations of a fit to the dry DEM series).
   struct Solved {
     std::vector<double> p;
     Vector x;

@@ -98,7 +98,7 @@ void write_foam_case(const Scene& s, const std::string& dir_name, const FoamOpti
                     "runTimeModifiable off;\nadjustTimeStep no;\n",
                     o.chunk, o.time_step, o.chunk));
   // Schemes and solvers as in the twoPhaseEulerFoam fluidisedBed tutorial, except p_rgh: GAMG
-  // diverged on the one-cell cyclic (measured), PCG does not.
+  // diverges on the one-cell cyclic, PCG does not.
   write(dir / "system/fvSchemes", "dictionary",
         "ddtSchemes { default Euler; }\ngradSchemes { default Gauss linear; }\n"
         "divSchemes\n{\n    default none;\n    \"div\\(phi,alpha.*\\)\" Gauss vanLeer;\n    \"div\\(phir,alpha.*\\)\" Gauss vanLeer;\n"

@@ -90,7 +90,7 @@ void run_transient_case(const SweepCase& c, SweepRow& row) {
     o.output_interval = 0.1 * c.transient_until;
     o.steady_tolerance = 1e-6;
     // A case that needs more steps than this is reported as failed (a stiff stretch the sweep
-    // should not wait out: measured, 200,000 steps took 200 s and reached t < 0.1 s).
+    // should not wait out: ten times as many steps can take minutes and reach t < 0.1 s).
     o.max_steps = 20000;
     std::vector<TransientHistory> hist;
     o.on_output = [&](double t, const double* yy) { hist.push_back(history_of(tp, t, yy)); };

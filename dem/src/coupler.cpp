@@ -66,7 +66,7 @@ void FluidCoupler::couple(int nlocal, double** x, double** fext) {
     offset_[i] = weights_.size();
     if (x[i][2] < 0.0 || x[i][2] > surface) continue;  // above the water: dry
     // A top hat one diameter wide: on cells of d, cloud-in-cell (the Lucy kernel of radius d made
-    // the coupling a fifth dearer, measured, for a smoother but equally conservative spread).
+    // the coupling about a fifth dearer, for a smoother but equally conservative spread).
     cg::particle_weights(cg::KernelShape::heaviside, 0.5 * case_.diameter, radius[i], x[i][2], grid, weights_);
     volume_[i] = 4.0 / 3.0 * M_PI * radius[i] * radius[i] * radius[i];
     const double v_per_area = volume_[i] * per_area;

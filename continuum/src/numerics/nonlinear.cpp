@@ -236,8 +236,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   double last_dl = direction;
   // A path that creeps — accepted steps that move λ by less than 1e-3 of the span over the last
   // 200 — has met a state it cannot pass as surely as one whose step shrinks below min_step; it
-  // only takes longer to say so (measured: three of the stress sweep's first 100 cases spent
-  // 100 s each on 2,000 such steps once the drag switch was smoothed).
+  // only takes longer to say so (a creeping path can spend minutes on thousands of such steps).
   constexpr int kCreepWindow = 200;
   std::vector<double> history;
   while (report.steps < options.max_steps) {
@@ -325,8 +324,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     history.push_back(lambda);
     // Back past the start by turn_back_span (a tenth of the span by default): the branch folded and
     // returns, and beyond the start a homotopy's scene is its first (clamped), so nothing would stop
-    // the path running on (measured: 74 of the stress sweep's 269 failures ended below λ = −0.1, most
-    // of them near −1,900 after 2,000 steps or a creep, 5–10 s each). Newton's homotopy is defined
+    // the path running on toward λ → −∞, at seconds a case. Newton's homotopy is defined
     // below λ = 0 too, and its branch may come back from there (Freudenstein–Roth: to −0.69).
     if (lambda < options.lowest_parameter) {
       family.set_parameter(lambda);
@@ -376,9 +374,8 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   report.message = final_newton.converged ? "reached" : "final Newton at the target failed: " + final_newton.message;
   // On request, the steady solver's own acceptance (solve_steady: ≤ the tolerance, or its square
   // root once Newton stagnates), so that a leg that ends at the scene is not held to more than the
-  // solve it serves. Measured: stress-sweep case 32's transient and depth starts both stagnated
-  // at a scaled residual of 1.7e-8 in their last legs (the rows of a dense plug's top cells taking
-  // turns), 1e4 above the residual's round-off level and with the linear solve exact to 1e-23.
+  // solve it serves: on a dense plug's top cells the final Newton can stagnate far above the
+  // residual's round-off level with the linear solve exact, the rows taking turns.
   if (options.accept_stagnated_end && !report.reached && x.allFinite() &&
       final_newton.residual_norm < std::sqrt(options.final_tolerance)) {
     report.reached = true;

@@ -81,9 +81,9 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   // not balance): the same eigenvalues, exact in binary, and its eigenvectors v' give the pencil's as
   // v = D_c v'. Why every pencil: its rows and columns lie up to 30 decades apart (a dry atmosphere at
   // αs ~ 1e-33, Θ ~ 1e-14; the regularised plug's ~1e5 Pa s rows), and on such pencils the plain
-  // QZ either stalls or converges to wrong leading eigenvalues — measured on the stress sweep's rigid
-  // dry columns 808 and 810: 5.2 and 6.7 1/s plain at step 1e-7, −2.3e-5 and within ±7e-7 1/s
-  // balanced at every step from 1e-5 to 1e-8.
+  // QZ either stalls or converges to wrong leading eigenvalues (growth rates of several 1/s on
+  // rigid dry columns whose balanced pencil leads with a rate within ±1e-6 1/s of zero at every
+  // difference step).
   Eigen::VectorXd col_scale = Eigen::VectorXd::Ones(n), row_scale = Eigen::VectorXd::Ones(n);
   Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges;
   ges.setMaxIterations(4000);
@@ -147,9 +147,9 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   const Eigen::MatrixXcd Bs = (row_scale.asDiagonal() * B * col_scale.asDiagonal()).cast<std::complex<double>>();
   for (int m = 0; m < std::min<int>(n_modes, static_cast<int>(finite.size())); ++m) {
     // The QZ's eigenvector, refined by two steps of inverse iteration on the pencil it solved:
-    // within a band of close eigenvalues (a regularised plug's: sweep case 644's 67 at 0.18–0.20
-    // 1/s) Eigen's back-substituted eigenvector does not satisfy the pencil (measured: componentwise
-    // backward error 0.27), while its eigenvalue does (σ_min(A + λB) = 0 to round-off).
+    // within a band of close eigenvalues (a regularised plug's, dozens within a few % of each other)
+    // Eigen's back-substituted eigenvector need not satisfy the pencil (componentwise backward
+    // errors of order 0.1), while its eigenvalue does (σ_min(A + λB) = 0 to round-off).
     const std::complex<double> lam = lambda(finite[m]);
     const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(As + (lam + 1e-12 * (std::abs(lam) + 1.0)) * Bs);
     Eigen::VectorXcd w = V.col(finite[m]);
@@ -203,11 +203,8 @@ std::string depth_verdict(int unstable, double growth_rate, int check_unstable, 
   // Each spectrum's own count is thresholded at n ε of its largest |λ|, which the regularised
   // plug's stiff modes make large and the difference step moves; the leading rate itself, where
   // both spectra give it, is the better witness. What would make it wrong moves with the step: the
-  // difference quotient's error (~1e-9 of the Jacobian's terms), and, before every pencil was
-  // balanced, the plain QZ's on a badly scaled pencil that it does converge on (measured by hand on
-  // sweep cases 808 and 810, rigid and dry: 5.2 and 6.7 1/s at step 1e-7, −2.3e-5 and −2.5e-7 at
-  // 1e-6; the balanced pencil leads with −2.3e-5 to −1.0e-5 and within ±7e-7 1/s at every step
-  // from 1e-5 to 1e-8).
+  // difference quotient's error (~1e-9 of the Jacobian's terms), and a QZ that converges to wrong
+  // leading eigenvalues on a badly scaled pencil (the reason every pencil is balanced).
   const bool agree = growth_rate > 0 && check_growth_rate > 0 &&
                      std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(check_growth_rate, growth_rate);
   return agree ? "unstable" : "unresolved";
@@ -235,7 +232,7 @@ double mode_in_weak_shear(const TransientProblem& problem, const Vector& equilib
 double sharper_regularisation_growth_rate(const SteadyProblem& problem, const Vector& x, std::string& why) {
   why.clear();
   try {
-    // Continued from x in log Ŝ_r (a Newton step straight there fails on plugs: sweep case 644).
+    // Continued from x in log Ŝ_r (a Newton step straight there fails on plugs).
     SteadyProblem sp = problem;
     const Scene base = problem.scene();
     auto sharpened = [&](double m) {
@@ -282,11 +279,8 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     out.angular_frequency = std::abs(r.eigenvalues.front().imag());
     // The check: ∂F/∂y differenced at 10× the step (the polish too, so each spectrum is about its
     // own polished equilibrium). Where the flow's own growth leads the spectrum it does not move
-    // (measured on wet flows: to 1e-3 between steps 1e-5 and 1e-8); where the leading eigenvalues
-    // are an error of the computation they move by their own size (measured on the stress sweep:
-    // 30 of its 103 rigid dry columns while the pencils were not balanced, whose plain QZ converged
-    // to wrong leading eigenvalues; balanced, 2 of its 665 steady flows, 524 and 822; see
-    // depth_verdict).
+    // (on wet flows, by 1e-3 or less between steps 1e-5 and 1e-8); where the leading eigenvalues
+    // are an error of the computation they move by their own size (see depth_verdict).
     const StabilityResult q = linear_stability(tp, y, 0, true, kDepthStabilityCheckStep);
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
     out.check_growth_rate = q.eigenvalues.front().real();

@@ -112,11 +112,9 @@ struct SolveCounts {
 
 // The member solved from the base flow `m0`: Newton from the base state first, then, where that
 // misses, pseudo-arclength continuation from the base flow to the member along the straight line
-// in (S, F, tan θ'), which keeps it on the base's branch. Before, a missed warm start went on to
-// the cold path from the easy scene, which for a flow that itself needed the transient or the
-// depth start mostly failed or found another branch (measured on the stress sweep on ca13e06: 31
-// of its 36 long-wave errors, at up to 46 s a case). The grid is the base's scaled to the depth,
-// as Grid::make would build it.
+// in (S, F, tan θ'), which keeps it on the base's branch. The cold path from the easy scene, for a
+// flow that itself needed the transient or the depth start, mostly fails or finds another branch.
+// The grid is the base's scaled to the depth, as Grid::make would build it.
 DepthIntegrals solve_member(const SteadyProblem& base, const Vector& x_base, const Member& m0, const Member& m,
                             SolveCounts& counts) {
   const bool wet = base.terms().fluid_phase;
@@ -190,7 +188,9 @@ using SecondDifferences = std::array<double, 3>;
 // differences, and `coarser` (on the retry) holds those of the step ten times larger.
 // With `tangent`, the members come from the family's tangent at the flow (tangent_members), at
 // kTangentStep, and none is solved.
-constexpr double kTangentStep = 1e-6;  // relative: the integrals are smooth in the state, so only round-off bounds it (measured on Table 1's rigid bed: their gap to the ±0.1 % differences the same to 4 digits at every step from 1e-3 to 1e-8)
+// Relative: the integrals are smooth in the state, so only round-off bounds it (on Table 1's rigid
+// bed the derivatives agree with ±0.1 % differences to 4 digits at every step from 1e-3 to 1e-8).
+constexpr double kTangentStep = 1e-6;
 
 LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, const LongWaveOptions& options,
                                  std::chrono::steady_clock::time_point t0, SolveCounts& counts, SecondDifferences& seconds,
@@ -252,9 +252,7 @@ LongWaveResult long_wave_at_step(const SteadyProblem& problem, const Vector& x, 
   // the first. So does a Q stationary in the mass (the first difference ~ 0); the retry at a tenth
   // of the step tells the two apart by the second difference itself, which shrinks with the step
   // squared on a smooth family (×1/100) and not at all across a jump: a tenth of the coarser one
-  // is the bar. Before, the retry asked the first test again, which a truly stationary Q fails
-  // at every step (measured: sweep case 85, dry erodible, Q's second difference 8.9e-5 at ±0.1 %
-  // and 8e-7 at ±0.01 %, its first 4.9e-6 and 6e-7).
+  // is the bar. Asking the first test again would fail a truly stationary Q at every step.
   auto check_branch = [&](double minus, double zero, double plus, int which, const char* what) {
     if (tangent) return;  // on the tangent there is no neighbour to leave the branch
     const double first = std::abs(plus - minus), second = std::abs(plus - 2.0 * zero + minus);
@@ -354,7 +352,7 @@ LongWaveResult long_wave_stability(const SteadyProblem& problem, const Vector& x
   try {
     return long_wave_at_step(problem, x, options, t0, counts, coarse, nullptr);
   } catch (const FamilyError& first) {
-    // Once more at a tenth of the step (measured on the stress sweep: see the README). The
+    // Once more at a tenth of the step (docs/stability.md, "Long downslope waves"). The
     // steady solver's tolerance (1e-10 scaled) still leaves the differences ~1e-6 accurate there.
     LongWaveOptions finer = options;
     finer.relative_step = 0.1 * options.relative_step;

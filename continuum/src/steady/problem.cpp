@@ -19,11 +19,10 @@ SteadyProblem::SteadyProblem(const Scene& scene, Grid grid) : grid_(std::move(gr
 void SteadyProblem::set_scene(const Scene& scene) {
   // The domain is the column (z from the bed to h): a scene of another depth — a continuation in
   // scene.depth — gets the grid the problem was built with, scaled to it, so the state's cells
-  // keep their place in z/h (once, the grid kept the first depth, and only the inventory α0 h
-  // followed the new one). It is scaled from that grid, not from the last one, so that a
-  // continuation that comes back to the first depth comes back to its grid to the bit: scaled
-  // step by step, the grid was left some ulps off after the depth start, and Newton from a fast
-  // column's state after it converged or not by that (sweep case 106).
+  // keep their place in z/h. It is scaled from that grid, not from the last one, so that a
+  // continuation that comes back to the first depth comes back to its grid to the bit: scaled step
+  // by step, the grid would be left some ulps off after the depth start, and whether Newton from a
+  // fast column's state converges can turn on those ulps.
   grid_ = reference_grid_;
   const double top = grid_.faces.empty() ? 0.0 : grid_.faces.back();
   if (top > 0.0 && scene.depth > 0.0 && std::abs(scene.depth - top) > 1e-12 * top) {
@@ -95,7 +94,7 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   out[0] = 2.0 * sinh(0.5 * (v.log_p_lo - v.log_p_hi)) - weight * exp(-c.log_pressure);
   const std::array<double, 4> added = sources_.empty() ? std::array<double, 4>{} : sources_[i];
   if (!sources_.empty()) out[0] -= added[0] * exp(-c.log_pressure);
-  // Solid x-momentum (Eq. 4): sidewall friction opposes the motion (NOTES.md: the printed + is a typo).
+  // Solid x-momentum (Eq. 4): sidewall friction opposes the motion (docs/model.md: the printed + is a typo).
   T sidewall(0.0);
   if (terms_.sidewall)
     sidewall = s.sidewall_coefficient() * c.pressure * closures::smooth_sign(c.us, s.numerics.sign_velocity);
@@ -344,17 +343,17 @@ Vector SteadyProblem::initial_guess(bool resolved_atmosphere) const {
   // A dilute column (α0 < α_min) starts settled: a layer at αs = (α_min + α_max)/2 holding the
   // inventory, with the atmosphere of a uniform Θ0 above it (scale height ρs Θ0 / ((ρs − ρf) g
   // cosθ)); from a uniform α0 its granular surface would have to cross most of the depth, which
-  // Newton does poorly. A dense one starts from its mean α0 (the Table 1 cases: measured, the
-  // settled start sends the rigid case's N ≥ 400 grid sequence onto the slow direct path).
+  // Newton does poorly. A dense one starts from its mean α0 (on the Table 1 cases the settled
+  // start sends the rigid case's grid sequence at N ≥ 400 onto the slow direct path).
   const double a_settled =
       a0 < s.friction.alpha_min ? 0.5 * (s.friction.alpha_min + s.friction.alpha_max) : a0;
   const double h_settled = a0 * h / a_settled;
   // The atmosphere's scale height at Θ0 is ~0.02 ds (3e-5 m for 1 mm grains in water): tens of
   // e-folds per cell on any practical grid, a discrete normal balance far from any Newton step
-  // (stress sweep, case 0: initial residual 7e19). The resolved atmosphere has a scale height of
-  // at least half the widest cell and the Θ that makes it its own (p_s = ρs αs Θ when dilute:
-  // scale height ρs Θ / W); initial residual O(1). It is the second try, not the first: measured
-  // on 570 sweep cases as the only start, 45 failures became steady and 18 steady cases failed.
+  // (initial residuals up to ~1e20). The resolved atmosphere has a scale height of at least half
+  // the widest cell and the Θ that makes it its own (p_s = ρs αs Θ when dilute: scale height
+  // ρs Θ / W); initial residual O(1). It is the second try, not the first: as the only start it
+  // solves scenes the settled start fails on, and fails on others the settled start solves.
   const double widest = *std::max_element(grid_.widths.begin(), grid_.widths.end());
   const double scale_height =
       std::max(s.grains.density * theta0 / gw, resolved_atmosphere ? 0.5 * widest : 0.0);

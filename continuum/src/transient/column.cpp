@@ -38,9 +38,9 @@ namespace {
 // whose terms add is formed first and the other is p²/it: the difference cancels where |w| ≫ p,
 // and w < 0 in a cell the grains have left (αs a little below 0, inside the tolerance on V, or
 // Θ falling off upward), where P_below = w/2 + r rounded to 0 and P_above = p²/P_below to ∞
-// (measured: sweep case 69's dry column from rest, 5 mm grains, at t = 3.13 s, a cell at
-// αs = −3e-4 between the bed and its dilute top; every corrector iterate with its ln Θ 1 lower
-// gave a non-finite residual, and IDA's step fell to 5e-14 s).
+// (a dry column from rest of coarse grains has such a cell between the bed and its dilute top:
+// formed the other way, every corrector iterate with its ln Θ a little lower gives a non-finite
+// residual, and IDA's step falls to ~1e-13 s).
 struct FacePressures {
   double below, above;
 };
@@ -190,10 +190,10 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
   for (int f = 1; f < N; ++f) {
     upwind[f] = std::tanh(ws[f] / w_eps);
     // The smooth upwind value is (1 − |t|) × the mean + |t| × the giving cell's αs. Where |w_s| <
-    // w_eps its mean part let a cell next to a dense one go on giving grains it did not hold
-    // (measured: sweep case 69's dry column from rest, the cell between the settling bed at
-    // αs = 0.32 and the dilute top fell to αs = −1e-3, the refused fraction, at w_s ≈ −1e-5 m/s
-    // and t = 3.16 s, and IDA's step to 1e-13 s). The mean part is scaled by how far both cells
+    // w_eps its mean part would let a cell next to a dense one go on giving grains it does not
+    // hold (in a dry column from rest, the cell between the settling bed and the dilute top falls
+    // to the refused αs = −1e-3 at w_s ≈ −1e-5 m/s, and IDA's step to ~1e-13 s). The mean part is
+    // scaled by how far both cells
     // hold grains, so the face value vanishes as the giver's αs falls through 0 (the mean part
     // halved at αs = 0, 1 % of it left at −1e-4, inside the tolerance on V); between cells with
     // αs ≫ α_r = 1e-6 nothing changes, nor does ∂(flux)/∂w_s at w_s = 0 (the mean's), so neither
@@ -213,7 +213,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     const double dz = grid_.widths[i];
     // Advected face values upwind, as αs's: a face mean lets a cell with Θ ≪ its neighbour's
     // export more fluctuation energy than it holds, and ln Θ ran to −600 in the shear band under a
-    // sliding plug (measured, a dry column from rest). At an equilibrium the flux is zero, so
+    // sliding plug of a dry column from rest. At an equilibrium the flux is zero, so
     // neither the steady states nor their linearisation change.
     auto advected = [&](auto get) {
       const double upper = i + 1 < N ? flux[i + 1] * face_value(i + 1, get(c[i]), get(c[i + 1])) : flux[N] * get(c[i]);
@@ -418,7 +418,7 @@ namespace {
 // The band Jacobian J = ∂F/∂y + c_j ∂F/∂y' by grouped difference quotients (columns 2·band+1 apart
 // share a residual evaluation). IDA's own difference quotients floor each increment at the error
 // weight's reciprocal, rtol |y| + atol: at tolerances ≥ 1e-4 that moves αs by ~1e-2 in a cell near
-// α_max, and the Newton iteration fails from the first steps (measured). Here the increment is
+// α_max, and the Newton iteration fails from the first steps. Here the increment is
 // √ε max(|y_j|, 1e-6 scale_j), independent of the tolerance.
 struct JacobianData {
   const TransientProblem* problem;
@@ -583,9 +583,7 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
             consistent(t);
           } catch (const std::runtime_error& e) {
             // Where IDACalcIC's line search fails at the last accepted state, a fresh start one
-            // step earlier takes other steps past it (measured: sweep case 58's column from rest,
-            // rigid and wet, failed so at t = 5.9e-4 s; started afresh at 1e-4, 3e-4 or 5.5e-4 s it
-            // runs to 5 s without a restart).
+            // step earlier takes other steps past it (test Transient.RestartOneStepBackWhereTheConsistentValuesFail).
             bool resumed = false;
             if (earlier.t >= 0.0 && earlier.t < t) {
               t = earlier.t;

@@ -99,7 +99,7 @@ std::vector<std::string> expand_glob(const std::string& pattern);
 
 // The column layout of `compute pair/gran/local` output: LIGGGHTS writes the chosen keywords in a
 // fixed order (pos, vel, id, force, force_normal, force_tangential, torque, history,
-// contactArea, delta, contactPoint — measured on 3.8.0), whatever order the input names them in.
+// contactArea, delta, contactPoint, as LIGGGHTS 3.8 writes them), whatever order the input names them in.
 // With every keyword and a 3-value history (Hertz or Hooke with tangential history) that is 35
 // columns. Returns the column names gwflow uses: x1 y1 z1 x2 y2 z2, vx1…, id1 id2 periodic,
 // fx fy fz (on particle 1), fnx…, ftx…, tqx…, h1…, area, delta, cpx cpy cpz.

@@ -1,7 +1,7 @@
 #pragma once
 // Case files: TOML in SI units (angles in degrees, named *_deg). Every key is declared once in a
 // schema (case_schema()) with its type, range, default and meaning; parsing, validation, the
-// README's key table and `gwflow keys` all read that one schema.
+// docs/user-guide.md's key tables and `gwflow keys` all read that one schema.
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,7 +27,7 @@ std::string case_text_with(const std::string& toml_text, const std::string& sour
 // The resolved parameters, every schema key with the value used (for summary.json and HDF5).
 std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene& scene);
 
-// Markdown table of the continuum schema (README).
+// Markdown table of the continuum schema (docs/user-guide.md).
 std::string schema_markdown();
 
 }  // namespace gwflow

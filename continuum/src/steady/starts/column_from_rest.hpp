@@ -75,9 +75,9 @@ class ColumnFromRest {
   static constexpr double kFirstTry = 100.0, kTryEvery = 50.0;       // [√(h/g)]
 
   // Newton first as from a warm start (Δτ = 1e4: Newton's own step from the first iteration):
-  // from a column that has settled the pseudo-transient's small first Δτ walks away from the
-  // steady state (measured on sweep case 3: from a scaled residual of 4e-6 to 5 in 200
-  // iterations); then the pseudo-transient, which converges from states further off.
+  // from a column that has settled the pseudo-transient's small first Δτ can walk away from the
+  // steady state (from a scaled residual of 1e-6 to order 1); then the pseudo-transient, which
+  // converges from states further off.
   NewtonReport newton_from(const double* state, bool direct_only, Vector& x, SolveReport& report) {
     problem_.set_scene(soft_);
     NewtonOptions direct = newton_;
@@ -106,9 +106,7 @@ class ColumnFromRest {
       o.max_steps = max_steps - steps_;
       // Between the checkpoints, Newton's own step is tried from the column as it goes, every
       // kTryEvery √(h/g): a column that wanders about its steady state passes near it at times no
-      // fixed checkpoint hits, and which ones do is at the mercy of the trajectory's round-off
-      // (measured: a change that only moved IDA's output stops lost 4 of the 1,000-case sweep's
-      // transient-start solutions and gained 2; the tries converge on 2 of the 60 failures left).
+      // fixed checkpoint hits, and which ones do is at the mercy of the trajectory's round-off.
       o.on_step = [&, t0 = t_](double ts, const double* ys) {
         const double now = t0 + ts;
         // The column's mean u_s every 10 √(h/g), for what it was doing where it stopped.

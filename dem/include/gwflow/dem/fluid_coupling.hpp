@@ -1,5 +1,5 @@
 #pragma once
-// The saturated chute: grains coupled two-way to a depth-resolved 1D fluid (NOTES.md's fluid
+// The saturated chute: grains coupled two-way to a depth-resolved 1D fluid (docs/model.md's fluid
 // x-momentum, here transient):
 //   ρf αf ∂uf/∂t = ∂/∂z(αf μf ∂uf/∂z) + S + αf ρf g sinθ,
 // on cells of about a diameter from the floor (no slip) to the water surface (no shear), with

@@ -1,7 +1,7 @@
 #pragma once
 // Schema-driven TOML case files, shared by every case format (continuum cases, DEM cases): each key
 // is declared once with its type, range, default and meaning; parsing, validation (an unknown key
-// is an error naming the valid ones), `--set` overrides, the README's key tables and `gwflow keys`
+// is an error naming the valid ones), `--set` overrides, docs/user-guide.md's key tables and `gwflow keys`
 // all read that one schema. Units are SI; angles in degrees, named *_deg.
 #include <stdexcept>
 #include <string>
@@ -66,7 +66,7 @@ class SchemaReader {
   const std::vector<KeySpec>& schema_;
 };
 
-// Markdown table of a schema (README).
+// Markdown table of a schema (docs/user-guide.md).
 std::string schema_markdown(const std::vector<KeySpec>& schema);
 
 }  // namespace gwflow

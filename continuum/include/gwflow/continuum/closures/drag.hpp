@@ -1,7 +1,7 @@
 #pragma once
 // Interphase drag, Eqs. 5–7: F = K (U_f − U_s).
 //  - `paper`: Eq. 6 as printed. Its dense (Ergun) branch carries 1/αf² and 1/αf where Gidaspow
-//    (1994) has 1/αf and 1; the branches do not meet at αs = 0.2 (NOTES.md).
+//    (1994) has 1/αf and 1; the branches do not meet at αs = 0.2 (docs/model.md).
 //  - `gidaspow1994`: the textbook form (Ergun 150 αs² μf/(αf ds²) + 1.75 ρf αs |ΔU|/ds).
 //  - `blended`: the paper's two branches joined by Huilin & Gidaspow's (2003) weight
 //    φ = 1/2 + arctan(262.5 (αs − 0.2))/π, which is smooth across αs = 0.2.
@@ -41,10 +41,9 @@ T particle_reynolds_number(const T& slip_speed, const DragParams& p) {
 
 // Eq. 7's wake factor C_D Re/24: 1 + 0.15 Re^0.687 below Re = 1000, 0.44 Re/24 above. The two
 // do not meet: at Re = 1000 they are 18.26 and 18.33, so K jumps by 0.4 %. Sharp, a steady state
-// that wants a cell on the jump has no discrete solution, and Newton stagnates there (measured:
-// stress-sweep cases 445 and 549, deep wet columns whose dilute top slips at Re ≈ 998, Newton
-// stuck at a scaled residual of 1.5–1.8e-2 on that one cell's Θ and x-momentum rows from every
-// state of the column from rest). With `width` > 0 the branches are joined by a C¹ smoothstep
+// that wants a cell on the jump has no discrete solution, and Newton stagnates there (on that one
+// cell's Θ and x-momentum rows: deep wet columns whose dilute top slips at Re ≈ 1000 meet it).
+// With `width` > 0 the branches are joined by a C¹ smoothstep
 // over Re ∈ [1000 (1 − width), 1000 (1 + width)]; outside it Eq. 7 is as printed.
 template <class T>
 T schiller_naumann_wake(const T& reynolds, double width) {
@@ -106,8 +105,8 @@ T huilin_gidaspow_weight(const T& solid_fraction) {
 
 // The switch at αs = 0.2 of the branched models: 0 (dilute) to 1 (dense). Sharp for width 0, as
 // the models are; the cold path's continuation passes a width that it brings to 0 (homotopy_scene):
-// a cell whose αs crosses 0.2 makes the residual jump, and Newton stalls on the jump (measured: the
-// erodible case with closures.preset = openfoam at N = 100).
+// a cell whose αs crosses 0.2 makes the residual jump, and Newton stalls on the jump (the erodible
+// case with closures.preset = openfoam does at N = 100).
 template <class T>
 T branch_switch(const T& solid_fraction, double width) {
   if (!(width > 0.0)) return solid_fraction <= 0.2 ? T(0.0) : T(1.0);

@@ -1,7 +1,7 @@
 #pragma once
 // Production/dissipation of fluctuation energy by the fluid, Γ of Eq. 12 (second part of Eq. 14):
 // Γ = −3 K Θ + 81 αs μf² |ΔU|² / (R ds³ ρs √(πΘ))           (`koch_sangani`, Koch & Sangani 1999)
-// The paper prints the second denominator as √π Θ, which is not W/m³ (NOTES.md); it is kept as
+// The paper prints the second denominator as √π Θ, which is not W/m³ (docs/model.md); it is kept as
 // `paper_printed` for comparison only.
 // `gidaspow`: OpenFOAM's kineticTheory J1 − J2 (Gidaspow 1994, Eq. 3.25), as its Θ equation
 // applies them (J2 through the implicit Sp(J2/(Θ + Θ_small)), so J2 Θ/(Θ + Θ_small) at convergence):

@@ -1,7 +1,7 @@
 #pragma once
 // Frictional (enduring-contact) stresses, Eqs. 17–19.
 //  - `paper`: p_s^f of Eq. 19 and the viscosity of Eq. 18, a Coulomb yield stress p_s^f sin φ in
-//    simple shear. Ŝ is regularised as √(Ŝ² + Ŝ_r²) (NOTES.md): below Ŝ_r the static bed creeps
+//    simple shear. Ŝ is regularised as √(Ŝ² + Ŝ_r²) (docs/model.md): below Ŝ_r the static bed creeps
 //    with viscosity p_s^f sin φ / Ŝ_r.
 //  - `johnson_jackson`: OpenFOAM's JohnsonJackson frictionalStressModel — the same pressure with
 //    Fr = η ρs g ds and the denominator floored at alphaDeltaMin, and a viscosity

@@ -1,6 +1,6 @@
 #pragma once
 // Restitution coefficient of collisions in a fluid, Eq. 11: e = e_d − 2.85 St^(−1/2) with the
-// Stokes number St = ρs ds √Θ / (18 μf). Eq. 11 goes negative for small Θ (NOTES.md): it is
+// Stokes number St = ρs ds √Θ / (18 μf). Eq. 11 goes negative for small Θ (docs/model.md): it is
 // clipped to [0, e_d] by a C¹ blend of width `clip_width` (in units of e).
 #include <cmath>
 #include <string_view>

@@ -1,5 +1,5 @@
 #pragma once
-// Smooth replacements for the kinks of the model (NOTES.md, "Numerical pitfalls"): each is C¹ and
+// Smooth replacements for the kinks of the model (docs/model.md, "Numerical pitfalls"): each is C¹ and
 // equal to the sharp function outside a blend of stated width, so Newton keeps its quadratic
 // convergence and the width can be shown not to matter.
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// Rigid-bed conditions, Eqs. 20–21 in the Johnson & Jackson (1987) form of NOTES.md.
+// Rigid-bed conditions, Eqs. 20–21 in the Johnson & Jackson (1987) form of docs/model.md.
 // Paper, as printed:
 //   U_s τ_s n + ψ√3 π ρs αs R Θ^½ |U_f − U_s| / (6 α_max) + p_s^f tan φ = 0            (20)
 //   −κs n·∇Θ = √3π/(4 α_max)(1 − e_w²) ρs αs R Θ^{3/2} + ψ√3π ρs Θ^½ |U_f − U_s|²/(6 α_max) (21)

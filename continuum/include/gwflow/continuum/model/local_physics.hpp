@@ -50,7 +50,7 @@ T granular_pressure(const Scene& s, const T& alpha, const T& theta, const T& eta
 }
 
 // Solve p_s(αs; Θ, η) = exp(log_pressure) for αs ∈ (0, α_max): p_s is increasing in αs, so the
-// root is unique; safeguarded Newton on ln αs against ln p_s (NOTES.md: inverting keeps iterates
+// root is unique; safeguarded Newton on ln αs against ln p_s (docs/model.md: inverting keeps iterates
 // admissible). Returns αs (0 where it underflows).
 double solid_fraction_from_log_pressure(const Scene& s, double log_pressure, double theta, double eta);
 

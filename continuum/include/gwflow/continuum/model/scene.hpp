@@ -44,7 +44,7 @@ struct WallProperties {
 enum class PressureGradientModel { full, alpha_only };
 enum class WallModel { johnson_jackson, openfoam };  // closures/wall.hpp
 // A closure set selected as a whole: `paper` (each closure by its own key) or `openfoam`, the
-// models gwflow foam writes for twoPhaseEulerFoam, term by term (README, "The OpenFOAM twin").
+// models gwflow foam writes for twoPhaseEulerFoam, term by term (docs/validation.md, "OpenFOAM twin").
 enum class ClosurePreset { paper, openfoam };
 
 struct ClosureChoice {
@@ -88,21 +88,21 @@ struct Numerics {
   double sign_velocity = 1e-4;               // width of the smooth sign(u) of wall friction [m/s]
   double restitution_clip_width = 0.02;      // width of the C¹ clip of Eq. 11 (units of e)
   // Half-width in αs of the C¹ switch between the drag's branches at αs = 0.2 (Eq. 6). Sharp, the
-  // discrete problem has no solution when a cell's αs falls on the jump (measured: the erodible
-  // case with closures.preset = openfoam at N = 100 stalls there); the width's effect is tested.
+  // discrete problem has no solution when a cell's αs falls on the jump (the erodible case with
+  // closures.preset = openfoam at N = 100 has one); the width's effect is tested.
   double drag_switch_width = 1e-3;
   // Relative half-width of the C¹ switch of Eq. 7 at Re = 1000, where K jumps by 0.4 % (0: sharp);
   // closures/drag.hpp says what the sharp one does.
   double reynolds_switch_width = 0.01;
   double tolerance = 1e-10;                  // Newton: max scaled residual
   int max_iterations = 200;                  // Newton iterations per solve
-  bool continuation = true;                  // reach the scene from an easy one (see steady1d)
+  bool continuation = true;                  // reach the scene from an easy one (docs/solver.md)
   bool grid_sequencing = true;               // cold starts: solve on a coarse grid first, then refine
-  bool transient_start = true;               // cold path's last start: the transient column from rest (steady1d)
-  long column_steps = 160000;                // … its IDA steps in all: the first 40,000, then resumed to this (steady1d)
-  bool depth_start = true;                   // … and after it: a column 20 ds deep continued in depth (steady1d)
-  bool coarse_start = true;                  // … and after it: the scene on N/2 cells, carried to N (steady1d)
-  bool front_following_start = true;         // … and last (wet): the viscosity path on a grid following αs's jumps (steady1d)
+  bool transient_start = true;               // cold path's last start: the transient column from rest (docs/solver.md)
+  long column_steps = 160000;                // … its IDA steps in all: the first 40,000, then resumed to this
+  bool depth_start = true;                   // … and after it: a column 20 ds deep continued in depth
+  bool coarse_start = true;                  // … and after it: the scene on N/2 cells, carried to N
+  bool front_following_start = true;         // … and last (wet): the viscosity path on a grid following αs's jumps
   int front_following_legs = 500;            // … its legs of continuation steps, each followed by a regrid
   // … its second path, where the viscosity path fails on lighter grains: from grains this dense
   // [kg/m³] down to the scene's (0: none)

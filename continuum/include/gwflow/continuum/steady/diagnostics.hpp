@@ -33,8 +33,8 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x);
 // How many dense layers of a solid-fraction profile (bed upwards) lie on dilute ones: rises of αs
 // by more than `contrast` above the lowest value below them since the last layer ended (by a fall
 // of as much from its peak). 0 for a column whose αs falls to its surface; kinetic theory's deep
-// wet columns form bands (stress-sweep case 2 solved 26 mm deep: 4 bands ~5 mm apart, at N = 100
-// and 200 alike), and a dense lid on a hot dilute layer counts 1.
+// wet columns form bands (a few mm apart, the same on 100 and 200 cells), and a dense lid on a hot
+// dilute layer counts 1.
 int inverted_layers(const std::vector<double>& solid_fraction, double contrast = 0.15);
 
 // What a column from rest was doing where it stopped, from (t, mean u_s) samples in time order:
@@ -84,8 +84,7 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x);
 // (numerics.tolerance × the Θ rows' scale ρs g √(g ds), over h) / kBudgetTolerance, so that
 // "closed" reads: to 1e-6 relative, or to the solver's tolerance absolute. Without the floor a
 // column whose Θ all but vanishes (a dry column creeping under a frictional viscosity, production
-// ~1e-10 W/m²) was called unbalanced for the solver's round-off (measured: a rigid dry case of the
-// stress sweep with the openfoam closures, 2e-4).
+// ~1e-10 W/m²) would be called unbalanced for the solver's round-off.
 inline constexpr double kBudgetTolerance = 1e-6;
 double budget_residual(const SteadyProblem& problem, const Vector& x);
 

@@ -65,7 +65,7 @@ class SteadyProblem : public NonlinearProblem {
   // A cold start: the pressure of a uniform α0 column (a settled layer under an atmosphere where
   // α0 < α_min), a uniform Θ and a linear velocity. With `resolved_atmosphere` the atmosphere's
   // scale height is at least half the widest cell and its Θ the one that makes it so (a second
-  // try of the cold path for dilute scenes; steady1d.cpp says why).
+  // try of the cold path for dilute scenes; steady/problem.cpp says why).
   Vector initial_guess(bool resolved_atmosphere = false) const;
   // Carry a solution to this problem's grid (for refinement studies and warm starts).
   // `extrapolate`: cell values beyond the other grid's first and last centres continue its end

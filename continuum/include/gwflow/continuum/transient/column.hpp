@@ -125,8 +125,8 @@ std::vector<ParameterChange> parse_changes(const std::string& text, const std::s
 // A change mid-run may set what acts on the column (the slope, the grains' and the fluid's
 // properties, the walls, the closures), not what the column is: its depth and α0 (the grains'
 // inventory, which the state carries), whether it has a fluid (its unknowns) or its cells (its
-// grid). Throws std::invalid_argument naming the keys where `next` changes one of those. Before, a
-// change of depth went through, and IDA failed on it without a word of why.
+// grid). Throws std::invalid_argument naming the keys where `next` changes one of those (a change
+// of depth let through would make IDA fail without a word of why).
 void check_transient_change(const Scene& now, const Scene& next, const ParameterChange& change);
 
 struct TransientOptions {

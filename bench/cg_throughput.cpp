@@ -123,7 +123,7 @@ std::uint64_t bytes_of(const std::vector<std::string>& files) {
 int main(int argc, char** argv) {
   long long records = 10'000'000, text_records = 1'000'000;
   int repeats = 3, per_frame = 5000;
-  std::string dir = (fs::temp_directory_path() / "gwflow_cg_bench").string(), csv_path = "docs/cg_throughput.csv";
+  std::string dir = (fs::temp_directory_path() / "gwflow_cg_bench").string(), csv_path = "docs/data/cg_throughput.csv";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
     if (k == "--records") records = std::stoll(v);

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # DEM throughput: particle-steps per second of the small chute, plain (dry) and coupled to the
 # fluid (saturated), at 1 and 2 MPI ranks, over the same fixed 0.6 s of simulated time each, and
-# the coupling's share of the wall time. Writes docs/dem_throughput.csv.
-# usage: bench/dem_throughput.sh [build/app/gwflow] [cases] [docs/dem_throughput.csv]
+# the coupling's share of the wall time. Writes docs/data/dem_throughput.csv.
+# usage: bench/dem_throughput.sh [build/app/gwflow] [cases] [docs/data/dem_throughput.csv]
 set -eu
-gwflow=${1:-build/app/gwflow}; cases=${2:-cases}; csv=${3:-docs/dem_throughput.csv}
+gwflow=${1:-build/app/gwflow}; cases=${2:-cases}; csv=${3:-docs/data/dem_throughput.csv}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fixed="--set run.max_spinup=0.5 --set run.steady_window=10 --set run.sample_time=0.1 --set run.contacts=false --no-plot"
 echo "case,ranks,particle_steps_per_second,wall_time_s,coupling_fraction" > "$csv"

@@ -10,7 +10,7 @@
 set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 gwflow=${GWFLOW:-$here/build/app/gwflow}
-case_file=${1:-$here/cases/rigid_bed.toml}; cells=${2:-62}; out=${3:-$here/docs}
+case_file=${1:-$here/cases/rigid_bed.toml}; cells=${2:-62}; out=${3:-$here/docs/data}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 preset=(--set closures.preset=openfoam --set numerics.grid=uniform)
 now() { date +%s.%N; }

@@ -1,20 +1,37 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(gwflow_tests test_closures.cpp test_case_file.cpp test_steady.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp test_transient.cpp test_long_wave.cpp test_wave_stability.cpp test_foam.cpp test_openfoam_preset.cpp)
-target_compile_definitions(gwflow_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
-target_link_libraries(gwflow_tests PRIVATE gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_dem gwflow_io GTest::gtest_main gwflow_warnings)
+# The default suite's unit and integration tests, and the cold path's slow regression scenes in an
+# executable of their own under the label `regression` (ctest -L regression; the default suite,
+# ./run_tests.sh, leaves them out).
+set(GWFLOW_TEST_LIBRARIES gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_dem gwflow_io GTest::gtest_main gwflow_warnings)
+add_executable(gwflow_tests
+  test_closures.cpp test_case_file.cpp test_steady_problem.cpp test_grid.cpp test_continuation.cpp
+  test_cold_path.cpp test_depth_stability.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp
+  test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp test_transient.cpp test_long_wave.cpp
+  test_wave_stability.cpp test_foam.cpp test_openfoam_preset.cpp)
+add_executable(gwflow_regression_tests test_cold_path_regression.cpp)
+foreach(t gwflow_tests gwflow_regression_tests)
+  target_compile_definitions(${t} PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases"
+                                          GWFLOW_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_link_libraries(${t} PRIVATE ${GWFLOW_TEST_LIBRARIES} tomlplusplus::tomlplusplus)
+endforeach()
 gtest_discover_tests(gwflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(gwflow_regression_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS regression)
+
+# The key tables of docs/user-guide.md are `gwflow keys`'s output, to the byte.
+add_test(NAME docs.keys_tables COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_keys_tables.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/docs/user-guide.md)
 
 # The command line as a user meets it: each class of bad input is refused with exit status 2 and
 # no output written; the two Table 1 cases write the four outputs.
 add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 add_test(NAME cli.solve_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_solve_outputs.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
-add_test(NAME cli.sweep_small COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
-# The suite's long pole (about 500 s of its test time on 2 cores): a high COST starts it first
-# under ctest -j, with the other tests beside it, where in declaration order it would start
-# after the unit tests and the suite would take their time on top of it.
-set_tests_properties(cli.sweep_small PROPERTIES TIMEOUT 1500 COST 10000)  # 881 s measured beside a one-core sweep run
+# gwflow sweep: a chosen 23 of the stress sweep's cases (quick ones, of every outcome and verdict)
+# in the default suite; the first 100-case sample of the sweep under the label `regression`.
+add_test(NAME cli.sweep_small COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases chosen)
+set_tests_properties(cli.sweep_small PROPERTIES TIMEOUT 900 COST 1000)
+add_test(NAME regression.sweep_100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases sample)
+set_tests_properties(regression.sweep_100 PROPERTIES TIMEOUT 3000 COST 10000 LABELS regression)
 # gwflow run (the transient case with its slope change) and gwflow stability on both Table 1 cases.
 add_test(NAME cli.run_stability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_run.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 # gwflow foam: the OpenFOAM twin written and checked (default); run to steady state (long: minutes).
@@ -30,8 +47,7 @@ set_tests_properties(long.foam_agree PROPERTIES LABELS long TIMEOUT 3600)
 # The full stress test (1,000 cases, minutes): ctest -L long
 add_test(NAME long.sweep_full COMMAND $<TARGET_FILE:gwflow> sweep ${PROJECT_SOURCE_DIR}/cases/sweeps/stress.toml --grid-check --out ${CMAKE_BINARY_DIR}/sweep_full)
 # ~4.5 h on one core: its columns from rest get 640,000 steps, and the front-following start takes
-# each wet failure 10–25 min in μf and up to ~30 more in ρs (estimated from docs/sweep.csv's solver
-# time; README).
+# each wet failure 10–25 min in μf and up to ~30 more in ρs (docs/data/sweep.csv's solver time).
 set_tests_properties(long.sweep_full PROPERTIES LABELS long TIMEOUT 28800)
 # The front-following start on sweep case 106 (about 12 min).
 add_test(NAME long.front_following COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)

@@ -8,7 +8,7 @@
 # max |u_s|). Measured: 16 cells 2.2e-3 / 0.61 % / 1.7 %; 62 cells 1.8e-4 / 0.065 % / 0.17 %.
 #   quick (default suite, ~40 s): the rigid case on 16 cells (Δt = 5e-4 s, stable there).
 #   long  (ctest -L long): both Table 1 cases on 62 cells. The erodible run is stopped at 20 s
-#         whether or not it meets the criterion: it keeps a ~2 % oscillation of max u_s (README),
+#         whether or not it meets the criterion: it keeps a ~2 % oscillation of max u_s (docs/validation.md),
 #         and its mean over the last 3.5 s is compared.
 set -eu
 gwflow=$1; cases=$2; mode=${3:-quick}

@@ -27,7 +27,7 @@ assert s["completed"] and s["steps"] > 0
 print(f"run: mean u_s {u[5.0]:.4f} m/s at 22°, {u[9.0]:.4f} m/s after the change to 24°; inventory exact")
 PY
 # A change of what makes the column (here its depth) is refused before the run, with status 2 and
-# the key named; before, IDA failed on it mid-run with no word of why.
+# the key named (IDA would fail on it mid-run with no word of why).
 set +e; msg=$("$gwflow" run "$cases/rigid_bed_transient.toml" --cells 20 --until 0.1 --out "$tmp/bad" --no-plot \
   --set 'transient.changes=0.05: scene.depth=0.05' 2>&1); rc=$?; set -e
 test $rc -eq 2 || { echo "FAIL: depth change gave status $rc"; exit 1; }

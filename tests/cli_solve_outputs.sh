@@ -42,7 +42,7 @@ grep -q '"scene.slope_deg": "9"' "$tmp/c/summary.json"
 # This branch has no singular point: det J and the bordered determinant keep their sign.
 awk -F, 'NR>1 && ($9 != 1 || $10 != 1) {exit 1}' "$tmp/c/branch.csv"
 grep -q '"continuation_singular_points": \[\]' "$tmp/c/summary.json"
-# Sweep case 322's depth branch from a 10.7 mm column turns back near 18.5 mm (README, the sweep's
+# Sweep case 322's depth branch from a 10.7 mm column turns back near 18.5 mm (docs/stress-sweep.md, the sweep's
 # failures). Where the depth turns, sign det J must change and the bordered determinant's not:
 # the fold reported is the row of the largest depth or its neighbour, found from the path alone.
 line=$("$gwflow" sweep "$cases/sweeps/stress.toml" --only 322 --print-cases | grep '^gwflow solve')
@@ -76,13 +76,5 @@ set +e; "$gwflow" calibrate --case "$cases/erodible_bed.toml" --params zeta "$tm
 test $rc -eq 2
 test -s "$tmp/cmp/compare.json"
 echo "calibrate ok"
-# The README documents every case-file key the schema knows.
-readme="$(dirname "$cases")/README.md"
-"$gwflow" keys | awk -F'`' 'NR>2 {print $2}' | while read -r key; do
-  grep -q "\`$key\`" "$readme" || { echo "README lacks key $key"; exit 1; }
-done
-"$gwflow" keys --dem | awk -F'`' 'NR>2 {print $2}' | while read -r key; do
-  grep -q "\`$key\`" "$readme" || { echo "README lacks DEM key $key"; exit 1; }
-done
-echo "README documents every key"
+# (Every case-file key in docs/user-guide.md, to the byte: the test docs.keys_tables.)
 echo "outputs ok"

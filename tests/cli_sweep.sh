@@ -1,26 +1,41 @@
 #!/usr/bin/env bash
-# gwflow sweep on a small Latin-hypercube sample: it finishes, writes one row per case, and no
-# case ends in a crash, a NaN in a converged state, or a converged state that breaks an invariant
-# (0 ≤ αs < α_max, Θ > 0, budgets closed) — those would be `invalid`.
+# gwflow sweep: it finishes, writes one row per case, and no case ends in a crash, a NaN in a
+# converged state, or a converged state that breaks an invariant (0 ≤ αs < α_max, Θ > 0, budgets
+# closed) — those would be `invalid`.
+# usage: cli_sweep.sh GWFLOW CASES_DIR chosen|sample
+#   chosen (the default suite): 22 cases of the stress sweep's own sample (cases/sweeps/stress.toml),
+#          chosen for being quick (1–3 s each in docs/data/sweep.csv) and for covering every outcome
+#          and verdict the checks below read: wet and dry, both beds, steady and static, stable,
+#          unstable and ill-posed long waves, depth-unstable flows, and two cases (4, 7) below the
+#          transient sample's 8, which also run the column from rest;
+#   sample (label `regression`, about 10 minutes on 2 cores): a Latin-hypercube sample of 100
+#          cases, the first 8 also through the transient column from rest.
+# Each cold path's column from rest gets the case files' 160,000 IDA steps (the full sweep's
+# 640,000 would cost each failure minutes), and the front-following start is off
+# (--front-following-legs 0: its 500 legs cost a failure 10–25 min; test SteadyFront.* checks it).
+# A transient row must have a known outcome and never `invalid` (a broken inventory or αs out of
+# range in an accepted state).
 set -eu
-gwflow=$1; cases=$2
+gwflow=$1; cases=$2; mode=${3:-chosen}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-# 100 cases (the default suite's share of the 1,000-case sweep, long.sweep_full), the first 8 also
-# through the transient column from rest for 1 s; each cold path's column from rest gets the case
-# files' 160,000 IDA steps (the full sweep's 640,000 would cost each failure minutes), and the
-# front-following start is off (--front-following-legs 0: its 500 legs cost a failure 10–25 min;
-# test SteadyFront.* checks it). A transient row must have a known outcome and
-# never `invalid` (a broken inventory or αs out of range in an accepted state).
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --front-following-legs 0 --transient-samples 8 --transient-until 1 --grid-check --out "$tmp"
-test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq 100
+common=(--column-steps 160000 --front-following-legs 0 --transient-samples 8 --transient-until 1 --grid-check)
+case "$mode" in
+  chosen) chosen=4,7,21,101,119,143,171,179,197,205,271,300,408,436,576,622,628,732,758,764,904,999
+          "$gwflow" sweep "$cases/sweeps/stress.toml" --only "$chosen" "${common[@]}" --out "$tmp"
+          rows=22; sample=() ;;
+  sample) "$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 "${common[@]}" --out "$tmp"
+          rows=100; sample=(--samples 100) ;;
+  *) echo "mode must be chosen or sample" >&2; exit 2 ;;
+esac
+test "$(($(wc -l < "$tmp/sweep.csv") - 1))" -eq "$rows"
 # Every steady row carries a long-wave verdict (long_wave.hpp), no other row does.
 awk -F, 'NR>1 { if ($12 == "steady" && $28 !~ /^(stable|unstable|ill-posed|error)$/) bad++; if ($12 != "steady" && $28 != "") bad++
                 if ($28 == "error") err++; if ($28 == "stable" || $28 == "unstable") answered++ }
          END { if (bad > 0 || answered < 5 || err > 0.1 * NR) { print "long-wave rows wrong:", bad, "answered:", answered, "errors:", err; exit 1 } }' "$tmp/sweep.csv"
 # The grid check (--grid-check) runs on every steady row and no other: the flow carried to N/2 and
 # to 2N cells (carry_to_grid), a profile change with every surface-velocity change. It must carry
-# both ways on most steady rows (measured on this sample: 53 of 62), and where it does, the change
-# to 2N must be the smaller in most of them: the flows converge under refinement (measured: 48 of 53).
+# both ways on most steady rows, and where it does, the change to 2N must be the smaller in most of
+# them: the flows converge under refinement.
 awk -F, 'NR>1 { if ($12 == "steady") { steady++; if ($38 == "nan" || ($35 == "nan") != ($37 == "nan")) bad++
                                        if ($34 != "nan" && $35 != "nan") { both++; if ($35 + 0 < $34 + 0) shrink++ } }
                 else if ($34 != "nan" || $35 != "nan" || $36 != "nan" || $37 != "nan" || $38 != "nan" || $33 != -1) bad++ }
@@ -50,24 +65,22 @@ awk -F, 'NR>1 { if ($12 == "steady") { if ($39 !~ /^(stable|unstable|unresolved|
          END { if (bad > 0 || err > 0) { print "depth-only rows wrong:", bad, "errors:", err; exit 1 }
                print "depth-only spectrum:", unstable, "of", steady, "steady flows unstable,", unresolved + 0, "unresolved" }' "$tmp/sweep.csv"
 awk -F, 'NR>1 { if ($12 == "invalid") bad++; if ($12 == "steady" && $20 != 1) bad++; if ($12 == "steady") ok++
-                if (NR <= 9) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
+                if ($1 < 8) { if ($22 !~ /^(settled|accelerating|unsteady|failed)$/) bad++; if ($22 != "failed") moved++ }
                 else if ($22 != "") bad++ }
          END { if (bad > 0 || ok < 10 || moved < 2) { print "invalid rows:", bad, "steady:", ok, "transients run:", moved; exit 1 } }' "$tmp/sweep.csv"
 # --only reruns chosen cases with the full sample's inputs to the bit: the two quickest steady cases
 # must come back with the same inputs, outcome and surface velocity (the solver is deterministic).
-# Chosen by their time in this run, not below a fixed 1 s as before: on a loaded machine that can
-# pick none, and the test fails without a word (the likely cause of its one failure, in a CI run
-# beside two sweep runs, change 27, whose solver time was 1.9× its usual).
+# Chosen by their time in this run, not below a fixed time: on a loaded machine that can pick none.
 pick=$(awk -F, 'NR>1 && $12 == "steady" { print $14, $1 }' "$tmp/sweep.csv" | sort -g | head -2 | awk '{ print $2 }' | sort -n | paste -sd,)
 echo "--only and --print-cases on cases $pick (the quickest steady ones)"
 test -n "$pick"
-"$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --front-following-legs 0 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
+"$gwflow" sweep "$cases/sweeps/stress.toml" "${sample[@]}" --column-steps 160000 --front-following-legs 0 --transient-samples 0 --only "$pick" --out "$tmp/only" > /dev/null
 test "$(($(wc -l < "$tmp/only/sweep.csv") - 1))" -eq 2
 key() { awk -F, -v pick=",$pick," 'NR>1 && index(pick, "," $1 ",") { s = ""; for (k = 1; k <= 12; k++) s = s $k ","; print s $21 }' "$1"; }
 test "$(key "$tmp/sweep.csv")" = "$(key "$tmp/only/sweep.csv")"
 # --print-cases gives a case as a gwflow solve command with its exact inputs: solved as printed,
 # the first pick must have the CSV's surface velocity (to the CSV's 6 digits).
-cmd=$("$gwflow" sweep "$cases/sweeps/stress.toml" --samples 100 --column-steps 160000 --only "${pick%%,*}" --print-cases)
+cmd=$("$gwflow" sweep "$cases/sweeps/stress.toml" "${sample[@]}" --column-steps 160000 --only "${pick%%,*}" --print-cases)
 test "${cmd%% *}" = gwflow
 "$gwflow" ${cmd#gwflow } --out "$tmp/one" --no-plot > /dev/null
 want=$(awk -F, -v i="${pick%%,*}" 'NR>1 && $1 == i { print $21 }' "$tmp/sweep.csv")

@@ -5,9 +5,9 @@
 #              stresses balancing gravity, drag and buoyancy
 #   pipeline   cases/pipeline/dry_series.sh, with the acceptance of issue 6 (SedFoam's tolerances):
 #              RMS(αs) ≤ 0.03, RMS(u_s)/u_surface ≤ 0.05, RMS(Θ)/mean(Θ) ≤ 0.4 at every slope
-#              (not met on this commit: see the README)
+#              (not met yet: docs/calibration.md)
 #   pipeline_saturated  cases/pipeline/saturated_chute.sh, the same acceptance on the saturated chute
-#              (not met on this commit either: see the README)
+#              (not met yet either: docs/calibration.md)
 set -eu
 gwflow=$1; cases=$2; what=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

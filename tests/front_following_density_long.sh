@@ -4,7 +4,7 @@
 # and so does the path in μf (it stalls at 0.046 Pa s, SteadyFront.DeepColumnOfFineLightGrains…).
 # From grains of 2,650 kg/m³ (numerics.front_following_grain_density; that scene is solved by the
 # transient start) the path in ρs comes to 1,174 kg/m³ (m = 0.97) in its 500 legs, and Newton goes
-# straight to the scene from there (measured: 220 regrids, surface u_s 81.11 m/s; README, change 27).
+# straight to the scene from there (220 regrids, surface u_s 81.11 m/s when the test was written; docs/stress-sweep.md).
 # It must converge on its own grid and say from where; the grains' inventory is the scene's,
 # ∫αs dz = α0 h (the solver's constraint, recomputed here from the profile's cells). The sweep's
 # command as is: about 35 min on one core.

@@ -2,7 +2,7 @@
 # The front-following start on the stress sweep's case 106 (exact inputs; 54.5 mm of 0.53 mm grains
 # of 3,000 kg/m³ in water on an erodible bed at 24.2°), with the other last starts off so that it
 # runs at once (the full cold path reaches it after about 3 min): no other start finds this flow
-# on the scene's uniform 100 cells (docs/sweep.csv before change 25). It must converge on its own
+# on the scene's uniform 100 cells. It must converge on its own
 # grid, and say so (summary.json: grid, regrids); profiles.csv's z are that grid's centres, which
 # crowd at αs's jumps (the narrowest cell under a fifth of h/N); the grains' inventory is the
 # scene's, ∫αs dz = α0 h (the solver's constraint, recomputed here from the profile's cells).

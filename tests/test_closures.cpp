@@ -27,7 +27,7 @@ TEST(Restitution, StokesNumberAndClip) {
   // St = 1540·3.7e-3·√0.01/(18e-3) = 31.6556; e = 0.9 − 2.85/√31.6556 = 0.393456
   EXPECT_NEAR(stokes_number(0.01, p), 1540.0 * 3.7e-3 * 0.1 / 18e-3, 1e-12);
   EXPECT_NEAR(restitution_coefficient(RestitutionModel::stokes, 0.01, p), 0.9 - 2.85 / std::sqrt(31.655555555555555), 1e-12);
-  // NOTES.md example: √Θ = 0.01 m/s gives St ≈ 3.2 and e ≈ −0.7 before the clip; clipped to 0.
+  // docs/model.md example: √Θ = 0.01 m/s gives St ≈ 3.2 and e ≈ −0.7 before the clip; clipped to 0.
   EXPECT_NEAR(restitution_stokes_unclipped(1e-4, p), 0.9 - 2.85 / std::sqrt(1540 * 3.7e-3 * 0.01 / 18e-3), 1e-12);
   EXPECT_LT(restitution_stokes_unclipped(1e-4, p), -0.6);
   EXPECT_DOUBLE_EQ(restitution_coefficient(RestitutionModel::stokes, 1e-4, p), 0.0);
@@ -71,7 +71,7 @@ TEST(Drag, BranchesAndLimits) {
   const double a = 0.1;
   // (within 1e-6 relative: the slip floor of 1e-12 m/s leaves 0.15 Re^0.687 ≈ 3e-7)
   EXPECT_NEAR(drag_function(DragModel::paper, a, 0.0, p), 18e-3 * a / 36e-6 * std::pow(0.9, -1.65), 1e-6 * 59.5);
-  // The printed Ergun branch is the textbook one divided by αf (NOTES.md).
+  // The printed Ergun branch is the textbook one divided by αf (docs/model.md).
   for (double u : {0.0, 0.01, 0.3}) {
     const double k_paper = drag_function(DragModel::paper, 0.55, u, p);
     const double k_text = drag_function(DragModel::gidaspow1994, 0.55, u, p);

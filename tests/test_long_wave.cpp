@@ -200,7 +200,7 @@ TEST(LongWave, RetriesAtATenthOfTheStep) {
 
 // Stress-sweep case 85 (dry erodible, 31.8°, inputs as the sweep's CSV prints them): Q(S) is
 // stationary at the flow itself, so the first difference is ~0 at every step and the first test
-// refuses both tries (it did: the sweep on ca13e06 reported an error). The retry must accept the
+// refuses both tries. The retry must accept the
 // family because its second difference fell with the step squared (measured: 8.9e-5 at ±0.1 %,
 // 8e-7 at ±0.01 %). The kinematic speed is then ~0: the refused try's own first difference of Q,
 // 4.9e-6 kg/(m s) over ±0.1 % of S at Q = 16.06, puts dq_s/dS at 1.5e-4 ū (ū = q_s/S, dry).
@@ -218,8 +218,8 @@ TEST(LongWave, AStationaryFamilyPassesTheRetryByItsSecondDifference) {
 }
 
 // Stress-sweep case 607 (dry rigid, 34.4°, Fr ≈ 22; found by the transient start): Newton from
-// the flow misses its ±0.1 % neighbours, and before they went to the cold path, which failed (the
-// sweep on ca13e06 reported an error). They must now be found by continuation from the flow, on
+// the flow misses its ±0.1 % neighbours, and the cold path fails on them. They must be found by
+// continuation from the flow, on
 // its branch: the kinematic speed must match dq_s/dS from two independent cold solves at ±0.5 % of
 // the depth (as in DryFlowLongWavesTravelAtTheKinematicSpeed), 35.24 m/s, to the larger
 // difference's truncation.
@@ -323,8 +323,8 @@ TEST(LongWave, SweepFlowsWhoseNeighboursFailGetTheTangentsVerdict) {
 }
 
 // Stress-sweep case 430 (rigid, wet, 86.6 mm of 1.0 mm grains at 12.9°, α0 = 0.61): the solved
-// neighbours at the default ±0.1 % find the flow unstable in long waves (as the sweep did before
-// change 24), the tangent finds it stable. The differences must come round to the tangent as their
+// neighbours at the default ±0.1 % find the flow unstable in long waves, the tangent finds it
+// stable. The differences must come round to the tangent as their
 // step shrinks, verdict and all (measured: their matrices 0.45 off at ±0.1 %, 0.051 at ±0.01 %,
 // 4.1e-4 at ±0.001 %, 4.0e-6 at ±1e-6, falling as the step squared; kinematic speeds −3.66 / 6.21
 // m/s at ±0.1 % against the tangent's −5.262 / 4.307). So the old verdict was the differences'.

@@ -197,7 +197,7 @@ TEST(Transient, RigidBedFromRestReachesTheSteadySolution) {
   EXPECT_LT(worst, 1e-4);
 }
 
-// The erodible case is unstable (NOTES.md suspected it): started on its steady state plus a small
+// The erodible case is unstable (docs/model.md suspected it): started on its steady state plus a small
 // multiple of the leading (oscillatory) mode, the departure grows by e^{σ P} over one period
 // P = 2π/ω of that mode.
 TEST(Transient, ErodibleBedDepartsAtThePredictedGrowthRate) {
@@ -270,8 +270,8 @@ TEST(Transient, RigidBedFromRestRecoversFromCorrectorFailures) {
 // Regression (sweep case 58 of the stress test, its exact inputs as `gwflow sweep --print-cases`
 // gives them, run as the sweep runs its transient sample): 43 mm of 0.62 mm grains in water on a
 // rigid bed at 5.6°, from rest. The corrector failed at t = 5.9e-4 s, and the restart's
-// IDACalcIC failed at that state too (IDA_LINESEARCH_FAIL), which ended the run there (d412cc2's
-// docs/sweep.csv: transient "failed"). Started afresh one step earlier, it runs to the end. The
+// IDACalcIC failed at that state too (IDA_LINESEARCH_FAIL), which would end the run there.
+// Started afresh one step earlier, it runs to the end. The
 // run must complete, through that route (TransientReport::restarts_one_step_back), with the
 // inventory exact. Two laws bound what it reaches at 5 s: the grains have settled on the bed
 // (their terminal velocity, Ferguson & Church 2004, ~0.05 m/s, hindered by Richardson–Zaki's
@@ -365,7 +365,7 @@ TEST(Transient, ResidualStaysFiniteInACellTheGrainsHaveLeft) {
 // settle and leave the cell between the bed's top and the dilute grains above it nearly empty.
 // There the smooth upwind face value (w_s ~ 1e-5 m/s ≪ numerics.sign_velocity) went on taking
 // grains out of that cell: it fell to αs = −1e-3, the refused fraction, at t = 3.16 s, and IDA's
-// step to 1e-13 s (the sweep's only failed transient on 27d33b4). With the face value vanishing
+// step to 1e-13 s. With the face value vanishing
 // with the giving cell's αs, the run must end at 5 s within the sweep's 20,000 steps (measured:
 // 1,456), no cell below αs = −1e-4 at any step (IDA's absolute tolerance on V, 1e-6 h, in one
 // cell's αs at N = 100; measured −6.6e-5), the inventory exact, and the column at rest: below

@@ -112,7 +112,7 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
                                                                                  cell[i].c.p_f.a, shear, 0.0, s.friction,
                                                                                  s.numerics.strain_rate_regularisation);
     cell[i].mu = cell[i].c.mu_c.a + mu_f;
-    if (s.closures.preset == ClosurePreset::openfoam) {
+    if (terms.bulk_viscosity) {
       CellState<double> q;
       q.alpha = cell[i].a;
       q.eta = cell[i].c.eta.a;

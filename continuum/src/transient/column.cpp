@@ -171,7 +171,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     sigma_zz[i] = 4.0 / 3.0 * (c[i].mu_c + mu_f) * divergence[i];
     // OpenFOAM's kinetic theory adds Lun's bulk viscosity λ = (4/3) αs² ds R (1+e) √Θ/√π (times ρs)
     // to the normal stress (divDevRhoReff) and to the production of Θ (tau && gradU).
-    if (s.closures.preset == ClosurePreset::openfoam) sigma_zz[i] += bulk_viscosity(c[i]) * divergence[i];
+    if (terms_.bulk_viscosity) sigma_zz[i] += bulk_viscosity(c[i]) * divergence[i];
   }
   // Face quantities: the grains' volume flux (a smooth upwind αs, so a cell that empties stops
   // losing grains), and the advected u_s, u_f, Θ (smooth upwind too).
@@ -240,7 +240,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     const double floor_source = (c[i].dissipation + 3.0 * c[i].drag_K * c[i].theta) * theta_min / c[i].theta;
     const double collisional_pressure = c[i].pressure - c[i].p_f;
     double normal_work = (collisional_pressure - 4.0 / 3.0 * c[i].mu_c * divergence[i]) * divergence[i];
-    if (s.closures.preset == ClosurePreset::openfoam) normal_work -= bulk_viscosity(c[i]) * divergence[i] * divergence[i];
+    if (terms_.bulk_viscosity) normal_work -= bulk_viscosity(c[i]) * divergence[i] * divergence[i];
     F[index_log_theta(i)] =
         out[3] + (theta_storage + 1.5 * rho_s * advected([](const auto& q) { return q.theta; }) + normal_work -
                   floor_source) / theta_scale;

@@ -167,11 +167,14 @@ struct Terms {
   bool stokes_restitution; // e(St) of Eq. 11 (else e = e_d)
   bool sidewall;           // sidewall friction of Eq. 4
   bool wall_conditions;    // Johnson–Jackson at a rigid bed (Eqs. 20–21)
+  // OpenFOAM's bulk viscosity in the normal stress and in Θ's production, where a column moves
+  // normal to the bed (the openfoam preset; the paper's Eq. 15 has none)
+  bool bulk_viscosity;
   static Terms of(const Scene& s) {
     const bool wet = s.has_fluid();
     return Terms{wet, wet, wet,
                  wet && s.closures.restitution == closures::RestitutionModel::stokes,
-                 s.has_sidewall(), s.bed == BedType::rigid};
+                 s.has_sidewall(), s.bed == BedType::rigid, s.closures.preset == ClosurePreset::openfoam};
   }
 };
 

@@ -23,8 +23,8 @@ int fluid_cells(const DemCase& c, double depth) {
 
 FluidCoupler::FluidCoupler(void* liggghts, const DemCase& c, const DemGeometry& g)
     : lmp_(liggghts), case_(c), geometry_(g), fluid_{c.fluid_density, c.fluid_viscosity},
-      column_(g.fluid_depth, fluid_cells(c, g.fluid_depth), fluid_, c.gravity, c.slope_deg * M_PI / 180.0),
-      area_(g.lx * g.ly), slope_(c.slope_deg * M_PI / 180.0), dt_(g.timestep * c.coupling_interval) {
+      column_(g.fluid_depth, fluid_cells(c, g.fluid_depth), fluid_, c.gravity, c.slope),
+      area_(g.lx * g.ly), slope_(c.slope), dt_(g.timestep * c.coupling_interval) {
   const int n = column_.grid().cells;
   alpha_.assign(n, 0.0);
   source_.assign(n, 0.0);

@@ -71,7 +71,7 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   DemCase c;
   c.name = in.text("scene.name");
   if (c.name.empty()) c.name = case_stem(source);
-  c.slope_deg = in.number("scene.slope_deg");
+  c.slope = degrees_to_radians(in.number("scene.slope_deg"));
   c.base = in.text("scene.base") == "flat" ? Base::flat : Base::rough;
   c.water = in.text("scene.fluid") == "water";
   c.gravity = in.number("scene.gravity");

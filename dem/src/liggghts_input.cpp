@@ -38,7 +38,7 @@ std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g) {
   std::vector<InputPiece> p;
   const double d_max = g.diameters.back();
   const double db = c.base_size_ratio * c.diameter;
-  const double theta = c.slope_deg * M_PI / 180.0;
+  const double theta = c.slope;
   long seed = c.seed;
   auto seed_next = [&]() {
     seed = next_prime(seed + 2);

@@ -254,7 +254,7 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
       std::ofstream f(fs::path(out_dir) / "steady.csv", std::ios::app);
       for (const auto& s : sampling) f << fmt::format("{:.6g},{:.6e},{:.6e},sampling\n", s.time, s.kinetic, s.discharge);
     }
-    const double theta = c.slope_deg * M_PI / 180.0;
+    const double theta = c.slope;
     nlohmann::json j;
     j["gwflow_run"] = 1;
     j["case"] = c.name;
@@ -263,7 +263,7 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     j["box"] = {{"lo", {0.0, 0.0, 0.0}}, {"hi", {g.lx, g.ly, g.lz}}};
     j["periodic"] = {true, true, false};
     j["gravity"] = {c.gravity * std::sin(theta), 0.0, -c.gravity * std::cos(theta)};
-    j["slope_deg"] = c.slope_deg;
+    j["slope_deg"] = radians_to_degrees(c.slope);
     j["timestep"] = g.timestep;
     j["contact_time"] = g.contact_time;
     j["rayleigh_time"] = g.rayleigh_time;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "gwflow/continuum/model/constants.hpp"
 #include "gwflow/io/schema.hpp"
 
 namespace gwflow::dem {
@@ -14,10 +15,10 @@ enum class ContactModel { hertz, hooke };
 
 struct DemCase {
   std::string name;
-  double slope_deg = 24.0;
+  double slope = degrees_to_radians(24.0);  // θ [rad] (the case file gives scene.slope_deg)
   Base base = Base::rough;
   bool water = false;
-  double gravity = 9.81;
+  double gravity = kStandardGravity;  // [m/s²]
 
   double length_d = 8.0, width_d = 4.0;  // periodic x, y [grain diameters]
   double height_d = 0.0;                // box height [d]; 0: from the flow depth

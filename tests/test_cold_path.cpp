@@ -196,7 +196,7 @@ TEST(SteadyErodible, DepthStartReachesTheFlowTheColumnFromRestIsStillGainingSpee
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
   EXPECT_TRUE(rep.depth_start) << rep.message;
-  EXPECT_EQ(rep.transient_column, "accelerating") << rep.message;
+  EXPECT_EQ(rep.transient_column, ColumnMotion::accelerating) << rep.message;
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   const SteadySummary sum = summarize(*p, x);
   EXPECT_GT(sum.solid_discharge / (sum.mean_solid_fraction * p->scene().depth), 51.0);

@@ -101,7 +101,7 @@ TEST(SteadyRigid, FailureSaysTheColumnFromRestWasStillGainingSpeed) {
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_FALSE(rep.converged) << rep.message;
-  EXPECT_EQ(rep.transient_column, "accelerating") << rep.message;
+  EXPECT_EQ(rep.transient_column, ColumnMotion::accelerating) << rep.message;
   EXPECT_NE(rep.message.find("the column was still gaining speed"), std::string::npos) << rep.message;
   EXPECT_NE(rep.message.find("(numerics.column_steps = 160000 ran out; a larger one lets the column run on)"),
             std::string::npos)
@@ -144,7 +144,7 @@ TEST(SteadyRigid, ColumnFromRestResumedToTheSweepsBudgetSettles) {
   EXPECT_GT(rep.transient_time, 100.0) << rep.message;  // 160,000 steps end near 53 s
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   const DepthStability d = depth_stability(*p, x);
-  EXPECT_EQ(d.verdict, "stable") << d.message;
+  EXPECT_EQ(d.verdict, StabilityVerdict::stable) << d.message;
 }
 
 // Sweep case 549, from its exact inputs (a failure class: a cell on Eq. 7's jump at Re = 1000):

@@ -135,7 +135,7 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
   ASSERT_EQ(rep.uncarried_flow.size(), coarse->size());
   EXPECT_LT(budget_residual(*coarse, rep.uncarried_flow), kBudgetTolerance);
   const DepthStability d = depth_stability(*coarse, rep.uncarried_flow);
-  ASSERT_EQ(d.verdict, "unstable") << d.message;
+  ASSERT_EQ(d.verdict, StabilityVerdict::unstable) << d.message;
   EXPECT_EQ(d.cells, 50);
   EXPECT_GT(d.unstable_modes, 0);
   EXPECT_GT(d.max_growth_rate, 0.0);
@@ -186,17 +186,17 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
 // 1e-10 |λ|max bound; then balanced, with the n ε |λ|max bound: 524 (14,306 and 0.0018746, 14 and
 // 1 counted) and 644 (0.199634 at both, 67 counted at both); the other pairs are made up.
 TEST(DepthStability, VerdictNeedsBothSpectraToAgree) {
-  EXPECT_EQ(depth_verdict(2, 0.034356, 2, 0.034356), "unstable");
-  EXPECT_EQ(depth_verdict(1, 0.178867, 1, 0.178124), "unstable");
-  EXPECT_EQ(depth_verdict(0, 7.34416, 2, 7.30099), "unstable");
-  EXPECT_EQ(depth_verdict(11, 749141.0, 3, 5.8552), "unresolved");
-  EXPECT_EQ(depth_verdict(0, 6.86e-6, 0, 5.22e-6), "stable");
-  EXPECT_EQ(depth_verdict(14, 14306.4, 1, 0.00187459), "unresolved");
-  EXPECT_EQ(depth_verdict(67, 0.199634, 67, 0.199634), "unstable");
-  EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.2), "unresolved");   // 17 % apart
-  EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.09), "unstable");    // 8 % apart
-  EXPECT_EQ(depth_verdict(2, 0.2, 0, -0.1), "unresolved");  // grows in one only
-  EXPECT_EQ(depth_verdict(0, -0.1, 2, 0.2), "unresolved");
+  EXPECT_EQ(depth_verdict(2, 0.034356, 2, 0.034356), StabilityVerdict::unstable);
+  EXPECT_EQ(depth_verdict(1, 0.178867, 1, 0.178124), StabilityVerdict::unstable);
+  EXPECT_EQ(depth_verdict(0, 7.34416, 2, 7.30099), StabilityVerdict::unstable);
+  EXPECT_EQ(depth_verdict(11, 749141.0, 3, 5.8552), StabilityVerdict::unresolved);
+  EXPECT_EQ(depth_verdict(0, 6.86e-6, 0, 5.22e-6), StabilityVerdict::stable);
+  EXPECT_EQ(depth_verdict(14, 14306.4, 1, 0.00187459), StabilityVerdict::unresolved);
+  EXPECT_EQ(depth_verdict(67, 0.199634, 67, 0.199634), StabilityVerdict::unstable);
+  EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.2), StabilityVerdict::unresolved);   // 17 % apart
+  EXPECT_EQ(depth_verdict(3, 1.0, 3, 1.09), StabilityVerdict::unstable);    // 8 % apart
+  EXPECT_EQ(depth_verdict(2, 0.2, 0, -0.1), StabilityVerdict::unresolved);  // grows in one only
+  EXPECT_EQ(depth_verdict(0, -0.1, 2, 0.2), StabilityVerdict::unresolved);
 }
 
 TEST(SteadyErodible, DepthSpectrumOfADryColumnUnderAnAtmosphereNeedsTheBalancedPencil) {
@@ -224,10 +224,10 @@ TEST(SteadyErodible, DepthSpectrumOfADryColumnUnderAnAtmosphereNeedsTheBalancedP
   EXPECT_EQ(static_cast<int>(st.eigenvalues.size()), rows);
   EXPECT_LT(rows, n);  // the bed conditions are algebraic
   const DepthStability d = depth_stability(*p, x);
-  ASSERT_NE(d.verdict, "error") << d.message;
+  ASSERT_NE(d.verdict, StabilityVerdict::error) << d.message;
   std::printf("case 10: %d finite eigenvalues of %d unknowns (%d differential rows); %s, %d growing modes, leading "
               "λ = %.4g %+.4gi 1/s; equilibrium residual %.1e\n",
-              static_cast<int>(st.eigenvalues.size()), n, rows, d.verdict.c_str(), d.unstable_modes, d.max_growth_rate,
+              static_cast<int>(st.eigenvalues.size()), n, rows, to_string(d.verdict), d.unstable_modes, d.max_growth_rate,
               d.angular_frequency, d.equilibrium_residual);
 }
 
@@ -249,7 +249,7 @@ TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
     Vector x;
     EXPECT_TRUE(solve_steady(*p, x).converged);
     const DepthStability d = depth_stability(*p, x);
-    EXPECT_EQ(d.verdict, "unstable") << d.message;
+    EXPECT_EQ(d.verdict, StabilityVerdict::unstable) << d.message;
     EXPECT_TRUE(std::isfinite(d.sharper_growth_rate)) << d.message;
     std::printf("%s: %d growing, leading %.5g 1/s (%.3f weakly sheared), %.5g 1/s at Ŝ_r / √10\n", name,
                 d.unstable_modes, d.max_growth_rate, d.mode_in_weak_shear, d.sharper_growth_rate);
@@ -303,7 +303,7 @@ TEST(DepthStability, BalancedPencilOfARigidDryColumnIsStableAtEveryDifferenceSte
     EXPECT_EQ(st.unstable, 0) << "step " << step << ": leading " << st.eigenvalues.front().real();
     std::printf("case 808, step %g: leading %.4g 1/s (|λ|max %.3g)\n", step, st.eigenvalues.front().real(), st.largest_rate);
   }
-  EXPECT_EQ(depth_stability(*e.problem, e.x).verdict, "stable");
+  EXPECT_EQ(depth_stability(*e.problem, e.x).verdict, StabilityVerdict::stable);
 }
 
 }  // namespace

@@ -192,7 +192,7 @@ TEST(LongWave, RetriesAtATenthOfTheStep) {
   EXPECT_EQ(direct.steady_solves, 4);
   EXPECT_EQ(direct.kinematic.front(), lw.kinematic.front());
   EXPECT_EQ(direct.verdict(), lw.verdict());
-  EXPECT_NE(lw.verdict(), "ill-posed");
+  EXPECT_NE(lw.verdict(), StabilityVerdict::ill_posed);
   const LongWaveResult t = long_wave_stability(b.problem, b.x);  // the tangent: no step to refuse
   EXPECT_EQ(t.verdict(), lw.verdict());
   EXPECT_NEAR(t.kinematic.front().real(), lw.kinematic.front().real(), 1e-3 * std::abs(lw.mean_velocity));
@@ -288,7 +288,7 @@ TEST(LongWave, SweepFlowsWhoseNeighboursFailGetTheTangentsVerdict) {
   struct Case {
     const char* bed;
     std::vector<std::string> sets;
-    const char* verdict;
+    StabilityVerdict verdict;
   };
   const std::vector<Case> cases{
       {"rigid",
@@ -297,20 +297,20 @@ TEST(LongWave, SweepFlowsWhoseNeighboursFailGetTheTangentsVerdict) {
         "scene.mean_solid_fraction=0.48630714485995863", "grains.restitution_dry=0.82454527168621616",
         "grains.friction_angle_deg=26.507078548724891", "wall.friction_angle_deg=26.507078548724891",
         "scene.channel_width=0.11319945285878436"},
-       "ill-posed"},
+       StabilityVerdict::ill_posed},
       {"erodible",
        {"scene.fluid=water", "scene.slope_deg=9.6224920614486962", "scene.depth=0.030408534954448379",
         "grains.diameter=0.0011339954558625017", "grains.density=1878.4034416701384",
         "scene.mean_solid_fraction=0.23193682012248254", "grains.restitution_dry=0.64384736188947689",
         "grains.friction_angle_deg=37.340884769551238", "scene.channel_width=0.045950315702066868"},
-       "unstable"},
+       StabilityVerdict::unstable},
       {"rigid",
        {"scene.fluid=water", "scene.slope_deg=19.943441650704816", "scene.depth=0.059444046194092881",
         "grains.diameter=0.00070863852552845901", "grains.density=1501.3848652585709",
         "scene.mean_solid_fraction=0.51031687747743237", "grains.restitution_dry=0.90795008970705293",
         "grains.friction_angle_deg=28.381377937541846", "wall.friction_angle_deg=28.381377937541846",
         "scene.channel_width=0.022172296167519791"},
-       "unstable"}};
+       StabilityVerdict::unstable}};
   for (const Case& c : cases) {
     const Solved b = sweep_flow(c.bed, c.sets);
     EXPECT_THROW(long_wave_stability(b.problem, b.x, differences()), std::runtime_error) << c.sets[1];
@@ -336,12 +336,12 @@ TEST(LongWave, SweepFlowTheDifferencesMisjudgedComesRoundToTheTangent) {
                 "grains.friction_angle_deg=22.517174382231307", "wall.friction_angle_deg=22.517174382231307",
                 "scene.channel_width=0.031521911477365272"});
   const LongWaveResult t = long_wave_stability(b.problem, b.x);
-  EXPECT_EQ(t.verdict(), "stable");
-  EXPECT_EQ(long_wave_stability(b.problem, b.x, differences()).verdict(), "unstable");
+  EXPECT_EQ(t.verdict(), StabilityVerdict::stable);
+  EXPECT_EQ(long_wave_stability(b.problem, b.x, differences()).verdict(), StabilityVerdict::unstable);
   double last = INFINITY;
   for (double step : {1e-4, 1e-5, 1e-6}) {
     const LongWaveResult d = long_wave_stability(b.problem, b.x, differences(step));
-    EXPECT_EQ(d.verdict(), "stable") << step;
+    EXPECT_EQ(d.verdict(), StabilityVerdict::stable) << step;
     const double gap = system_difference(d.system, t.system);
     EXPECT_LT(gap, 0.3 * last) << step;  // a step 10× smaller: the gap falls ≥ 3× (measured 102× and 125×, as the step squared)
     last = gap;

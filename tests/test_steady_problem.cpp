@@ -159,6 +159,13 @@ struct Regularisation {
 
 void PrintTo(const Regularisation& r, std::ostream* os) { *os << r.case_file << " with " << r.setting; }
 
+// e.g. erodible_strain_rate_regularisation: the case's bed and the key after "numerics.".
+std::string regularisation_test_name(const ::testing::TestParamInfo<Regularisation>& p) {
+  const std::string bed = p.param.case_file;
+  const std::string key = p.param.setting;
+  return bed.substr(0, bed.find('_')) + "_" + key.substr(9, key.find('=') - 9);
+}
+
 class RegularisationTenTimesSmaller : public ::testing::TestWithParam<Regularisation> {};
 
 TEST_P(RegularisationTenTimesSmaller, ChangesTheProfilesLittle) {
@@ -179,11 +186,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Regularisation{"rigid_bed.toml", "numerics.strain_rate_regularisation=1e-4"},
                       Regularisation{"rigid_bed.toml", "numerics.restitution_clip_width=0.002"},
                       Regularisation{"rigid_bed.toml", "numerics.sign_velocity=1e-5"}),
-    [](const ::testing::TestParamInfo<Regularisation>& info) {
-      std::string name = std::string(info.param.case_file).substr(0, std::string(info.param.case_file).find('_')) +
-                         "_" + std::string(info.param.setting).substr(9, std::string(info.param.setting).find('=') - 9);
-      return name;
-    });
+    regularisation_test_name);
 
 // The dry column's yield criterion (dry_column_stands): tan θ ≤ sin φ inside (Eq. 18), tan θ ≤ tan φ_w
 // at a rigid bed (Eq. 20); expected values by hand from the case's φ = 20° (sin φ = 0.342, i.e.
@@ -302,16 +305,16 @@ TEST(SteadySummary, ColumnVerdictTellsSettledFromAcceleratingFromSwinging) {
     for (int k = 0; k <= 60; ++k) s.emplace_back(k, f(double(k)));
     return s;
   };
-  EXPECT_EQ(column_verdict(series([](double) { return 3.0; })).verdict, "settled");
+  EXPECT_EQ(column_verdict(series([](double) { return 3.0; })).verdict, ColumnMotion::settled);
   const ColumnVerdict ramp = column_verdict(series([](double t) { return 1.0 + 0.1 * t; }));
-  EXPECT_EQ(ramp.verdict, "accelerating");
+  EXPECT_EQ(ramp.verdict, ColumnMotion::accelerating);
   EXPECT_DOUBLE_EQ(ramp.window_start, 40.0);  // the last third of 0…60
   EXPECT_DOUBLE_EQ(ramp.first, 5.0);
   EXPECT_DOUBLE_EQ(ramp.last, 7.0);
   EXPECT_EQ(column_verdict(series([](double t) { return 10.0 + 0.6 * std::sin(2 * M_PI * t / 7.0); })).verdict,
-            "unsettled");
-  EXPECT_EQ(column_verdict(series([](double t) { return 5.0 - 4.0 * std::exp(-t / 4.0); })).verdict, "settled");
-  EXPECT_EQ(column_verdict({{0.0, 1.0}, {1.0, 2.0}}).verdict, "");  // too few samples to judge
+            ColumnMotion::unsettled);
+  EXPECT_EQ(column_verdict(series([](double t) { return 5.0 - 4.0 * std::exp(-t / 4.0); })).verdict, ColumnMotion::settled);
+  EXPECT_EQ(column_verdict({{0.0, 1.0}, {1.0, 2.0}}).verdict, ColumnMotion::unjudged);  // too few samples to judge
 }
 
 }  // namespace

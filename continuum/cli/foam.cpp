@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -23,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "case_input.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/foam_case.hpp"
 
@@ -89,13 +91,9 @@ void set_end_time(const fs::path& control, double end) {
 }
 
 int run_foam_case(const FoamArgs& a) {
-  Scene scene;
-  try {
-    scene = load_case(a.case_path, a.sets);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  }
+  const std::optional<CaseDocument> doc = cli::read_case_or_refuse(a.case_path, a.sets);
+  if (!doc) return 2;
+  const Scene& scene = doc->scene();
   const FoamOptions& o = a.options;
   const fs::path out = a.out_dir.empty() ? fs::path("out") / (scene.name + "_foam") : fs::path(a.out_dir);
   const fs::path dir = out / "case";

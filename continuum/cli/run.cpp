@@ -9,7 +9,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
+#include "case_input.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/stability/long_wave.hpp"
 #include "gwflow/continuum/stability/depth_modes.hpp"
@@ -37,22 +39,18 @@ struct RunArgs {
   int waves = 16;  // wavenumbers of the full model's downslope waves (0: none)
 };
 
-// The case with --set and --cells, and the transient's regularisation of the yield stress put in.
-struct LoadedCase {
-  std::string text;
-  std::vector<std::string> sets;
-  Scene scene;
-};
-
-LoadedCase load(const RunArgs& a) {
-  LoadedCase c;
-  c.text = read_case_text(a.case_path);
-  c.sets = a.sets;
-  if (a.cells != 0) c.sets.push_back(fmt::format("numerics.cells={}", a.cells));
-  c.scene = parse_case(c.text, a.case_path, c.sets);
-  c.sets.push_back(fmt::format("numerics.strain_rate_regularisation={:.17g}", c.scene.transient.strain_rate_regularisation));
-  c.scene = parse_case(c.text, a.case_path, c.sets);
-  return c;
+// The case with --set and --cells (the shared prologue), and the transient's regularisation of the
+// yield stress put in; nullopt where the case is refused (said on stderr).
+std::optional<CaseDocument> load(const RunArgs& a) {
+  std::optional<CaseDocument> doc = cli::read_case_or_refuse(a.case_path, a.sets, a.cells);
+  if (!doc) return doc;
+  try {
+    doc->apply({fmt::format("numerics.strain_rate_regularisation={:.17g}", doc->scene().transient.strain_rate_regularisation)});
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return std::nullopt;
+  }
+  return doc;
 }
 
 Grid grid_of(const Scene& s) { return Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement); }
@@ -119,7 +117,7 @@ nlohmann::json write_waves(const WaveDispersion& wd, const TransientProblem& pro
   }
   nlohmann::json j;
   j["model"] = "the full model linearised at wavenumber k, with a free surface (wave_stability.hpp)";
-  j["verdict"] = wd.verdict();
+  j["verdict"] = to_string(wd.verdict());
   j["wavenumbers"] = wd.spectra.size();
   j["kh_range"] = {wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth};
   j["unstable_wavenumbers"] = wd.unstable_wavenumbers;
@@ -186,7 +184,7 @@ nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, con
   j["characteristic_speeds_m_s"] = reals(lw.characteristic);
   j["hyperbolic"] = lw.hyperbolic;
   j["subcharacteristic"] = lw.subcharacteristic;
-  j["verdict"] = lw.verdict();
+  j["verdict"] = to_string(lw.verdict());
   j["unstable"] = lw.unstable_wavenumbers > 0;
   j["unstable_wavenumbers"] = lw.unstable_wavenumbers;
   j["wavenumbers"] = lw.wavenumbers.size();
@@ -201,21 +199,18 @@ nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, con
 }
 
 int run_transient(const RunArgs& args) {
-  LoadedCase lc;
+  std::optional<CaseDocument> doc = load(args);
+  if (!doc) return 2;
   std::vector<ParameterChange> changes;
   try {
-    lc = load(args);
-    changes = parse_changes(lc.scene.transient.changes, args.case_path);
-    for (const auto& ch : changes) {  // refuse a bad change now, not minutes into the run
-      auto s = lc.sets;
-      s.push_back(ch.set);
-      check_transient_change(lc.scene, parse_case(lc.text, args.case_path, s), ch);
-    }
+    changes = parse_changes(doc->scene().transient.changes, args.case_path);
+    for (const auto& ch : changes)  // refuse a bad change now, not minutes into the run
+      check_transient_change(doc->scene(), doc->with({ch.set}), ch);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
-  Scene& scene = lc.scene;
+  Scene scene = doc->scene();
   const TransientSettings& ts = scene.transient;
   const double until = std::isnan(args.until) ? ts.until : args.until;
   if (!(until > 0.0)) {
@@ -248,11 +243,11 @@ int run_transient(const RunArgs& args) {
   opt.tolerance = ts.tolerance;
   opt.steady_tolerance = ts.steady_tolerance;
   opt.changes = changes;
-  std::vector<std::string> applied = lc.sets;
+  // Each change stays applied: the document gains it for good, and later changes build on it.
   opt.apply_change = [&](const std::string& set, const Scene&) {
-    applied.push_back(set);
     fmt::print(stderr, "  change: {}\n", set);
-    return parse_case(lc.text, args.case_path, applied);
+    doc->apply({set});
+    return doc->scene();
   };
   opt.on_output = [&](double t, const double* yy) {
     const TransientHistory h = history_of(problem, t, yy);
@@ -324,14 +319,9 @@ int run_transient(const RunArgs& args) {
 }
 
 int run_stability(const RunArgs& args) {
-  LoadedCase lc;
-  try {
-    lc = load(args);
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  }
-  const Scene& scene = lc.scene;
+  const std::optional<CaseDocument> doc = load(args);
+  if (!doc) return 2;
+  const Scene& scene = doc->scene();
   const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_stability") : fs::path(args.out_dir);
   fs::create_directories(out);
   TransientProblem problem(scene, grid_of(scene));
@@ -364,13 +354,14 @@ int run_stability(const RunArgs& args) {
         j["check_leading_growth_rate_1_s"] = q.eigenvalues.front().real();
         j["check_unstable"] = q.unstable;
         // The sweep's verdict from the two spectra (depth_verdict): whether the leading rate is the flow's.
-        const std::string verdict = r.eigenvalues.empty() ? "unresolved"
-                                    : depth_verdict(r.unstable, r.eigenvalues.front().real(), q.unstable,
-                                                    q.eigenvalues.front().real());
-        j["verdict"] = verdict;
+        const StabilityVerdict verdict = r.eigenvalues.empty()
+                                             ? StabilityVerdict::unresolved
+                                             : depth_verdict(r.unstable, r.eigenvalues.front().real(), q.unstable,
+                                                             q.eigenvalues.front().real());
+        j["verdict"] = to_string(verdict);
         // Unstable: whether the leading rate is the flow's or the regularised plug's (it grows as
         // Ŝ_r → 0), from the same flow at a sharper Ŝ_r (depth_stability's sharper_growth_rate).
-        if (verdict == "unstable") {
+        if (verdict == StabilityVerdict::unstable) {
           std::string why;
           const double sharper = sharper_regularisation_growth_rate(SteadyProblem(scene, problem.grid()), x_steady, why);
           j["sharper_regularisation"] = {{"strain_rate_regularisation", scene.numerics.strain_rate_regularisation / kSharperRegularisation},
@@ -384,7 +375,7 @@ int run_stability(const RunArgs& args) {
         check_line = fmt::format("  check, ∂F/∂y differenced at {:g} instead of {:g}: {} unstable; leading Re λ = {:.5g} 1/s; "
                                  "verdict from both: {}\n",
                                  kDepthStabilityCheckStep, kStabilityJacobianStep, q.unstable,
-                                 q.eigenvalues.front().real(), verdict);
+                                 q.eigenvalues.front().real(), to_string(verdict));
       }
     } catch (const std::exception& e) {
       check_line = fmt::format("  check, ∂F/∂y differenced at {:g}: not computed ({})\n", kDepthStabilityCheckStep, e.what());
@@ -441,11 +432,11 @@ int run_stability(const RunArgs& args) {
       for (const auto& z : v) t += fmt::format("{}{:.4g}", t.empty() ? "" : ", ", z.real());
       return t;
     };
-    const std::string verdict = lw.verdict();
+    const StabilityVerdict verdict = lw.verdict();
     fmt::print("  long waves (depth-averaged, k h = 1e-3 … 1e3): Fr = {:.3g}; kinematic speed {} m/s, characteristic {} m/s: {}\n",
                lw.froude, speeds(lw.kinematic), speeds(lw.characteristic),
-               verdict == "unstable" ? fmt::format("unstable (growth up to {:.4g} 1/s)", lw.max_growth_rate)
-               : verdict == "stable" ? std::string("stable")
+               verdict == StabilityVerdict::unstable ? fmt::format("unstable (growth up to {:.4g} 1/s)", lw.max_growth_rate)
+               : verdict == StabilityVerdict::stable ? std::string("stable")
                                      : std::string("no answer — the reduction is not hyperbolic at this flow (complex characteristic speeds)"));
   }
   fmt::print("{}", waves_line);

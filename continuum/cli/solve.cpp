@@ -8,8 +8,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
+#include "case_input.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/stability/depth_modes.hpp"
 #include "gwflow/continuum/steady/solve.hpp"
@@ -58,7 +60,7 @@ nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s
   j["final_residual_norm"] = rep.residual_norm;
   j["wall_time_s"] = rep.wall_seconds;
   j["message"] = rep.message;
-  if (!rep.transient_column.empty()) j["transient_start_column"] = rep.transient_column;
+  if (rep.transient_column != ColumnMotion::unjudged) j["transient_start_column"] = to_string(rep.transient_column);
   if (!rep.failed_starts.empty()) {
     j["failed_starts"] = nlohmann::json::array();
     for (const auto& f : rep.failed_starts) j["failed_starts"].push_back({{"start", f.start}, {"why", f.why}});
@@ -75,15 +77,8 @@ nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s
 }
 
 int run_solve(const SolveArgs& args) {
-  std::string text;
-  try {
-    text = read_case_text(args.case_path);
-  } catch (const CaseError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  }
-  std::vector<std::string> sets = args.sets;
-  if (args.cells != 0) sets.push_back(fmt::format("numerics.cells={}", args.cells));
+  std::optional<CaseDocument> doc = cli::read_case_or_refuse(args.case_path, args.sets, args.cells);
+  if (!doc) return 2;
   std::string cont_key;
   double cont_from = 0, cont_to = 0;
   Scene scene;
@@ -100,12 +95,11 @@ int run_solve(const SolveArgs& args) {
         throw CaseError(fmt::format("--continue '{}': a and b must be numbers", args.continue_spec));
       }
       // Both ends must be valid cases.
-      auto s_to = sets;
-      s_to.push_back(fmt::format("{}={:.17g}", cont_key, cont_to));
-      parse_case(text, args.case_path, s_to);
-      sets.push_back(fmt::format("{}={:.17g}", cont_key, cont_from));
+      doc->with({fmt::format("{}={:.17g}", cont_key, cont_to)});
+      scene = doc->with({fmt::format("{}={:.17g}", cont_key, cont_from)});
+    } else {
+      scene = doc->scene();
     }
-    scene = parse_case(text, args.case_path, sets);
   } catch (const CaseError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
@@ -122,13 +116,8 @@ int run_solve(const SolveArgs& args) {
   nlohmann::json singular_points;  // along --continue's branch
   if (rep.converged && !cont_key.empty()) {
     // Pseudo-arclength continuation in the key, writing the branch.
-    std::vector<std::string> base = sets;
-    base.pop_back();
-    auto fam_scene = [&](double v) {
-      auto s = base;
-      s.push_back(fmt::format("{}={:.17g}", cont_key, v));
-      return parse_case(text, args.case_path, s);
-    };
+    // Each member is the case with the key at v: the parsed document with one more override.
+    auto fam_scene = [&](double v) { return doc->with({fmt::format("{}={:.17g}", cont_key, v)}); };
     auto branch = fmt::output_file((out / "branch.csv").string());
     branch.print("{},mean_solid_fraction,surface_solid_velocity,max_theta,granular_surface_height,"
                  "flowing_layer_thickness,solid_discharge,corrector_iterations,jacobian_sign,bordered_sign\n", cont_key);
@@ -201,16 +190,16 @@ int run_solve(const SolveArgs& args) {
     const DepthStability d = depth_stability(*coarse, rep.uncarried_flow);
     const double us = summarize(*coarse, rep.uncarried_flow).surface_solid_velocity;
     summary["uncarried_flow"] = {{"cells", d.cells}, {"surface_solid_velocity_m_s", us},
-                                 {"depth_verdict", d.verdict}, {"depth_unstable_modes", d.unstable_modes},
+                                 {"depth_verdict", to_string(d.verdict)}, {"depth_unstable_modes", d.unstable_modes},
                                  {"depth_max_growth_rate_1_s", d.max_growth_rate},
                                  {"depth_check_growth_rate_1_s", d.check_growth_rate},
                                  {"depth_equilibrium_residual", d.equilibrium_residual}};
     uncarried = fmt::format("  note: the coarse start found a steady flow on {} cells (surface u_s {:.4g} m/s) that it "
                             "could not carry to {}; its depth-only spectrum: {}\n",
                             d.cells, us, problem.grid().cells(),
-                            d.verdict == "error"        ? "not computed (" + d.message + ")"
-                            : d.verdict == "unresolved" ? "unresolved (" + d.message + ")"
-                            : d.verdict == "unstable"
+                            d.verdict == StabilityVerdict::error        ? "not computed (" + d.message + ")"
+                            : d.verdict == StabilityVerdict::unresolved ? "unresolved (" + d.message + ")"
+                            : d.verdict == StabilityVerdict::unstable
                                 ? fmt::format("unstable, {} growing mode(s), the fastest at {:.3g} 1/s", d.unstable_modes,
                                               d.max_growth_rate)
                                 : fmt::format("stable (leading Re λ {:.3g} 1/s)", d.max_growth_rate));

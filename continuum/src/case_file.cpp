@@ -85,9 +85,43 @@ const std::vector<KeySpec>& case_schema() {
   return schema;
 }
 
+namespace {
+Scene scene_from_table(const toml::table& root, const std::string& source);
+}  // namespace
+
 Scene parse_case(const std::string& toml_text, const std::string& source, const std::vector<std::string>& overrides) {
+  return CaseDocument::parse(toml_text, source, overrides).scene();
+}
+
+CaseDocument::CaseDocument(toml::table root, std::string source)
+    : root_(std::move(root)), source_(std::move(source)), scene_(scene_from_table(root_, source_)) {}
+
+CaseDocument CaseDocument::read(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse(read_case_text(path), path, overrides);
+}
+
+CaseDocument CaseDocument::parse(const std::string& toml_text, const std::string& source,
+                                 const std::vector<std::string>& overrides) {
   toml::table root = parse_toml(toml_text, source);
   for (const auto& o : overrides) apply_override(root, o);
+  return CaseDocument(std::move(root), source);
+}
+
+Scene CaseDocument::with(const std::vector<std::string>& more_overrides) const {
+  toml::table root = root_;
+  for (const auto& o : more_overrides) apply_override(root, o);
+  return scene_from_table(root, source_);
+}
+
+void CaseDocument::apply(const std::vector<std::string>& more_overrides) {
+  toml::table root = root_;
+  for (const auto& o : more_overrides) apply_override(root, o);
+  scene_ = scene_from_table(root, source_);
+  root_ = std::move(root);
+}
+
+namespace {
+Scene scene_from_table(const toml::table& root, const std::string& source) {
   SchemaReader in(root, source, case_schema());
   in.check_unknown_keys();
 
@@ -195,6 +229,7 @@ Scene parse_case(const std::string& toml_text, const std::string& source, const 
   s.transient.changes = in.text("transient.changes");
   return s;
 }
+}  // namespace
 
 std::string case_text_with(const std::string& toml_text, const std::string& source,
                            const std::vector<std::string>& overrides) {

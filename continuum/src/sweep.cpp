@@ -33,6 +33,18 @@ const char* to_string(SweepOutcome o) {
   return "?";
 }
 
+const char* to_string(TransientOutcome o) {
+  switch (o) {
+    case TransientOutcome::not_run: return "";
+    case TransientOutcome::settled: return "settled";
+    case TransientOutcome::accelerating: return "accelerating";
+    case TransientOutcome::unsteady: return "unsteady";
+    case TransientOutcome::failed: return "failed";
+    case TransientOutcome::invalid: return "invalid";
+  }
+  return "?";
+}
+
 std::vector<SweepCase> latin_hypercube(const SweepSpec& spec) {
   const int n = spec.samples;
   std::mt19937_64 rng(spec.seed);
@@ -103,18 +115,18 @@ void run_transient_case(const SweepCase& c, SweepRow& row) {
     row.transient_inventory_error = std::abs(h.solid_volume - inventory) / inventory;
     bool ok = y.allFinite() && row.transient_inventory_error < 1e-10;
     for (double a : tp.solid_fractions(y.data())) ok = ok && a > -1e-3 && a < s.friction.alpha_max;
-    if (!ok) row.transient_outcome = "invalid";
-    else if (!r.completed) row.transient_outcome = "failed";
-    else if (r.reached_steady) row.transient_outcome = "settled";
+    if (!ok) row.transient_outcome = TransientOutcome::invalid;
+    else if (!r.completed) row.transient_outcome = TransientOutcome::failed;
+    else if (r.reached_steady) row.transient_outcome = TransientOutcome::settled;
     else {
       // Kinetic energy over the last fifth of the run (outputs every tenth).
       const double ke_end = hist.back().kinetic_energy;
       const double ke_before = hist.size() >= 3 ? hist[hist.size() - 3].kinetic_energy : 0.0;
-      row.transient_outcome = ke_end > 1.01 * ke_before ? "accelerating" : "unsteady";
+      row.transient_outcome = ke_end > 1.01 * ke_before ? TransientOutcome::accelerating : TransientOutcome::unsteady;
     }
     if (!r.completed) row.message += " | transient: " + r.message;
   } catch (const std::exception& e) {
-    row.transient_outcome = "failed";
+    row.transient_outcome = TransientOutcome::failed;
     row.message += std::string(" | transient: exception: ") + e.what();
   }
   row.transient_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -128,7 +140,7 @@ void run_long_wave_case(const SteadyProblem& problem, const Vector& x, SweepRow&
     row.froude = lw.froude;
     row.long_wave_max_growth_rate = lw.max_growth_rate;
   } catch (const std::exception& e) {
-    row.long_wave_verdict = "error";
+    row.long_wave_verdict = StabilityVerdict::error;
     row.message += std::string(" | long waves: ") + e.what();
   }
   row.long_wave_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -297,12 +309,12 @@ std::string sweep_csv_row(const SweepCase& c, const SweepRow& r) {
                      s.grains.restitution_dry, radians_to_degrees(s.grains.friction_angle),
                      std::isinf(s.channel_width) ? std::string("inf") : fmt::format("{:.6g}", s.channel_width),
                      to_string(r.outcome), r.iterations, r.seconds, r.path_parameter, r.alpha_min, r.alpha_max,
-                     r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, r.transient_outcome,
+                     r.theta_min, r.budget_residual, r.invariants_hold ? 1 : 0, r.surface_velocity, to_string(r.transient_outcome),
                      r.transient_seconds, r.transient_steps, r.transient_end_time, r.transient_surface_velocity,
-                     r.transient_inventory_error, r.long_wave_verdict, r.froude, r.long_wave_max_growth_rate,
-                     r.long_wave_seconds, r.transient_start_column, r.inverted_layers, r.grid_change_coarse,
+                     r.transient_inventory_error, to_string(r.long_wave_verdict), r.froude, r.long_wave_max_growth_rate,
+                     r.long_wave_seconds, to_string(r.transient_start_column), r.inverted_layers, r.grid_change_coarse,
                      r.grid_change_fine, r.grid_profile_change_coarse, r.grid_profile_change_fine,
-                     r.grid_check_seconds, r.depth_verdict, r.depth_cells, r.depth_unstable_modes,
+                     r.grid_check_seconds, to_string(r.depth_verdict), r.depth_cells, r.depth_unstable_modes,
                      r.depth_max_growth_rate, r.depth_angular_frequency, r.depth_seconds, r.depth_check_growth_rate,
                      r.depth_mode_in_weak_shear, r.depth_sharper_growth_rate, r.solved_grid, msg);
 }

@@ -198,8 +198,8 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   return out;
 }
 
-std::string depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate) {
-  if (unstable == 0 && check_unstable == 0) return "stable";
+StabilityVerdict depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate) {
+  if (unstable == 0 && check_unstable == 0) return StabilityVerdict::stable;
   // Each spectrum's own count is thresholded at n ε of its largest |λ|, which the regularised
   // plug's stiff modes make large and the difference step moves; the leading rate itself, where
   // both spectra give it, is the better witness. What would make it wrong moves with the step: the
@@ -207,7 +207,7 @@ std::string depth_verdict(int unstable, double growth_rate, int check_unstable, 
   // leading eigenvalues on a badly scaled pencil (the reason every pencil is balanced).
   const bool agree = growth_rate > 0 && check_growth_rate > 0 &&
                      std::abs(check_growth_rate - growth_rate) <= 0.1 * std::max(check_growth_rate, growth_rate);
-  return agree ? "unstable" : "unresolved";
+  return agree ? StabilityVerdict::unstable : StabilityVerdict::unresolved;
 }
 
 double mode_in_weak_shear(const TransientProblem& problem, const Vector& equilibrium, const Eigen::VectorXcd& v) {
@@ -285,20 +285,20 @@ DepthStability depth_stability(const SteadyProblem& problem, const Vector& x) {
     if (q.eigenvalues.empty()) throw std::runtime_error("no finite eigenvalue with the check's difference step");
     out.check_growth_rate = q.eigenvalues.front().real();
     out.verdict = depth_verdict(r.unstable, out.max_growth_rate, q.unstable, out.check_growth_rate);
-    if (out.verdict == "unstable") {
+    if (out.verdict == StabilityVerdict::unstable) {
       out.unstable_modes = std::max(r.unstable, 1);  // the leading one at least
       std::string why;
       out.sharper_growth_rate = sharper_regularisation_growth_rate(problem, x, why);
       if (!why.empty()) out.message = why;
     }
-    if (out.verdict == "unresolved") {
+    if (out.verdict == StabilityVerdict::unresolved) {
       out.message = fmt::format("the leading eigenvalue depends on the Jacobian's difference step: Re λ = {:.4g} 1/s "
                                 "({} growing) at {:g} of each unknown's scale, {:.4g} 1/s ({} growing) at {:g}",
                                 out.max_growth_rate, r.unstable, kStabilityJacobianStep, out.check_growth_rate,
                                 q.unstable, kDepthStabilityCheckStep);
     }
   } catch (const std::exception& e) {
-    out.verdict = "error";
+    out.verdict = StabilityVerdict::error;
     out.message = e.what();
   }
   return out;

@@ -137,7 +137,9 @@ ColumnVerdict column_verdict(const std::vector<std::pair<double, double>>& sampl
   second /= u.size() - half;
   mean /= u.size();
   const double range = *hi - *lo;
-  out.verdict = range <= 0.01 * std::abs(mean) ? "settled" : second - first > 0.3 * range ? "accelerating" : "unsettled";
+  out.verdict = range <= 0.01 * std::abs(mean)        ? ColumnMotion::settled
+                : second - first > 0.3 * range ? ColumnMotion::accelerating
+                                               : ColumnMotion::unsettled;
   return out;
 }
 

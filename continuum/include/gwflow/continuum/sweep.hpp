@@ -4,10 +4,13 @@
 // Outcomes keep physical answers (no steady uniform state: the bed stays static, or the flow
 // accelerates) apart from numerical failures.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "gwflow/continuum/model/scene.hpp"
+#include "gwflow/continuum/stability/verdict.hpp"
+#include "gwflow/continuum/steady/diagnostics.hpp"
 
 namespace gwflow {
 
@@ -60,6 +63,14 @@ std::vector<SweepCase> latin_hypercube(const SweepSpec& spec);
 enum class SweepOutcome { steady, static_bed, jammed_on_path, accelerating, failed, invalid };
 const char* to_string(SweepOutcome o);
 
+// The transient column from rest of a sweep case (TransientOutcome::not_run: not in the transient
+// sample). settled: the steady criterion was met; accelerating: kinetic energy still growing over
+// the last fifth of the run; unsteady: moving but not growing (oscillating or creeping); failed:
+// IDA stopped; invalid: an invariant broke (the grain inventory off by > 1e-10, αs outside
+// [0, α_max) beyond the floor, Θ ≤ 0, not finite).
+enum class TransientOutcome { not_run, settled, accelerating, unsteady, failed, invalid };
+const char* to_string(TransientOutcome o);  // "" for not_run
+
 struct SweepRow {
   int index;
   SweepOutcome outcome;
@@ -70,21 +81,18 @@ struct SweepRow {
   double budget_residual;    // worst relative residual of the momentum and Θ budgets
   bool invariants_hold;      // 0 ≤ αs < α_max, Θ > 0, all finite, budgets closed (< 1e-6)
   double surface_velocity;
-  // The transient column from rest (empty outcome: not run). settled: the steady criterion was met;
-  // accelerating: kinetic energy still growing over the last fifth of the run; unsteady: moving but
-  // not growing (oscillating or creeping); failed: IDA stopped; invalid: an invariant broke (the
-  // grain inventory off by > 1e-10, αs outside [0, α_max) beyond the floor, Θ ≤ 0, not finite).
-  std::string transient_outcome;
+  // The transient column from rest (TransientOutcome).
+  TransientOutcome transient_outcome = TransientOutcome::not_run;
   double transient_seconds = NAN, transient_end_time = NAN, transient_surface_velocity = NAN;
   long transient_steps = 0;
   double transient_inventory_error = NAN;  // relative
   // Long downslope waves on a steady outcome (long_wave.hpp): stable, unstable, ill-posed, or
-  // error (a neighbouring member of the family did not converge); empty for other outcomes.
-  std::string long_wave_verdict;
+  // error (a neighbouring member of the family did not converge); none for other outcomes.
+  std::optional<StabilityVerdict> long_wave_verdict;
   double froude = NAN, long_wave_max_growth_rate = NAN, long_wave_seconds = NAN;
   // A failure the transient start ran on: what its column from rest was doing where it stopped
-  // (SolveReport::transient_column: accelerating, unsettled, settled); empty otherwise.
-  std::string transient_start_column;
+  // (SolveReport::transient_column: accelerating, unsettled, settled); unjudged otherwise.
+  ColumnMotion transient_start_column = ColumnMotion::unjudged;
   // A steady outcome: its dense layers lying on dilute ones (inverted_layers()); −1 otherwise.
   int inverted_layers = -1;
   // The grid check (SweepSpec::grid_check) on a steady outcome: the relative change of the surface
@@ -98,8 +106,8 @@ struct SweepRow {
   double grid_profile_change_coarse = NAN, grid_profile_change_fine = NAN;
   // The depth-only spectrum (depth_stability) of a steady outcome's flow, and of a failure's flow
   // on a coarser grid that the coarse start could not carry (depth_cells says which grid): stable,
-  // unstable or error; empty, with 0 cells and NaNs, where there was no flow to look at.
-  std::string depth_verdict;
+  // unstable, unresolved or error; none, with 0 cells and NaNs, where there was no flow to look at.
+  std::optional<StabilityVerdict> depth_verdict;
   int depth_cells = 0, depth_unstable_modes = 0;
   // The grid the steady state lies on: "scene" (numerics.grid, numerics.cells) or
   // "front_following" (the front-following start's own grid of those cells; SolveReport).

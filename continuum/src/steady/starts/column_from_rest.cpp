@@ -12,13 +12,13 @@ namespace gwflow::cold_path {
 std::string describe_column(const ColumnVerdict& c, int inverted) {
   const double span = c.window_end - c.window_start;
   std::string out;
-  if (c.verdict == "accelerating")
+  if (c.verdict == ColumnMotion::accelerating)
     out = fmt::format("was still gaining speed: its mean u_s went {:.3g} → {:.3g} m/s over its last {:.3g} s", c.first,
                       c.last, span);
-  else if (c.verdict == "unsettled")
+  else if (c.verdict == ColumnMotion::unsettled)
     out = fmt::format("had not settled: over its last {:.3g} s its mean u_s ranged {:.3g}–{:.3g} m/s", span, c.lowest,
                       c.highest);
-  else if (c.verdict == "settled")
+  else if (c.verdict == ColumnMotion::settled)
     out = fmt::format("had settled (its mean u_s within 1 % over its last {:.3g} s)", span);
   else
     out = "ran too briefly to judge";

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gwflow/continuum/transient/column.hpp"
+#include "gwflow/continuum/stability/verdict.hpp"
 
 namespace gwflow {
 
@@ -59,7 +60,7 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
 // depth-only question is not answered.
 constexpr double kDepthStabilityCheckStep = 1e-6;
 struct DepthStability {
-  std::string verdict;       // "stable", "unstable", "unresolved", or "error" (message says why)
+  StabilityVerdict verdict = StabilityVerdict::error;  // stable, unstable, unresolved, or error (message says why)
   int cells = 0;
   int unstable_modes = 0;    // eigenvalues with Re λ > 0 (beyond the spectrum's round-off; ≥ 1 when unstable)
   double max_growth_rate = NAN, angular_frequency = NAN;  // the leading λ [1/s]
@@ -91,6 +92,6 @@ double mode_in_weak_shear(const TransientProblem& problem, const Vector& equilib
 // the flow continued there in log Ŝ_r; NaN where it was not, `why` saying why ("" otherwise).
 double sharper_regularisation_growth_rate(const SteadyProblem& problem, const Vector& x, std::string& why);
 // The rule above, from each spectrum's count of growing modes and its leading Re λ.
-std::string depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate);
+StabilityVerdict depth_verdict(int unstable, double growth_rate, int check_unstable, double check_growth_rate);
 
 }  // namespace gwflow

@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/continuum/stability/verdict.hpp"
 
 namespace gwflow {
 
@@ -115,7 +116,10 @@ struct LongWaveResult {
   double wall_seconds = 0.0;
   // "stable", "unstable", or "ill-posed": A has complex eigenvalues, so the growth rate rises
   // without bound in k and the reduction has no answer at this flow (it is no verdict on the model).
-  std::string verdict() const { return !hyperbolic ? "ill-posed" : unstable_wavenumbers > 0 ? "unstable" : "stable"; }
+  StabilityVerdict verdict() const {
+    return !hyperbolic ? StabilityVerdict::ill_posed
+                       : unstable_wavenumbers > 0 ? StabilityVerdict::unstable : StabilityVerdict::stable;
+  }
 };
 
 // The family's derivatives about `x` (the scene's own solution on `problem`'s grid), by

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "gwflow/continuum/transient/column.hpp"
+#include "gwflow/continuum/stability/verdict.hpp"
 
 namespace gwflow {
 
@@ -79,7 +80,7 @@ struct WaveDispersion {
   double equilibrium_residual = NAN;   // of the polished equilibrium
   Vector equilibrium;                  // the polished equilibrium (wave_operator's base state)
   double wall_seconds = 0.0;
-  std::string verdict() const { return unstable_wavenumbers > 0 ? "unstable" : "stable"; }
+  StabilityVerdict verdict() const { return unstable_wavenumbers > 0 ? StabilityVerdict::unstable : StabilityVerdict::stable; }
 };
 // The spectra at `wavenumbers` [1/m] about the transient column's equilibrium (polished as in
 // linear_stability), the wavenumbers shared among the machine's cores.

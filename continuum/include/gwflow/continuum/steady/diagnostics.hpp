@@ -2,6 +2,7 @@
 // What a steady solution says in the paper's terms: its summary, its depth-integrated budgets,
 // the shape of its solid-fraction profile, and whether a dry column can stand at all.
 #include <cmath>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,12 +39,24 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x);
 int inverted_layers(const std::vector<double>& solid_fraction, double contrast = 0.15);
 
 // What a column from rest was doing where it stopped, from (t, mean u_s) samples in time order:
-// over the last third of the run, "settled" (the range within 1 % of the mean), "accelerating"
+// over the last third of the run, settled (the range within 1 % of the mean), accelerating
 // (the second half's mean above the first's by more than 0.3 of the range: a ramp gives 0.5, a
-// swing about a steady mean ~0) or "unsettled"; "" when fewer than 4 samples fall there. With the
+// swing about a steady mean ~0) or unsettled; unjudged when fewer than 4 samples fall there. With the
 // window and the numbers the verdict rests on, for a message.
+enum class ColumnMotion { unjudged, settled, accelerating, unsettled };
+inline const char* to_string(ColumnMotion m) {
+  switch (m) {
+    case ColumnMotion::settled: return "settled";
+    case ColumnMotion::accelerating: return "accelerating";
+    case ColumnMotion::unsettled: return "unsettled";
+    case ColumnMotion::unjudged: return "";
+  }
+  return "";
+}
+inline std::ostream& operator<<(std::ostream& os, ColumnMotion m) { return os << to_string(m); }
+
 struct ColumnVerdict {
-  std::string verdict;
+  ColumnMotion verdict = ColumnMotion::unjudged;
   double window_start = NAN, window_end = NAN;  // [s]
   double lowest = NAN, highest = NAN, first = NAN, last = NAN;  // mean u_s in the window [m/s]
 };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "gwflow/continuum/steady/diagnostics.hpp"
 #include "gwflow/continuum/steady/problem.hpp"
 
 namespace gwflow {
@@ -56,10 +57,10 @@ struct SolveReport {
   double path_parameter = NAN;  // cold path: λ ∈ [0, 2] where it stopped (2 = the scene itself)
   // When the transient start ran and no start converged: what its column from rest was doing
   // where it stopped, judged from its mean u_s over the last third of the run (column_verdict) —
-  // "accelerating" (a rise larger than its swings), "unsettled" (swings above 1 % of it),
-  // "settled" (it had settled, and Newton failed from there) — and the inverted layers of its last
-  // state. "" / −1: not run.
-  std::string transient_column;
+  // accelerating (a rise larger than its swings), unsettled (swings above 1 % of it), settled (it
+  // had settled, and Newton failed from there) — and the inverted layers of its last state.
+  // unjudged / −1: not run.
+  ColumnMotion transient_column = ColumnMotion::unjudged;
   int transient_inverted_layers = -1;
   // When every start of the cold path failed: each start tried, in order, and why it failed, in
   // a clause short enough for a line of `gwflow solve`'s error (the whole account is `message`).

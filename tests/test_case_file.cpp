@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "gwflow/continuum/case_file.hpp"
@@ -94,4 +95,22 @@ TEST(CaseFile, RefusesUnknownMissingMistypedAndUnphysical) {
 TEST(CaseFile, SchemaDocumentsEveryKeyOfTheCases) {
   const std::string md = schema_markdown();
   for (const auto& k : case_schema()) EXPECT_NE(md.find("`" + k.path + "`"), std::string::npos);
+}
+
+// Angles are reported as a case file gives them: 22° read in is 22 in summary.json's parameters
+// (radians_to_degrees alone gives 21.999999999999996), and every reported angle reads back to the
+// radians the solver used, bit for bit (checked over a sweep of angles).
+TEST(CaseFile, AnglesAreReportedAsGivenAndReadBackExactly) {
+  const Scene rigid = load_case(std::string(GWFLOW_CASES_DIR) + "/rigid_bed.toml");
+  ASSERT_NE(radians_to_degrees(rigid.slope), 22.0);  // the reason degrees_of exists
+  std::map<std::string, std::string> p;
+  for (const auto& [k, v] : resolved_parameters(rigid)) p[k] = v;
+  EXPECT_EQ(p["scene.slope_deg"], "22");
+  EXPECT_EQ(p["grains.friction_angle_deg"], "35");
+  for (int i = 0; i <= 9000; ++i) {
+    const double given = i / 100.0;  // the double a case file's "i/100" with two decimals reads as
+    const double radians = degrees_to_radians(given);
+    EXPECT_EQ(degrees_to_radians(degrees_of(radians)), radians) << given;
+    EXPECT_EQ(degrees_of(radians), given) << "reported " << degrees_of(radians);
+  }
 }

@@ -258,14 +258,8 @@ SweepRow run_sweep_case(const SweepCase& c) {
 
 std::string sweep_case_command(const SweepSpec& spec, const SweepCase& c) {
   const Scene& s = c.scene;
-  // An angle in degrees whose conversion gives back the sampled radians exactly (degrees →
-  // radians → degrees can be off by an ulp).
-  auto degrees = [](double radians) {
-    double d = radians_to_degrees(radians);
-    for (double t : {d, std::nextafter(d, -INFINITY), std::nextafter(d, INFINITY)})
-      if (degrees_to_radians(t) == radians) return fmt::format("{:.17g}", t);
-    return fmt::format("{:.17g}", d);
-  };
+  // An angle in degrees whose conversion gives back the sampled radians exactly (degrees_of).
+  auto degrees = [](double radians) { return fmt::format("{:.17g}", degrees_of(radians)); };
   std::string cmd = fmt::format("gwflow solve {}", s.bed == BedType::rigid ? spec.rigid_case : spec.erodible_case);
   auto set = [&](const char* key, const std::string& value) { cmd += fmt::format(" --set {}={}", key, value); };
   set("scene.fluid", s.has_fluid() ? "water" : "none");

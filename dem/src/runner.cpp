@@ -263,7 +263,7 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     j["box"] = {{"lo", {0.0, 0.0, 0.0}}, {"hi", {g.lx, g.ly, g.lz}}};
     j["periodic"] = {true, true, false};
     j["gravity"] = {c.gravity * std::sin(theta), 0.0, -c.gravity * std::cos(theta)};
-    j["slope_deg"] = radians_to_degrees(c.slope);
+    j["slope_deg"] = degrees_of(c.slope);
     j["timestep"] = g.timestep;
     j["contact_time"] = g.contact_time;
     j["rayleigh_time"] = g.rayleigh_time;

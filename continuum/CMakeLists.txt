@@ -12,6 +12,7 @@ add_library(gwflow_continuum
   src/steady/scene_family.cpp
   src/steady/solve.cpp
   src/steady/carry.cpp
+  src/steady/report_json.cpp
   src/steady/starts/column_from_rest.cpp
   src/steady/starts/transient_start.cpp
   src/steady/starts/depth_start.cpp
@@ -30,6 +31,6 @@ target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_include_directories(gwflow_continuum PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # the solver's internal headers
 target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)
 target_link_libraries(gwflow_continuum
-  PUBLIC gwflow_io Eigen3::Eigen Ceres::ceres fmt::fmt
+  PUBLIC gwflow_io Eigen3::Eigen Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsolband_shared SUNDIALS::sunmatrixband_shared tomlplusplus::tomlplusplus klu amd colamd btf suitesparseconfig
   PRIVATE gwflow_warnings)

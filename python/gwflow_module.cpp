@@ -12,6 +12,7 @@
 #include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/continuum/steady/diagnostics.hpp"
 #include "gwflow/continuum/steady/profiles.hpp"
+#include "gwflow/continuum/steady/report_json.hpp"
 #include "gwflow/io/profiles.hpp"
 
 namespace py = pybind11;
@@ -54,6 +55,11 @@ py::dict solve(const std::string& case_path, const std::vector<std::string>& ove
     py::gil_scoped_release release;
     rep = solve_steady(problem, x);
   }
+  // The same report summary.json carries (steady_report_json), keys and units alike; a few of its
+  // entries also at the top level, as the module has always given them.
+  const SteadySummary s = rep.converged ? summarize(problem, x) : SteadySummary{};
+  const nlohmann::json report = steady_report_json(problem, s, rep);
+  const py::object summary = py::module_::import("json").attr("loads")(report.dump());
   py::dict out;
   out["converged"] = rep.converged;
   out["message"] = rep.message;
@@ -61,23 +67,10 @@ py::dict solve(const std::string& case_path, const std::vector<std::string>& ove
   out["continuation_steps"] = rep.continuation_steps;
   out["residual_norm"] = rep.residual_norm;
   out["wall_time_s"] = rep.wall_seconds;
+  out["parameters"] = summary["parameters"];
   if (!rep.converged) return out;
-  out["profiles"] = profiles_to_dict(steady_profiles(problem, x));
-  const SteadySummary s = summarize(problem, x);
-  py::dict summary;
-  summary["mean_solid_fraction"] = s.mean_solid_fraction;
-  summary["surface_solid_velocity"] = s.surface_solid_velocity;
-  summary["max_granular_temperature"] = s.max_granular_temperature;
-  summary["granular_surface_height"] = s.granular_surface_height;
-  summary["half_concentration_height"] = s.half_concentration_height;
-  summary["flowing_layer_thickness"] = s.flowing_layer_thickness;
-  summary["solid_discharge"] = s.solid_discharge;
-  summary["fluid_discharge"] = s.fluid_discharge;
-  summary["jammed"] = s.jammed;
   out["summary"] = summary;
-  py::dict params;
-  for (const auto& [k, v] : resolved_parameters(problem.scene())) params[py::str(k)] = v;
-  out["parameters"] = params;
+  out["profiles"] = profiles_to_dict(steady_profiles(problem, x));
   return out;
 }
 
@@ -116,8 +109,9 @@ PYBIND11_MODULE(gwflow, m) {
   m.def("solve", &solve, py::arg("case_path"), py::arg("overrides") = std::vector<std::string>{},
         py::arg("cells") = 0,
         "Solve a case file's steady uniform flow. overrides: ['dotted.key=value', ...]. Returns a dict with "
-        "'converged', 'message', iteration counts, and when converged 'profiles' (numpy arrays z, alpha_s, "
-        "u_s, u_f, theta, p_s), 'summary' and 'parameters'. A refused case raises ValueError.");
+        "'converged', 'message', iteration counts, 'parameters', and when converged 'profiles' (numpy arrays z, "
+        "alpha_s, u_s, u_f, theta, p_s) and 'summary' (what gwflow solve writes to summary.json, by the same "
+        "keys, units in their names). A refused case raises ValueError.");
   m.def("load_profiles", &load_profiles, py::arg("path"),
         "Read a profiles.csv or fields.h5 as a dict of numpy arrays (z first).");
   m.def("compare", &compare, py::arg("a"), py::arg("b"),

@@ -59,7 +59,7 @@ set_tests_properties(long.front_following_nudge PROPERTIES LABELS long TIMEOUT 3
 add_test(NAME long.front_following_density COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/front_following_density_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 set_tests_properties(long.front_following_density PROPERTIES LABELS long TIMEOUT 5400)
 if(TARGET gwflow_python)
-  add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py ${PROJECT_SOURCE_DIR}/cases)
+  add_test(NAME python.module COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python.py ${PROJECT_SOURCE_DIR}/cases $<TARGET_FILE:gwflow>)
   set_tests_properties(python.module PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 endif()
 # Coarse-graining a real LIGGGHTS run (a small steady chute, about a minute).

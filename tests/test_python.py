@@ -1,7 +1,11 @@
-"""The Python module drives the solver in-process: a case solves, the inventory holds, profile
-files load as numpy arrays, comparisons and refusals behave as in the CLI."""
+"""The Python module drives the solver in-process: a case solves, the inventory holds, its summary
+is summary.json's (the same keys and values as `gwflow solve` writes), profile files load as numpy
+arrays, comparisons and refusals behave as in the CLI.
+usage: test_python.py CASES_DIR GWFLOW"""
+import json
 import math
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -9,7 +13,7 @@ import numpy as np
 
 import gwflow
 
-cases = sys.argv[1]
+cases, gwflow_cli = sys.argv[1], sys.argv[2]
 
 r = gwflow.solve(os.path.join(cases, "erodible_bed.toml"), cells=100)
 assert r["converged"], r["message"]
@@ -19,6 +23,19 @@ dz = p["z"][1] - p["z"][0]  # uniform grid
 assert abs(np.sum(p["alpha_s"]) * dz / (0.56 * 0.062) - 1) < 1e-12
 assert r["summary"]["mean_solid_fraction"] == r["summary"]["mean_solid_fraction"]  # not NaN
 assert r["parameters"]["scene.bed"] == "erodible"
+
+# The summary says what gwflow solve says, by the same names: the same keys as its summary.json and,
+# the solver being deterministic, the same values (but the wall time).
+with tempfile.TemporaryDirectory() as d:
+    subprocess.run([gwflow_cli, "solve", os.path.join(cases, "erodible_bed.toml"), "--cells", "100", "--no-plot",
+                    "--out", d], check=True, stdout=subprocess.DEVNULL)
+    with open(os.path.join(d, "summary.json")) as f:
+        cli = json.load(f)
+assert set(r["summary"]) == set(cli), set(r["summary"]) ^ set(cli)
+for key, value in cli.items():
+    if key != "wall_time_s":
+        assert r["summary"][key] == value, (key, r["summary"][key], value)
+assert r["summary"]["surface_solid_velocity_m_s"] > 0
 
 # Same answer as with overrides spelt out, and a dry scene has no u_f.
 dry = gwflow.solve(os.path.join(cases, "erodible_bed.toml"), overrides=["scene.fluid=none", "scene.slope_deg=20"], cells=60)

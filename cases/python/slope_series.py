@@ -20,8 +20,8 @@ for slope in (7.5, 8.0, 8.5, 9.0, 9.5, 10.0):
         continue
     s = r["summary"]
     slopes.append(slope)
-    discharge.append(s["solid_discharge"] * 1e3)
-    layer.append(s["flowing_layer_thickness"] * 1e3)
+    discharge.append(s["solid_discharge_m2_s"] * 1e3)
+    layer.append(s["flowing_layer_thickness_m"] * 1e3)
     print(f"{slope:4.1f}°: solid discharge {discharge[-1]:.3f} l/(s m), flowing layer {layer[-1]:.1f} mm")
 fig, ax = plt.subplots(1, 2, figsize=(9, 3.5))
 ax[0].plot(slopes, discharge, "o-")

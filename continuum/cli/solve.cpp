@@ -18,6 +18,7 @@
 #include "gwflow/continuum/steady/carry.hpp"
 #include "gwflow/continuum/steady/diagnostics.hpp"
 #include "gwflow/continuum/steady/profiles.hpp"
+#include "gwflow/continuum/steady/report_json.hpp"
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 
@@ -36,45 +37,6 @@ struct SolveArgs {
   bool plot = true;
   bool grid_check = false;
 };
-
-nlohmann::json summary_json(const SteadyProblem& problem, const SteadySummary& s, const SolveReport& rep) {
-  nlohmann::json j;
-  j["case"] = problem.scene().name;
-  j["converged"] = rep.converged;
-  j["mean_solid_fraction"] = s.mean_solid_fraction;
-  j["surface_solid_velocity_m_s"] = s.surface_solid_velocity;
-  j["max_granular_temperature_m2_s2"] = s.max_granular_temperature;
-  j["granular_surface_height_m"] = s.granular_surface_height;
-  j["half_concentration_height_m"] = s.half_concentration_height;
-  j["flowing_layer_thickness_m"] = s.flowing_layer_thickness;
-  j["solid_discharge_m2_s"] = s.solid_discharge;
-  j["fluid_discharge_m2_s"] = problem.terms().fluid_phase ? nlohmann::json(s.fluid_discharge) : nlohmann::json(nullptr);
-  j["bed_normal_stress_Pa"] = s.bed_normal_stress;
-  j["top_granular_pressure_Pa"] = s.top_granular_pressure;
-  j["restitution_clip_depth_fraction"] = s.restitution_clip_fraction;
-  j["jammed"] = s.jammed;
-  j["inverted_layers"] = s.inverted_layers;
-  j["newton_iterations"] = rep.newton_iterations;
-  j["continuation_steps"] = rep.continuation_steps;
-  j["warm_start"] = rep.warm_start;
-  j["final_residual_norm"] = rep.residual_norm;
-  j["wall_time_s"] = rep.wall_seconds;
-  j["message"] = rep.message;
-  if (rep.transient_column != ColumnMotion::unjudged) j["transient_start_column"] = to_string(rep.transient_column);
-  if (!rep.failed_starts.empty()) {
-    j["failed_starts"] = nlohmann::json::array();
-    for (const auto& f : rep.failed_starts) j["failed_starts"].push_back({{"start", f.start}, {"why", f.why}});
-  }
-  j["cells"] = problem.grid().cells();
-  // The grid the answer lies on: the scene's, or the front-following start's own (profiles.csv's z
-  // are its centres).
-  j["grid"] = rep.front_following_start ? "front_following" : "scene";
-  if (rep.front_following_start) j["regrids"] = rep.regrids;
-  nlohmann::json params;
-  for (const auto& [k, v] : resolved_parameters(problem.scene())) params[k] = v;
-  j["parameters"] = params;
-  return j;
-}
 
 int run_solve(const SolveArgs& args) {
   std::optional<CaseDocument> doc = cli::read_case_or_refuse(args.case_path, args.sets, args.cells);
@@ -159,7 +121,7 @@ int run_solve(const SolveArgs& args) {
     fmt::print("branch: {}\n", (out / "branch.csv").string());
   }
   const SteadySummary s = summarize(problem, x);
-  auto summary = summary_json(problem, s, rep);
+  auto summary = steady_report_json(problem, s, rep);
   if (!singular_points.is_null()) summary["continuation_singular_points"] = singular_points;
   if (rep.converged && args.grid_check) {
     // The same branch's state on twice the cells: the grid's error estimate for this flow.

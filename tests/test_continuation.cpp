@@ -284,17 +284,20 @@ TEST(SteadyRigid, ContinuationInDepthEndsOnTheDirectSolution) {
   EXPECT_LT(profile_difference(continued, direct, true), 1e-6);
 }
 
-// Sweep case 32 (the sweep's exact inputs, from `gwflow sweep --print-cases`): 48 mm of 0.55 mm
-// grains in water at α0 = 0.647, a dense plug sliding at 10.8 m/s on an erodible bed at 19.6°. Both
-// its transient start and its depth start reached the scene, and both last legs' final Newton (the
-// yield regularisation's sharpening; the drag switch's) stagnated at a scaled residual of 1.7e-8,
-// the rows of the plug's top cells taking turns (1e4 above the residual's round-off level, the
-// linear solve exact to 1e-23). The sweep counted it failed, though the steady solver itself
-// accepts an end below √tolerance = 1e-5. A leg that ends at the scene now takes that rule
-// (ContinuationOptions::accept_stagnated_end): the transient start's solves it. Independent of
-// Newton's residual: the state must close its momentum and Θ budgets.
+// Sweep case 32 (the sweep's exact inputs): 48 mm of 0.55 mm grains in water at α0 = 0.647, a
+// dense plug sliding at 10.8 m/s on an erodible bed at 19.6°. Without the grid sequence the easy
+// paths fail on it, and the transient start's and the depth start's last legs reach the scene with
+// their final Newton stagnated at a scaled residual of 1.7e-8 (the rows of the plug's top cells
+// taking turns, 1e4 above the residual's round-off level, the linear solve exact). The steady
+// solver accepts an end below √tolerance = 1e-5, and a leg that ends at the scene takes that rule
+// (ContinuationOptions::accept_stagnated_end): the transient start solves it. Independent of
+// Newton's residual: the state must close its momentum and Θ budgets. With the grid sequence (the
+// default), whose carry between grids takes the same rule, the easy path solves it, and it must be
+// the same flow.
 TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
-  const auto p = stress_sweep_scene("case_32");
+  Scene s = stress_sweep_scene_inputs("case_32");
+  s.numerics.grid_sequencing = false;  // the route whose legs end stagnated
+  const auto p = steady_problem_on(s, s.numerics.cells);
   Vector x;
   const SolveReport rep = solve_steady(*p, x);
   ASSERT_TRUE(rep.converged) << rep.message;
@@ -308,6 +311,13 @@ TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
   const LongWaveResult lw = long_wave_stability(*p, x, neighbours);
   EXPECT_GE(lw.continued_solves, 1);
   EXPECT_TRUE(std::isfinite(lw.max_growth_rate));
+  // The default route: the grid sequence, to the same flow.
+  const auto q = stress_sweep_scene("case_32");
+  Vector y;
+  const SolveReport sequenced = solve_steady(*q, y);
+  ASSERT_TRUE(sequenced.converged) << sequenced.message;
+  EXPECT_NE(sequenced.message.find("grid sequence"), std::string::npos) << sequenced.message;
+  EXPECT_LT(relative_difference(steady_profiles(*q, y), steady_profiles(*p, x), steady_fields(), true).worst, 1e-6);
 }
 
 }  // namespace

@@ -157,12 +157,17 @@ TEST(SteadyColdStart, GridSequencingAndTheDirectPathFindTheSameSolution) {
 }
 
 TEST(SteadyColdStart, GridSequencingCarriesBothCasesToFineGrids) {
-  // The sequence must not fall back to the direct path (3x slower at N = 800, measured) — a
-  // change of the cold guess once made it do so silently for the rigid case at N ≥ 400.
+  // The sequence must not fall back to the direct path (3× slower at N = 800): a change of the
+  // cold guess once made it do so silently for the rigid case at N ≥ 400, and at N = 800 the
+  // rigid case's carry stagnates at its plug's round-off (1e-9), which the carry must accept as
+  // the solver accepts an end point.
   for (const char* file : {"erodible_bed.toml", "rigid_bed.toml"}) {
-    const Solved s = solve(file, {"numerics.cells=400"});
-    ASSERT_TRUE(s.report.converged) << s.report.message;
-    EXPECT_NE(s.report.message.find("grid sequence 50 → 100 → 200 → 400"), std::string::npos) << file << ": " << s.report.message;
+    for (const char* cells : {"400", "800"}) {
+      const Solved s = solve(file, {std::string("numerics.cells=") + cells});
+      ASSERT_TRUE(s.report.converged) << s.report.message;
+      const std::string levels = std::string("grid sequence 50 → 100 → 200 → 400") + (cells[0] == '8' ? " → 800" : "");
+      EXPECT_NE(s.report.message.find(levels), std::string::npos) << file << " on " << cells << ": " << s.report.message;
+    }
   }
 }
 

@@ -142,7 +142,11 @@ class ColdPath {
       Vector xk = pk.interpolate_from(*coarse, xc);
       const NewtonReport r = newton_solve(pk, xk, carry);
       report_.newton_iterations += r.iterations;
-      ok = r.converged;
+      // Accepted as the solver accepts an end point (accepted_steady_state): on fine grids a
+      // frictional plug's rows stagnate at their round-off, above the tolerance (the rigid Table 1
+      // case at N = 800: 1e-9 against 1e-10), and the continuation's corrector goes on from there.
+      double residual_norm;
+      ok = r.converged || cold_path::accepted_steady_state(pk, xk, residual_norm);
       if (ok && last) {
         x = xk;
       } else if (ok) {

@@ -30,7 +30,7 @@ using namespace gwflow::testing_support;
 
 namespace {
 
-// Regression (stress sweep case 402): dilute grains settled under ~8 cm of clear laminar water at 5°.
+// Regression (the stress sweep\'s case 402): dilute grains settled under ~8 cm of clear laminar water at 5°.
 // From the water's own viscosity no easy scene converges (the film runs at m/s, no guess is near);
 // the cold path's fallback starts from water 1000× more viscous and brings it down on the way. The
 // solution must be a converged one whose momentum budgets close (as the sweep checks them).
@@ -50,7 +50,7 @@ TEST(SteadyErodible, ClearWaterOverSettledGrainsNeedsTheViscousStart) {
   EXPECT_LT(std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive, 1e-6);
 }
 
-// Regression (stress sweep case 661): a dilute dry column (α0 = 0.22, 1 mm grains, 5 cm deep) on a
+// Regression (the stress sweep\'s case 661): a dilute dry column (α0 = 0.22, 1 mm grains, 5 cm deep) on a
 // rigid bed at 24.7°. The settled start's atmosphere has a scale height of 0.02 ds (Θ0 / g cosθ),
 // 0.02 mm against cells of 0.5 mm: the discrete normal balance starts hundreds of e-folds from any
 // Newton step. The resolved atmosphere (scale height half a cell, at its own Θ) starts a million
@@ -82,7 +82,7 @@ TEST(SteadyRigid, DiluteDryColumnNeedsTheResolvedAtmosphere) {
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
 }
 
-// Stress-sweep case 808 (a failure class: no easy scene converges from any start): a dry column
+// The stress sweep's case_808 (tests/data/stress_sweep_scenes.toml) (a failure class: no easy scene converges from any start): a dry column
 // 155 mm deep of 7.7 mm grains on a rigid bed at 28.3°, steeper than its φ = 25.6°, between walls
 // 36 mm apart. The cold path's last start runs the transient column from rest; it settles to a
 // sidewall-held flow, and Newton and the sharpening of the regularisation finish from there.
@@ -122,7 +122,7 @@ TEST(SteadyRigid, TransientStartSpendingTheWholeBudgetNamesIt) {
   EXPECT_EQ(rep.message.find("the column resumed"), std::string::npos) << rep.message;
 }
 
-// Sweep case 607 as the sweep's CSV prints it: 49 mm of 0.73 mm grains on a dry rigid bed at
+// The stress sweep's case 607 as the sweep's CSV prints it: 49 mm of 0.73 mm grains on a dry rigid bed at
 // 34.4°, φ = 24.3°. No easy scene converges, and the column from rest is still speeding up at
 // 200 √(h/g) = 14 s, where Newton fails. Newton converges from its state later, so the transient
 // start must have gone on past its first stretch (from the column at 250 √(h/g) = 17.6 s when the
@@ -139,7 +139,7 @@ TEST(SteadyRigid, TransientStartGoesOnUntilTheColumnSettles) {
   EXPECT_LT(std::abs(b.solid_gravity - b.sidewall - b.solid_bed_stress) / b.solid_gravity, 1e-6);
 }
 
-// Sweep case 578: 125 mm of 1.3 mm grains, dry, on an erodible bed at 20.5° (φ = 20.5°: it cannot
+// The stress sweep's case_578: 125 mm of 1.3 mm grains, dry, on an erodible bed at 20.5° (φ = 20.5°: it cannot
 // stand) between walls 25 mm apart. No easy scene's path reaches it, and the transient start fails
 // too (sharpening the regularisation from the column's state folds back). The depth start solves
 // it: the column 27 mm (20 ds) deep, continued in depth. The result is a slow sidewall-held flow, a
@@ -157,7 +157,7 @@ TEST(SteadyErodible, DepthStartReachesADeepSidewallHeldColumn) {
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
 }
 
-// Sweep case 2: 89 mm of 0.66 mm grains in water on a rigid bed at 7.9° (a failure class: the
+// The stress sweep's case_2: 89 mm of 0.66 mm grains in water on a rigid bed at 7.9° (a failure class: the
 // depth continuation stalls on the drag switch). Continued in depth on the scene's switch (±1e-3
 // about αs = 0.2), the deepening column's dense bands slide their dilute layers (αs ≈ 0.2) across
 // the switch, and the path stalls at 26.214 mm; the depth start continues on a ±0.05 switch and
@@ -183,7 +183,7 @@ TEST(SteadyRigid, DepthStartCrossesTheDragSwitchOnAWideOne) {
   EXPECT_LT(r.cwiseAbs().maxCoeff(), std::sqrt(p->scene().numerics.tolerance));
 }
 
-// Sweep case 528: 127 mm of 1.1 mm grains in water on an erodible bed at 19° (φ = 17.9°). No
+// The stress sweep's case_528: 127 mm of 1.1 mm grains in water on an erodible bed at 19° (φ = 17.9°). No
 // easy scene converges, and the column from rest is still gaining speed when the transient start's
 // 40,000 IDA steps run out at 52.6 s (460 √(h/g)); the depth start (on the wide drag switch)
 // reaches a steady flow. Independent check: `gwflow run` (Ŝ_r = 0.1) takes the column from rest's
@@ -202,7 +202,7 @@ TEST(SteadyErodible, DepthStartReachesTheFlowTheColumnFromRestIsStillGainingSpee
   EXPECT_GT(sum.solid_discharge / (sum.mean_solid_fraction * p->scene().depth), 51.0);
 }
 
-// Sweep case 89 (exact inputs) on 50 cells, with the transient and depth starts off: 178 mm of
+// The stress sweep's case_89 (exact inputs) on 50 cells, with the transient and depth starts off: 178 mm of
 // 0.56 mm grains in water on an erodible bed at 9.5°. On 50 cells no easy scene converges from any
 // start; on 25 the cold path's own path from the easy scene does (measured: 29 continuation steps).
 // The coarse start solves it there and carries it to 50 cells. Independent checks: the flow closes
@@ -241,13 +241,13 @@ TEST(SteadyErodible, CoarseStartCarriesTheFlowACoarserGridReaches) {
   EXPECT_FALSE(on_cells(50, false).report.converged);
 }
 
-// Sweep case 433 (exact inputs), 127 mm of 0.84 mm dry grains on an erodible bed at 19.7°, a
+// The stress sweep's case_433 (exact inputs), 127 mm of 0.84 mm dry grains on an erodible bed at 19.7°, a
 // slow flow near yield: on 50 cells the cold path solves it (from a resolved atmosphere); carried to
 // 100 cells, Newton's full steps and the soft route fail, and the pseudo-transient route of
 // carry_to_grid (what the coarse start uses) carries it. The carried flow must close its budgets
 // on 100 cells; carried back to 50 (by Newton's step) it must be the 50-cell flow again: profiles
 // within 1e-3 (measured 4.2e-4, where another steady state of a banded scene differs by O(0.1):
-// sweep case 443's two 25-cell states by 0.86 in αs). Its surface velocity is the grid's: 0.031 m/s on 100 cells against 0.094 on 50
+// the stress sweep's case 443: its two 25-cell states differ by 0.86 in αs). Its surface velocity is the grid's: 0.031 m/s on 100 cells against 0.094 on 50
 // (the sweep's grid check says so too: 67 % from N/2).
 TEST(SteadyCarry, PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot) {
   auto on_cells = [](int n) {
@@ -278,7 +278,7 @@ TEST(SteadyCarry, PseudoTransientRouteCarriesWhatNewtonsStepsOvershoot) {
               profile_difference(back, coarse, true));
 }
 
-// Sweep case 700 (exact inputs), 68 mm of 0.80 mm grains in water on a rigid bed at 13.8°: the
+// The stress sweep's case_700 (exact inputs), 68 mm of 0.80 mm grains in water on a rigid bed at 13.8°: the
 // cold path solves it on 50 cells (from a resolved atmosphere) and on no finer grid, and its
 // 50-cell flow has bands of αs near the drag's switch at 0.2 (Eq. 6). Carried to 100 cells, Newton
 // from the interpolated state and the soft route both fail (the grid check's carry, without the

@@ -31,7 +31,7 @@ using namespace gwflow::testing_support;
 
 namespace {
 
-// Sweep case 812: 198 mm of 1.3 mm grains in water on a rigid bed at 33.6°, between walls 34 mm
+// The stress sweep's case_812: 198 mm of 1.3 mm grains in water on a rigid bed at 33.6°, between walls 34 mm
 // apart. The column from rest runs 40,000 IDA steps to 23 s; from its state the pseudo-transient
 // Newton (first Δτ = 0.1) walks away from the steady state, and Newton with Δτ = 1e4 from the
 // first step converges (the former alone fails from the same state).
@@ -41,7 +41,7 @@ TEST(SteadyRigid, TransientStartTriesNewtonsOwnStepFirst) {
   expect_transient_start_solves(*p, x);
 }
 
-// Sweep case 858 (exact inputs): 137 mm of 0.68 mm grains (ρs = 2953 kg/m³) in water on an
+// The stress sweep's case_858 (exact inputs): 137 mm of 0.68 mm grains (ρs = 2953 kg/m³) in water on an
 // erodible bed at 20.5° (φ = 16.6°), in a 54 mm channel. Every start before the last fails: the
 // easy scene, the transient start (Newton from its column, stopped after 40,000 IDA steps at
 // 33.6 s) and the depth start. Newton's homotopy from the column's last state reaches the flow.
@@ -63,7 +63,7 @@ TEST(SteadyErodible, NewtonsHomotopyFromTheColumnsLastStateReachesTheFlow) {
   EXPECT_GT(sum.solid_discharge, 0.949);
 }
 
-// Sweep case 136, from its exact inputs: 99 mm of 0.50 mm grains (ρs = 2071 kg/m³) in water on an
+// The stress sweep's case_136, from its exact inputs: 99 mm of 0.50 mm grains (ρs = 2071 kg/m³) in water on an
 // erodible bed at 28.2° (φ = 37.6°), in a 21 mm channel. No start converges within the transient
 // start's 40,000 IDA steps, the depth start's continuation and the homotopy's branch fail too; the
 // column resumed past them, the cold path's last start, reaches its steady state (Newton from the
@@ -86,7 +86,7 @@ TEST(SteadyErodible, ResumedColumnReachesTheFlowWhereItsStepsRanOut) {
   EXPECT_LT(sum.surface_solid_velocity, 1.02 * 51.98);
 }
 
-// Sweep case 998, from its exact inputs but with the case files' budget for the column from rest
+// The stress sweep's case_998, from its exact inputs but with the case files' budget for the column from rest
 // (numerics.column_steps = 160,000; the sweep's 640,000 solves it, the next test): 176 mm of 1.1 mm
 // grains in water on a rigid bed at 12.7° (φ = 24.6°). No start converges: the column from rest is
 // still gaining speed when the transient start's steps run out and still when the resumed column's
@@ -147,7 +147,7 @@ TEST(SteadyRigid, ColumnFromRestResumedToTheSweepsBudgetSettles) {
   EXPECT_EQ(d.verdict, StabilityVerdict::stable) << d.message;
 }
 
-// Sweep case 549, from its exact inputs (a failure class: a cell on Eq. 7's jump at Re = 1000):
+// The stress sweep's case_549, from its exact inputs (a failure class: a cell on Eq. 7's jump at Re = 1000):
 // 145 mm of 1.7 mm grains in water on a rigid bed at 33.9°. Its steady state slips one cell of the
 // dilute top at Re ≈ 1000, where Eq. 7 as printed makes K jump by 0.4 %; with that jump Newton
 // stagnated at a scaled residual of 1.8e-2 on that cell's rows from every state of the column from
@@ -249,7 +249,7 @@ TEST(SteadyFront, FollowingGridFindsTheTableOneFlow) {
 // change carries it on, this test says which. Where it stalls the column is one front, not a stack
 // of layers (measured from the state there: αs falls 0.52 → 0.10 within 0.1 mm, across cells of
 // 3–30 µm, and goes up nowhere by more than 0.05 above a low, short of inverted_layers' 0.15), so
-// its message counts no dense layer on a dilute one (sweep case 322's path ends on 9: docs/stress-sweep.md).
+// its message counts no dense layer on a dilute one (case 322's path in the sweep ends on 9: docs/stress-sweep.md).
 TEST(SteadyFront, DeepColumnOfFineLightGrainsStallsAndSaysWhere) {
   const auto p = stress_sweep_scene("case_964");
   // The path in μf alone: the start's second path, in ρs, answers this case (long.front_following_density).

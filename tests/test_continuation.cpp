@@ -284,7 +284,7 @@ TEST(SteadyRigid, ContinuationInDepthEndsOnTheDirectSolution) {
   EXPECT_LT(profile_difference(continued, direct, true), 1e-6);
 }
 
-// Sweep case 32 (the sweep's exact inputs): 48 mm of 0.55 mm grains in water at α0 = 0.647, a
+// The stress sweep's case_32 (the sweep's exact inputs): 48 mm of 0.55 mm grains in water at α0 = 0.647, a
 // dense plug sliding at 10.8 m/s on an erodible bed at 19.6°. Without the grid sequence the easy
 // paths fail on it, and the transient start's and the depth start's last legs reach the scene with
 // their final Newton stagnated at a scaled residual of 1.7e-8 (the rows of the plug's top cells

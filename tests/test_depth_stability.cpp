@@ -115,7 +115,7 @@ double pencil_backward_error(const TransientProblem& tp, const StabilityResult& 
   return worst;
 }
 
-// Sweep case 89 (exact inputs) on the sweep's 100 cells, the transient and depth starts off (so
+// The stress sweep's case_89 (exact inputs) on the sweep's 100 cells, the transient and depth starts off (so
 // that it fails in seconds, as the full cold path does in 234 s): the coarse start solves it on 50
 // cells (from 25) and cannot carry that flow to 100. The failure must hand the 50-cell flow back
 // (SolveReport::uncarried_flow): a steady state of the scene on 50 cells, its budgets closed. Its
@@ -165,7 +165,7 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
               lambda.imag(), relative);
 }
 
-// Sweep case 10 (exact inputs), 103 mm of dry grains on an erodible bed at 29.8°, with an
+// The stress sweep's case_10 (exact inputs), 103 mm of dry grains on an erodible bed at 29.8°, with an
 // atmosphere down to αs ~ 1e-33 and Θ ~ 5e-14: its spectrum's pencil has rows and columns some 30
 // decades apart. linear_stability balances every pencil by powers of 2; on this one the plain QZ
 // loses eigenvalues (measured: 307 finite of the pencil's 398, the atmosphere's β below the
@@ -231,7 +231,7 @@ TEST(SteadyErodible, DepthSpectrumOfADryColumnUnderAnAtmosphereNeedsTheBalancedP
               d.angular_frequency, d.equilibrium_residual);
 }
 
-// Sweep case 644 (exact inputs), 131 mm of 1.1 mm dry grains on a rigid bed at 29.5° (φ = 38.6°),
+// The stress sweep's case_644 (exact inputs), 131 mm of 1.1 mm dry grains on a rigid bed at 29.5° (φ = 38.6°),
 // most of it a plug creeping at the regularisation's rate. Its depth-only spectrum has a band of
 // growing modes (measured: 67, at 0.18–0.20 1/s) that the plain QZ's round-off bound hid; they lie
 // in the plug (the leading mode wholly in its cells sheared below 10 Ŝ_r) and grow faster as Ŝ_r falls
@@ -265,7 +265,7 @@ TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
   EXPECT_NEAR(flow.sharper_growth_rate, flow.max_growth_rate, 1e-3 * flow.max_growth_rate);
 }
 
-// Sweep case 135 (rigid, wet): the plain QZ's spectrum led with 2.22 ± 5.71i 1/s at both difference
+// The stress sweep's case_135 (rigid, wet): the plain QZ's spectrum led with 2.22 ± 5.71i 1/s at both difference
 // steps; the balanced one leads with 118.5 ± 626i 1/s at both, a pair the plain spectrum does not
 // have. Both pairs satisfy the pencil (componentwise backward errors, measured: 4.4e-9 balanced,
 // 2.9e-7 plain, each refined), so the plain QZ lost an eigenvalue, not found a wrong one. The QZ's
@@ -290,7 +290,7 @@ TEST(DepthStability, BalancedPencilHasTheModeThePlainQzLost) {
               lead.real(), lead.imag(), error, plain.modes[0].rate.real(), plain.modes[0].rate.imag(), plain_error, nearest);
 }
 
-// Sweep case 808 (rigid, dry, 155 mm of 7.7 mm grains at 28.3°): the plain QZ led its spectrum with
+// The stress sweep's case_808 (rigid, dry, 155 mm of 7.7 mm grains at 28.3°): the plain QZ led its spectrum with
 // 5.2, 0.055 and 1.7 1/s at difference steps 1e-7, 3e-8 and 1e-8 and with −2.3e-5 at 1e-6 (the
 // sweep called it unstable, then unresolved). Balanced, it must be stable at every step from 1e-5
 // to 1e-8: no growth rate above the QZ's round-off (measured: leading −2.3e-5 … −1.0e-5 1/s).

@@ -62,7 +62,16 @@ check_dem "--np must be" "$dem_case" --np 0
 refused run "transient.changes" "$cases/rigid_bed_transient.toml" --set 'transient.changes="6 scene.slope_deg=24"' --no-plot
 refused run "slope_deg" "$cases/rigid_bed_transient.toml" --set 'transient.changes="6: scene.slope_deg=95"' --no-plot
 refused run "valid keys in \[transient\]" "$cases/rigid_bed_transient.toml" --set transient.untill=3 --no-plot
-refused run "--until must be" "$cases/rigid_bed_transient.toml" --until -1 --no-plot
+refused run "must be a finite time > 0 s" "$cases/rigid_bed_transient.toml" --until -1 --no-plot
+refused run "must be a finite time > 0 s" "$cases/rigid_bed_transient.toml" --until nan --no-plot
+refused run "must be a finite time > 0 s" "$cases/rigid_bed_transient.toml" --until inf --no-plot
+refused run "numerics.cells" "$cases/rigid_bed_transient.toml" --cells 0 --no-plot
+refused stability "--modes" "$cases/erodible_bed.toml" --modes -1 --no-plot
+# Sentinels are not values: --cells 0 is refused as numerics.cells is, not taken for the case's
+# own; --samples 0 or −3 is refused, not taken for the spec's.
+check "numerics.cells" "$cases/erodible_bed.toml" --cells 0
+refused sweep "--samples" "$cases/sweeps/stress.toml" --samples 0
+refused sweep "--samples" "$cases/sweeps/stress.toml" --samples -3
 refused stability "scene.slop_deg" "$cases/erodible_bed.toml" --set scene.slop_deg=8 --no-plot
 [ $fail -eq 0 ] && echo "all bad inputs refused with status 2"
 exit $fail

@@ -6,8 +6,9 @@
 
 namespace gwflow::cli {
 
-std::optional<CaseDocument> read_case_or_refuse(const std::string& path, std::vector<std::string> sets, int cells) {
-  if (cells != 0) sets.push_back(fmt::format("numerics.cells={}", cells));
+std::optional<CaseDocument> read_case_or_refuse(const std::string& path, std::vector<std::string> sets,
+                                                std::optional<int> cells) {
+  if (cells) sets.push_back(fmt::format("numerics.cells={}", *cells));
   try {
     return CaseDocument::read(path, sets);
   } catch (const std::exception& e) {  // CaseError, and a file toml++ cannot read

@@ -1,6 +1,7 @@
 #pragma once
 // The prologue every subcommand that runs a continuum case shares: the case file read and parsed
-// once, with its --set overrides and --cells as numerics.cells. A refused case is said on stderr as
+// once, with its --set overrides and --cells, where given, as numerics.cells (validated as that key
+// is: --cells 0 is refused, not taken for "the case's"). A refused case is said on stderr as
 // "error: …" and gives nullopt; the subcommand then exits 2, with nothing written.
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 namespace gwflow::cli {
 
-std::optional<CaseDocument> read_case_or_refuse(const std::string& path, std::vector<std::string> sets, int cells = 0);
+std::optional<CaseDocument> read_case_or_refuse(const std::string& path, std::vector<std::string> sets,
+                                                std::optional<int> cells = std::nullopt);
 
 }  // namespace gwflow::cli

@@ -28,7 +28,7 @@ namespace {
 
 struct RunArgs {
   std::string case_path, out_dir;
-  int cells = 0;
+  std::optional<int> cells;  // --cells, where given
   double until = NAN;
   std::vector<std::string> sets;
   bool from_steady = false;
@@ -453,7 +453,8 @@ int run_stability(const RunArgs& args) {
 void common_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("case", a.case_path, "case file (TOML)")->required();
   cmd->add_option("--out", a.out_dir, "output folder");
-  cmd->add_option("--cells", a.cells, "number of cells (overrides numerics.cells)");
+  cmd->add_option_function<int>(
+      "--cells", [&a](const int& n) { a.cells = n; }, "number of cells (overrides numerics.cells)");
   cmd->add_option("--set", a.sets, "override a case key: dotted.key=value (repeatable)");
   cmd->add_flag("!--no-plot", a.plot, "do not draw the figure");
 }
@@ -464,7 +465,13 @@ void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "transient column from rest (or from the steady state): history and profiles in time");
   common_options(cmd, *args);
-  cmd->add_option("--until", args->until, "end time [s] (overrides transient.until)");
+  cmd->add_option("--until", args->until, "end time [s] (overrides transient.until)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            const double t = std::strtod(text.c_str(), nullptr);
+            return std::isfinite(t) && t > 0.0 ? std::string() : std::string("must be a finite time > 0 s");
+          },
+          "TIME > 0"));
   cmd->add_flag("--from-steady", args->from_steady, "start from the steady solver's solution instead of rest");
   cmd->callback([args]() { throw CLI::RuntimeError(run_transient(*args)); });
 }
@@ -473,7 +480,7 @@ void add_stability_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow: depth-only modes, downslope waves in the full model, and long waves (depth-averaged)");
   common_options(cmd, *args);
-  cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv");
+  cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv")->check(CLI::Range(0, 100000));
   cmd->add_flag("--long-waves-only", args->long_waves_only,
                 "only the long downslope waves of the depth-averaged reduction (the steady solve and ~10 ms: no depth-only "
                 "spectrum, no full-model waves), e.g. for a slope scan");

@@ -30,7 +30,7 @@ namespace {
 struct SolveArgs {
   std::string case_path;
   std::string out_dir;
-  int cells = 0;
+  std::optional<int> cells;  // --cells, where given
   std::vector<std::string> sets;
   std::string continue_spec;
   bool verbose = false;
@@ -223,7 +223,8 @@ void add_solve_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("solve", "steady uniform flow: depth profiles of one case");
   cmd->add_option("case", args->case_path, "case file (TOML)")->required();
   cmd->add_option("--out", args->out_dir, "output folder (default out/<case name>/)");
-  cmd->add_option("--cells", args->cells, "number of cells (overrides numerics.cells)");
+  cmd->add_option_function<int>(
+      "--cells", [args](const int& n) { args->cells = n; }, "number of cells (overrides numerics.cells)");
   cmd->add_option("--set", args->sets, "override a case key: dotted.key=value (repeatable)");
   cmd->add_option("--continue", args->continue_spec,
                   "pseudo-arclength continuation key=a:b: solve at a, follow the branch to b, write branch.csv");

@@ -167,7 +167,7 @@ void add_sweep_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("sweep", "stability stress test: a Latin-hypercube sample of steady scenes");
   cmd->add_option("spec", args->spec_path, "sweep specification (TOML)")->required();
   cmd->add_option("--out", args->out_dir, "output folder (default out/sweep)");
-  cmd->add_option("--samples", args->samples, "override sweep.samples");
+  cmd->add_option("--samples", args->samples, "override sweep.samples")->check(CLI::Range(1, 10000000));
   cmd->add_option("--transient-samples", args->transient_samples,
                   "override sweep.transient_samples: the first N cases also run the transient column from rest");
   cmd->add_option("--transient-until", args->transient_until, "override sweep.transient_until [s]")

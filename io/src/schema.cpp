@@ -182,7 +182,9 @@ std::string SchemaReader::text(const std::string& path) const {
   const auto n = root_.at_path(k.path);
   if (!n) {
     if (required_now(k)) throw missing(k);
-    return k.fallback;
+    // A fallback may be written as TOML text ("\"hertz\"") or bare (paper): the value either way.
+    const std::string& f = k.fallback;
+    return f.size() >= 2 && f.front() == '"' && f.back() == '"' ? f.substr(1, f.size() - 2) : f;
   }
   auto s = n.value_exact<std::string>();
   if (!s) throw CaseError(fmt::format("{}: '{}' must be a string, one of {} ({})", source_, path, range_text(k), k.meaning));

@@ -1,6 +1,7 @@
 // DEM case files and the fluid coupling's pieces, against physical laws: Stokes' drag on a lone
 // sphere, a sphere moving with the water feels only buoyancy, the film flow of a water column
-// (no grains) is the half-parabola, and the case schema refuses what LIGGGHTS would.
+// (no grains) is the half-parabola, the squeeze film's closed forms, the rough base's random
+// sequential addition, and the case schema refuses what LIGGGHTS would.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,8 @@
 #include "gwflow/dem/dem_case.hpp"
 #include "gwflow/dem/fluid_coupling.hpp"
 #include "gwflow/dem/liggghts_input.hpp"
+#include "gwflow/dem/lubrication.hpp"
+#include "gwflow/dem/rough_base.hpp"
 
 namespace dem = gwflow::dem;
 
@@ -92,6 +95,10 @@ TEST(FluidColumn, SourceAddsItsMomentum) {
 TEST(DemCase, ParsesAndDerivesTheGeometry) {
   const auto c = dem::parse_dem_case(kCase, "small.toml");
   EXPECT_EQ(c.name, "small");
+  // Defaults written as TOML text in the schema ("\"normal\"") arrive as their values.
+  EXPECT_EQ(c.lubrication, dem::Lubrication::normal);
+  EXPECT_EQ(c.model, dem::ContactModel::hertz);
+  EXPECT_EQ(c.kind, dem::SceneKind::chute);
   const auto g = dem::dem_geometry(c);
   EXPECT_EQ(g.count, 500);
   EXPECT_NEAR(g.lx, 0.016, 1e-15);
@@ -121,6 +128,59 @@ TEST(DemCase, RefusesWhatLiggghtsWould) {
   refused({"run.timestep=1e-4"}, "contact time");
   refused({"scene.base=\"lattice\""}, "rough | flat");
   refused({"scene.fluid=\"water\"", "fluid.density=3000"}, "fluid.density");
+  // h_r must lie below h_c for the closest pair: two grains, R* = d/4, so h_c = 0.1 × 0.5 mm.
+  refused({"scene.fluid=\"water\"", "lubrication.roughness=0.03"}, "lubrication.roughness");
+  refused({"lubrication.cutoff=-0.1"}, "lubrication.cutoff");
+  refused({"base.coverage=0.6"}, "base.coverage");
+  refused({"lubrication.model=\"full\""}, "none | normal | normal_tangential");
+}
+
+// The film's normal resistance 6π μ R*² / h, by hand for two 2 mm spheres in water at h = 10 µm:
+// 6π × 1e-3 × (0.5e-3)² / 1e-5 = 4.712e-4 kg/s; zero at and beyond h_c, capped at h_r.
+TEST(Lubrication, NormalResistanceIsTheSqueezeFilm) {
+  const dem::LubricationParams p{1e-3, 0.1, 2e-6, false};
+  EXPECT_NEAR(dem::normal_resistance(0.5e-3, 1e-5, p), 4.712389e-4, 1e-9);
+  EXPECT_EQ(dem::normal_resistance(0.5e-3, 0.5e-4, p), 0.0);
+  EXPECT_DOUBLE_EQ(dem::normal_resistance(0.5e-3, -1e-6, p), dem::normal_resistance(0.5e-3, 2e-6, p));
+  // Tangential: the wall limit 8/15 (Goldman, Cox & Brenner) and equal spheres 1/6 of 6π μ a ln(a/h).
+  const double a = 1e-3, h = 1e-5;
+  EXPECT_NEAR(dem::tangential_resistance(a, INFINITY, h, p), 6 * M_PI * 1e-3 * a * 8.0 / 15.0 * std::log(a / h), 1e-12);
+  EXPECT_NEAR(dem::tangential_resistance(a, a, h, p), 6 * M_PI * 1e-3 * a / 6.0 * std::log(a / h), 1e-12);
+}
+
+// Over one step the film's force takes the exact exponential decay of the relative velocity: the
+// explicit −c v when c Δt / m* ≪ 1, and never more than the whole relative velocity.
+TEST(Lubrication, StepForceNeverReversesTheMotion) {
+  const double m = 1e-5, v = -0.1, dt = 1e-5;
+  EXPECT_NEAR(dem::damping_over_step(1e-6, m, v, dt), 1e-7, 1e-12);
+  for (double c : {1e-3, 1.0, 1e3, 1e9}) {
+    const double f = dem::damping_over_step(c, m, v, dt);
+    const double after = v + f * dt / m;
+    EXPECT_NEAR(after, v * std::exp(-c * dt / m), 1e-15) << c;
+    EXPECT_LE(after, 0.0) << c;  // still approaching, more slowly
+  }
+}
+
+// Random sequential addition: the coverage asked for, no two base spheres overlapping (periodic),
+// refused at and above the jamming coverage 0.547 (Feder 1980).
+TEST(RoughBase, LaysTheCoverageWithoutOverlap) {
+  const double lx = 0.04, ly = 0.02, db = 0.002;
+  const auto base = dem::lay_rough_base(lx, ly, db, 0.5, 12345);
+  EXPECT_NEAR(base.coverage, 0.5, 0.5 / base.centres.size());
+  for (std::size_t i = 0; i < base.centres.size(); ++i)
+    for (std::size_t j = i + 1; j < base.centres.size(); ++j) {
+      double dx = std::abs(base.centres[i][0] - base.centres[j][0]), dy = std::abs(base.centres[i][1] - base.centres[j][1]);
+      dx = std::min(dx, lx - dx);
+      dy = std::min(dy, ly - dy);
+      ASSERT_GE(dx * dx + dy * dy, db * db * (1 - 1e-12));
+    }
+  EXPECT_THROW(dem::lay_rough_base(lx, ly, db, 0.56, 12345), std::invalid_argument);
+  // An empty floor is all exposed; a denser base exposes less of it to grains of the same size.
+  EXPECT_DOUBLE_EQ(dem::exposed_floor_fraction({}, lx, ly, db, db), 1.0);
+  const double sparse = dem::exposed_floor_fraction(dem::lay_rough_base(lx, ly, db, 0.2, 7).centres, lx, ly, db, db);
+  const double dense = dem::exposed_floor_fraction(base.centres, lx, ly, db, db);
+  EXPECT_GT(sparse, dense);
+  EXPECT_GT(sparse, 0.0);
 }
 
 // The generated input names the pieces the runner feeds LIGGGHTS; seeds are distinct primes.

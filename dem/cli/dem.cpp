@@ -17,6 +17,7 @@
 #ifdef GWFLOW_WITH_LIGGGHTS
 #include <mpi.h>
 
+#include "gwflow/dem/collision.hpp"
 #include "gwflow/dem/runner.hpp"
 #endif
 
@@ -54,6 +55,15 @@ int run_parent(const DemArgs& a) {
   }
   if (a.np < 1) {
     fmt::print(stderr, "error: --np must be ≥ 1 (got {})\n", a.np);
+    return 2;
+  }
+  const bool collision = c.kind == dem::SceneKind::collision;
+  if (collision && a.np > 1) {
+    fmt::print(stderr, "error: a collision scene runs on one rank (got --np {})\n", a.np);
+    return 2;
+  }
+  if (collision && a.input_only) {
+    fmt::print(stderr, "error: --input-only: a collision scene is a sweep of runs, each written to runs/NN/in.liggghts when it runs\n");
     return 2;
   }
   const fs::path out = a.out_dir.empty() ? fs::path("out") / "dem" / c.name : fs::path(a.out_dir);
@@ -98,6 +108,12 @@ int run_parent(const DemArgs& a) {
     fmt::print(stderr, "error: the DEM run failed{}{}\n", why.empty() ? "" : ": ", why.empty() ? fmt::format(" (see {})", (out / "log.liggghts").string()) : why);
     return WIFEXITED(status) && WEXITSTATUS(status) == 2 ? 2 : 1;
   }
+  if (collision) {
+    if (a.plot) run_plot_script("plot_collisions.py", {(out / "collisions.csv").string(), (out / "collisions.png").string(), c.name},
+                                (out / "collisions.png").string());
+    fmt::print("wrote {}/{{run.json,collisions.csv,runs/{}}}\n", out.string(), a.plot ? ",collisions.png" : "");
+    return 0;
+  }
   if (a.plot) run_plot_script("plot_steady.py", {(out / "steady.csv").string(), (out / "steady.png").string(), c.name},
                               (out / "steady.png").string());
   fmt::print("wrote {}/{{run.json,steady.csv,{},{}in.liggghts,log.liggghts{}}}\n", out.string(), dem::particle_dump_name(c),
@@ -116,6 +132,15 @@ int run_worker(const DemArgs& a) {
   int rc = 0;
   try {
     const auto c = dem::load_dem_case(a.case_path, a.sets);
+    if (c.kind == dem::SceneKind::collision) {
+      int ranks = 1;
+      MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+      if (ranks > 1) throw CaseError("a collision scene runs on one rank (leave out --np)");
+      const auto s = dem::run_collision_sweep(c, a.out_dir, true);
+      fmt::print("{} collisions in {:.1f} s; dry restitution {:.4f}\n", s.points.size(), s.wall_seconds, s.dry_restitution);
+      MPI_Finalize();
+      return 0;
+    }
     const auto r = dem::run_dem(c, a.out_dir, a.terminal ? dem::Progress::terminal : dem::Progress::lines);
     if (rank == 0)
       fmt::print("{} steps in {:.1f} s: {:.3g} particle-steps/s; mean kinetic energy {:.3e} J, discharge {:.3e} m²/s{}\n", r.steps,

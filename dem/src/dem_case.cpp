@@ -1,5 +1,7 @@
 #include "gwflow/dem/dem_case.hpp"
 
+#include "gwflow/dem/liggghts_input.hpp"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -8,6 +10,11 @@
 namespace gwflow::dem {
 namespace {
 constexpr double kInf = INFINITY;
+
+KeySpec when(KeySpec k, std::string condition) {
+  k.required_when = std::move(condition);
+  return k;
+}
 
 bool is_prime(long n) {
   if (n < 2) return false;
@@ -20,9 +27,14 @@ bool is_prime(long n) {
 const std::vector<KeySpec>& dem_schema() {
   static const std::vector<KeySpec> schema = {
       text_key("scene.name", false, "", {}, "run name; default: the file name without .toml"),
-      number_key("scene.slope_deg", true, "", 0, false, 60, true, "θ, chute inclination [°] (gravity tilted by it)"),
-      text_key("scene.base", true, "", {"rough", "flat"},
-               "rough: a random layer of frozen spheres (the erodible-bed analogue); flat: a wall (the rigid-bed analogue)"),
+      text_key("scene.kind", false, "\"chute\"", {"chute", "collision"},
+               "chute: the periodic inclined chute; collision: one grain against another or the floor in the fluid at rest, "
+               "over a range of Stokes numbers"),
+      number_key("scene.slope_deg", true, "", 0, false, 60, true, "θ, chute inclination [°] (gravity tilted by it)",
+                 "scene.kind = chute"),
+      when(text_key("scene.base", true, "", {"rough", "flat"},
+                    "rough: a random layer of frozen spheres (the erodible-bed analogue); flat: a wall (the rigid-bed analogue)"),
+           "scene.kind = chute"),
       text_key("scene.fluid", false, "\"none\"", {"none", "water"}, "water: grains coupled two-way to a depth-resolved 1D fluid"),
       number_key("scene.gravity", false, "9.81", 0, true, kInf, true, "g [m/s²]"),
       number_key("box.length_d", false, "8", 2, false, 1000, false, "periodic x size [grain diameters]"),
@@ -41,6 +53,8 @@ const std::vector<KeySpec>& dem_schema() {
       number_key("contact.friction", true, "", 0, false, kInf, true, "μ, Coulomb friction grain–grain"),
       number_key("contact.rolling_friction", false, "0", 0, false, kInf, true, "rolling resistance (CDT model); 0: none"),
       number_key("base.size_ratio", false, "1", 0.2, false, 5, false, "rough base: frozen-sphere diameter / d"),
+      number_key("base.coverage", false, "0.5", 0, true, 0.54, false,
+                 "rough base: the frozen spheres' projected area over the floor's, laid by random sequential addition (jams at 0.547)"),
       number_key("base.restitution", false, "0.8", 0, true, 1, false, "restitution grain–base (frozen spheres, floor wall)"),
       number_key("base.friction", false, "0.5", 0, false, kInf, true, "friction grain–base"),
       number_key("run.timestep", false, "0", 0, false, 1, true, "Δt [s]; 0: min(contact time / 20, Rayleigh time / 5)"),
@@ -59,6 +73,17 @@ const std::vector<KeySpec>& dem_schema() {
       integer_key("fluid.coupling_interval", "2", 1, 1000,
                   "DEM steps per fluid step; the drag is held in between (its relaxation time is ~1000 steps)"),
       number_key("fluid.depth", false, "0", 0, false, kInf, true, "water surface above the floor [m]; 0: the flow depth (saturated to its top)"),
+      text_key("lubrication.model", false, "\"normal\"", {"none", "normal", "normal_tangential"},
+               "the squeeze film between grains in the fluid: normal 6π μf R*² v_n / h, optionally with the tangential ln(a/h) term"),
+      number_key("lubrication.cutoff", false, "0.1", 0, true, 1, false, "h_c / R*: the film acts for gaps below h_c (R* = R1 R2/(R1 + R2); R for a wall)"),
+      number_key("lubrication.roughness", false, "1e-3", 0, true, 0.1, false,
+                 "h_r / d: below this gap the asperities touch and the film's resistance stops growing"),
+      boolean_key("lubrication.walls", "true", "the film also between grains and the base (frozen spheres, floor)"),
+      text_key("collision.target", false, "\"sphere\"", {"sphere", "wall"}, "collision scenes: a head-on pair, or one grain onto the floor"),
+      number_key("collision.impact_speed", false, "0.1", 0, true, kInf, true, "relative approach speed where the film begins [m/s]"),
+      number_key("collision.stokes_min", false, "1", 0, true, kInf, true, "smallest St = ρs d v / (9 μf) of the sweep (μf set from it)"),
+      number_key("collision.stokes_max", false, "1000", 0, true, kInf, true, "largest St of the sweep"),
+      integer_key("collision.points", "13", 1, 1000, "Stokes numbers in the sweep, log-spaced"),
   };
   return schema;
 }
@@ -71,9 +96,16 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   DemCase c;
   c.name = in.text("scene.name");
   if (c.name.empty()) c.name = case_stem(source);
-  c.slope = degrees_to_radians(in.number("scene.slope_deg"));
-  c.base = in.text("scene.base") == "flat" ? Base::flat : Base::rough;
-  c.water = in.text("scene.fluid") == "water";
+  c.kind = in.text("scene.kind") == "collision" ? SceneKind::collision : SceneKind::chute;
+  if (c.kind == SceneKind::chute) {
+    c.slope = degrees_to_radians(in.number("scene.slope_deg"));
+    c.base = in.text("scene.base") == "flat" ? Base::flat : Base::rough;
+  } else {
+    c.slope = 0.0;
+    c.base = Base::flat;
+  }
+  // A collision scene is in the fluid by definition (its dry restitution is measured apart).
+  c.water = in.text("scene.fluid") == "water" || c.kind == SceneKind::collision;
   c.gravity = in.number("scene.gravity");
   c.length_d = in.number("box.length_d");
   c.width_d = in.number("box.width_d");
@@ -82,7 +114,7 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   c.density = in.number("grains.density");
   c.count = in.integer("grains.count");
   c.depth = in.number("grains.depth");
-  if (c.count == 0 && !(c.depth > 0))
+  if (c.kind == SceneKind::chute && c.count == 0 && !(c.depth > 0))
     throw CaseError(fmt::format("{}: give 'grains.count' (> 0) or 'grains.depth' (> 0 m)", source));
   c.polydispersity = in.number("grains.polydispersity");
   c.model = in.text("contact.model") == "hooke" ? ContactModel::hooke : ContactModel::hertz;
@@ -92,6 +124,7 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   c.friction = in.number("contact.friction");
   c.rolling_friction = in.number("contact.rolling_friction");
   c.base_size_ratio = in.number("base.size_ratio");
+  c.base_coverage = in.number("base.coverage");
   c.wall_restitution = in.number("base.restitution");
   c.wall_friction = in.number("base.friction");
   c.timestep = in.number("run.timestep");
@@ -117,7 +150,34 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
     throw CaseError(fmt::format("{}: 'fluid.depth' = {} m is above the box top ({} m)", source, c.fluid_depth, c.height_d * c.diameter));
   if (c.water && !(c.fluid_density < c.density))
     throw CaseError(fmt::format("{}: 'fluid.density' = {} must be below 'grains.density' = {}", source, c.fluid_density, c.density));
+  const std::string lubrication = in.text("lubrication.model");
+  c.lubrication = lubrication == "none" ? Lubrication::none : lubrication == "normal" ? Lubrication::normal : Lubrication::normal_tangential;
+  c.lubrication_cutoff = in.number("lubrication.cutoff");
+  c.lubrication_roughness = in.number("lubrication.roughness");
+  c.lubrication_walls = in.boolean("lubrication.walls");
+  c.collision_target = in.text("collision.target") == "wall" ? CollisionTarget::wall : CollisionTarget::sphere;
+  c.impact_speed = in.number("collision.impact_speed");
+  c.stokes_min = in.number("collision.stokes_min");
+  c.stokes_max = in.number("collision.stokes_max");
+  c.stokes_points = in.integer("collision.points");
+  if (c.stokes_max < c.stokes_min)
+    throw CaseError(fmt::format("{}: 'collision.stokes_max' = {} is below 'collision.stokes_min' = {}", source, c.stokes_max, c.stokes_min));
   const DemGeometry g = dem_geometry(c);
+  if (c.lubricated()) {
+    // The film must open before the asperities touch, for the closest-fitting pair the scene has.
+    const double gap_cutoff = c.lubrication_cutoff * g.smallest_reduced_radius, roughness = c.lubrication_roughness * c.diameter;
+    if (!(roughness < gap_cutoff))
+      throw CaseError(fmt::format("{}: 'lubrication.roughness' = {} d ({:.3g} m) is not below the cut-off gap h_c = "
+                                  "'lubrication.cutoff' × R* = {} × {:.3g} m = {:.3g} m of the smallest pair",
+                                  source, c.lubrication_roughness, roughness, c.lubrication_cutoff, g.smallest_reduced_radius, gap_cutoff));
+  }
+  if (c.kind == SceneKind::chute && c.base == Base::rough) {
+    try {
+      rough_base_of(c, g);
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(fmt::format("{}: 'base.coverage' = {}: {}", source, c.base_coverage, e.what()));
+    }
+  }
   if (c.timestep > 0 && c.timestep > g.contact_time / 10)
     throw CaseError(fmt::format("{}: 'run.timestep' = {} s is above a tenth of the contact time {:.3g} s: contacts would not be "
                                 "resolved (leave it 0 for {:.3g} s)", source, c.timestep, g.contact_time, g.contact_time / 20));
@@ -147,17 +207,28 @@ DemGeometry dem_geometry(const DemCase& c) {
   g.flow_depth = g.count * mean_volume / (0.58 * g.lx * g.ly);
   g.lz = c.height_d > 0 ? c.height_d * d : 2.0 * g.flow_depth + 20.0 * d;
   const double db = c.base_size_ratio * d;
-  g.base_count = c.base == Base::rough ? static_cast<int>(std::ceil(0.9 * g.lx * g.ly / (M_PI * db * db / 4.0))) : 0;
+  g.base_count = c.base == Base::rough ? static_cast<int>(std::lround(c.base_coverage * g.lx * g.ly / (M_PI * db * db / 4.0))) : 0;
+  if (c.kind == SceneKind::collision) {  // a closed box around the pair (or the grain and the floor)
+    g.count = c.collision_target == CollisionTarget::sphere ? 2 : 1;
+    g.lx = g.ly = 4.0 * d;
+    g.lz = 8.0 * d;
+    g.flow_depth = 0.0;
+  }
+  // The closest-fitting pair: two of the smallest grains, a smallest grain and a base sphere, or
+  // a grain and the floor (R* = R).
+  const double r_min = 0.5 * g.diameters.front();
+  g.smallest_reduced_radius = 0.5 * r_min;
+  if (c.base == Base::rough) g.smallest_reduced_radius = std::min(g.smallest_reduced_radius, r_min * 0.5 * db / (r_min + 0.5 * db));
   // Hertz contact time at the impact speed √(g h) (Johnson 1985), Rayleigh time (LIGGGHTS' rule).
   const double m = c.density * M_PI * d * d * d / 6.0, m_eff = m / 2.0, r_eff = d / 4.0;
   const double e_eff = c.youngs_modulus / (2.0 * (1.0 - c.poisson_ratio * c.poisson_ratio));
-  const double v = std::sqrt(c.gravity * std::max(g.flow_depth, d));
+  const double v = c.kind == SceneKind::collision ? c.impact_speed : std::sqrt(c.gravity * std::max(g.flow_depth, d));
   g.contact_time = 2.87 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v), 0.2);
   const double shear_modulus = c.youngs_modulus / (2.0 * (1.0 + c.poisson_ratio));
-  const double r_min = 0.5 * g.diameters.front();
   g.rayleigh_time = M_PI * r_min * std::sqrt(c.density / shear_modulus) / (0.1631 * c.poisson_ratio + 0.8766);
   g.timestep = c.timestep > 0 ? c.timestep : std::min(g.contact_time / 20.0, g.rayleigh_time / 5.0);
   g.fluid_depth = c.fluid_depth > 0 ? c.fluid_depth : g.flow_depth;
+  if (c.kind == SceneKind::collision) g.fluid_depth = g.lz;
   return g;
 }
 

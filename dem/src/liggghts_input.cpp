@@ -23,6 +23,11 @@ const std::vector<std::string>& particle_dump_columns() {
   return cols;
 }
 
+RoughBase rough_base_of(const DemCase& c, const DemGeometry& g) {
+  // Its own seed, derived from the run's, so the base does not change with the grains' templates.
+  return lay_rough_base(g.lx, g.ly, c.base_size_ratio * c.diameter, c.base_coverage, static_cast<std::uint64_t>(c.seed) * 2654435761ULL);
+}
+
 std::string particle_dump_name(const DemCase& c) { return c.binary_dumps ? "dump.particles.bin" : "dump.particles"; }
 
 namespace {
@@ -31,6 +36,37 @@ std::string g17(double v) { return fmt::format("{:.10g}", v); }
 std::string contact_model(const DemCase& c) {
   return fmt::format("model {} tangential history{}", c.model == ContactModel::hertz ? "hertz" : "hooke",
                      c.rolling_friction > 0 ? " rolling_friction cdt" : "");
+}
+InputPiece materials_piece(const DemCase& c, const DemGeometry& g) {
+  InputPiece materials{"materials: type 1 grains, type 2 the base (frozen spheres and walls)", {}};
+  // LIGGGHTS refuses a Young's modulus above 1 GPa unless told the grains are hard on purpose.
+  if (c.youngs_modulus > 1e9) materials.commands.push_back("hard_particles yes");
+  materials.commands.push_back(fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}", g17(c.youngs_modulus),
+                                           g17(c.youngs_modulus)));
+  materials.commands.push_back(fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {}", g17(c.poisson_ratio),
+                                           g17(c.poisson_ratio)));
+  materials.commands.push_back(fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair 2 {} {} {} {}",
+                                           g17(c.restitution), g17(c.wall_restitution), g17(c.wall_restitution),
+                                           g17(c.wall_restitution)));
+  materials.commands.push_back(fmt::format("fix m4 all property/global coefficientFriction peratomtypepair 2 {} {} {} {}",
+                                           g17(c.friction), g17(c.wall_friction), g17(c.wall_friction), g17(c.wall_friction)));
+  if (c.rolling_friction > 0)
+    materials.commands.push_back(fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair 2 {0} {0} {0} {0}",
+                                             g17(c.rolling_friction)));
+  if (c.model == ContactModel::hooke)  // LIGGGHTS' Hooke model derives its stiffness at this speed
+    materials.commands.push_back(fmt::format("fix m6 all property/global characteristicVelocity scalar {}",
+                                             g17(c.kind == SceneKind::collision ? c.impact_speed : std::sqrt(c.gravity * g.flow_depth))));
+  return materials;
+}
+
+InputPiece contacts_piece(const DemCase& c, const DemGeometry& g) {
+  return {"contacts", {"pair_style gran " + contact_model(c), "pair_coeff * *", fmt::format("timestep {}", g17(g.timestep))}};
+}
+
+std::string neighbor_command(const DemCase& c, double d_max) {
+  // The skin also covers the lubrication's cut-off gap (at most h_c = cutoff × d_max / 2), so the
+  // pair list holds every pair the film acts on.
+  return fmt::format("neighbor {} bin", g17(0.25 * d_max + (c.lubricated() ? c.lubrication_cutoff * 0.5 * d_max : 0.0)));
 }
 }  // namespace
 
@@ -49,27 +85,12 @@ std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g) {
                {"atom_style granular", "atom_modify map array", "boundary p p f", "newton off", "communicate single vel yes",
                 "units si", "processors * * 1",
                 fmt::format("region box block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(g.lz)), "create_box 2 box",
-                fmt::format("neighbor {} bin", g17(0.25 * d_max)), "neigh_modify delay 0"}});
+                neighbor_command(c, d_max),
+                "neigh_modify delay 0"}});
 
-  InputPiece materials{"materials: type 1 grains, type 2 the base (frozen spheres and walls)", {}};
-  materials.commands.push_back(fmt::format("fix m1 all property/global youngsModulus peratomtype {} {}", g17(c.youngs_modulus),
-                                           g17(c.youngs_modulus)));
-  materials.commands.push_back(fmt::format("fix m2 all property/global poissonsRatio peratomtype {} {}", g17(c.poisson_ratio),
-                                           g17(c.poisson_ratio)));
-  materials.commands.push_back(fmt::format("fix m3 all property/global coefficientRestitution peratomtypepair 2 {} {} {} {}",
-                                           g17(c.restitution), g17(c.wall_restitution), g17(c.wall_restitution),
-                                           g17(c.wall_restitution)));
-  materials.commands.push_back(fmt::format("fix m4 all property/global coefficientFriction peratomtypepair 2 {} {} {} {}",
-                                           g17(c.friction), g17(c.wall_friction), g17(c.wall_friction), g17(c.wall_friction)));
-  if (c.rolling_friction > 0)
-    materials.commands.push_back(fmt::format("fix m5 all property/global coefficientRollingFriction peratomtypepair 2 {0} {0} {0} {0}",
-                                             g17(c.rolling_friction)));
-  if (c.model == ContactModel::hooke)  // LIGGGHTS' Hooke model derives its stiffness at this speed
-    materials.commands.push_back(fmt::format("fix m6 all property/global characteristicVelocity scalar {}",
-                                             g17(std::sqrt(c.gravity * g.flow_depth))));
-  p.push_back(materials);
+  p.push_back(materials_piece(c, g));
 
-  p.push_back({"contacts", {"pair_style gran " + contact_model(c), "pair_coeff * *", fmt::format("timestep {}", g17(g.timestep))}});
+  p.push_back(contacts_piece(c, g));
 
   p.push_back({"gravity, tilted by the slope: x downslope, z normal to the bed",
                {fmt::format("fix gravi all gravity {} vector {} 0 {}", g17(c.gravity), g17(std::sin(theta)), g17(-std::cos(theta)))}});
@@ -103,21 +124,56 @@ std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g) {
   p.push_back(grains);
 
   if (c.base == Base::rough) {
-    p.push_back({"rough base: a random layer of frozen spheres (a lattice would let the flow crystallise and slide)",
-                 {fmt::format("fix ptsb all particletemplate/sphere {} atom_type {} density constant {} radius constant {}", seed_next(),
-                              kBaseType, g17(c.density), g17(0.5 * db)),
-                  fmt::format("fix pddb all particledistribution/discrete {} 1 ptsb 1.0", seed_next()),
-                  fmt::format("region baseslab block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(1.25 * db)),
-                  fmt::format("fix insb all insert/pack seed {} distributiontemplate pddb insert_every once overlapcheck yes all_in yes "
-                              "particles_in_region {} region baseslab",
-                              seed_next(), g.base_count),
-                  "run 1", "unfix insb"}});
+    InputPiece base{fmt::format("rough base: {} frozen spheres laid on the floor by random sequential addition (coverage {:.3g}; "
+                                "a lattice would let the flow crystallise and slide)",
+                                g.base_count, c.base_coverage),
+                    {}};
+    for (const auto& p_xy : rough_base_of(c, g).centres)
+      base.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(p_xy[0]), g17(p_xy[1]), g17(0.5 * db)));
+    base.commands.push_back(fmt::format("set type {} diameter {}", kBaseType, g17(db)));
+    base.commands.push_back(fmt::format("set type {} density {}", kBaseType, g17(c.density)));
+    p.push_back(base);
   }
 
   p.push_back({"integration of the grains only (the base is never moved) and the monitors",
                {fmt::format("group grains type {}", kGrainType), fmt::format("group base type {}", kBaseType),
                 "fix integrate grains nve/sphere", "compute ke grains ke", "variable mvx atom mass*vx",
                 "compute mvx grains reduce sum v_mvx", "thermo_style custom step atoms c_ke c_mvx", "thermo 1000000000"}});
+  return p;
+}
+
+std::vector<InputPiece> collision_input(const DemCase& c, const DemGeometry& g, double start_gap, double speed) {
+  const double d = c.diameter, r = 0.5 * d, mid_x = 0.5 * g.lx, mid_z = 0.5 * g.lz;
+  std::vector<InputPiece> p;
+  p.push_back({"domain: a closed box around the collision, no gravity",
+               {"atom_style granular", "atom_modify map array", "boundary f f f", "newton off", "communicate single vel yes", "units si",
+                fmt::format("region box block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(g.lz)), "create_box 2 box",
+                neighbor_command(c, d), "neigh_modify delay 0"}});
+  p.push_back(materials_piece(c, g));
+  p.push_back(contacts_piece(c, g));
+  InputPiece grains{"", {}};
+  if (c.collision_target == CollisionTarget::wall) {
+    grains.name = fmt::format("one grain {} above the floor, falling onto it at {} m/s", g17(start_gap), g17(speed));
+    grains.commands = {fmt::format("fix floor all wall/gran {} primitive type {} zplane 0.0", contact_model(c), kBaseType),
+                       fmt::format("create_atoms {} single {} {} {} units box", kGrainType, g17(mid_x), g17(mid_x), g17(r + start_gap))};
+  } else {
+    grains.name = fmt::format("two grains {} apart, approaching head-on at {} m/s", g17(start_gap), g17(speed));
+    for (double side : {-1.0, 1.0})
+      grains.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kGrainType, g17(mid_x), g17(mid_x),
+                                            g17(mid_z + side * (r + 0.5 * start_gap))));
+  }
+  grains.commands.push_back(fmt::format("set type {} diameter {}", kGrainType, g17(d)));
+  grains.commands.push_back(fmt::format("set type {} density {}", kGrainType, g17(c.density)));
+  if (c.collision_target == CollisionTarget::wall) {
+    grains.commands.push_back(fmt::format("velocity all set 0 0 {} units box", g17(-speed)));
+  } else {
+    grains.commands.push_back("group lower id 1");
+    grains.commands.push_back("group upper id 2");
+    grains.commands.push_back(fmt::format("velocity lower set 0 0 {} units box", g17(0.5 * speed)));
+    grains.commands.push_back(fmt::format("velocity upper set 0 0 {} units box", g17(-0.5 * speed)));
+  }
+  grains.commands.push_back("fix integrate all nve/sphere");
+  p.push_back(grains);
   return p;
 }
 

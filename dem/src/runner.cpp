@@ -15,8 +15,8 @@
 #include "gwflow/coarsegrain/block_average.hpp"
 #include "gwflow/dem/coupler.hpp"
 #include "gwflow/dem/liggghts_input.hpp"
+#include "liggghts_session.hpp"
 #include <memory>
-#include "library.h"  // LIGGGHTS' C library interface (libliggghts-dev)
 
 namespace gwflow::dem {
 namespace fs = std::filesystem;
@@ -56,33 +56,6 @@ SteadyCriterion::Verdict SteadyCriterion::judge(const std::vector<MonitorSample>
 }
 
 namespace {
-
-struct Liggghts {
-  void* lmp = nullptr;
-  std::ofstream record;  // every command, in order: the run's input as it happened
-  Liggghts(const std::string& out_dir, int rank) {
-    const std::string log = (fs::path(out_dir) / "log.liggghts").string();
-    const std::string screen = rank == 0 ? (fs::path(out_dir) / "screen.liggghts").string() : "none";
-    std::vector<std::string> args{"liggghts", "-log", log, "-screen", screen, "-echo", "log", "-nocite"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    lammps_open(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD, &lmp);
-    if (rank == 0) record.open(fs::path(out_dir) / "in.liggghts");
-  }
-  ~Liggghts() {
-    if (lmp) lammps_close(lmp);
-  }
-  void command(const std::string& cmd) {
-    if (record.is_open()) record << cmd << "\n" << std::flush;
-    lammps_command(lmp, cmd.c_str());
-  }
-  void comment(const std::string& text) {
-    if (record.is_open()) record << "\n# " << text << "\n";
-  }
-  double compute_scalar(const char* id) { return *static_cast<double*>(lammps_extract_compute(lmp, id, 0, 0)); }
-  long natoms() { return lammps_get_natoms(lmp); }
-  long step() { return static_cast<long>(*static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"))); }
-};
 
 void write_monitor(const std::string& path, const std::vector<MonitorSample>& h, const char* phase) {
   auto f = fmt::output_file(path);
@@ -126,16 +99,26 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
       throw std::runtime_error(fmt::format("only {} of {} grains fit in the insertion region: raise box.height_d (now {:.3g} d)",
                                            L.natoms(), g.count, g.lz / c.diameter));
   }
+  double exposed_floor = 0.0;
+  if (c.base == Base::rough) {
+    const auto base = rough_base_of(c, g);
+    exposed_floor = exposed_floor_fraction(base.centres, g.lx, g.ly, c.base_size_ratio * c.diameter, g.diameters.front());
+    say(fmt::format("rough base: {} spheres of {:.3g} mm, coverage {:.3f}; {:.1f} % of the floor is open to the smallest grains{}",
+                    base.centres.size(), c.base_size_ratio * c.diameter * 1e3, base.coverage, 100 * exposed_floor,
+                    exposed_floor > 0.05 ? " (warning: grains will touch the floor wall: raise base.coverage)" : ""));
+  }
   rep.grains = g.count;
   rep.base_spheres = static_cast<int>(L.natoms()) - g.count;
   std::unique_ptr<FluidCoupler> coupler;
   if (c.water) {
     L.comment("the coupled fluid: drag and buoyancy through fix external (set every step by gwflow's callback)");
-    L.command(fmt::format("fix fluid all external pf/callback {} 1", c.coupling_interval));
     coupler = std::make_unique<FluidCoupler>(L.lmp, c, g);
+    L.command(fmt::format("fix fluid all external pf/callback {} 1", coupler->callback_interval()));
     coupler->attach("fluid");
-    say(fmt::format("fluid: water to {:.3g} mm on {} cells, drag of Eqs. 5–7 (paper), buoyancy", g.fluid_depth * 1e3,
-                    coupler->column().grid().cells));
+    say(fmt::format("fluid: water to {:.3g} mm on {} cells, drag of Eqs. 5–7 (paper), buoyancy{}", g.fluid_depth * 1e3,
+                    coupler->column().grid().cells,
+                    c.lubricated() ? fmt::format(", lubrication (h_c = {} R*, h_r = {} d)", c.lubrication_cutoff, c.lubrication_roughness)
+                                   : ""));
   }
   const long total = L.natoms();
 
@@ -271,6 +254,10 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     j["grains"] = {{"type", kGrainType}, {"count", g.count}, {"diameters", g.diameters}, {"density", c.density}};
     j["base"] = {{"kind", c.base == Base::rough ? "rough" : "flat"}, {"type", kBaseType}, {"spheres", rep.base_spheres},
                  {"diameter", c.base_size_ratio * c.diameter}};
+    if (c.base == Base::rough) {
+      j["base"]["coverage"] = c.base_coverage;
+      j["base"]["exposed_floor_fraction"] = exposed_floor;
+    }
     j["frozen_types"] = c.base == Base::rough ? std::vector<int>{kBaseType} : std::vector<int>{};
     j["contact"] = {{"model", c.model == ContactModel::hertz ? "hertz" : "hooke"}, {"youngs_modulus", c.youngs_modulus},
                     {"poisson_ratio", c.poisson_ratio}, {"restitution", c.restitution}, {"friction", c.friction},
@@ -307,6 +294,11 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
                     {"drag", "paper (Eqs. 5-7)"}, {"kernel", "heaviside, one diameter wide (cloud-in-cell on cells of d)"}, {"profiles", "fluid_profiles.csv"},
                     {"frames", "fluid_frames.csv"}, {"coupling_fraction_of_wall_time", rep.coupling_fraction},
                     {"worst_x_momentum_mismatch_relative", rep.momentum_mismatch}};
+      if (c.lubricated())
+        j["lubrication"] = {{"model", c.lubrication == Lubrication::normal_tangential ? "normal_tangential" : "normal"},
+                            {"cutoff_over_reduced_radius", c.lubrication_cutoff}, {"roughness_over_diameter", c.lubrication_roughness},
+                            {"walls", c.lubrication_walls}, {"fraction_of_wall_time", coupler->lubrication_seconds() / rep.wall_seconds},
+                            {"stiffest_film_c_dt_over_m", coupler->stiffest_film()}};
     }
     std::ofstream(fs::path(out_dir) / "run.json") << j.dump(2) << "\n";
   }

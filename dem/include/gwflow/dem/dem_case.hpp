@@ -10,11 +10,17 @@
 
 namespace gwflow::dem {
 
+// chute: the periodic inclined chute; collision: one grain against another or against the floor,
+// in the fluid at rest, over a range of Stokes numbers (the lubrication's test against experiment).
+enum class SceneKind { chute, collision };
 enum class Base { rough, flat };
 enum class ContactModel { hertz, hooke };
+enum class Lubrication { none, normal, normal_tangential };
+enum class CollisionTarget { sphere, wall };
 
 struct DemCase {
   std::string name;
+  SceneKind kind = SceneKind::chute;
   double slope = degrees_to_radians(24.0);  // θ [rad] (the case file gives scene.slope_deg)
   Base base = Base::rough;
   bool water = false;
@@ -32,6 +38,7 @@ struct DemCase {
   double youngs_modulus = 5e6, poisson_ratio = 0.3, restitution = 0.8, friction = 0.5, rolling_friction = 0.0;
 
   double base_size_ratio = 1.0;                       // rough base: frozen-sphere diameter / d
+  double base_coverage = 0.5;                         // rough base: the frozen spheres' projected area / the floor's
   double wall_restitution = 0.8, wall_friction = 0.5;  // flat base (and the grains against the rough base's floor)
 
   double timestep = 0.0;           // [s]; 0: min(contact time / 20, Rayleigh time / 5)
@@ -50,6 +57,21 @@ struct DemCase {
   double fluid_cells_per_diameter = 1.0;
   double fluid_depth = 0.0;  // water surface above the floor [m]; 0: the flow depth
   int coupling_interval = 2;  // DEM steps per fluid step (the drag is held between them)
+
+  // The squeeze film between grains in the fluid (lubrication.hpp); acts only in a fluid.
+  Lubrication lubrication = Lubrication::normal;
+  double lubrication_cutoff = 0.1;      // h_c / R*
+  double lubrication_roughness = 1e-3;  // h_r / d
+  bool lubrication_walls = true;        // also grain–base sphere and grain–floor pairs
+
+  // Collision scenes: the relative approach speed at the cut-off gap, and the Stokes numbers
+  // St = ρs d v / (9 μf) swept (log-spaced) by setting μf.
+  CollisionTarget collision_target = CollisionTarget::sphere;
+  double impact_speed = 0.1;  // [m/s]
+  double stokes_min = 1.0, stokes_max = 1000.0;
+  int stokes_points = 13;
+
+  bool lubricated() const { return water && lubrication != Lubrication::none; }
 };
 
 const std::vector<KeySpec>& dem_schema();
@@ -63,11 +85,12 @@ struct DemGeometry {
   double flow_depth;          // estimated at solid fraction 0.58 [m]
   double grain_volume;        // mean over the size distribution [m³]
   std::vector<double> diameters;  // the size classes (equal numbers)
-  int base_count;             // frozen spheres to insert (rough base)
+  int base_count;             // frozen spheres of the rough base (laid by random sequential addition)
   double contact_time;        // Hertz, at the impact speed √(g h) [s]
   double rayleigh_time;       // [s]
   double timestep;            // used [s]
   double fluid_depth;         // water surface [m] (saturated runs)
+  double smallest_reduced_radius;  // R* of the closest-fitting pair the scene has [m]
 };
 DemGeometry dem_geometry(const DemCase& c);
 

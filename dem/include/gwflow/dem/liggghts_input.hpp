@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gwflow/dem/dem_case.hpp"
+#include "gwflow/dem/rough_base.hpp"
 
 namespace gwflow::dem {
 
@@ -22,6 +23,10 @@ struct InputPiece {
 // monitors (computes `ke` and `mvx`: kinetic energy and Σ m v_x of the grains) defined.
 std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g);
 
+// A collision scene at one speed: the pair (or the grain above the floor) `start_gap` apart
+// [m], approaching at the relative speed `speed` [m/s], no gravity, integrated.
+std::vector<InputPiece> collision_input(const DemCase& c, const DemGeometry& g, double start_gap, double speed);
+
 // The dumps of the sampling phase, into `dir` (LIGGGHTS opens them relative to its working folder).
 std::vector<std::string> sampling_dumps(const DemCase& c, const DemGeometry& g, const std::string& dir);
 const std::vector<std::string>& particle_dump_columns();
@@ -34,6 +39,9 @@ std::string particle_dump_name(const DemCase& c);
 // The whole input as one file (setup, a fixed spin-up of `spinup_steps`, sampling), for users
 // who want to run LIGGGHTS themselves.
 std::string input_file_text(const DemCase& c, const DemGeometry& g, long spinup_steps, long sample_steps);
+
+// The case's rough base (the same every time for the same case and seed).
+RoughBase rough_base_of(const DemCase& c, const DemGeometry& g);
 
 // The smallest prime ≥ n (LIGGGHTS wants prime seeds > 10000).
 long next_prime(long n);

@@ -1,0 +1,53 @@
+#pragma once
+// Internal: one LIGGGHTS instance driven through its C library interface, every command also
+// recorded in `in.liggghts` (the run's input as it happened).
+#include <fmt/core.h>
+#include <mpi.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "library.h"  // LIGGGHTS' C library interface (libliggghts-dev)
+
+namespace gwflow::dem {
+
+struct Liggghts {
+  void* lmp = nullptr;
+  std::ofstream record;  // every command, in order: the run's input as it happened
+  Liggghts(const std::string& out_dir, int rank) {
+    const std::string log = (std::filesystem::path(out_dir) / "log.liggghts").string();
+    const std::string screen = rank == 0 ? (std::filesystem::path(out_dir) / "screen.liggghts").string() : "none";
+    std::vector<std::string> args{"liggghts", "-log", log, "-screen", screen, "-echo", "log", "-nocite"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    lammps_open(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD, &lmp);
+    if (rank == 0) record.open(std::filesystem::path(out_dir) / "in.liggghts");
+  }
+  ~Liggghts() {
+    if (lmp) lammps_close(lmp);
+  }
+  // A fresh simulation in the same instance (LIGGGHTS' `clear`), logged and recorded in `dir`:
+  // one instance serves a sweep of runs (a second instance in one process re-registers its styles).
+  void start_over(const std::string& dir) {
+    lammps_command(lmp, const_cast<char*>("clear"));
+    lammps_command(lmp, const_cast<char*>(("log " + (std::filesystem::path(dir) / "log.liggghts").string()).c_str()));
+    if (record.is_open()) record.close();
+    record.open(std::filesystem::path(dir) / "in.liggghts");
+  }
+  void command(const std::string& cmd) {
+    if (record.is_open()) record << cmd << "\n" << std::flush;
+    lammps_command(lmp, cmd.c_str());
+  }
+  void comment(const std::string& text) {
+    if (record.is_open()) record << "\n# " << text << "\n";
+  }
+  double compute_scalar(const char* id) { return *static_cast<double*>(lammps_extract_compute(lmp, id, 0, 0)); }
+  long natoms() { return lammps_get_natoms(lmp); }
+  long step() { return static_cast<long>(*static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"))); }
+};
+
+
+}  // namespace gwflow::dem

@@ -111,7 +111,7 @@ int run_parent(const DemArgs& a) {
   if (collision) {
     if (a.plot) run_plot_script("plot_collisions.py", {(out / "collisions.csv").string(), (out / "collisions.png").string(), c.name},
                                 (out / "collisions.png").string());
-    fmt::print("wrote {}/{{run.json,collisions.csv,runs/{}}}\n", out.string(), a.plot ? ",collisions.png" : "");
+    fmt::print("wrote {}/{{run.json,collisions.csv{},runs/}}\n", out.string(), a.plot ? ",collisions.png" : "");
     return 0;
   }
   if (a.plot) run_plot_script("plot_steady.py", {(out / "steady.csv").string(), (out / "steady.png").string(), c.name},

@@ -179,12 +179,9 @@ TEST(SteadyErodible, FailureHandsBackTheUncarriedCoarseFlowAndItsSpectrum) {
 // each unknown's scale): leading with positive growth rates within 10 % of each other is
 // unstable, even where one spectrum's round-off bound counts no growing mode; growing in neither
 // is stable, whatever the leading rates (both within round-off of 0); anything else says the
-// spectrum's lead is the difference quotient's, not the flow's. The values are the measured ones
-// of sweep cases 756 (0.034356 at both steps), 300 (0.178867 and 0.178124), 126 (7.34416 and
-// 7.30099, no growing mode counted at 1e-7), 524 (749,141 and 5.8552, 11 counted at 1e-7) and of
-// the stable case 234 (6.86e-6 and 5.22e-6, within round-off), all with the plain QZ and its old
-// 1e-10 |λ|max bound; then balanced, with the n ε |λ|max bound: 524 (14,306 and 0.0018746, 14 and
-// 1 counted) and 644 (0.199634 at both, 67 counted at both); the other pairs are made up.
+// spectrum's lead is the difference quotient's, not the flow's. The value pairs are leading rates
+// that stress-sweep flows gave at the two steps (which flows: tests/data/README.md); the others
+// are made up.
 TEST(DepthStability, VerdictNeedsBothSpectraToAgree) {
   EXPECT_EQ(depth_verdict(2, 0.034356, 2, 0.034356), StabilityVerdict::unstable);
   EXPECT_EQ(depth_verdict(1, 0.178867, 1, 0.178124), StabilityVerdict::unstable);

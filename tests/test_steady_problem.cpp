@@ -283,12 +283,12 @@ TEST(SteadySummary, InvertedLayersCountsDenseLayersOnDiluteOnes) {
   EXPECT_EQ(inverted_layers({0.6, 0.58, 0.5, 0.4, 0.2, 0.05, 0.01}), 0);
   // Swings smaller than the contrast (0.15) are not layers.
   EXPECT_EQ(inverted_layers({0.5, 0.42, 0.52, 0.4, 0.5, 0.38}), 0);
-  // Sweep case 199's column from rest at 30 s (every fourth cell of N = 100): a static bed, a hot
-  // dilute layer, a thin denser band (αs 0.28) and a dense lid (0.61) at the surface.
+  // A dry column from rest after 30 s (every fourth cell of N = 100): a static bed, a hot dilute
+  // layer, a thin denser band (αs 0.28) and a dense lid (0.61) at the surface.
   EXPECT_EQ(inverted_layers({0.646, 0.646, 0.645, 0.644, 0.643, 0.642, 0.641, 0.64, 0.638, 0.634, 0.146, 0.085, 0.071,
                              0.066, 0.067, 0.075, 0.095, 0.145, 0.283, 0.186, 0.101, 0.093, 0.164, 0.612, 0.606}),
             2);
-  // Sweep case 2 (rigid, wet) solved 26.2 mm deep, cells 60–99 of N = 100: four dense bands
+  // A wet rigid-bed steady state 26.2 mm deep, cells 60–99 of N = 100: four dense bands
   // (αs 0.45–0.6) on dilute layers (0.2–0.25); the same four at N = 200.
   EXPECT_EQ(inverted_layers({0.185, 0.197, 0.216, 0.243, 0.288, 0.365, 0.469, 0.565, 0.599, 0.586, 0.499, 0.378, 0.282, 0.233, 0.213,
                              0.207, 0.211, 0.227, 0.266, 0.356, 0.48, 0.546, 0.481, 0.346, 0.251, 0.224,

@@ -2,8 +2,12 @@
 # The squeeze film in a collision, as a user runs it (gwflow dem on cases/dem/collision/):
 #  1. hard grains (E = 5 GPa, contacts too short for the film to act during them): the DEM's wet
 #     restitution follows rigid-sphere lubrication theory with the same h_c and h_r, computed
-#     independently in closed form (collision.hpp), within 0.08 in e_wet/e_d, never above it, and
-#     rebounds exactly where the theory does;
+#     independently in closed form (collision.hpp), never above it, and rebounds exactly where the
+#     theory does. The band below it, 0.08 in e_wet/e_d, is what the closed form leaves out: the
+#     film keeps damping, at its strength at h_r, through the contact itself, and that loss weighs
+#     most near the rebound threshold (0.072 there for the wall, 0.065 between grains). Far from
+#     it the DEM sits 0.003 (grains) and 0.013 (wall) below the theory; the wall's 0.013 at
+#     St = 2000, where the film is negligible, is not explained yet;
 #  2. the experiments' facts (Joseph et al. 2001; Gondret et al. 2002): no rebound at St ≤ 5,
 #     e_wet rising with St, and e_wet/e_d above 0.95 at St = 2000.
 set -eu

@@ -1,7 +1,5 @@
 #include "gwflow/dem/dem_case.hpp"
 
-#include "gwflow/dem/liggghts_input.hpp"
-
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -162,7 +160,12 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   c.stokes_points = in.integer("collision.points");
   if (c.stokes_max < c.stokes_min)
     throw CaseError(fmt::format("{}: 'collision.stokes_max' = {} is below 'collision.stokes_min' = {}", source, c.stokes_max, c.stokes_min));
-  const DemGeometry g = dem_geometry(c);
+  DemGeometry g;
+  try {
+    g = dem_geometry(c);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(fmt::format("{}: 'base.coverage' = {}: {}", source, c.base_coverage, e.what()));
+  }
   if (c.lubricated()) {
     // The film must open before the asperities touch, for the closest-fitting pair the scene has.
     const double gap_cutoff = c.lubrication_cutoff * g.smallest_reduced_radius, roughness = c.lubrication_roughness * c.diameter;
@@ -170,13 +173,6 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
       throw CaseError(fmt::format("{}: 'lubrication.roughness' = {} d ({:.3g} m) is not below the cut-off gap h_c = "
                                   "'lubrication.cutoff' × R* = {} × {:.3g} m = {:.3g} m of the smallest pair",
                                   source, c.lubrication_roughness, roughness, c.lubrication_cutoff, g.smallest_reduced_radius, gap_cutoff));
-  }
-  if (c.kind == SceneKind::chute && c.base == Base::rough) {
-    try {
-      rough_base_of(c, g);
-    } catch (const std::invalid_argument& e) {
-      throw CaseError(fmt::format("{}: 'base.coverage' = {}: {}", source, c.base_coverage, e.what()));
-    }
   }
   if (c.timestep > 0 && c.timestep > g.contact_time / 10)
     throw CaseError(fmt::format("{}: 'run.timestep' = {} s is above a tenth of the contact time {:.3g} s: contacts would not be "
@@ -207,7 +203,6 @@ DemGeometry dem_geometry(const DemCase& c) {
   g.flow_depth = g.count * mean_volume / (0.58 * g.lx * g.ly);
   g.lz = c.height_d > 0 ? c.height_d * d : 2.0 * g.flow_depth + 20.0 * d;
   const double db = c.base_size_ratio * d;
-  g.base_count = c.base == Base::rough ? static_cast<int>(std::lround(c.base_coverage * g.lx * g.ly / (M_PI * db * db / 4.0))) : 0;
   if (c.kind == SceneKind::collision) {  // a closed box around the pair (or the grain and the floor)
     g.count = c.collision_target == CollisionTarget::sphere ? 2 : 1;
     g.lx = g.ly = 4.0 * d;
@@ -229,6 +224,11 @@ DemGeometry dem_geometry(const DemCase& c) {
   g.timestep = c.timestep > 0 ? c.timestep : std::min(g.contact_time / 20.0, g.rayleigh_time / 5.0);
   g.fluid_depth = c.fluid_depth > 0 ? c.fluid_depth : g.flow_depth;
   if (c.kind == SceneKind::collision) g.fluid_depth = g.lz;
+  if (c.kind == SceneKind::chute && c.base == Base::rough) {
+    // Its own seed, derived from the run's, so the base does not change with the grains' templates.
+    g.base = lay_rough_base(g.lx, g.ly, db, c.base_coverage, static_cast<std::uint64_t>(c.seed) * 2654435761ULL);
+    g.base.exposed_floor = exposed_floor_fraction(g.base.centres, g.lx, g.ly, db, g.diameters.front());
+  }
   return g;
 }
 

@@ -23,11 +23,6 @@ const std::vector<std::string>& particle_dump_columns() {
   return cols;
 }
 
-RoughBase rough_base_of(const DemCase& c, const DemGeometry& g) {
-  // Its own seed, derived from the run's, so the base does not change with the grains' templates.
-  return lay_rough_base(g.lx, g.ly, c.base_size_ratio * c.diameter, c.base_coverage, static_cast<std::uint64_t>(c.seed) * 2654435761ULL);
-}
-
 std::string particle_dump_name(const DemCase& c) { return c.binary_dumps ? "dump.particles.bin" : "dump.particles"; }
 
 namespace {
@@ -126,9 +121,9 @@ std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g) {
   if (c.base == Base::rough) {
     InputPiece base{fmt::format("rough base: {} frozen spheres laid on the floor by random sequential addition (coverage {:.3g}; "
                                 "a lattice would let the flow crystallise and slide)",
-                                g.base_count, c.base_coverage),
+                                g.base.centres.size(), g.base.coverage),
                     {}};
-    for (const auto& p_xy : rough_base_of(c, g).centres)
+    for (const auto& p_xy : g.base.centres)
       base.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(p_xy[0]), g17(p_xy[1]), g17(0.5 * db)));
     base.commands.push_back(fmt::format("set type {} diameter {}", kBaseType, g17(db)));
     base.commands.push_back(fmt::format("set type {} density {}", kBaseType, g17(c.density)));

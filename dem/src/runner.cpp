@@ -99,10 +99,9 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
       throw std::runtime_error(fmt::format("only {} of {} grains fit in the insertion region: raise box.height_d (now {:.3g} d)",
                                            L.natoms(), g.count, g.lz / c.diameter));
   }
-  double exposed_floor = 0.0;
+  const double exposed_floor = g.base.exposed_floor;
   if (c.base == Base::rough) {
-    const auto base = rough_base_of(c, g);
-    exposed_floor = exposed_floor_fraction(base.centres, g.lx, g.ly, c.base_size_ratio * c.diameter, g.diameters.front());
+    const auto& base = g.base;
     say(fmt::format("rough base: {} spheres of {:.3g} mm, coverage {:.3f}; {:.1f} % of the floor is open to the smallest grains{}",
                     base.centres.size(), c.base_size_ratio * c.diameter * 1e3, base.coverage, 100 * exposed_floor,
                     exposed_floor > 0.05 ? " (warning: grains will touch the floor wall: raise base.coverage)" : ""));

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gwflow/continuum/model/constants.hpp"
+#include "gwflow/dem/rough_base.hpp"
 #include "gwflow/io/schema.hpp"
 
 namespace gwflow::dem {
@@ -85,13 +86,14 @@ struct DemGeometry {
   double flow_depth;          // estimated at solid fraction 0.58 [m]
   double grain_volume;        // mean over the size distribution [m³]
   std::vector<double> diameters;  // the size classes (equal numbers)
-  int base_count;             // frozen spheres of the rough base (laid by random sequential addition)
+  RoughBase base;             // the rough base, laid once (empty for a flat one); the same for the same case and seed
   double contact_time;        // Hertz, at the impact speed √(g h) [s]
   double rayleigh_time;       // [s]
   double timestep;            // used [s]
   double fluid_depth;         // water surface [m] (saturated runs)
   double smallest_reduced_radius;  // R* of the closest-fitting pair the scene has [m]
 };
+// Throws std::invalid_argument when the rough base cannot be laid (parse_dem_case names the key).
 DemGeometry dem_geometry(const DemCase& c);
 
 }  // namespace gwflow::dem

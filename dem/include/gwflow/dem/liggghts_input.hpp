@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "gwflow/dem/dem_case.hpp"
-#include "gwflow/dem/rough_base.hpp"
 
 namespace gwflow::dem {
 
@@ -39,9 +38,6 @@ std::string particle_dump_name(const DemCase& c);
 // The whole input as one file (setup, a fixed spin-up of `spinup_steps`, sampling), for users
 // who want to run LIGGGHTS themselves.
 std::string input_file_text(const DemCase& c, const DemGeometry& g, long spinup_steps, long sample_steps);
-
-// The case's rough base (the same every time for the same case and seed).
-RoughBase rough_base_of(const DemCase& c, const DemGeometry& g);
 
 // The smallest prime ≥ n (LIGGGHTS wants prime seeds > 10000).
 long next_prime(long n);

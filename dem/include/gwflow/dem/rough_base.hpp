@@ -15,7 +15,7 @@ constexpr double kRsaJammingCoverage = 0.547;  // Feder (1980); Hinrichsen, Fede
 struct RoughBase {
   std::vector<std::array<double, 2>> centres;  // (x, y) of each sphere [m]; z = d_b / 2
   double coverage = 0.0;                       // laid: count π d_b² / 4 / (Lx Ly)
-  double exposed_floor = 0.0;                  // share of the floor a grain of diameter d can touch
+  double exposed_floor = 0.0;                  // share of the floor the smallest grains can touch (exposed_floor_fraction)
 };
 
 // Lays round(coverage Lx Ly / (π d_b² / 4)) spheres; throws std::invalid_argument when RSA cannot

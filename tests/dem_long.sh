@@ -8,6 +8,9 @@
 #              (not met yet: docs/calibration.md)
 #   pipeline_saturated  cases/pipeline/saturated_chute.sh, the same acceptance on the saturated chute
 #              (not met yet either: docs/calibration.md)
+#   plane_shear_series  cases/dem/plane_shear/series.sh: for each restitution and friction, the
+#              Bagnold-scaled pressure p/(ρs d² γ̇²) rises with αs (dense-flow rheology, e.g.
+#              Chialvo & Sundaresan 2013), and the stress ratio τ/p lies in (0, 1)
 set -eu
 gwflow=$1; cases=$2; what=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -44,6 +47,20 @@ pipeline_saturated)
   /usr/bin/python3 -c "
 import json, sys; rows = json.load(open('$tmp/pipe/acceptance.json'))
 sys.exit(0 if len(rows) == 1 and rows[0]['accepted'] else 1)"
+  ;;
+plane_shear_series)
+  bash "$cases/dem/plane_shear/series.sh" "$tmp/series"
+  /usr/bin/python3 - "$tmp/series/series.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 16, len(rows)
+for key in sorted({(r["restitution"], r["friction"]) for r in rows}):
+    rs = sorted((r for r in rows if (r["restitution"], r["friction"]) == key), key=lambda r: float(r["solid_fraction"]))
+    p = [float(r["scaled_pressure"]) for r in rs]
+    print(key, p)
+    assert all(a < b for a, b in zip(p, p[1:])), (key, p)
+    assert all(0 < float(r["stress_ratio"]) < 1 for r in rs), key
+PY
   ;;
 esac
 echo ok

@@ -80,6 +80,18 @@ TEST(FluidColumn, ReachesTheFilmFlowAtSecondOrder) {
 
 // The source is momentum: a uniform source S in still water with no viscosity losses yet raises
 // ∫ρ αf u dz by S h Δt in one step (implicit diffusion conserves momentum inside the column).
+// Between walls at ∓U/2 and without grains the column's steady state is plane Couette flow,
+// u = −U/2 + U z/H, which the second-order scheme holds exactly at every centre.
+TEST(FluidColumn, BetweenMovingWallsIsCouetteFlow) {
+  const double h = 0.02, u = 0.5;
+  dem::FluidColumn col(h, 10, {1000.0, 1e-3}, 9.81, 0.0, {-0.5 * u, 0.5 * u});
+  const std::vector<double> none(10, 0.0);
+  for (int k = 0; k < 3; ++k) col.step(1e9, none, none);  // implicit: steps far beyond the diffusion time ρ H² / μ = 400 s
+  for (int j = 0; j < 10; ++j) EXPECT_NEAR(col.velocity()[j], -0.5 * u + u * col.grid().center(j) / h, 1e-12) << j;
+  EXPECT_NEAR(col.velocity_at(h), 0.5 * u, 1e-12);
+  EXPECT_NEAR(col.velocity_at(0.0), -0.5 * u, 1e-12);
+}
+
 TEST(FluidColumn, SourceAddsItsMomentum) {
   const dem::FluidProperties water{1000.0, 1e-3};
   const double h = 0.02;
@@ -133,6 +145,12 @@ TEST(DemCase, RefusesWhatLiggghtsWould) {
   refused({"lubrication.cutoff=-0.1"}, "lubrication.cutoff");
   refused({"base.coverage=0.6"}, "base.coverage");
   refused({"lubrication.model=\"full\""}, "none | normal | normal_tangential");
+  // A plane-shear cell too thin for its walls, a pressure control without its load, or with the
+  // water column (which needs a fixed gap).
+  refused({"scene.kind=\"plane_shear\"", "shear.gap_d=2"}, "shear.gap_d");
+  refused({"scene.kind=\"plane_shear\"", "shear.control=\"pressure\""}, "shear.normal_stress");
+  refused({"scene.kind=\"plane_shear\"", "shear.control=\"pressure\"", "shear.normal_stress=10", "scene.fluid=\"water\""},
+          "shear.control");
 }
 
 // The film's normal resistance 6π μ R*² / h, by hand for two 2 mm spheres in water at h = 10 µm:
@@ -181,6 +199,25 @@ TEST(RoughBase, LaysTheCoverageWithoutOverlap) {
   const double dense = dem::exposed_floor_fraction(base.centres, lx, ly, db, db);
   EXPECT_GT(sparse, dense);
   EXPECT_GT(sparse, 0.0);
+}
+
+// A plane-shear cell's geometry: the grain count fills the gap at the mean solid fraction, the
+// walls are hole-free (no point of either is open to a grain), and the top wall starts raised.
+TEST(DemCase, PlaneShearCellFillsItsGap) {
+  const auto c = dem::parse_dem_case(kCase, "cell.toml", {"scene.kind=\"plane_shear\"", "grains.count=0", "shear.gap_d=10"});
+  const auto g = dem::dem_geometry(c);
+  EXPECT_NEAR(g.count * g.grain_volume / (g.lx * g.ly * g.gap), 0.5, g.grain_volume / (g.lx * g.ly * g.gap));
+  EXPECT_EQ(g.base.exposed_floor, 0.0);
+  EXPECT_EQ(g.top_wall.exposed_floor, 0.0);
+  EXPECT_GE(g.base.coverage, 0.5 - 1e-9);
+  EXPECT_GT(g.top_wall_start_z, g.top_wall_z);
+  EXPECT_NEAR(g.top_wall_z, 0.002 + 0.02 + 0.001, 1e-15);
+  // The input a user runs by hand closes the cell, then holds the gap, as the runner does.
+  const auto text = dem::input_file_text(c, g, 1000, 1000);
+  for (const char* piece : {"fix movebottom bottom move linear -0.05 0 0", "fix movetop top move linear 0.05 0 -0.05", "unfix movetop",
+                            "fix movetop top move linear 0.05 0 0", "fix topwall all ave/time"})
+    EXPECT_NE(text.find(piece), std::string::npos) << piece;
+  EXPECT_LT(text.find("move linear 0.05 0 -0.05"), text.find("unfix movetop"));
 }
 
 // The generated input names the pieces the runner feeds LIGGGHTS; seeds are distinct primes.

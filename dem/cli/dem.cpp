@@ -142,9 +142,14 @@ int run_worker(const DemArgs& a) {
       return 0;
     }
     const auto r = dem::run_dem(c, a.out_dir, a.terminal ? dem::Progress::terminal : dem::Progress::lines);
+    const std::string flow =
+        c.kind == dem::SceneKind::plane_shear
+            ? fmt::format("wall shear stress {:.4g} ± {:.2g} Pa, normal stress {:.4g} ± {:.2g} Pa, gap {:.4g} mm", r.wall_shear_stress,
+                          r.wall_shear_stress_se, r.wall_normal_stress, r.wall_normal_stress_se, r.mean_gap * 1e3)
+            : fmt::format("discharge {:.3e} m²/s", r.mean_discharge);
     if (rank == 0)
-      fmt::print("{} steps in {:.1f} s: {:.3g} particle-steps/s; mean kinetic energy {:.3e} J, discharge {:.3e} m²/s{}\n", r.steps,
-                 r.wall_seconds, r.particle_steps_per_second, r.mean_kinetic, r.mean_discharge, r.steady ? "" : " (not steady)");
+      fmt::print("{} steps in {:.1f} s: {:.3g} particle-steps/s; mean kinetic energy {:.3e} J, {}{}\n", r.steps, r.wall_seconds,
+                 r.particle_steps_per_second, r.mean_kinetic, flow, r.steady ? "" : " (not steady)");
   } catch (const std::exception& e) {
     if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
     rc = 2;

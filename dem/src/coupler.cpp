@@ -35,8 +35,12 @@ FluidCoupler::FluidCoupler(void* liggghts, const DemCase& c, const DemGeometry& 
     : lmp_(liggghts), case_(c), geometry_(g), fluid_{c.fluid_density, c.fluid_viscosity},
       film_{c.fluid_viscosity, c.lubrication_cutoff, c.lubrication_roughness * c.diameter, c.lubrication == Lubrication::normal_tangential},
       area_(g.lx * g.ly), slope_(c.slope), calls_per_fluid_step_(c.lubricated() ? c.coupling_interval : 1) {
-  if (c.kind == SceneKind::chute) {
-    column_.emplace(g.fluid_depth, fluid_cells(c, g.fluid_depth), fluid_, c.gravity, c.slope);
+  if (c.kind != SceneKind::collision) {
+    // A chute's water: a free surface over a still floor; a plane-shear cell's: between its walls'
+    // outer faces, moving with them.
+    ColumnWalls walls;
+    if (c.kind == SceneKind::plane_shear) walls = {-0.5 * c.wall_speed, 0.5 * c.wall_speed};
+    column_.emplace(g.fluid_depth, fluid_cells(c, g.fluid_depth), fluid_, c.gravity, c.slope, walls);
     const int n = column_->grid().cells;
     alpha_.assign(n, 0.0);
     source_.assign(n, 0.0);
@@ -100,7 +104,7 @@ void FluidCoupler::drag_and_buoyancy(int nlocal, double** x, double** fext) {
   auto* atom = static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom;
   double** v = atom->v;
   const double* radius = atom->radius;
-  const double normal_gravity = case_.gravity * std::cos(slope_);
+  const double normal_gravity = case_.kind == SceneKind::plane_shear ? case_.normal_gravity : case_.gravity * std::cos(slope_);
   if (!column_) {  // water at rest filling the box of a collision scene, without gravity: drag at αs → 0
     for (int i = 0; i < nlocal; ++i) {
       const double volume = 4.0 / 3.0 * M_PI * radius[i] * radius[i] * radius[i];

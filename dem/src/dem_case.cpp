@@ -25,9 +25,9 @@ bool is_prime(long n) {
 const std::vector<KeySpec>& dem_schema() {
   static const std::vector<KeySpec> schema = {
       text_key("scene.name", false, "", {}, "run name; default: the file name without .toml"),
-      text_key("scene.kind", false, "\"chute\"", {"chute", "collision"},
+      text_key("scene.kind", false, "\"chute\"", {"chute", "collision", "plane_shear"},
                "chute: the periodic inclined chute; collision: one grain against another or the floor in the fluid at rest, "
-               "over a range of Stokes numbers"),
+               "over a range of Stokes numbers; plane_shear: grains sheared between two bumpy walls at ±U/2"),
       number_key("scene.slope_deg", true, "", 0, false, 60, true, "θ, chute inclination [°] (gravity tilted by it)",
                  "scene.kind = chute"),
       when(text_key("scene.base", true, "", {"rough", "flat"},
@@ -82,6 +82,15 @@ const std::vector<KeySpec>& dem_schema() {
       number_key("collision.stokes_min", false, "1", 0, true, kInf, true, "smallest St = ρs d v / (9 μf) of the sweep (μf set from it)"),
       number_key("collision.stokes_max", false, "1000", 0, true, kInf, true, "largest St of the sweep"),
       integer_key("collision.points", "13", 1, 1000, "Stokes numbers in the sweep, log-spaced"),
+      number_key("shear.gap_d", false, "10", 4, false, 1000, false,
+                 "plane shear: H, the clear gap between the walls' sphere layers [grain diameters]"),
+      number_key("shear.wall_speed", false, "0.1", 0, true, kInf, true, "plane shear: U; the walls move at ±U/2 along x [m/s]"),
+      number_key("shear.solid_fraction", false, "0.5", 0, true, 0.62, false,
+                 "plane shear: mean αs of the grains in the gap H (sets their number; the packing of a volume-controlled cell)"),
+      text_key("shear.control", false, "\"volume\"", {"volume", "pressure"},
+               "plane shear: volume: the gap is fixed; pressure: the top wall carries shear.normal_stress and finds its gap"),
+      number_key("shear.normal_stress", false, "0", 0, false, kInf, true, "plane shear: the normal stress on the top wall [Pa] (pressure control)"),
+      number_key("shear.normal_gravity", false, "0", 0, false, kInf, true, "plane shear: gravity towards the bottom wall [m/s²]; 0: none"),
   };
   return schema;
 }
@@ -94,13 +103,14 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   DemCase c;
   c.name = in.text("scene.name");
   if (c.name.empty()) c.name = case_stem(source);
-  c.kind = in.text("scene.kind") == "collision" ? SceneKind::collision : SceneKind::chute;
+  const std::string kind = in.text("scene.kind");
+  c.kind = kind == "collision" ? SceneKind::collision : kind == "plane_shear" ? SceneKind::plane_shear : SceneKind::chute;
   if (c.kind == SceneKind::chute) {
     c.slope = degrees_to_radians(in.number("scene.slope_deg"));
     c.base = in.text("scene.base") == "flat" ? Base::flat : Base::rough;
   } else {
     c.slope = 0.0;
-    c.base = Base::flat;
+    c.base = c.kind == SceneKind::plane_shear ? Base::rough : Base::flat;  // the cell's walls are rough bases
   }
   // A collision scene is in the fluid by definition (its dry restitution is measured apart).
   c.water = in.text("scene.fluid") == "water" || c.kind == SceneKind::collision;
@@ -158,6 +168,20 @@ DemCase parse_dem_case(const std::string& toml_text, const std::string& source, 
   c.stokes_min = in.number("collision.stokes_min");
   c.stokes_max = in.number("collision.stokes_max");
   c.stokes_points = in.integer("collision.points");
+  c.shear_gap_d = in.number("shear.gap_d");
+  c.wall_speed = in.number("shear.wall_speed");
+  c.shear_solid_fraction = in.number("shear.solid_fraction");
+  c.pressure_control = in.text("shear.control") == "pressure";
+  c.normal_stress = in.number("shear.normal_stress");
+  c.normal_gravity = in.number("shear.normal_gravity");
+  if (c.kind == SceneKind::plane_shear) {
+    if (c.pressure_control && !(c.normal_stress > 0))
+      throw CaseError(fmt::format("{}: 'shear.normal_stress' = {} Pa: a pressure-controlled cell needs a normal stress > 0", source,
+                                  c.normal_stress));
+    if (c.pressure_control && c.water)
+      throw CaseError(fmt::format("{}: 'shear.control' = \"pressure\" with 'scene.fluid' = \"water\": the coupled water column "
+                                  "needs a fixed gap (use shear.control = \"volume\")", source));
+  }
   if (c.stokes_max < c.stokes_min)
     throw CaseError(fmt::format("{}: 'collision.stokes_max' = {} is below 'collision.stokes_min' = {}", source, c.stokes_max, c.stokes_min));
   DemGeometry g;
@@ -209,6 +233,19 @@ DemGeometry dem_geometry(const DemCase& c) {
     g.lz = 8.0 * d;
     g.flow_depth = 0.0;
   }
+  if (c.kind == SceneKind::plane_shear) {
+    // The grains fill the gap H at the mean solid fraction asked; they are inserted loose (at
+    // most 0.25) above the bottom wall, under a top wall raised for it, and the volume-controlled
+    // cell closes to H at U/2 while it shears.
+    g.gap = c.shear_gap_d * d;
+    g.count = c.count > 0 ? c.count : std::max(1, static_cast<int>(std::lround(c.shear_solid_fraction * g.lx * g.ly * g.gap / mean_volume)));
+    g.flow_depth = g.gap;
+    const double loose = std::max(g.gap, g.count * mean_volume / (0.25 * g.lx * g.ly)) + 1.2 * g.diameters.back();
+    g.top_wall_z = db + g.gap + 0.5 * db;
+    g.top_wall_start_z = db + loose + 0.5 * db;
+    g.closing_time = (g.top_wall_start_z - g.top_wall_z) / (0.5 * c.wall_speed);
+    g.lz = g.top_wall_start_z + 0.5 * db + 2.0 * d;
+  }
   // The closest-fitting pair: two of the smallest grains, a smallest grain and a base sphere, or
   // a grain and the floor (R* = R).
   const double r_min = 0.5 * g.diameters.front();
@@ -217,17 +254,30 @@ DemGeometry dem_geometry(const DemCase& c) {
   // Hertz contact time at the impact speed √(g h) (Johnson 1985), Rayleigh time (LIGGGHTS' rule).
   const double m = c.density * M_PI * d * d * d / 6.0, m_eff = m / 2.0, r_eff = d / 4.0;
   const double e_eff = c.youngs_modulus / (2.0 * (1.0 - c.poisson_ratio * c.poisson_ratio));
-  const double v = c.kind == SceneKind::collision ? c.impact_speed : std::sqrt(c.gravity * std::max(g.flow_depth, d));
+  const double v = c.kind == SceneKind::collision     ? c.impact_speed
+                   : c.kind == SceneKind::plane_shear ? c.wall_speed
+                                                      : std::sqrt(c.gravity * std::max(g.flow_depth, d));
   g.contact_time = 2.87 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v), 0.2);
   const double shear_modulus = c.youngs_modulus / (2.0 * (1.0 + c.poisson_ratio));
   g.rayleigh_time = M_PI * r_min * std::sqrt(c.density / shear_modulus) / (0.1631 * c.poisson_ratio + 0.8766);
   g.timestep = c.timestep > 0 ? c.timestep : std::min(g.contact_time / 20.0, g.rayleigh_time / 5.0);
   g.fluid_depth = c.fluid_depth > 0 ? c.fluid_depth : g.flow_depth;
   if (c.kind == SceneKind::collision) g.fluid_depth = g.lz;
-  if (c.kind == SceneKind::chute && c.base == Base::rough) {
+  if (c.kind == SceneKind::plane_shear) g.fluid_depth = g.top_wall_z + 0.5 * db;  // to the top wall's outer face
+  if (c.kind != SceneKind::collision && c.base == Base::rough) {
     // Its own seed, derived from the run's, so the base does not change with the grains' templates.
     g.base = lay_rough_base(g.lx, g.ly, db, c.base_coverage, static_cast<std::uint64_t>(c.seed) * 2654435761ULL);
     g.base.exposed_floor = exposed_floor_fraction(g.base.centres, g.lx, g.ly, db, g.diameters.front());
+  }
+  if (c.kind == SceneKind::plane_shear) {
+    g.top_wall = lay_rough_base(g.lx, g.ly, db, c.base_coverage, static_cast<std::uint64_t>(c.seed) * 40503ULL + 1);
+    for (RoughBase* wall : {&g.base, &g.top_wall}) {
+      close_holes(*wall, g.lx, g.ly, db, g.diameters.front());
+      if (wall->exposed_floor > 0)
+        throw std::invalid_argument(fmt::format("the cell's walls keep holes a grain of {:.3g} m passes through (base spheres of {:.3g} m): "
+                                                "lower base.size_ratio",
+                                                g.diameters.front(), db));
+    }
   }
   return g;
 }

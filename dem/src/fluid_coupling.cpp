@@ -25,8 +25,8 @@ std::array<double, 3> particle_fluid_force(double volume, double diameter, doubl
   return f;
 }
 
-FluidColumn::FluidColumn(double surface, int cells, const FluidProperties& fluid, double gravity, double slope_rad)
-    : grid_{0.0, surface, cells}, fluid_(fluid), gravity_(gravity), slope_(slope_rad), u_(cells, 0.0) {
+FluidColumn::FluidColumn(double surface, int cells, const FluidProperties& fluid, double gravity, double slope_rad, ColumnWalls walls)
+    : grid_{0.0, surface, cells}, fluid_(fluid), gravity_(gravity), slope_(slope_rad), walls_(walls), u_(cells, 0.0) {
   if (cells < 2 || !(surface > 0)) throw std::invalid_argument("FluidColumn: needs ≥ 2 cells and a positive depth");
 }
 
@@ -40,14 +40,23 @@ void FluidColumn::step(double dt, const std::vector<double>& alpha_s, const std:
   off_.assign(n - 1, 0.0);
   for (int j = 0; j < n; ++j) diag_[j] = rho * af(j) / dt;
   for (int j = 0; j < n; ++j) {
-    if (j == 0) diag_[j] += 2.0 * af(0) * mu / (dz * dz);  // no slip at z = 0, half a cell below the centre
-    if (j < n - 1) {                                        // the surface: no shear
+    if (j < n - 1) {  // the surface: no shear, unless a wall moves there
       const double k = 0.5 * (af(j) + af(j + 1)) * mu / (dz * dz);
       diag_[j] += k;
       diag_[j + 1] += k;
       off_[j] = -k;
     }
     u_[j] = rho * af(j) / dt * u_[j] + source[j] + af(j) * rho * gravity_ * std::sin(slope_);
+  }
+  // No slip half a cell below the first centre (the floor) and, with a top wall, half a cell above
+  // the last.
+  const double wall_bottom = 2.0 * af(0) * mu / (dz * dz);
+  diag_[0] += wall_bottom;
+  u_[0] += wall_bottom * walls_.bottom_velocity;
+  if (walls_.top_velocity) {
+    const double wall_top = 2.0 * af(n - 1) * mu / (dz * dz);
+    diag_[n - 1] += wall_top;
+    u_[n - 1] += wall_top * *walls_.top_velocity;
   }
   const int one = 1;
   int info = 0;
@@ -58,8 +67,15 @@ void FluidColumn::step(double dt, const std::vector<double>& alpha_s, const std:
 double FluidColumn::velocity_at(double z) const {
   const int n = grid_.cells;
   const double s = z / grid_.dz() - 0.5;
-  if (s <= 0.0) return std::max(0.0, z / (0.5 * grid_.dz())) * u_[0];  // linear to 0 at the floor
-  if (s >= n - 1) return u_[n - 1];
+  if (s <= 0.0) {  // linear to the floor's velocity
+    const double w = std::max(0.0, z / (0.5 * grid_.dz()));
+    return (1.0 - w) * walls_.bottom_velocity + w * u_[0];
+  }
+  if (s >= n - 1) {  // flat to a free surface, linear to a top wall
+    if (!walls_.top_velocity) return u_[n - 1];
+    const double w = std::min(1.0, (z - grid_.center(n - 1)) / (0.5 * grid_.dz()));
+    return (1.0 - w) * u_[n - 1] + w * *walls_.top_velocity;
+  }
   const int j = static_cast<int>(s);
   const double w = s - j;
   return (1.0 - w) * u_[j] + w * u_[j + 1];

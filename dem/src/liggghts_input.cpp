@@ -65,7 +65,84 @@ std::string neighbor_command(const DemCase& c, double d_max) {
 }
 }  // namespace
 
+// A plane-shear cell: grains inserted loose between two layers of frozen spheres (the bottom wall
+// on the floor, the top wall raised above the gap), each wall moved along x at ∓U/2 by
+// `fix move`; the top wall closing to the gap (volume control; the runner stops it there) or
+// carrying the normal stress through `fix aveforce` (pressure control, z integrated by fix move).
+static std::vector<InputPiece> plane_shear_input(const DemCase& c, const DemGeometry& g) {
+  std::vector<InputPiece> p;
+  const double d_max = g.diameters.back(), db = c.base_size_ratio * c.diameter, half = 0.5 * c.wall_speed;
+  long seed = c.seed;
+  auto seed_next = [&]() {
+    seed = next_prime(seed + 2);
+    return seed;
+  };
+  p.push_back({"domain: periodic in x and y, the processor grid never splits z",
+               {"atom_style granular", "atom_modify map array", "boundary p p f", "newton off", "communicate single vel yes", "units si",
+                "processors * * 1", fmt::format("region box block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(g.lz)),
+                "create_box 2 box", neighbor_command(c, d_max), "neigh_modify delay 0"}});
+  p.push_back(materials_piece(c, g));
+  p.push_back(contacts_piece(c, g));
+  if (c.normal_gravity > 0)
+    p.push_back({"gravity normal to the walls", {fmt::format("fix gravi all gravity {} vector 0 0 -1", g17(c.normal_gravity))}});
+  p.push_back({"plane walls behind the sphere layers: they keep a grain that slips through a layer in the box",
+               {fmt::format("fix floor all wall/gran {} primitive type {} zplane 0.0", contact_model(c), kBaseType),
+                fmt::format("fix lid all wall/gran {} primitive type {} zplane {}", contact_model(c), kBaseType, g17(g.lz))}});
+  if (c.contacts)
+    p.push_back({"contact data for the stresses (LIGGGHTS writes its 35 columns in a fixed order)",
+                 {"compute pgl all pair/gran/local pos vel id force force_normal force_tangential torque history contactArea delta "
+                  "contactPoint"}});
+  InputPiece grains{"grains: random insertion between the walls, loose, equal numbers in each size class", {}};
+  std::string distribution;
+  double mass_sum = 0;
+  for (double dk : g.diameters) mass_sum += dk * dk * dk;
+  for (std::size_t k = 0; k < g.diameters.size(); ++k) {
+    grains.commands.push_back(fmt::format("fix pts{} all particletemplate/sphere {} atom_type {} density constant {} radius constant {}",
+                                          k + 1, seed_next(), kGrainType, g17(c.density), g17(0.5 * g.diameters[k])));
+    distribution += fmt::format(" pts{} {}", k + 1, g17(std::pow(g.diameters[k], 3) / mass_sum));
+  }
+  grains.commands.push_back(fmt::format("fix pdd all particledistribution/discrete {} {}{}", seed_next(), g.diameters.size(), distribution));
+  grains.commands.push_back(fmt::format("region ins block 0 {} 0 {} {} {} units box", g17(g.lx), g17(g.ly), g17(db + 0.6 * d_max),
+                                        g17(g.top_wall_start_z - 0.5 * db - 0.6 * d_max)));
+  grains.commands.push_back(fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd insert_every once overlapcheck yes "
+                                        "all_in yes particles_in_region {} region ins",
+                                        seed_next(), g.count));
+  grains.commands.push_back("run 1");
+  grains.commands.push_back("unfix ins");
+  p.push_back(grains);
+  const std::size_t bottom = g.base.centres.size(), top = g.top_wall.centres.size();
+  InputPiece walls{fmt::format("the walls: {} and {} frozen spheres laid by random sequential addition, holes closed (coverage {:.3f} "
+                               "and {:.3f}), moving at ∓{} m/s",
+                               bottom, top, g.base.coverage, g.top_wall.coverage, g17(half)),
+                   {}};
+  for (const auto& q : g.base.centres)
+    walls.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(q[0]), g17(q[1]), g17(0.5 * db)));
+  for (const auto& q : g.top_wall.centres)
+    walls.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(q[0]), g17(q[1]), g17(g.top_wall_start_z)));
+  walls.commands.push_back(fmt::format("set type {} diameter {}", kBaseType, g17(db)));
+  walls.commands.push_back(fmt::format("set type {} density {}", kBaseType, g17(c.density)));
+  walls.commands.push_back(fmt::format("group grains type {}", kGrainType));
+  walls.commands.push_back(fmt::format("group bottom id <> {} {}", g.count + 1, g.count + bottom));
+  walls.commands.push_back(fmt::format("group top id <> {} {}", g.count + bottom + 1, g.count + bottom + top));
+  walls.commands.push_back(fmt::format("fix movebottom bottom move linear {} 0 0", g17(-half)));
+  if (c.pressure_control) {
+    walls.commands.push_back(fmt::format("fix movetop top move linear {} 0 NULL", g17(half)));
+    walls.commands.push_back(fmt::format("fix load top aveforce NULL NULL {}", g17(-c.normal_stress * g.lx * g.ly / top)));
+  } else {
+    walls.commands.push_back(fmt::format("fix movetop top move linear {} 0 {}", g17(half), g17(-half)));
+  }
+  p.push_back(walls);
+  p.push_back({"integration of the grains only (the walls are moved) and the monitors: the grains' kinetic energy and x-momentum, the "
+               "top wall's force and height averaged over each frame interval",
+               {"fix integrate grains nve/sphere", "compute ke grains ke", "variable mvx atom mass*vx", "compute mvx grains reduce sum v_mvx",
+                "compute ftop top reduce sum fx", "compute fztop top reduce sum fz", "compute ztop top reduce ave z",
+                fmt::format("fix topwall all ave/time 1 {0} {0} c_ftop c_fztop c_ztop", sample_every(c, g)),
+                "thermo_style custom step atoms c_ke c_mvx", "thermo 1000000000"}});
+  return p;
+}
+
 std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g) {
+  if (c.kind == SceneKind::plane_shear) return plane_shear_input(c, g);
   std::vector<InputPiece> p;
   const double d_max = g.diameters.back();
   const double db = c.base_size_ratio * c.diameter;
@@ -191,11 +268,24 @@ std::vector<std::string> sampling_dumps(const DemCase& c, const DemGeometry& g, 
   return out;
 }
 
+long closing_steps(const DemCase& c, const DemGeometry& g) {
+  if (c.kind != SceneKind::plane_shear || c.pressure_control) return 0;
+  return std::max(1L, std::lround(g.closing_time / g.timestep));
+}
+
+std::vector<std::string> hold_gap_commands(const DemCase& c) {
+  return {"unfix movetop", fmt::format("fix movetop top move linear {} 0 0", g17(0.5 * c.wall_speed))};
+}
+
 std::string input_file_text(const DemCase& c, const DemGeometry& g, long spinup_steps, long sample_steps) {
   std::string s = fmt::format("# {} — written by gwflow dem; units SI\n", c.name);
   for (const auto& piece : setup_input(c, g)) {
     s += "\n# " + piece.name + "\n";
     for (const auto& cmd : piece.commands) s += cmd + "\n";
+  }
+  if (const long closing = closing_steps(c, g); closing > 0) {
+    s += fmt::format("\n# the cell closes to its gap, then holds it\nrun {}\n", closing);
+    for (const auto& cmd : hold_gap_commands(c)) s += cmd + "\n";
   }
   s += fmt::format("\n# spin-up\nthermo {}\nrun {}\n\n# sampling\n", std::max(1L, spinup_steps / 50), spinup_steps);
   for (const auto& d : sampling_dumps(c, g, ".")) s += d + "\n";

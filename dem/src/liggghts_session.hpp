@@ -5,6 +5,8 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <cstdlib>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -45,6 +47,14 @@ struct Liggghts {
     if (record.is_open()) record << "\n# " << text << "\n";
   }
   double compute_scalar(const char* id) { return *static_cast<double*>(lammps_extract_compute(lmp, id, 0, 0)); }
+  // Element i of a fix's global vector (fix ave/time), copied: the library hands out a new double.
+  double fix_vector(const char* id, int i) {
+    auto* p = static_cast<double*>(lammps_extract_fix(lmp, const_cast<char*>(id), 0, 1, i, 0));
+    if (!p) throw std::runtime_error(std::string("LIGGGHTS has no vector element ") + std::to_string(i) + " of fix " + id);
+    const double v = *p;
+    std::free(p);
+    return v;
+  }
   long natoms() { return lammps_get_natoms(lmp); }
   long step() { return static_cast<long>(*static_cast<std::int64_t*>(lammps_extract_global(lmp, "ntimestep"))); }
 };

@@ -74,6 +74,28 @@ RoughBase lay_rough_base(double lx, double ly, double db, double coverage, std::
   return base;
 }
 
+int close_holes(RoughBase& base, double lx, double ly, double db, double d) {
+  const double step = db / 20.0;
+  const int nx = std::max(1, static_cast<int>(lx / step)), ny = std::max(1, static_cast<int>(ly / step));
+  int added = 0;
+  FloorCells cells(lx, ly, std::max(db, std::sqrt(d * db)));
+  for (std::size_t k = 0; k < base.centres.size(); ++k) cells.add(base.centres[k], static_cast<int>(k));
+  // A sphere fits at an exposed point when it is also d_b from every centre (always when d ≥ d_b);
+  // holes narrower than that stay, and show in the exposed share.
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j) {
+      const std::array<double, 2> p{(i + 0.5) * lx / nx, (j + 0.5) * ly / ny};
+      const double nearest = cells.nearest_squared(p, base.centres);
+      if (nearest < d * db || nearest < db * db) continue;
+      cells.add(p, static_cast<int>(base.centres.size()));
+      base.centres.push_back(p);
+      ++added;
+    }
+  base.coverage = base.centres.size() * M_PI * db * db / 4.0 / (lx * ly);
+  base.exposed_floor = exposed_floor_fraction(base.centres, lx, ly, db, d);
+  return added;
+}
+
 double exposed_floor_fraction(const std::vector<std::array<double, 2>>& centres, double lx, double ly, double db, double d) {
   FloorCells cells(lx, ly, std::sqrt(d * db));
   for (std::size_t k = 0; k < centres.size(); ++k) cells.add(centres[k], static_cast<int>(k));

@@ -50,17 +50,27 @@ SteadyCriterion::Verdict SteadyCriterion::judge(const std::vector<MonitorSample>
     return std::max(std::abs(slope) * window, std::abs(mean_y - mean_prev)) / std::abs(mean_y);
   };
   v.kinetic_drift = drift([](const MonitorSample& s) { return s.kinetic; });
-  v.discharge_drift = drift([](const MonitorSample& s) { return s.discharge; });
-  v.steady = v.kinetic_drift < tolerance && v.discharge_drift < tolerance;
+  v.flow_drift = drift([](const MonitorSample& s) { return s.flow; });
+  v.steady = v.kinetic_drift < tolerance && v.flow_drift < tolerance;
   return v;
 }
 
 namespace {
 
-void write_monitor(const std::string& path, const std::vector<MonitorSample>& h, const char* phase) {
+// steady.csv: the spin-up and sampling monitors (a plane-shear cell's carry the top wall's stresses
+// and the gap).
+void write_monitor(const std::string& path, bool shear, const std::vector<MonitorSample>& spinup,
+                   const std::vector<MonitorSample>& sampling) {
   auto f = fmt::output_file(path);
-  f.print("time,kinetic_energy,discharge,phase\n");
-  for (const auto& s : h) f.print("{:.6g},{:.6e},{:.6e},{}\n", s.time, s.kinetic, s.discharge, phase);
+  f.print("{}", shear ? "time,kinetic_energy,wall_shear_stress,wall_normal_stress,gap,phase\n" : "time,kinetic_energy,discharge,phase\n");
+  for (const auto* h : {&spinup, &sampling})
+    for (const auto& s : *h) {
+      const char* phase = h == &spinup ? "spinup" : "sampling";
+      if (shear)
+        f.print("{:.6g},{:.6e},{:.6e},{:.6e},{:.6e},{}\n", s.time, s.kinetic, s.flow, s.normal_stress, s.gap, phase);
+      else
+        f.print("{:.6g},{:.6e},{:.6e},{}\n", s.time, s.kinetic, s.flow, phase);
+    }
 }
 
 }  // namespace
@@ -69,6 +79,8 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   const DemGeometry g = dem_geometry(c);
+  const bool shear = c.kind == SceneKind::plane_shear;
+  const double db = c.base_size_ratio * c.diameter;
   const auto start = std::chrono::steady_clock::now();
   DemRunReport rep;
   Liggghts L(out_dir, rank);
@@ -100,7 +112,11 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
                                            L.natoms(), g.count, g.lz / c.diameter));
   }
   const double exposed_floor = g.base.exposed_floor;
-  if (c.base == Base::rough) {
+  if (shear) {
+    say(fmt::format("walls: {} and {} spheres of {:.3g} mm (coverage {:.3f} and {:.3f}, no holes a grain passes), moving at ∓{} m/s",
+                    g.base.centres.size(), g.top_wall.centres.size(), db * 1e3, g.base.coverage, g.top_wall.coverage,
+                    0.5 * c.wall_speed));
+  } else if (c.base == Base::rough) {
     const auto& base = g.base;
     say(fmt::format("rough base: {} spheres of {:.3g} mm, coverage {:.3f}; {:.1f} % of the floor is open to the smallest grains{}",
                     base.centres.size(), c.base_size_ratio * c.diameter * 1e3, base.coverage, 100 * exposed_floor,
@@ -123,7 +139,14 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
 
   const double area = g.lx * g.ly;
   auto sample = [&]() {
-    return MonitorSample{L.step() * g.timestep, L.compute_scalar("ke"), L.compute_scalar("mvx") / (c.density * area)};
+    MonitorSample s{L.step() * g.timestep, L.compute_scalar("ke"), L.compute_scalar("mvx") / (c.density * area)};
+    if (shear) {  // the top wall's force and height over the last frame interval (fix ave/time)
+      s.flow = -L.fix_vector("topwall", 0) / area;
+      // Under pressure control fix aveforce has already added the load to the wall's z-force.
+      s.normal_stress = L.fix_vector("topwall", 1) / area + (c.pressure_control ? c.normal_stress : 0.0);
+      s.gap = L.fix_vector("topwall", 2) - db - 0.5 * db;  // top wall's centres to the bottom wall's tops, less d_b / 2
+    }
+    return s;
   };
   const long chunk = std::max(1L, std::lround(c.check_interval / g.timestep));
   std::vector<MonitorSample> spinup;
@@ -135,17 +158,27 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     if (L.natoms() != total)
       throw std::runtime_error(fmt::format("{} grains lost from the box at t = {:.3g} s", total - L.natoms(), L.step() * g.timestep));
   };
-  L.comment("spin-up until the kinetic energy and the discharge are flat");
+  L.comment(shear ? "spin-up until the kinetic energy and the wall's shear stress are flat"
+                  : "spin-up until the kinetic energy and the discharge are flat");
+  if (const long closing = closing_steps(c, g); closing > 0) {
+    // The volume-controlled cell closes to its gap while it shears, then holds it; the steady
+    // state is judged from then on.
+    say(fmt::format("closing the cell from a {:.3g} mm gap to {:.3g} mm in {:.3g} s", (g.top_wall_start_z - 1.5 * db) * 1e3,
+                    g.gap * 1e3, g.closing_time));
+    run(closing);
+    for (const auto& cmd : hold_gap_commands(c)) L.command(cmd);
+    first_run = true;  // a new fix needs the run's set-up
+  }
   while (true) {
     run(chunk);
     spinup.push_back(sample());
     const auto v = criterion.judge(spinup);
     const double t = spinup.back().time;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    say(fmt::format("spin-up  step {}  t = {:.3f} s  KE = {:.3e} J  q = {:.3e} m²/s  drift over {:.2g} s: KE {:.1f} %, q {:.1f} %  "
+    say(fmt::format("spin-up  step {}  t = {:.3f} s  KE = {:.3e} J  {} = {:.3e} {}  drift over {:.2g} s: KE {:.1f} %, {} {:.1f} %  "
                     "(at most {:.0f} s more)",
-                    L.step(), t, spinup.back().kinetic, spinup.back().discharge, c.steady_window, 100 * v.kinetic_drift,
-                    100 * v.discharge_drift, elapsed / t * (c.max_spinup - t)),
+                    L.step(), t, spinup.back().kinetic, shear ? "τ" : "q", spinup.back().flow, shear ? "Pa" : "m²/s", c.steady_window,
+                    100 * v.kinetic_drift, shear ? "τ" : "q", 100 * v.flow_drift, elapsed / t * (c.max_spinup - t)),
         true);
     if (v.steady) {
       rep.steady = true;
@@ -155,7 +188,7 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     // A pile at rest: the grains' speeds below 1e-3 √(g d) (relative drifts of a vanishing energy
     // mean nothing).
     const double grain_mass = c.density * g.grain_volume;
-    if (t >= 2.0 * c.steady_window &&
+    if (!shear && t >= 2.0 * c.steady_window &&
         spinup.back().kinetic < g.count * 0.5 * grain_mass * 1e-6 * c.gravity * c.diameter) {
       rep.steady = true;
       rep.at_rest = true;
@@ -222,7 +255,18 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
   rep.particle_steps_per_second = static_cast<double>(rep.steps) * static_cast<double>(total) / rep.wall_seconds;
   for (const auto& s : sampling) {
     rep.mean_kinetic += s.kinetic / sampling.size();
-    rep.mean_discharge += s.discharge / sampling.size();
+    if (!shear) rep.mean_discharge += s.flow / sampling.size();
+  }
+  if (shear) {  // block averages of the frames, as gwflow cg's fields
+    cg::BlockAverager wall(3);
+    for (const auto& s : sampling) wall.add({s.flow, s.normal_stress, s.gap});
+    const auto est = wall.estimate([](const std::vector<double>& m) { return m; });
+    rep.wall_shear_stress = est.value[0];
+    rep.wall_shear_stress_se = est.error[0];
+    rep.wall_normal_stress = est.value[1];
+    rep.wall_normal_stress_se = est.error[1];
+    rep.mean_gap = est.value[2];
+    rep.mean_gap_se = est.error[2];
   }
   rep.flow_depth = g.flow_depth;
   if (coupler) {
@@ -231,11 +275,7 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
   }
 
   if (rank == 0) {
-    write_monitor((fs::path(out_dir) / "steady.csv").string(), spinup, "spinup");
-    {
-      std::ofstream f(fs::path(out_dir) / "steady.csv", std::ios::app);
-      for (const auto& s : sampling) f << fmt::format("{:.6g},{:.6e},{:.6e},sampling\n", s.time, s.kinetic, s.discharge);
-    }
+    write_monitor((fs::path(out_dir) / "steady.csv").string(), shear, spinup, sampling);
     const double theta = c.slope;
     nlohmann::json j;
     j["gwflow_run"] = 1;
@@ -244,8 +284,13 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     j["liggghts_version"] = "3.8.0";
     j["box"] = {{"lo", {0.0, 0.0, 0.0}}, {"hi", {g.lx, g.ly, g.lz}}};
     j["periodic"] = {true, true, false};
-    j["gravity"] = {c.gravity * std::sin(theta), 0.0, -c.gravity * std::cos(theta)};
-    j["slope_deg"] = degrees_of(c.slope);
+    if (!shear) {
+      j["gravity"] = {c.gravity * std::sin(theta), 0.0, -c.gravity * std::cos(theta)};
+      j["slope_deg"] = degrees_of(c.slope);
+    } else if (c.normal_gravity > 0) {
+      j["gravity"] = {0.0, 0.0, -c.normal_gravity};
+    }
+    j["kind"] = shear ? "plane_shear" : "chute";
     j["timestep"] = g.timestep;
     j["contact_time"] = g.contact_time;
     j["rayleigh_time"] = g.rayleigh_time;
@@ -272,7 +317,25 @@ DemRunReport run_dem(const DemCase& c, const std::string& out_dir, Progress prog
     j["sampling"] = {{"start", sample_start}, {"end", L.step() * g.timestep}, {"interval", c.sample_interval}};
     j["steady"] = {{"reached", rep.steady}, {"at_rest", rep.at_rest}, {"at", rep.steady_at}, {"window", c.steady_window}, {"tolerance", c.steady_tolerance}};
     j["mean_kinetic_energy"] = rep.mean_kinetic;
-    j["mean_discharge"] = rep.mean_discharge;
+    if (shear) {
+      // The walls are the frozen spheres (type 2): the bottom layer's centres at d_b/2, the top's
+      // at gap + 1.5 d_b; the stresses are those the grains put on the top wall.
+      j["shear"] = {{"control", c.pressure_control ? "pressure" : "volume"},
+                    {"wall_speed", c.wall_speed},
+                    {"wall_velocities", {-0.5 * c.wall_speed, 0.5 * c.wall_speed}},
+                    {"nominal_gap", g.gap},
+                    {"bottom_wall_top", db},
+                    {"mean_solid_fraction_nominal", g.count * g.grain_volume / (area * g.gap)},
+                    {"normal_gravity", c.normal_gravity},
+                    {"wall_shear_stress", rep.wall_shear_stress},
+                    {"wall_shear_stress_se", rep.wall_shear_stress_se},
+                    {"wall_normal_stress", rep.wall_normal_stress},
+                    {"wall_normal_stress_se", rep.wall_normal_stress_se},
+                    {"gap", rep.mean_gap},
+                    {"gap_se", rep.mean_gap_se}};
+    } else {
+      j["mean_discharge"] = rep.mean_discharge;
+    }
     j["steps"] = rep.steps;
     j["wall_time_s"] = rep.wall_seconds;
     j["particle_steps_per_second"] = rep.particle_steps_per_second;

@@ -12,8 +12,10 @@
 namespace gwflow::dem {
 
 // chute: the periodic inclined chute; collision: one grain against another or against the floor,
-// in the fluid at rest, over a range of Stokes numbers (the lubrication's test against experiment).
-enum class SceneKind { chute, collision };
+// in the fluid at rest, over a range of Stokes numbers (the lubrication's test against experiment);
+// plane_shear: grains sheared between two bumpy walls moving at ±U/2, periodic in x and y, no
+// gravity (or gravity normal to the walls), at a fixed gap or under a fixed normal stress.
+enum class SceneKind { chute, collision, plane_shear };
 enum class Base { rough, flat };
 enum class ContactModel { hertz, hooke };
 enum class Lubrication { none, normal, normal_tangential };
@@ -72,6 +74,15 @@ struct DemCase {
   double stokes_min = 1.0, stokes_max = 1000.0;
   int stokes_points = 13;
 
+  // Plane-shear cells: the clear gap H between the walls' sphere layers, their speeds ±U/2, the
+  // mean solid fraction in the gap (the grain count), and the control of the top wall.
+  double shear_gap_d = 10.0;  // [d]
+  double wall_speed = 0.1;    // U [m/s]
+  double shear_solid_fraction = 0.5;
+  bool pressure_control = false;
+  double normal_stress = 0.0;   // [Pa] on the top wall (pressure control)
+  double normal_gravity = 0.0;  // [m/s²] towards the bottom wall; 0: none
+
   bool lubricated() const { return water && lubrication != Lubrication::none; }
 };
 
@@ -92,6 +103,12 @@ struct DemGeometry {
   double timestep;            // used [s]
   double fluid_depth;         // water surface [m] (saturated runs)
   double smallest_reduced_radius;  // R* of the closest-fitting pair the scene has [m]
+  // Plane-shear cells: the gap [m], the top wall's layer and its centres' height at the start
+  // (above the gap, so the grains can be inserted loose) and at the gap [m], and the time the
+  // volume-controlled cell takes to close to its gap [s].
+  double gap = 0.0;
+  RoughBase top_wall;
+  double top_wall_start_z = 0.0, top_wall_z = 0.0, closing_time = 0.0;
 };
 // Throws std::invalid_argument when the rough base cannot be laid (parse_dem_case names the key).
 DemGeometry dem_geometry(const DemCase& c);

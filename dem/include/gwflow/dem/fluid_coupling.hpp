@@ -10,6 +10,7 @@
 // to the grains and taken from the fluid agree to round-off each step. The normal drag has no
 // fluid counterpart: the 1D fluid has no normal velocity, its pressure carries it.
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "gwflow/coarsegrain/fields.hpp"
@@ -28,10 +29,17 @@ std::array<double, 3> particle_fluid_force(double volume, double diameter, doubl
                                            const std::array<double, 3>& particle_velocity, const FluidProperties& fluid,
                                            double normal_gravity);
 
+// The fluid's boundaries: no slip on the floor at `bottom_velocity`; at the top, no shear (a free
+// surface), or no slip at `top_velocity` (a plane-shear cell's moving wall).
+struct ColumnWalls {
+  double bottom_velocity = 0.0;
+  std::optional<double> top_velocity;
+};
+
 // The fluid column: velocities at cell centres of a uniform grid from z = 0 to the surface.
 class FluidColumn {
  public:
-  FluidColumn(double surface, int cells, const FluidProperties& fluid, double gravity, double slope_rad);
+  FluidColumn(double surface, int cells, const FluidProperties& fluid, double gravity, double slope_rad, ColumnWalls walls = {});
   // One implicit step of the diffusion with the explicit source S [N/m³] at the given αs.
   void step(double dt, const std::vector<double>& solid_fraction, const std::vector<double>& source);
   const std::vector<double>& velocity() const { return u_; }
@@ -44,6 +52,7 @@ class FluidColumn {
   cg::Grid grid_;
   FluidProperties fluid_;
   double gravity_, slope_;
+  ColumnWalls walls_;
   std::vector<double> u_;
   std::vector<double> diag_, off_;  // the step's matrix (LAPACK overwrites them)
 };

@@ -26,6 +26,11 @@ std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g);
 // [m], approaching at the relative speed `speed` [m/s], no gravity, integrated.
 std::vector<InputPiece> collision_input(const DemCase& c, const DemGeometry& g, double start_gap, double speed);
 
+// A volume-controlled plane-shear cell: the steps its top wall takes to close to the gap (0 for
+// any other scene), and the commands that then hold the gap.
+long closing_steps(const DemCase& c, const DemGeometry& g);
+std::vector<std::string> hold_gap_commands(const DemCase& c);
+
 // The dumps of the sampling phase, into `dir` (LIGGGHTS opens them relative to its working folder).
 std::vector<std::string> sampling_dumps(const DemCase& c, const DemGeometry& g, const std::string& dir);
 const std::vector<std::string>& particle_dump_columns();

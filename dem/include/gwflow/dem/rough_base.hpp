@@ -29,4 +29,10 @@ RoughBase lay_rough_base(double lx, double ly, double base_diameter, double cove
 double exposed_floor_fraction(const std::vector<std::array<double, 2>>& centres, double lx, double ly, double base_diameter,
                               double grain_diameter);
 
+// Closes every hole a grain of diameter d could pass through: a base sphere is added at each
+// exposed point (sampled as exposed_floor_fraction samples them) until none is left. A plane-shear
+// cell's walls have no floor behind them, so a hole would let grains out of the gap. Returns the
+// spheres added; `base.coverage` and `base.exposed_floor` are updated.
+int close_holes(RoughBase& base, double lx, double ly, double base_diameter, double grain_diameter);
+
 }  // namespace gwflow::dem

@@ -12,19 +12,22 @@
 namespace gwflow::dem {
 
 struct MonitorSample {
-  double time;       // [s]
-  double kinetic;    // Σ ½ m v² of the grains [J]
-  double discharge;  // Σ V v_x / (Lx Ly): the solid discharge per unit width [m²/s]
+  double time;     // [s]
+  double kinetic;  // Σ ½ m v² of the grains [J]
+  // A chute: the solid discharge per unit width Σ V v_x / (Lx Ly) [m²/s]. A plane-shear cell:
+  // the shear stress the grains put on the top wall, −F_x / (Lx Ly) [Pa], over the last frame interval.
+  double flow;
+  double normal_stress = 0.0, gap = 0.0;  // plane shear: F_z / (Lx Ly) on the top wall [Pa], its clear gap [m]
 };
 
-// Steady when, for both the kinetic energy and the discharge, the linear trend over the last
+// Steady when, for both the kinetic energy and the flow measure, the linear trend over the last
 // `window` seconds and the change of the mean from the window before are each below `tolerance`
 // of the mean.
 struct SteadyCriterion {
   double window, tolerance;
   struct Verdict {
     bool steady = false;
-    double kinetic_drift = 0.0, discharge_drift = 0.0;  // relative change over the window
+    double kinetic_drift = 0.0, flow_drift = 0.0;  // relative change over the window
   };
   Verdict judge(const std::vector<MonitorSample>& history) const;
 };
@@ -37,6 +40,10 @@ struct DemRunReport {
   double wall_seconds = 0.0, particle_steps_per_second = 0.0;
   double coupling_fraction = 0.0, momentum_mismatch = 0.0;  // saturated runs
   double mean_kinetic = 0.0, mean_discharge = 0.0, mean_solid_fraction = 0.0, flow_depth = 0.0;
+  // Plane-shear cells, over the sampling: the top wall's shear and normal stress and the gap,
+  // with standard errors (block averages of the frames).
+  double wall_shear_stress = 0.0, wall_shear_stress_se = 0.0, wall_normal_stress = 0.0, wall_normal_stress_se = 0.0;
+  double mean_gap = 0.0, mean_gap_se = 0.0;
 };
 
 // Runs in every rank of MPI_COMM_WORLD (MPI initialised by the caller); rank 0 writes the files.

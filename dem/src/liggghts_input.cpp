@@ -63,6 +63,64 @@ std::string neighbor_command(const DemCase& c, double d_max) {
   // pair list holds every pair the film acts on.
   return fmt::format("neighbor {} bin", g17(0.25 * d_max + (c.lubricated() ? c.lubrication_cutoff * 0.5 * d_max : 0.0)));
 }
+// The periodic box (x and y), its processor grid splitting x and y only (the default would put
+// every grain on one rank).
+InputPiece periodic_domain_piece(const DemCase& c, const DemGeometry& g, std::string name) {
+  return {std::move(name),
+          {"atom_style granular", "atom_modify map array", "boundary p p f", "newton off", "communicate single vel yes", "units si",
+           "processors * * 1", fmt::format("region box block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(g.lz)), "create_box 2 box",
+           neighbor_command(c, g.diameters.back()), "neigh_modify delay 0"}};
+}
+
+// A floor at z = 0 and a lid at the box's top, both of the base's material.
+InputPiece plane_walls_piece(const DemCase& c, const DemGeometry& g, std::string name) {
+  return {std::move(name),
+          {fmt::format("fix floor all wall/gran {} primitive type {} zplane 0.0", contact_model(c), kBaseType),
+           fmt::format("fix lid all wall/gran {} primitive type {} zplane {}", contact_model(c), kBaseType, g17(g.lz))}};
+}
+
+InputPiece contact_data_piece() {
+  return {"contact data for the stresses (LIGGGHTS writes its 35 columns in a fixed order)",
+          {"compute pgl all pair/gran/local pos vel id force force_normal force_tangential torque history contactArea delta "
+           "contactPoint"}};
+}
+
+// The grains inserted at random between z0 and z1, equal numbers in each size class; `seed` is
+// the last prime used and advances past the ones this piece takes.
+InputPiece grains_piece(const DemCase& c, const DemGeometry& g, std::string name, double z0, double z1, long& seed) {
+  auto seed_next = [&]() {
+    seed = next_prime(seed + 2);
+    return seed;
+  };
+  InputPiece grains{std::move(name), {}};
+  std::string distribution;
+  double mass_sum = 0;
+  for (double dk : g.diameters) mass_sum += dk * dk * dk;
+  for (std::size_t k = 0; k < g.diameters.size(); ++k) {
+    grains.commands.push_back(fmt::format("fix pts{} all particletemplate/sphere {} atom_type {} density constant {} radius constant {}",
+                                          k + 1, seed_next(), kGrainType, g17(c.density), g17(0.5 * g.diameters[k])));
+    distribution += fmt::format(" pts{} {}", k + 1, g17(std::pow(g.diameters[k], 3) / mass_sum));
+  }
+  grains.commands.push_back(fmt::format("fix pdd all particledistribution/discrete {} {}{}", seed_next(), g.diameters.size(), distribution));
+  grains.commands.push_back(fmt::format("region ins block 0 {} 0 {} {} {} units box", g17(g.lx), g17(g.ly), g17(z0), g17(z1)));
+  grains.commands.push_back(fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd insert_every once overlapcheck yes "
+                                        "all_in yes particles_in_region {} region ins",
+                                        seed_next(), g.count));
+  grains.commands.push_back("run 1");
+  grains.commands.push_back("unfix ins");
+  return grains;
+}
+
+// One layer of frozen spheres of the base's size and density, centred at height z.
+void add_sphere_layer(const RoughBase& layer, double z, std::vector<std::string>& commands) {
+  for (const auto& q : layer.centres)
+    commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(q[0]), g17(q[1]), g17(z)));
+}
+
+std::vector<std::string> sphere_size_commands(const DemCase& c) {
+  return {fmt::format("set type {} diameter {}", kBaseType, g17(c.base_size_ratio * c.diameter)),
+          fmt::format("set type {} density {}", kBaseType, g17(c.density))};
+}
 }  // namespace
 
 // A plane-shear cell: grains inserted loose between two layers of frozen spheres (the bottom wall
@@ -73,54 +131,23 @@ static std::vector<InputPiece> plane_shear_input(const DemCase& c, const DemGeom
   std::vector<InputPiece> p;
   const double d_max = g.diameters.back(), db = c.base_size_ratio * c.diameter, half = 0.5 * c.wall_speed;
   long seed = c.seed;
-  auto seed_next = [&]() {
-    seed = next_prime(seed + 2);
-    return seed;
-  };
-  p.push_back({"domain: periodic in x and y, the processor grid never splits z",
-               {"atom_style granular", "atom_modify map array", "boundary p p f", "newton off", "communicate single vel yes", "units si",
-                "processors * * 1", fmt::format("region box block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(g.lz)),
-                "create_box 2 box", neighbor_command(c, d_max), "neigh_modify delay 0"}});
+  p.push_back(periodic_domain_piece(c, g, "domain: periodic in x and y, the processor grid never splits z"));
   p.push_back(materials_piece(c, g));
   p.push_back(contacts_piece(c, g));
   if (c.normal_gravity > 0)
     p.push_back({"gravity normal to the walls", {fmt::format("fix gravi all gravity {} vector 0 0 -1", g17(c.normal_gravity))}});
-  p.push_back({"plane walls behind the sphere layers: they keep a grain that slips through a layer in the box",
-               {fmt::format("fix floor all wall/gran {} primitive type {} zplane 0.0", contact_model(c), kBaseType),
-                fmt::format("fix lid all wall/gran {} primitive type {} zplane {}", contact_model(c), kBaseType, g17(g.lz))}});
-  if (c.contacts)
-    p.push_back({"contact data for the stresses (LIGGGHTS writes its 35 columns in a fixed order)",
-                 {"compute pgl all pair/gran/local pos vel id force force_normal force_tangential torque history contactArea delta "
-                  "contactPoint"}});
-  InputPiece grains{"grains: random insertion between the walls, loose, equal numbers in each size class", {}};
-  std::string distribution;
-  double mass_sum = 0;
-  for (double dk : g.diameters) mass_sum += dk * dk * dk;
-  for (std::size_t k = 0; k < g.diameters.size(); ++k) {
-    grains.commands.push_back(fmt::format("fix pts{} all particletemplate/sphere {} atom_type {} density constant {} radius constant {}",
-                                          k + 1, seed_next(), kGrainType, g17(c.density), g17(0.5 * g.diameters[k])));
-    distribution += fmt::format(" pts{} {}", k + 1, g17(std::pow(g.diameters[k], 3) / mass_sum));
-  }
-  grains.commands.push_back(fmt::format("fix pdd all particledistribution/discrete {} {}{}", seed_next(), g.diameters.size(), distribution));
-  grains.commands.push_back(fmt::format("region ins block 0 {} 0 {} {} {} units box", g17(g.lx), g17(g.ly), g17(db + 0.6 * d_max),
-                                        g17(g.top_wall_start_z - 0.5 * db - 0.6 * d_max)));
-  grains.commands.push_back(fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd insert_every once overlapcheck yes "
-                                        "all_in yes particles_in_region {} region ins",
-                                        seed_next(), g.count));
-  grains.commands.push_back("run 1");
-  grains.commands.push_back("unfix ins");
-  p.push_back(grains);
+  p.push_back(plane_walls_piece(c, g, "plane walls behind the sphere layers: they keep a grain that slips through a layer in the box"));
+  if (c.contacts) p.push_back(contact_data_piece());
+  p.push_back(grains_piece(c, g, "grains: random insertion between the walls, loose, equal numbers in each size class", db + 0.6 * d_max,
+                           g.top_wall_start_z - 0.5 * db - 0.6 * d_max, seed));
   const std::size_t bottom = g.base.centres.size(), top = g.top_wall.centres.size();
   InputPiece walls{fmt::format("the walls: {} and {} frozen spheres laid by random sequential addition, holes closed (coverage {:.3f} "
                                "and {:.3f}), moving at ∓{} m/s",
                                bottom, top, g.base.coverage, g.top_wall.coverage, g17(half)),
                    {}};
-  for (const auto& q : g.base.centres)
-    walls.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(q[0]), g17(q[1]), g17(0.5 * db)));
-  for (const auto& q : g.top_wall.centres)
-    walls.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(q[0]), g17(q[1]), g17(g.top_wall_start_z)));
-  walls.commands.push_back(fmt::format("set type {} diameter {}", kBaseType, g17(db)));
-  walls.commands.push_back(fmt::format("set type {} density {}", kBaseType, g17(c.density)));
+  add_sphere_layer(g.base, 0.5 * db, walls.commands);
+  add_sphere_layer(g.top_wall, g.top_wall_start_z, walls.commands);
+  for (auto& cmd : sphere_size_commands(c)) walls.commands.push_back(std::move(cmd));
   walls.commands.push_back(fmt::format("group grains type {}", kGrainType));
   walls.commands.push_back(fmt::format("group bottom id <> {} {}", g.count + 1, g.count + bottom));
   walls.commands.push_back(fmt::format("group top id <> {} {}", g.count + bottom + 1, g.count + bottom + top));
@@ -148,62 +175,23 @@ std::vector<InputPiece> setup_input(const DemCase& c, const DemGeometry& g) {
   const double db = c.base_size_ratio * c.diameter;
   const double theta = c.slope;
   long seed = c.seed;
-  auto seed_next = [&]() {
-    seed = next_prime(seed + 2);
-    return seed;
-  };
-
-  p.push_back({"domain: periodic in x and y, the processor grid never splits z (the default would put every grain on one rank)",
-               {"atom_style granular", "atom_modify map array", "boundary p p f", "newton off", "communicate single vel yes",
-                "units si", "processors * * 1",
-                fmt::format("region box block 0 {} 0 {} 0 {} units box", g17(g.lx), g17(g.ly), g17(g.lz)), "create_box 2 box",
-                neighbor_command(c, d_max),
-                "neigh_modify delay 0"}});
-
+  p.push_back(periodic_domain_piece(
+      c, g, "domain: periodic in x and y, the processor grid never splits z (the default would put every grain on one rank)"));
   p.push_back(materials_piece(c, g));
-
   p.push_back(contacts_piece(c, g));
-
   p.push_back({"gravity, tilted by the slope: x downslope, z normal to the bed",
                {fmt::format("fix gravi all gravity {} vector {} 0 {}", g17(c.gravity), g17(std::sin(theta)), g17(-std::cos(theta)))}});
-
-  p.push_back({"walls: the floor (the flat base, or under the rough one) and a lid that keeps saltating grains in the box",
-               {fmt::format("fix floor all wall/gran {} primitive type {} zplane 0.0", contact_model(c), kBaseType),
-                fmt::format("fix lid all wall/gran {} primitive type {} zplane {}", contact_model(c), kBaseType, g17(g.lz))}});
-
-  if (c.contacts)
-    p.push_back({"contact data for the stresses (LIGGGHTS writes its 35 columns in a fixed order)",
-                 {"compute pgl all pair/gran/local pos vel id force force_normal force_tangential torque history contactArea delta "
-                  "contactPoint"}});
-
-  InputPiece grains{"grains: random insertion above the base, equal numbers in each size class", {}};
-  std::string distribution;
-  double mass_sum = 0;
-  for (double dk : g.diameters) mass_sum += dk * dk * dk;
-  for (std::size_t k = 0; k < g.diameters.size(); ++k) {
-    grains.commands.push_back(fmt::format("fix pts{} all particletemplate/sphere {} atom_type {} density constant {} radius constant {}",
-                                          k + 1, seed_next(), kGrainType, g17(c.density), g17(0.5 * g.diameters[k])));
-    distribution += fmt::format(" pts{} {}", k + 1, g17(std::pow(g.diameters[k], 3) / mass_sum));
-  }
-  grains.commands.push_back(fmt::format("fix pdd all particledistribution/discrete {} {}{}", seed_next(), g.diameters.size(), distribution));
-  const double z0 = (c.base == Base::rough ? 1.25 * db : 0.0) + 0.6 * d_max, z1 = g.lz - 0.6 * d_max;
-  grains.commands.push_back(fmt::format("region ins block 0 {} 0 {} {} {} units box", g17(g.lx), g17(g.ly), g17(z0), g17(z1)));
-  grains.commands.push_back(fmt::format("fix ins all insert/pack seed {} distributiontemplate pdd insert_every once overlapcheck yes "
-                                        "all_in yes particles_in_region {} region ins",
-                                        seed_next(), g.count));
-  grains.commands.push_back("run 1");
-  grains.commands.push_back("unfix ins");
-  p.push_back(grains);
-
+  p.push_back(plane_walls_piece(c, g, "walls: the floor (the flat base, or under the rough one) and a lid that keeps saltating grains in the box"));
+  if (c.contacts) p.push_back(contact_data_piece());
+  p.push_back(grains_piece(c, g, "grains: random insertion above the base, equal numbers in each size class",
+                           (c.base == Base::rough ? 1.25 * db : 0.0) + 0.6 * d_max, g.lz - 0.6 * d_max, seed));
   if (c.base == Base::rough) {
     InputPiece base{fmt::format("rough base: {} frozen spheres laid on the floor by random sequential addition (coverage {:.3g}; "
                                 "a lattice would let the flow crystallise and slide)",
                                 g.base.centres.size(), g.base.coverage),
                     {}};
-    for (const auto& p_xy : g.base.centres)
-      base.commands.push_back(fmt::format("create_atoms {} single {} {} {} units box", kBaseType, g17(p_xy[0]), g17(p_xy[1]), g17(0.5 * db)));
-    base.commands.push_back(fmt::format("set type {} diameter {}", kBaseType, g17(db)));
-    base.commands.push_back(fmt::format("set type {} density {}", kBaseType, g17(c.density)));
+    add_sphere_layer(g.base, 0.5 * db, base.commands);
+    for (auto& cmd : sphere_size_commands(c)) base.commands.push_back(std::move(cmd));
     p.push_back(base);
   }
 

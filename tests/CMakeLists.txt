@@ -9,7 +9,8 @@ add_executable(gwflow_tests
   test_closures.cpp test_case_file.cpp test_steady_problem.cpp test_grid.cpp test_continuation.cpp
   test_cold_path.cpp test_depth_stability.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp
   test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp test_transient.cpp test_long_wave.cpp
-  test_wave_stability.cpp test_foam.cpp test_openfoam_preset.cpp test_closure_alternatives.cpp)
+  test_wave_stability.cpp test_foam.cpp test_openfoam_preset.cpp test_closure_alternatives.cpp
+  test_plane_shear.cpp)
 add_executable(gwflow_regression_tests test_cold_path_regression.cpp)
 foreach(t gwflow_tests gwflow_regression_tests)
   target_compile_definitions(${t} PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases"

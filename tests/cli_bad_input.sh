@@ -86,5 +86,13 @@ check "numerics.cells" "$cases/erodible_bed.toml" --cells 0
 refused sweep "--samples" "$cases/sweeps/stress.toml" --samples 0
 refused sweep "--samples" "$cases/sweeps/stress.toml" --samples -3
 refused stability "scene.slop_deg" "$cases/erodible_bed.toml" --set scene.slop_deg=8 --no-plot
+# Plane shear: a chute's keys refused by name, and the paths that do not take it.
+check "scene.slope_deg" "$cases/plane_shear.toml" --set scene.slope_deg=5
+check "shear.wall_speed" "$cases/rigid_bed.toml" --set shear.wall_speed=1
+check "shear.normal_stress" "$cases/plane_shear.toml" --set shear.control=pressure
+sed -e '/^mean_solid_fraction/d' -e 's/^control = .*/control = "pressure"\nnormal_stress = 25.0/' "$cases/plane_shear.toml" > "$tmp/pressure.toml"
+refused run "fixed gap" "$tmp/pressure.toml" --no-plot
+refused stability "plane_shear" "$cases/plane_shear.toml" --no-plot
+refused foam "plane_shear" "$cases/plane_shear.toml"
 [ $fail -eq 0 ] && echo "all bad inputs refused with status 2"
 exit $fail

@@ -181,7 +181,7 @@ ClosureCheck check_closures(const Profiles& m, const Scene& s, const ClosureChec
     q.tau_se = se("tau", i, tau[i]);
     q.shear_se = se("shear_rate", i, shear[i]);
     q.frictional_pressure = closures::frictional_pressure(s.closures.frictional_stress, alpha[i], s.friction, s.grains.density,
-                                                          s.gravity, s.grains.diameter);
+                                                          s.frictional_gravity(), s.grains.diameter);
     q.alpha_lo = alpha[i - 1];
     q.theta_lo = theta[i - 1];
     q.alpha_hi = alpha[i + 1];

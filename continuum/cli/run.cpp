@@ -201,6 +201,12 @@ nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, con
 int run_transient(const RunArgs& args) {
   std::optional<CaseDocument> doc = load(args);
   if (!doc) return 2;
+  if (doc->scene().is_plane_shear() && doc->scene().shear.pressure_control) {
+    fmt::print(stderr, "error: {}: gwflow run takes plane shear at a fixed gap ('shear.control' = \"volume\"); a "
+               "pressure-controlled upper wall would move, and the column's grid does not (gwflow solve takes it)\n",
+               args.case_path);
+    return 2;
+  }
   std::vector<ParameterChange> changes;
   try {
     changes = parse_changes(doc->scene().transient.changes, args.case_path);
@@ -321,6 +327,11 @@ int run_transient(const RunArgs& args) {
 int run_stability(const RunArgs& args) {
   const std::optional<CaseDocument> doc = load(args);
   if (!doc) return 2;
+  if (doc->scene().is_plane_shear()) {
+    fmt::print(stderr, "error: {}: gwflow stability takes a chute (its waves run down the slope under a free "
+               "surface); 'scene.kind' = \"plane_shear\" has neither\n", args.case_path);
+    return 2;
+  }
   const Scene& scene = doc->scene();
   const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_stability") : fs::path(args.out_dir);
   fs::create_directories(out);

@@ -206,10 +206,19 @@ int run_solve(const SolveArgs& args) {
                     (out / "profiles.png").string());
   fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
              scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);
-  fmt::print("  mean αs {:.4f}, surface u_s {:.4f} m/s, max Θ {:.3e} m²/s², granular surface {:.2f} mm "
-             "(αs = ½ αs,bed at {:.2f} mm), flowing layer {:.2f} mm\n", s.mean_solid_fraction, s.surface_solid_velocity,
-             s.max_granular_temperature, 1e3 * s.granular_surface_height, 1e3 * s.half_concentration_height,
-             1e3 * s.flowing_layer_thickness);
+  if (s.plane_shear) {
+    const PlaneShearSummary& p = *s.plane_shear;
+    fmt::print("  mean αs {:.4f}, τ {:.4g} Pa, σ_n {:.4g} Pa, τ/σ_n {:.4f}, slip {:.4g} / {:.4g} m/s at the walls\n",
+               s.mean_solid_fraction, p.shear_stress, p.normal_stress, p.stress_ratio, p.lower_wall_slip, p.upper_wall_slip);
+    if (p.bulk_cells >= 2)
+      fmt::print("  bulk (> 2 ds from the walls): αs {:.4f}, γ̇ {:.4g} 1/s, p/(ρs ds² γ̇²) {:.4g}, Θ/(ds γ̇)² {:.4g}\n",
+                 p.bulk_solid_fraction, p.bulk_shear_rate, p.scaled_pressure, p.scaled_temperature);
+  } else {
+    fmt::print("  mean αs {:.4f}, surface u_s {:.4f} m/s, max Θ {:.3e} m²/s², granular surface {:.2f} mm "
+               "(αs = ½ αs,bed at {:.2f} mm), flowing layer {:.2f} mm\n", s.mean_solid_fraction, s.surface_solid_velocity,
+               s.max_granular_temperature, 1e3 * s.granular_surface_height, 1e3 * s.half_concentration_height,
+               1e3 * s.flowing_layer_thickness);
+  }
   if (s.jammed)
     fmt::print("  the column is jammed: the grains only creep at the regularisation's rate (no flowing steady state)\n");
   fmt::print("  wrote {}/{{profiles.csv,summary.json,fields.h5{}}}\n", out.string(), args.plot ? ",profiles.png" : "");

@@ -22,19 +22,24 @@ constexpr double kInf = INFINITY;
 const std::vector<KeySpec>& case_schema() {
   static const std::vector<KeySpec> schema = {
       text_key("scene.name", false, "", {}, "case name; default: the file name without .toml"),
-      text_key("scene.bed", true, "", {"erodible", "rigid"}, "bed type: no slip (erodible) or Johnson–Jackson walls (rigid, Eqs. 20–21)"),
+      text_key("scene.kind", false, "\"chute\"", {"chute", "plane_shear"}, "a chute (bed below, water surface above, gravity along the slope) | plane shear between two Johnson–Jackson walls moving at ∓U/2 (the [shear] keys; docs/model.md, \"Plane shear\")"),
+      KeySpec{"scene.bed", KeySpec::text, true, "", 0, 0, false, false, {"erodible", "rigid"}, "bed type: no slip (erodible) or Johnson–Jackson walls (rigid, Eqs. 20–21); plane shear's walls are rigid", "scene.kind = chute"},
       text_key("scene.fluid", true, "", {"water", "none"}, "`none` is a dry scene: no fluid equation, drag, buoyancy; e = e_d"),
-      number_key("scene.slope_deg", true, "", 0, false, 90, true, "θ, bed inclination [°] (0: a column at rest, for gwflow run)"),
-      number_key("scene.depth", true, "", 0, true, kInf, true, "h, flow (water) depth = domain height [m]"),
-      number_key("scene.channel_width", true, "", 0, true, kInf, false, "W, channel width for sidewall friction [m]; inf removes the term"),
-      number_key("scene.mean_solid_fraction", true, "", 0, true, 1, true, "α0: ∫₀ʰ αs dz = α0 h (Table 1)"),
-      number_key("scene.gravity", false, "9.81", 0, true, kInf, true, "g [m/s²]"),
+      number_key("scene.slope_deg", true, "", 0, false, 90, true, "θ, bed inclination [°] (0: a column at rest, for gwflow run)", "scene.kind = chute"),
+      number_key("scene.depth", true, "", 0, true, kInf, true, "h, flow (water) depth = domain height [m]; plane shear: the gap between the walls"),
+      number_key("scene.channel_width", true, "", 0, true, kInf, false, "W, channel width for sidewall friction [m]; inf removes the term", "scene.kind = chute"),
+      number_key("scene.mean_solid_fraction", true, "", 0, true, 1, true, "α0: ∫₀ʰ αs dz = α0 h (Table 1)", "shear.control = volume"),
+      number_key("scene.gravity", false, "9.81", 0, true, kInf, true, "g [m/s²] (a chute's; plane shear takes shear.normal_gravity)"),
+      number_key("shear.wall_speed", true, "", 0, true, kInf, true, "plane shear: U; the lower wall moves at −U/2, the upper at +U/2 along x [m/s]", "scene.kind = plane_shear"),
+      text_key("shear.control", false, "\"volume\"", {"volume", "pressure"}, "plane shear: the gap and the inventory α0 h fixed | the upper wall holds the granular pressure shear.normal_stress (steady solve only)"),
+      number_key("shear.normal_stress", true, "", 0, true, kInf, true, "plane shear: σ_n, the granular pressure at the upper wall [Pa] (pressure control)", "shear.control = pressure"),
+      number_key("shear.normal_gravity", false, "0", 0, false, kInf, true, "plane shear: gravity towards the lower wall [m/s²]; 0: none (Eq. 19's Fr keeps the standard g)"),
       number_key("grains.diameter", true, "", 0, true, kInf, true, "ds [m]"),
       number_key("grains.density", true, "", 0, true, kInf, true, "ρs [kg/m³]"),
       number_key("grains.restitution_dry", true, "", 0, false, 1, false, "e_d, dry restitution coefficient (Eq. 11)"),
       number_key("grains.friction_angle_deg", true, "", 0, true, 90, true, "φ, internal friction angle [°] (Eq. 18)"),
       number_key("grains.contact_friction", true, "", 0, false, kInf, true, "μ, grain–grain sliding friction coefficient (effective restitution of frictional grains)", "closures.frictional_restitution = chialvo_sundaresan"),
-      number_key("grains.sidewall_friction", true, "", 0, false, kInf, true, "μw, grain–sidewall friction coefficient (Eq. 4)"),
+      number_key("grains.sidewall_friction", true, "", 0, false, kInf, true, "μw, grain–sidewall friction coefficient (Eq. 4)", "scene.kind = chute"),
       number_key("fluid.density", true, "", 0, true, kInf, true, "ρf [kg/m³]", "scene.fluid = water"),
       number_key("fluid.viscosity", true, "", 0, true, kInf, true, "μf [Pa s]", "scene.fluid = water"),
       number_key("friction.alpha_min", true, "", 0, true, 1, true, "α_min, loose packing (Eq. 19)"),
@@ -136,18 +141,45 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   Scene s;
   s.name = in.text("scene.name");
   if (s.name.empty()) s.name = case_stem(source);
-  s.bed = in.text("scene.bed") == "rigid" ? BedType::rigid : BedType::erodible;
+  s.kind = in.text("scene.kind") == "plane_shear" ? SceneKind::plane_shear : SceneKind::chute;
   s.fluid = in.text("scene.fluid") == "water" ? FluidType::water : FluidType::none;
-  s.slope = degrees_to_radians(in.number("scene.slope_deg"));
   s.depth = in.number("scene.depth");
   s.channel_width = in.number("scene.channel_width");
-  s.mean_solid_fraction = in.number("scene.mean_solid_fraction");
-  s.gravity = in.number("scene.gravity");
+  if (s.is_plane_shear()) {
+    // Two Johnson–Jackson walls, no slope, no sidewalls; the body force normal to the walls.
+    for (const char* key : {"scene.bed", "scene.slope_deg", "scene.gravity", "scene.channel_width", "grains.sidewall_friction"})
+      if (root.at_path(key))
+        throw CaseError(fmt::format("{}: '{}' is a chute's key; scene.kind = \"plane_shear\" has two rigid walls, no slope "
+                                    "and no sidewalls, and takes its gravity from 'shear.normal_gravity'", source, key));
+    s.bed = BedType::rigid;
+    s.slope = 0.0;
+    s.channel_width = INFINITY;
+    s.gravity = in.number("shear.normal_gravity");
+    s.shear.wall_speed = in.number("shear.wall_speed");
+    s.shear.pressure_control = in.text("shear.control") == "pressure";
+    if (s.shear.pressure_control) {
+      if (root.at_path("scene.mean_solid_fraction"))
+        throw CaseError(fmt::format("{}: 'scene.mean_solid_fraction' is not a key of a pressure-controlled plane shear "
+                                    "('shear.control' = \"pressure\"): the inventory is what 'shear.normal_stress' packs", source));
+      s.shear.normal_stress = in.number("shear.normal_stress");
+      s.mean_solid_fraction = NAN;
+    } else {
+      s.mean_solid_fraction = in.number("scene.mean_solid_fraction");
+    }
+  } else {
+    for (const char* key : {"shear.wall_speed", "shear.control", "shear.normal_stress", "shear.normal_gravity"})
+      if (root.at_path(key))
+        throw CaseError(fmt::format("{}: '{}' is a key of scene.kind = \"plane_shear\", not of a chute", source, key));
+    s.bed = in.text("scene.bed") == "rigid" ? BedType::rigid : BedType::erodible;
+    s.slope = degrees_to_radians(in.number("scene.slope_deg"));
+    s.mean_solid_fraction = in.number("scene.mean_solid_fraction");
+    s.gravity = in.number("scene.gravity");
+  }
   s.grains.diameter = in.number("grains.diameter");
   s.grains.density = in.number("grains.density");
   s.grains.restitution_dry = in.number("grains.restitution_dry");
   s.grains.friction_angle = degrees_to_radians(in.number("grains.friction_angle_deg"));
-  s.grains.sidewall_friction = in.number("grains.sidewall_friction");
+  s.grains.sidewall_friction = s.is_plane_shear() ? 0.0 : in.number("grains.sidewall_friction");
   if (s.has_fluid()) {
     s.fluid_properties.density = in.number("fluid.density");
     s.fluid_properties.viscosity = in.number("fluid.viscosity");
@@ -169,12 +201,16 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   if (!(s.friction.alpha_min < s.friction.alpha_max))
     throw CaseError(fmt::format("{}: 'friction.alpha_min' = {} must be below 'friction.alpha_max' = {}", source,
                                 s.friction.alpha_min, s.friction.alpha_max));
-  if (!(s.mean_solid_fraction < s.friction.alpha_max))
+  if (!std::isnan(s.mean_solid_fraction) && !(s.mean_solid_fraction < s.friction.alpha_max))
     throw CaseError(fmt::format("{}: 'scene.mean_solid_fraction' = {} must be below 'friction.alpha_max' = {} "
                                 "(the grains must fit in the column)", source, s.mean_solid_fraction, s.friction.alpha_max));
   if (s.bed == BedType::rigid) {
     s.wall.specularity = in.number("wall.specularity");
     s.wall.restitution = in.number("wall.restitution");
+    // Plane shear has no scene.bed to make them required: its walls need them all the same.
+    for (const auto& [key, value] : {std::pair{"wall.specularity", s.wall.specularity}, std::pair{"wall.restitution", s.wall.restitution}})
+      if (std::isnan(value))
+        throw CaseError(fmt::format("{}: missing key '{}', required for plane shear's Johnson–Jackson walls (Eqs. 20–21)", source, key));
   }
   const double wall_angle = in.number("wall.friction_angle_deg");
   s.wall.friction_angle = std::isnan(wall_angle) ? s.grains.friction_angle : degrees_to_radians(wall_angle);
@@ -232,7 +268,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
       if (s.closures.radial_distribution.model == RadialDistributionModel::torquato && !(ac > kTorquatoFreezing))
         throw CaseError(fmt::format("{}: 'closures.random_close_packing' = {} must be above Torquato's freezing point {} "
                                     "('closures.radial_distribution' = \"torquato\")", source, ac, kTorquatoFreezing));
-      if (!(s.mean_solid_fraction < ac))
+      if (!std::isnan(s.mean_solid_fraction) && !(s.mean_solid_fraction < ac))
         throw CaseError(fmt::format("{}: 'scene.mean_solid_fraction' = {} must be below 'closures.random_close_packing' = {}, "
                                     "where R ('closures.radial_distribution' = \"{}\") diverges", source, s.mean_solid_fraction, ac, radial));
       if (!(s.friction.alpha_min < ac))
@@ -307,6 +343,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
   const char* frictional[] = {"paper", "johnson_jackson", "johnson_jackson_schaeffer", "mu_i", "none"};
   return {
       {"scene.name", s.name},
+      {"scene.kind", s.is_plane_shear() ? "plane_shear" : "chute"},
       {"scene.bed", s.bed == BedType::rigid ? "rigid" : "erodible"},
       {"scene.fluid", s.has_fluid() ? "water" : "none"},
       {"scene.slope_deg", g(degrees_of(s.slope))},
@@ -314,6 +351,10 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"scene.channel_width", g(s.channel_width)},
       {"scene.mean_solid_fraction", g(s.mean_solid_fraction)},
       {"scene.gravity", g(s.gravity)},
+      {"shear.wall_speed", s.is_plane_shear() ? g(s.shear.wall_speed) : ""},
+      {"shear.control", s.is_plane_shear() ? (s.shear.pressure_control ? "pressure" : "volume") : ""},
+      {"shear.normal_stress", s.is_plane_shear() && s.shear.pressure_control ? g(s.shear.normal_stress) : ""},
+      {"shear.normal_gravity", s.is_plane_shear() ? g(s.gravity) : ""},
       {"grains.diameter", g(s.grains.diameter)},
       {"grains.density", g(s.grains.density)},
       {"grains.restitution_dry", g(s.grains.restitution_dry)},

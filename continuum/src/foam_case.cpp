@@ -75,6 +75,9 @@ void update_pressure_jump(const std::string& path, const std::vector<double>& ju
 }
 
 void write_foam_case(const Scene& s, const std::string& dir_name, const FoamOptions& o) {
+  if (s.is_plane_shear())
+    throw CaseError("gwflow foam: the OpenFOAM twin is a chute's column (gravity along the slope, a bed below); "
+                    "'scene.kind' = \"plane_shear\" has no twin yet");
   if (!s.has_fluid())
     throw CaseError("gwflow foam: a dry scene has no OpenFOAM twin yet (twoPhaseEulerFoam needs a second phase)");
   if (o.cells < 4) throw CaseError("gwflow foam: --cells must be ≥ 4");

@@ -9,20 +9,28 @@ namespace gwflow {
 double budget_residual(const SteadyProblem& problem, const Vector& x) {
   const Scene& s = problem.scene();
   const SteadyBudgets b = budgets(problem, x);
-  const double drive = b.solid_gravity + b.fluid_gravity;
-  const double solid = std::abs(b.solid_gravity + b.drag_on_solid - b.sidewall - b.solid_bed_stress) / drive;
-  const double fluid = std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress) / drive;
-  const double g = s.gravity, rho = s.grains.density, d = s.grains.diameter;
+  // A chute is driven by gravity along the slope; plane shear by its walls.
+  const double drive = s.is_plane_shear() ? std::abs(b.solid_top_stress) + std::abs(b.fluid_top_stress)
+                                          : b.solid_gravity + b.fluid_gravity;
+  const double solid =
+      std::abs(b.solid_gravity + b.drag_on_solid - b.sidewall - b.solid_bed_stress + b.solid_top_stress) / drive;
+  const double fluid = std::abs(b.fluid_gravity - b.drag_on_solid - b.fluid_bed_stress + b.fluid_top_stress) / drive;
+  const double g = s.acceleration_scale(), rho = s.grains.density, d = s.grains.diameter;
   // What a converged residual can leave unbalanced: each Θ row ≤ tolerance × ρs g √(g ds) Δz.
   const double left_by_solver = s.numerics.tolerance * rho * g * std::sqrt(g * d) * s.depth;
-  const double theta = std::abs(b.theta_production + b.theta_fluid + b.theta_bed_flux - b.theta_dissipation) /
+  const double theta = std::abs(b.theta_production + b.theta_fluid + b.theta_bed_flux + b.theta_top_flux - b.theta_dissipation) /
                        std::max(b.theta_production + b.theta_dissipation, left_by_solver / kBudgetTolerance);
   return std::max({solid, fluid, theta});
 }
 
+namespace {
+PlaneShearSummary plane_shear_summary(const SteadyProblem& problem, const Vector& x,
+                                      const std::vector<CellState<double>>& cells);
+}  // namespace
+
 bool dry_column_stands(const Scene& s) {
   using closures::FrictionalStressModel;
-  if (s.has_fluid()) return false;
+  if (s.has_fluid() || s.is_plane_shear()) return false;  // plane shear's walls always drive it
   // The largest τ/p_s^f the frictional model holds in simple shear: sin φ for Eq. 18 and
   // Schaeffer's viscosity, μ_s = tan φ for μ(I); none for a viscosity without a yield stress.
   const FrictionalStressModel m = s.closures.frictional_stress;
@@ -99,6 +107,7 @@ SteadySummary summarize(const SteadyProblem& problem, const Vector& x) {
   std::vector<double> alpha(N);
   for (int i = 0; i < N; ++i) alpha[i] = cells[i].alpha;
   out.inverted_layers = inverted_layers(alpha);
+  if (s.is_plane_shear()) out.plane_shear = plane_shear_summary(problem, x, cells);
   return out;
 }
 
@@ -152,6 +161,53 @@ ColumnVerdict column_verdict(const std::vector<std::pair<double, double>>& sampl
   return out;
 }
 
+namespace {
+PlaneShearSummary plane_shear_summary(const SteadyProblem& problem, const Vector& x,
+                                      const std::vector<CellState<double>>& cells) {
+  const Scene& s = problem.scene();
+  const Grid& g = problem.grid();
+  const int N = g.cells();
+  const SteadyBudgets b = budgets(problem, x);
+  PlaneShearSummary p{};
+  p.shear_stress = b.solid_bed_stress + b.fluid_bed_stress;
+  p.upper_shear_stress = b.solid_top_stress + b.fluid_top_stress;
+  p.normal_stress = std::exp(x[problem.index_log_pressure(N)]);
+  p.lower_normal_stress = std::exp(x[problem.index_log_pressure(0)]);
+  p.lower_wall_slip = x[problem.index_wall_slip()];
+  p.upper_wall_slip = x[problem.index_upper_wall_slip()];
+  const double d = s.grains.diameter, rho = s.grains.density;
+  double w = 0.0, za = 0.0, ua = 0.0, alpha = 0.0, theta = 0.0;
+  for (int i = 0; i < N; ++i) {
+    if (g.centres[i] < 2 * d || g.centres[i] > s.depth - 2 * d) continue;
+    ++p.bulk_cells;
+    w += g.widths[i];
+    za += g.widths[i] * g.centres[i];
+    ua += g.widths[i] * cells[i].us;
+    alpha += g.widths[i] * cells[i].alpha;
+    theta += g.widths[i] * cells[i].theta;
+  }
+  p.bulk_solid_fraction = p.bulk_granular_temperature = p.bulk_shear_rate = NAN;
+  p.scaled_pressure = p.scaled_temperature = NAN;
+  p.stress_ratio = p.shear_stress / p.normal_stress;
+  if (p.bulk_cells < 2) return p;
+  za /= w;
+  ua /= w;
+  double szz = 0.0, szu = 0.0;
+  for (int i = 0; i < N; ++i) {
+    if (g.centres[i] < 2 * d || g.centres[i] > s.depth - 2 * d) continue;
+    szz += g.widths[i] * (g.centres[i] - za) * (g.centres[i] - za);
+    szu += g.widths[i] * (g.centres[i] - za) * (cells[i].us - ua);
+  }
+  p.bulk_solid_fraction = alpha / w;
+  p.bulk_granular_temperature = theta / w;
+  p.bulk_shear_rate = szu / szz;
+  const double rate2 = d * d * p.bulk_shear_rate * p.bulk_shear_rate;
+  p.scaled_pressure = p.normal_stress / (rho * rate2);
+  p.scaled_temperature = p.bulk_granular_temperature / rate2;
+  return p;
+}
+}  // namespace
+
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
   const Scene& s = problem.scene();
   const Grid& g = problem.grid();
@@ -168,7 +224,8 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
       b.sidewall += s.sidewall_coefficient() * c[i].pressure * closures::smooth_sign(c[i].us, s.numerics.sign_velocity) * dz;
     {
       const BlockVars<double> v{x[problem.index_log_pressure(i)], x[problem.index_log_pressure(i + 1)],
-                                x[problem.index_log_theta(i)], x[problem.index_wall_slip()], x[problem.index_wall_log_theta()]};
+                                x[problem.index_log_theta(i)], x[problem.index_cell_wall_slip(i)],
+                                x[problem.index_cell_wall_log_theta(i)]};
       double rows[7];
       problem.cell_rows(i, v, i > 0 ? &c[i - 1] : nullptr, c[i], i + 1 < N ? &c[i + 1] : nullptr, rows);
       b.theta_dissipation += rows[6];
@@ -185,9 +242,22 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
     }
   }
   const double delta = g.face_spacing[0];
-  const FaceFlux<double> bed = bed_half_cell(s, ClosureParams::of(s), c[0], x[problem.index_log_pressure(0)],
-                                             x[problem.index_wall_slip()], x[problem.index_wall_log_theta()], delta)
+  const ClosureParams cp = ClosureParams::of(s);
+  const FaceFlux<double> bed = bed_half_cell(s, cp, c[0], x[problem.index_log_pressure(0)], x[problem.index_wall_slip()],
+                                             x[problem.index_wall_log_theta()], delta, s.lower_wall_velocity())
                                    .flux;
+  if (s.is_plane_shear()) {
+    // The upper wall's half cell, as the residual's (its gradients (cell − wall)/δ: the upward ones negated).
+    const double top = g.faces[N] - g.centres[N - 1];
+    const FaceFlux<double> lid = bed_half_cell(s, cp, c[N - 1], x[problem.index_log_pressure(N)],
+                                               x[problem.index_upper_wall_slip()], x[problem.index_upper_wall_log_theta()],
+                                               top, s.upper_wall_velocity())
+                                     .flux;
+    b.theta_production += lid.production * top;
+    b.solid_top_stress = -lid.solid_stress;
+    b.fluid_top_stress = problem.terms().fluid_phase ? -lid.fluid_stress : 0.0;
+    b.theta_top_flux = -lid.conduction;
+  }
   b.theta_production += bed.production * delta;
   b.solid_bed_stress = bed.solid_stress;
   b.fluid_bed_stress = problem.terms().fluid_phase ? bed.fluid_stress : 0.0;

@@ -1,5 +1,6 @@
 #include "gwflow/continuum/steady/problem.hpp"
 #include "gwflow/continuum/steady/bed_half_cell.hpp"
+#include "gwflow/continuum/model/homogeneous_shear.hpp"
 
 #include <ceres/jet.h>
 #include <fmt/core.h>
@@ -34,7 +35,7 @@ void SteadyProblem::set_scene(const Scene& scene) {
   terms_ = Terms::of(scene_);
   params_ = ClosureParams::of(scene_);
   nv_ = terms_.fluid_phase ? 4 : 3;
-  n_ = cells_ * nv_ + 3;
+  n_ = cells_ * nv_ + (scene_.is_plane_shear() ? 5 : 3);
 }
 
 void SteadyProblem::set_grid(Grid grid) {
@@ -55,6 +56,7 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   const int N = cells_;
   const double dz = grid_.widths[i];
   const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
+  const double a_scale = s.acceleration_scale();  // g, but where a plane shear has none (Scene)
   const bool has_prev = i > 0, has_next = i < N - 1;
 
   FaceFlux<T> lower, upper;
@@ -75,12 +77,26 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   } else {
     // Half cell between the bed and the first centre: wall values u_w, Θ_w.
     const double delta = grid_.face_spacing[0];
-    bed = bed_half_cell(s, params_, c, v.log_p_lo, v.wall_slip, v.wall_log_theta, delta);
+    bed = bed_half_cell(s, params_, c, v.log_p_lo, v.wall_slip, v.wall_log_theta, delta, s.lower_wall_velocity());
     lower = bed.flux;
     production_dz += delta * lower.production;
     if (needs_shear) {
-      const T shear = (c.us - v.wall_slip) / delta;
+      const T shear = (c.us - s.lower_wall_velocity() - v.wall_slip) / delta;
       shear_squared_dz += delta * shear * shear;
+    }
+  }
+  // Plane shear's upper wall: the bed's half cell seen from above (v's wall unknowns are then the
+  // upper wall's); its gradients are (cell − wall)/δ, so the upward fluxes are their negatives.
+  const bool upper_wall = !has_next && s.is_plane_shear();
+  double delta_upper = 0.0;
+  if (upper_wall) {
+    delta_upper = grid_.faces[N] - grid_.centres[N - 1];
+    bed = bed_half_cell(s, params_, c, v.log_p_hi, v.wall_slip, v.wall_log_theta, delta_upper, s.upper_wall_velocity());
+    upper = FaceFlux<T>{-bed.flux.solid_stress, -bed.flux.fluid_stress, -bed.flux.conduction, bed.flux.production};
+    production_dz += delta_upper * upper.production;
+    if (needs_shear) {
+      const T shear = (c.us - s.upper_wall_velocity() - v.wall_slip) / delta_upper;
+      shear_squared_dz += delta_upper * shear * shear;
     }
   }
   if (has_next) {
@@ -91,7 +107,7 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
                       T((a->theta - c.theta) / delta));
     production_dz += 0.5 * delta * upper.production;
     if (needs_shear) shear_squared_dz += 0.5 * delta * shear * shear;
-  }  // the top face (the water surface): no shear for either phase, no flux of Θ
+  }  // a chute's top face (the water surface): no shear for either phase, no flux of Θ
   const T dissipation = dissipation_in_shear(s, c, T(shear_squared_dz / dz));
 
   const double sin_t = std::sin(s.slope);
@@ -115,23 +131,26 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   // Balances are written as −(flux difference + sources) so that dx/dτ = −r is the physical
   // direction of time (pseudo-transient continuation needs it).
   out[1] = -(upper.solid_stress - lower.solid_stress + dz * (drag + c.alpha * rho_s * g * sin_t - sidewall) - added[1]) /
-           (dz * rho_s * g);
+           (dz * rho_s * a_scale);
   // Fluid x-momentum (Eq. 3).
   if (terms_.fluid_phase)
     out[2] = -(upper.fluid_stress - lower.fluid_stress +
               dz * (-drag + c.alpha_f * s.fluid_properties.density * g * sin_t) - added[2]) /
-             (dz * rho_s * g);
+             (dz * rho_s * a_scale);
   // Fluctuation energy (Eq. 12), steady.
   out[3] = -(upper.conduction - lower.conduction + production_dz + dz * (c.gamma - dissipation) - added[3]) /
-           (dz * rho_s * g * std::sqrt(g * d));
+           (dz * rho_s * a_scale * std::sqrt(a_scale * d));
   out[6] = dz * dissipation;  // not a row: the sink's share of the Θ budget [W/m²]
 
-  if (i == 0) {
-    const double stress_scale = rho_s * g * d, flux_scale = rho_s * std::pow(g * d, 1.5);
+  // The wall conditions of the wall this cell touches: the bed (i = 0), or plane shear's upper wall.
+  if (i == 0 || upper_wall) {
+    const double stress_scale = rho_s * a_scale * d, flux_scale = rho_s * std::pow(a_scale * d, 1.5);
     if (s.bed == BedType::erodible) {
       out[4] = v.wall_slip / std::sqrt(g * d);  // no slip
       out[5] = v.wall_log_theta - v.log_theta;  // zero flux of Θ
     } else {
+      const double delta = upper_wall ? delta_upper : grid_.face_spacing[0];
+      const double wall_velocity = upper_wall ? s.upper_wall_velocity() : s.lower_wall_velocity();
       T tau_w, q_w;
       if (s.closures.wall == WallModel::johnson_jackson) {
         tau_w = closures::wall_shear_stress(bed.alpha_w, bed.theta_w, v.wall_slip, T(s.homotopy.yield_weight * bed.pf_w),
@@ -143,14 +162,17 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
                                                            s.closures.radial_distribution);
         const T mu_f_w = s.homotopy.yield_weight *
                          closures::frictional_viscosity(s.closures.frictional_stress, c.p_f,
-                                                        T((c.us - v.wall_slip) / grid_.face_spacing[0]), T(0.0),
+                                                        T((c.us - wall_velocity - v.wall_slip) / delta), T(0.0),
                                                         s.friction, s.numerics.strain_rate_regularisation);
         tau_w = closures::wall_shear_stress_openfoam(c.alpha, bed.theta_w, v.wall_slip, T((mu_c_w + mu_f_w) / mu_c_w),
                                                      params_.wall);
         q_w = closures::wall_fluctuation_flux_openfoam(c.alpha, c.theta, bed.theta_w, v.wall_slip, params_.wall);
       }
-      out[4] = (lower.solid_stress - tau_w - wall_sources_[0]) / stress_scale;
-      out[5] = (lower.conduction + q_w - wall_sources_[1]) / flux_scale;
+      // The wall's stress on the grains balances theirs at it, and its flux of Θ their conduction
+      // (Eqs. 20–21); at the upper wall both in the half cell's (mirrored) sense, in which τ_w is odd in the slip.
+      const std::array<double, 2> added_wall = upper_wall ? std::array<double, 2>{0.0, 0.0} : wall_sources_;
+      out[4] = (bed.flux.solid_stress - tau_w - added_wall[0]) / stress_scale;
+      out[5] = (bed.flux.conduction + q_w - added_wall[1]) / flux_scale;
     }
   }
 }
@@ -160,32 +182,57 @@ void SteadyProblem::cell_rows(int i, const BlockVars<double>& v, const CellState
   cell_block(i, v, below, cell, above, out);
 }
 
+int SteadyProblem::index_cell_wall_slip(int i) const {
+  return scene_.is_plane_shear() && i == cells_ - 1 ? index_upper_wall_slip() : index_wall_slip();
+}
+
+int SteadyProblem::index_cell_wall_log_theta(int i) const {
+  return scene_.is_plane_shear() && i == cells_ - 1 ? index_upper_wall_log_theta() : index_wall_log_theta();
+}
+
+bool SteadyProblem::touches_wall(int i) const { return i == 0 || (scene_.is_plane_shear() && i == cells_ - 1); }
+
+SteadyProblem::ClosingRow SteadyProblem::closing_row() const {
+  if (scene_.is_plane_shear()) return scene_.shear.pressure_control ? ClosingRow::upper_pressure : ClosingRow::inventory;
+  return scene_.closures.pressure_gradient == PressureGradientModel::alpha_only ? ClosingRow::inventory : ClosingRow::load;
+}
+
 void SteadyProblem::residual(const Vector& x, Vector& r) const {
   r.resize(n_);
   const std::vector<CellState<double>> states = cell_states(x);
   double out[7];
   for (int i = 0; i < cells_; ++i) {
     const BlockVars<double> v{x[index_log_pressure(i)], x[index_log_pressure(i + 1)], x[index_log_theta(i)],
-                              x[index_wall_slip()], x[index_wall_log_theta()]};
+                              x[index_cell_wall_slip(i)], x[index_cell_wall_log_theta(i)]};
     cell_block(i, v, i > 0 ? &states[i - 1] : nullptr, states[i], i + 1 < cells_ ? &states[i + 1] : nullptr, out);
     r[i * nv_] = out[0];
     r[index_us(i)] = out[1];
     if (terms_.fluid_phase) r[index_uf(i)] = out[2];
     r[index_log_theta(i)] = out[3];
-    if (i == 0) {
-      r[cells_ * nv_ + 1] = out[4];
-      r[cells_ * nv_ + 2] = out[5];
+    if (touches_wall(i)) {
+      r[index_cell_wall_slip(i)] = out[4];
+      r[index_cell_wall_log_theta(i)] = out[5];
     }
   }
-  if (scene_.closures.pressure_gradient == PressureGradientModel::alpha_only) {
-    // The normal rows no longer sum to P_0 − P_N = W α0 h: the inventory is summed as it is.
-    double mass = 0.0;
-    for (int i = 0; i < cells_; ++i) mass += states[i].alpha * grid_.widths[i];
-    r[cells_ * nv_] = mass / (scene_.mean_solid_fraction * scene_.depth) - 1.0;
-    return;
+  const int row = cells_ * nv_;
+  switch (closing_row()) {
+    case ClosingRow::inventory: {
+      // The normal rows no longer sum to P_0 − P_N = W α0 h (OpenFOAM's pPrime; plane shear without
+      // gravity has no weight at all): the inventory is summed as it is.
+      double mass = 0.0;
+      for (int i = 0; i < cells_; ++i) mass += states[i].alpha * grid_.widths[i];
+      r[row] = mass / (scene_.mean_solid_fraction * scene_.depth) - 1.0;
+      return;
+    }
+    case ClosingRow::upper_pressure:
+      r[row] = x[index_log_pressure(cells_)] - std::log(scene_.shear.normal_stress);
+      return;
+    case ClosingRow::load: {
+      const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
+      r[row] = (std::exp(x[index_log_pressure(0)]) - std::exp(x[index_log_pressure(cells_)])) / load - 1.0;
+      return;
+    }
   }
-  const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
-  r[cells_ * nv_] = (std::exp(x[index_log_pressure(0)]) - std::exp(x[index_log_pressure(cells_)])) / load - 1.0;
 }
 
 namespace {
@@ -286,13 +333,13 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
       if constexpr (Wet) cols[Lay::uf(k)] = in ? index_uf(c) : -1;
       cols[Lay::log_theta(k)] = in ? index_log_theta(c) : -1;
     }
-    cols[Lay::wall_slip] = index_wall_slip();
-    cols[Lay::wall_log_theta] = index_wall_log_theta();
+    cols[Lay::wall_slip] = index_cell_wall_slip(i);
+    cols[Lay::wall_log_theta] = index_cell_wall_log_theta(i);
     const BlockVars<BlockJet> v{BlockJet(x[index_log_pressure(i)], Lay::q(1)),
                                 BlockJet(x[index_log_pressure(i + 1)], Lay::q(2)),
                                 BlockJet(x[index_log_theta(i)], Lay::log_theta(1)),
-                                BlockJet(x[index_wall_slip()], Lay::wall_slip),
-                                BlockJet(x[index_wall_log_theta()], Lay::wall_log_theta)};
+                                BlockJet(x[index_cell_wall_slip(i)], Lay::wall_slip),
+                                BlockJet(x[index_cell_wall_log_theta(i)], Lay::wall_log_theta)};
     here = lift<M, C>(states[i], slots[1]);
     if (i > 0) prev = lift<M, C>(states[i - 1], slots[0]);
     if (i + 1 < cells_) next = lift<M, C>(states[i + 1], slots[2]);
@@ -301,13 +348,16 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
     put(index_us(i), out[1]);
     if (terms_.fluid_phase) put(index_uf(i), out[2]);
     put(index_log_theta(i), out[3]);
-    if (i == 0) {
-      put(cells_ * nv_ + 1, out[4]);
-      put(cells_ * nv_ + 2, out[5]);
+    if (touches_wall(i)) {
+      put(index_cell_wall_slip(i), out[4]);
+      put(index_cell_wall_log_theta(i), out[5]);
     }
   }
   const int row = cells_ * nv_;
-  if (scene_.closures.pressure_gradient == PressureGradientModel::alpha_only) {
+  if (closing_row() == ClosingRow::upper_pressure) {
+    r[row] = x[index_log_pressure(cells_)] - std::log(scene_.shear.normal_stress);
+    trip.emplace_back(row, index_log_pressure(cells_), 1.0);
+  } else if (closing_row() == ClosingRow::inventory) {
     // A dense row: every cell's αs (of its two face pressures and its Θ).
     const double inventory = scene_.mean_solid_fraction * scene_.depth;
     double mass = 0.0;
@@ -346,10 +396,47 @@ double SteadyProblem::step_limit(const Vector& /*x*/, const Vector& dx) const {
   for (int face = 0; face <= cells_; ++face) worst = std::max(worst, std::abs(dx[index_log_pressure(face)]));
   for (int i = 0; i < cells_; ++i) worst = std::max(worst, std::abs(dx[index_log_theta(i)]));
   worst = std::max(worst, std::abs(dx[index_wall_log_theta()]));
+  if (scene_.is_plane_shear()) worst = std::max(worst, std::abs(dx[index_upper_wall_log_theta()]));
   return worst > 2.0 ? 2.0 / worst : 1.0;
 }
 
+Vector SteadyProblem::plane_shear_guess() const {
+  // Homogeneous shear at 0.8 of the walls' rate (the rest is taken as slip at the walls): its Θ
+  // everywhere and its pressure at the upper wall, the weight (if any) added below. Pressure
+  // control: the αs whose homogeneous pressure is σ_n, found by bisection (p grows with αs).
+  const Scene& s = scene_;
+  const double U = s.shear.wall_speed, h = s.depth, rate = 0.8 * U / h;
+  double alpha = s.mean_solid_fraction;
+  if (s.shear.pressure_control) {
+    double lo = 1e-6, hi = s.packing_limit() * (1.0 - 1e-9);
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      const HomogeneousShear m = homogeneous_shear(s, mid, rate);
+      (m.admissible && m.pressure() > s.shear.normal_stress ? hi : lo) = mid;
+    }
+    alpha = 0.5 * (lo + hi);
+  }
+  const HomogeneousShear hs = homogeneous_shear(s, alpha, rate);
+  const double d = s.grains.diameter;
+  const double theta = hs.admissible ? hs.granular_temperature : 0.01 * d * d * rate * rate;
+  const double p_top = s.shear.pressure_control ? s.shear.normal_stress
+                                                : (hs.admissible ? hs.pressure() : s.grains.density * alpha * theta);
+  const double w = s.normal_buoyant_weight() * alpha;
+  Vector x(n_);
+  for (int face = 0; face <= cells_; ++face) x[index_log_pressure(face)] = std::log(p_top + w * (h - grid_.faces[face]));
+  for (int i = 0; i < cells_; ++i) {
+    x[index_us(i)] = rate * (grid_.centres[i] - 0.5 * h);
+    if (terms_.fluid_phase) x[index_uf(i)] = x[index_us(i)];
+    x[index_log_theta(i)] = std::log(theta);
+  }
+  x[index_wall_slip()] = 0.1 * U;
+  x[index_upper_wall_slip()] = -0.1 * U;
+  x[index_wall_log_theta()] = x[index_upper_wall_log_theta()] = std::log(theta);
+  return x;
+}
+
 Vector SteadyProblem::initial_guess(bool resolved_atmosphere) const {
+  if (scene_.is_plane_shear()) return plane_shear_guess();
   const Scene& s = scene_;
   Vector x(n_);
   const double gw = s.normal_buoyant_weight(), h = s.depth, a0 = s.mean_solid_fraction;
@@ -418,6 +505,10 @@ Vector SteadyProblem::interpolate_from(const SteadyProblem& other, const Vector&
   }
   x[index_wall_slip()] = xo[other.index_wall_slip()];
   x[index_wall_log_theta()] = xo[other.index_wall_log_theta()];
+  if (scene_.is_plane_shear() && other.scene().is_plane_shear()) {
+    x[index_upper_wall_slip()] = xo[other.index_upper_wall_slip()];
+    x[index_upper_wall_log_theta()] = xo[other.index_upper_wall_log_theta()];
+  }
   return x;
 }
 

@@ -2,6 +2,8 @@
 
 #include "gwflow/continuum/case_file.hpp"
 
+#include <cmath>
+
 namespace gwflow {
 
 nlohmann::json steady_report_json(const SteadyProblem& problem, const SteadySummary& s, const SolveReport& rep) {
@@ -21,6 +23,23 @@ nlohmann::json steady_report_json(const SteadyProblem& problem, const SteadySumm
   j["restitution_clip_depth_fraction"] = s.restitution_clip_fraction;
   j["jammed"] = s.jammed;
   j["inverted_layers"] = s.inverted_layers;
+  if (s.plane_shear) {
+    const PlaneShearSummary& p = *s.plane_shear;
+    auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["plane_shear"] = {{"shear_stress_Pa", p.shear_stress},
+                        {"upper_shear_stress_Pa", p.upper_shear_stress},
+                        {"normal_stress_Pa", p.normal_stress},
+                        {"lower_normal_stress_Pa", p.lower_normal_stress},
+                        {"lower_wall_slip_m_s", p.lower_wall_slip},
+                        {"upper_wall_slip_m_s", p.upper_wall_slip},
+                        {"stress_ratio", p.stress_ratio},
+                        {"bulk_cells", p.bulk_cells},
+                        {"bulk_solid_fraction", number(p.bulk_solid_fraction)},
+                        {"bulk_granular_temperature_m2_s2", number(p.bulk_granular_temperature)},
+                        {"bulk_shear_rate_1_s", number(p.bulk_shear_rate)},
+                        {"scaled_pressure", number(p.scaled_pressure)},
+                        {"scaled_temperature", number(p.scaled_temperature)}};
+  }
   j["newton_iterations"] = rep.newton_iterations;
   j["continuation_steps"] = rep.continuation_steps;
   j["warm_start"] = rep.warm_start;

@@ -29,7 +29,7 @@ void TransientProblem::set_scene(const Scene& scene) {
   params_ = ClosureParams::of(scene_);
   steady_.set_scene(scene_);
   nv_ = terms_.fluid_phase ? 5 : 4;
-  n_ = cells_ * nv_;
+  n_ = cells_ * nv_ + (scene_.is_plane_shear() ? 2 : 0);
 }
 
 namespace {
@@ -102,14 +102,14 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F) co
 bool TransientProblem::residual(const double* y, const double* yp, double* F, const TopFace& top) const {
   const Scene& s = scene_;
   const int N = cells_;
-  const double rho_s = s.grains.density, g = s.gravity, d = s.grains.diameter;
+  const double rho_s = s.grains.density, d = s.grains.diameter;
   auto bulk_viscosity = [&](const CellState<double>& q) { return lun_bulk_viscosity(q, rho_s, d, s.closures.radial_distribution); };
   const double rho_f = terms_.fluid_phase ? s.fluid_properties.density : 0.0;
   const double gw = s.normal_buoyant_weight();
   const double alpha_max = s.packing_limit();  // α_max, or α_c where R diverges first
   const double total = std::isnan(top.volume) ? s.mean_solid_fraction * s.depth : top.volume;
-  const double u_scale = std::sqrt(g * s.depth);
-  const double x_scale = rho_s * g, theta_scale = rho_s * g * std::sqrt(g * d);
+  const double u_scale = s.velocity_scale(), a_scale = s.acceleration_scale();
+  const double x_scale = rho_s * a_scale, theta_scale = rho_s * a_scale * std::sqrt(a_scale * d);
   const double w_eps = s.numerics.sign_velocity;
 
   thread_local std::vector<CellState<double>> c;
@@ -207,8 +207,10 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
 
   double out[7];
   for (int i = 0; i < N; ++i) {
+    const bool upper_wall = s.is_plane_shear() && i == N - 1;  // the cell's wall unknowns are the upper wall's
     const BlockVars<double> v{std::log(P_below[i]), std::log(P_above[i]), y[index_log_theta(i)],
-                              y[index_wall_slip()], y[index_wall_log_theta()]};
+                              y[upper_wall ? index_upper_wall_slip() : index_wall_slip()],
+                              y[upper_wall ? index_upper_wall_log_theta() : index_wall_log_theta()]};
     steady_.cell_rows(i, v, i > 0 ? &c[i - 1] : nullptr, c[i], i + 1 < N ? &c[i + 1] : nullptr, out);
     const double dz = grid_.widths[i];
     // Advected face values upwind, as αs's: a face mean lets a cell with Θ ≪ its neighbour's
@@ -236,7 +238,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     // exponentially under the fluid's damping 3KΘ — and ln Θ would chase it to −∞ with ever
     // smaller steps. A source that balances both sinks at Θ_min = 1e-10 g ds (√Θ ~ µm/s: at rest)
     // stops it there; at the Θ ≥ 1e-8 m²/s² of a sheared or conducting layer it is < 1e-4 of them.
-    const double theta_min = 1e-10 * g * d;
+    const double theta_min = 1e-10 * a_scale * d;
     const double floor_source = (c[i].dissipation + 3.0 * c[i].drag_K * c[i].theta) * theta_min / c[i].theta;
     const double collisional_pressure = c[i].pressure - c[i].p_f;
     double normal_work = (collisional_pressure - 4.0 / 3.0 * c[i].mu_c * divergence[i]) * divergence[i];
@@ -247,6 +249,9 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     if (i == 0) {
       F[index_wall_slip()] = out[4];
       F[index_wall_log_theta()] = out[5];
+    } else if (upper_wall) {
+      F[index_upper_wall_slip()] = out[4];
+      F[index_upper_wall_log_theta()] = out[5];
     }
   }
   for (int f = 1; f < N; ++f) {
@@ -270,12 +275,13 @@ std::vector<double> TransientProblem::differential() const {
   std::vector<double> id(n_, 1.0);
   id[index_wall_slip()] = 0.0;
   id[index_wall_log_theta()] = 0.0;
+  if (scene_.is_plane_shear()) id[index_upper_wall_slip()] = id[index_upper_wall_log_theta()] = 0.0;
   return id;
 }
 
 std::vector<double> TransientProblem::scales() const {
   std::vector<double> sc(n_, 1.0);
-  const double u = std::sqrt(scene_.gravity * scene_.depth);
+  const double u = scene_.velocity_scale();
   for (int i = 0; i < cells_; ++i) {
     if (i > 0) {
       sc[index_volume(i)] = scene_.depth;
@@ -285,6 +291,7 @@ std::vector<double> TransientProblem::scales() const {
     if (terms_.fluid_phase) sc[index_uf(i)] = u;
   }
   sc[index_wall_slip()] = u;
+  if (scene_.is_plane_shear()) sc[index_upper_wall_slip()] = u;
   return sc;
 }
 
@@ -293,6 +300,12 @@ Vector TransientProblem::state_at_rest(double theta0) const {
   for (int f = 1; f < cells_; ++f) y[index_volume(f)] = scene_.mean_solid_fraction * grid_.faces[f];
   for (int i = 0; i < cells_; ++i) y[index_log_theta(i)] = std::log(theta0);
   y[index_wall_log_theta()] = std::log(theta0);
+  if (scene_.is_plane_shear()) {
+    // Grains at rest between walls that already move: each wall slips past them at its own speed.
+    y[index_wall_slip()] = -scene_.lower_wall_velocity();
+    y[index_upper_wall_slip()] = -scene_.upper_wall_velocity();
+    y[index_upper_wall_log_theta()] = std::log(theta0);
+  }
   return y;
 }
 
@@ -310,6 +323,10 @@ Vector TransientProblem::from_steady(const SteadyProblem& steady, const Vector& 
   }
   y[index_wall_slip()] = x[steady.index_wall_slip()];
   y[index_wall_log_theta()] = x[steady.index_wall_log_theta()];
+  if (scene_.is_plane_shear()) {
+    y[index_upper_wall_slip()] = x[steady.index_upper_wall_slip()];
+    y[index_upper_wall_log_theta()] = x[steady.index_upper_wall_log_theta()];
+  }
   return y;
 }
 
@@ -331,6 +348,10 @@ Vector TransientProblem::to_steady(const SteadyProblem& steady, const double* y)
   }
   x[steady.index_wall_slip()] = y[index_wall_slip()];
   x[steady.index_wall_log_theta()] = y[index_wall_log_theta()];
+  if (scene_.is_plane_shear()) {
+    x[steady.index_upper_wall_slip()] = y[index_upper_wall_slip()];
+    x[steady.index_upper_wall_log_theta()] = y[index_upper_wall_log_theta()];
+  }
   return x;
 }
 
@@ -532,7 +553,8 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
     };
     consistent(0.0);
     if (opt.on_output) opt.on_output(0.0, N_VGetArrayPointer(yy));
-    const double T = std::sqrt(problem.scene().depth / problem.scene().gravity);
+    const Scene& scene = problem.scene();
+    const double T = scene.is_plane_shear() ? scene.depth / scene.shear.wall_speed : std::sqrt(scene.depth / scene.gravity);
     // IDAReInit zeroes IDA's counters: add them up before each one.
     auto add_counters = [&]() {
       long v = 0, lr = 0;

@@ -23,7 +23,7 @@ namespace gwflow::cold_path {
 bool depth_start_applies(const StartContext& ctx) {
   const Scene& t = ctx.target;
   const bool deep = t.depth > 1.5 * kDepthStartGrains * t.grains.diameter;
-  return t.numerics.depth_start && deep && !dry_column_stands(t);
+  return t.numerics.depth_start && deep && !dry_column_stands(t) && !t.is_plane_shear();  // plane shear's gap is the scene
 }
 
 bool depth_start(StartContext& ctx, Vector& x, StartOutcome& out) {

@@ -299,7 +299,9 @@ bool follow_front(SteadyProblem& problem, const Scene& target, Vector& x, SolveR
 }  // namespace
 
 bool front_following_start_applies(const StartContext& c) {
-  return c.target.numerics.front_following_start && c.options.front_following_start && c.target.has_fluid();
+  // Its path lightens grains that a chute's water leaves behind; plane shear has no clear water layer.
+  return c.target.numerics.front_following_start && c.options.front_following_start && c.target.has_fluid() &&
+         !c.target.is_plane_shear();
 }
 
 bool front_following_start(StartContext& c, Vector& x, StartOutcome& out) {

@@ -24,7 +24,7 @@ namespace gwflow::cold_path {
 // A dry column that can stand is answered by standing (the sweep calls it static): from rest it
 // creeps under the regularised yield stress, at a cost of seconds for no flowing state.
 bool transient_start_applies(const StartContext& c) {
-  return c.target.numerics.transient_start && !dry_column_stands(c.target);
+  return c.target.numerics.transient_start && !dry_column_stands(c.target) && !(c.target.is_plane_shear() && c.target.shear.pressure_control);
 }
 
 namespace {

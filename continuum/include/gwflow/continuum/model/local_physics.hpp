@@ -46,7 +46,7 @@ template <class T>
 T granular_pressure(const Scene& s, const T& alpha, const T& theta, const T& eta) {
   return closures::collisional_pressure(alpha, theta, eta, s.grains.density, s.closures.radial_distribution) +
          closures::frictional_pressure(s.closures.frictional_stress, alpha, s.friction, s.grains.density,
-                                       s.gravity, s.grains.diameter);
+                                       s.frictional_gravity(), s.grains.diameter);
 }
 
 // Solve p_s(αs; Θ, η) = exp(log_pressure) for αs ∈ (0, α_max): p_s is increasing in αs, so the
@@ -95,7 +95,7 @@ void complete_cell_state(const Scene& s, const Terms& terms, const ClosureParams
   const closures::RadialDistribution& g0 = s.closures.radial_distribution;
   c.mu_c = closures::collisional_viscosity(s.closures.viscosity, c.alpha, c.theta, c.eta, rho, d, g0);
   c.kappa = closures::fluctuation_conductivity(s.closures.conductivity, c.alpha, c.theta, c.eta, rho, d, g0);
-  c.p_f = closures::frictional_pressure(s.closures.frictional_stress, c.alpha, s.friction, rho, s.gravity, d);
+  c.p_f = closures::frictional_pressure(s.closures.frictional_stress, c.alpha, s.friction, rho, s.frictional_gravity(), d);
   if (!terms.fluid_phase) c.uf = T(0.0);
   c.slip = terms.fluid_phase ? T(c.uf - c.us) : T(0.0);
   c.dissipation = closures::collisional_dissipation_rate(c.alpha, c.theta, c.eta, rho, d, s.closures.residual_alpha, g0);

@@ -19,6 +19,10 @@
 namespace gwflow {
 
 enum class BedType { erodible, rigid };
+// What the column is: a chute (a bed below, a free water surface above, driven by gravity along
+// the slope), or plane shear (two Johnson–Jackson walls moving at ∓U/2, no slope; docs/model.md,
+// "Plane shear").
+enum class SceneKind { chute, plane_shear };
 enum class FluidType { water, none };
 enum class GridKind { uniform, bed_refined };
 
@@ -135,8 +139,17 @@ struct Homotopy {
   double yield_weight = 1.0;        // the Coulomb yield stress (Eq. 18) and wall friction scaled by w
 };
 
+// Plane shear: the walls' speed and what holds the gap (scene.kind = plane_shear).
+struct PlaneShear {
+  double wall_speed = 0.0;       // U [m/s]: the lower wall moves at −U/2, the upper at +U/2
+  bool pressure_control = false; // false: the gap and the inventory α0 h are fixed; true: P at the upper wall is
+  double normal_stress = 0.0;    // σ_n [Pa], the granular pressure the upper wall holds (pressure control)
+};
+
 struct Scene {
   std::string name;
+  SceneKind kind = SceneKind::chute;
+  PlaneShear shear{};
   BedType bed = BedType::erodible;
   FluidType fluid = FluidType::water;
   double slope = 0.0;                // θ [rad]
@@ -154,6 +167,23 @@ struct Scene {
   TransientSettings transient{};
 
   bool has_fluid() const { return fluid == FluidType::water; }
+  bool is_plane_shear() const { return kind == SceneKind::plane_shear; }
+  // The walls' velocities along x: the bed at rest under a chute; ∓U/2 in plane shear.
+  double lower_wall_velocity() const { return is_plane_shear() ? -0.5 * shear.wall_speed : 0.0; }
+  double upper_wall_velocity() const { return 0.5 * shear.wall_speed; }
+  // The acceleration that scales the rows (stresses by ρs a ds, Θ by a ds): g, or where a plane
+  // shear has no gravity, ds (U/h)², Bagnold's — the same groups with ds γ̇ for √(g ds).
+  double acceleration_scale() const {
+    if (gravity > 0.0 || !is_plane_shear()) return gravity;
+    const double rate = shear.wall_speed / depth;
+    return grains.diameter * rate * rate;
+  }
+  // The velocity that scales a column's unknowns: √(g h) under a chute, the walls' U in plane shear.
+  double velocity_scale() const { return is_plane_shear() ? shear.wall_speed : std::sqrt(gravity * depth); }
+  // The g of Eq. 19's Fr = η ρs g ds: a material constant, fitted under the lab's gravity. A chute
+  // takes its own g (the paper's); plane shear, whatever its body force, the standard gravity, so
+  // that its grains are the chute's grains.
+  double frictional_gravity() const { return is_plane_shear() ? kStandardGravity : gravity; }
   bool has_sidewall() const {
     return std::isfinite(channel_width) && grains.sidewall_friction > 0.0;
   }

@@ -2,6 +2,7 @@
 // What a steady solution says in the paper's terms: its summary, its depth-integrated budgets,
 // the shape of its solid-fraction profile, and whether a dry column can stand at all.
 #include <cmath>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -10,6 +11,22 @@
 #include "gwflow/continuum/steady/problem.hpp"
 
 namespace gwflow {
+
+// Plane shear's own diagnostics: the walls' stresses and slips, and the bulk — the cells more than
+// 2 ds from either wall — in the homogeneous-shear scalings the DEM plane-shear series reports
+// (its shear rate the least-squares slope of u_s there, its p the walls' normal stress).
+struct PlaneShearSummary {
+  double shear_stress;            // τ at the lower wall, grains + water [Pa]
+  double upper_shear_stress;      // … at the upper wall (τ at the lower to the solver's tolerance) [Pa]
+  double normal_stress;           // P_N, the grains' normal stress at the upper wall [Pa]
+  double lower_normal_stress;     // P_0 [Pa] (P_N plus the weight under normal gravity)
+  double lower_wall_slip, upper_wall_slip;  // u_s − the wall's velocity at each wall [m/s]
+  double bulk_solid_fraction, bulk_granular_temperature, bulk_shear_rate;  // αs, Θ [m²/s²], γ̇ [1/s]
+  double scaled_pressure;         // P_N / (ρs ds² γ̇²)
+  double stress_ratio;            // τ / P_N
+  double scaled_temperature;      // Θ / (ds γ̇)²
+  int bulk_cells;                 // cells in the bulk (0: the gap is under 4 ds; the bulk values are NaN)
+};
 
 // Diagnostics of a solution, in the paper's terms.
 struct SteadySummary {
@@ -27,6 +44,7 @@ struct SteadySummary {
   int inverted_layers;               // dense layers lying on dilute ones (inverted_layers())
   bool jammed;                       // the grains only creep: surface u_s < 100 Ŝ_r h (the regularised
                                      // Coulomb law's creep), i.e. the column has no flowing state
+  std::optional<PlaneShearSummary> plane_shear;  // scene.kind = plane_shear only
 };
 
 SteadySummary summarize(const SteadyProblem& problem, const Vector& x);
@@ -76,7 +94,8 @@ ColumnVerdict column_verdict(const std::vector<std::pair<double, double>>& mean_
 bool dry_column_stands(const Scene& scene);
 
 // Depth-integrated budgets of a solution, per unit bed area, each term from the same discrete
-// operators the residual uses (for conservation checks and reports).
+// operators the residual uses (for conservation checks and reports). In plane shear the upper
+// wall's stresses and flux close them: Σ sources − bed stress + top stress = 0 for each phase.
 struct SteadyBudgets {
   double solid_gravity;        // Σ αs ρs g sinθ Δz [Pa]
   double fluid_gravity;        // Σ αf ρf g sinθ Δz [Pa]
@@ -88,6 +107,9 @@ struct SteadyBudgets {
   double theta_dissipation;    // Σ αs ρs J_s Δz [W/m²]
   double theta_fluid;          // Σ Γ Δz [W/m²]
   double theta_bed_flux;       // flux of fluctuation energy from the bed into the flow [W/m²]
+  // Plane shear's upper wall (0 under a chute's water surface): the stresses there, which the
+  // wall exerts on each phase [Pa], and the flux of fluctuation energy from it into the flow [W/m²].
+  double solid_top_stress = 0.0, fluid_top_stress = 0.0, theta_top_flux = 0.0;
   double solid_fraction_integral;  // Σ αs Δz [m]
   double pressure_drop;            // P_0 − P_N [Pa]
 };

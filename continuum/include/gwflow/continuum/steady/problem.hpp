@@ -4,7 +4,8 @@
 // steady/solve.hpp's.
 //
 // Unknowns, per cell i: ln P_i (granular pressure at the cell's lower face), u_s, u_f (wet only),
-// ln Θ; then ln P_N (top face), and at the bed the grains' slip velocity u_w and ln Θ_w.
+// ln Θ; then ln P_N (top face), and at the bed the grains' slip velocity u_w and ln Θ_w; in plane
+// shear (scene.kind = plane_shear) then the upper wall's u_w and ln Θ_w.
 // The pressure lives on faces so that each cell's weight is balanced exactly, P_i − P_{i+1} =
 // (ρs − ρf) g cosθ αs,i Δz_i, and the inventory Σ αs,i Δz_i = α0 h reads P_0 − P_N = (ρs−ρf) g cosθ α0 h.
 // αs,i follows from inverting p_s(αs, Θ_i) = √(P_i P_{i+1}), so iterates stay in (0, α_max);
@@ -61,11 +62,24 @@ class SteadyProblem : public NonlinearProblem {
   int index_log_theta(int i) const { return i * nv_ + nv_ - 1; }
   int index_wall_slip() const { return cells_ * nv_ + 1; }
   int index_wall_log_theta() const { return cells_ * nv_ + 2; }
+  int index_upper_wall_slip() const { return cells_ * nv_ + 3; }       // plane shear only
+  int index_upper_wall_log_theta() const { return cells_ * nv_ + 4; }  // plane shear only
+  // The wall unknowns of the wall cell i touches (the bed's but for plane shear's last cell),
+  // which its BlockVars carry; whether it touches one.
+  int index_cell_wall_slip(int i) const;
+  int index_cell_wall_log_theta(int i) const;
+  bool touches_wall(int i) const;
+  // The row that closes the normal balance (the cells' rows fix only pressure differences): the
+  // load P_0 − P_N = W α0 h; the inventory Σ αs Δz = α0 h summed as it is (OpenFOAM's pPrime,
+  // and volume-controlled plane shear); or P_N = σ_n at a pressure-controlled upper wall.
+  enum class ClosingRow { load, inventory, upper_pressure };
+  ClosingRow closing_row() const;
 
   // A cold start: the pressure of a uniform α0 column (a settled layer under an atmosphere where
   // α0 < α_min), a uniform Θ and a linear velocity. With `resolved_atmosphere` the atmosphere's
   // scale height is at least half the widest cell and its Θ the one that makes it so (a second
   // try of the cold path for dilute scenes; steady/problem.cpp says why).
+  // Plane shear starts from homogeneous shear instead (plane_shear_guess).
   Vector initial_guess(bool resolved_atmosphere = false) const;
   // Carry a solution to this problem's grid (for refinement studies and warm starts).
   // `extrapolate`: cell values beyond the other grid's first and last centres continue its end
@@ -95,6 +109,7 @@ class SteadyProblem : public NonlinearProblem {
   template <class T>
   void cell_block(int i, const BlockVars<T>& v, const CellState<T>* below, const CellState<T>& cell,
                   const CellState<T>* above, T* out) const;
+  Vector plane_shear_guess() const;
   template <bool Wet>
   void jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) const;
 

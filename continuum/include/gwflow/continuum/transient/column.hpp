@@ -57,6 +57,10 @@ class TransientProblem {
   int index_log_theta(int i) const { return i * nv_ + nv_ - 1; }
   int index_wall_slip() const { return 0; }
   int index_wall_log_theta() const { return 1; }
+  // Plane shear's upper wall: its u_w and ln Θ_w after the last cell (volume control only; the
+  // upper wall stays where it is).
+  int index_upper_wall_slip() const { return cells_ * nv_; }
+  int index_upper_wall_log_theta() const { return cells_ * nv_ + 1; }
 
   // F(t, y, y'); false where the state is not admissible (αs outside (0, α_max), or not finite):
   // the integrator then retries with a smaller step.
@@ -73,14 +77,15 @@ class TransientProblem {
   static void effective_solid_fraction(double alpha, double& value, double& slope);
   // 1 for a differential unknown, 0 for an algebraic one (the bed's u_w and ln Θ_w).
   std::vector<double> differential() const;
-  // Scale of each unknown (h for V, √(g h) for velocities, 1 for ln Θ): absolute tolerances.
+  // Scale of each unknown (h for V, √(g h) — U in plane shear — for velocities, 1 for ln Θ): absolute tolerances.
   std::vector<double> scales() const;
 
-  // At rest: uniform α0, no velocity, uniform Θ0.
+  // At rest: uniform α0, no velocity, uniform Θ0 (in plane shear the walls already move).
   Vector state_at_rest(double theta0) const;
-  // The Θ0 of a column at rest: the case's transient.initial_temperature, else 1e-4 g ds.
+  // The Θ0 of a column at rest: the case's transient.initial_temperature, else 1e-4 g ds (g the
+  // scene's acceleration scale: Bagnold's ds (U/h)² in plane shear without gravity).
   double rest_temperature() const {
-    return std::isnan(scene_.transient.initial_temperature) ? 1e-4 * scene_.gravity * scene_.grains.diameter
+    return std::isnan(scene_.transient.initial_temperature) ? 1e-4 * scene_.acceleration_scale() * scene_.grains.diameter
                                                             : scene_.transient.initial_temperature;
   }
   // The steady solver's solution on the same grid, at rest in z.

@@ -96,6 +96,20 @@ TEST(ClosureAlternatives, SchaefferAndMuOfIFrictionalViscosity) {
   // I → 0: the Coulomb limit tan φ; I → ∞: tan φ + Δμ.
   EXPECT_NEAR(frictional_viscosity(M::mu_i, 1e12, 1.0, 0.0, f, 0.0) / 1e12, std::tan(f.friction_angle), 1e-6);
   EXPECT_NEAR(frictional_viscosity(M::mu_i, 1e-12, 1e3, 0.0, f, 0.0) * 1e3 / 1e-12, std::tan(f.friction_angle) + 0.26, 1e-6);
+  // Pailha & Pouliquen's dilatancy angle at the same point, α_c = 0.6, b = 0.31, K = 2:
+  // α_eq = 0.6/(1 + 0.031) = 0.581959; αs = 0.62: tan ψ = 2 (0.62 − 0.581959) = 0.076081, μ = 0.610990;
+  // αs = 0.5: tan ψ = −0.163919, μ = 0.370990; K = 20 at αs = 0.5: tan ψ clipped to −0.5, μ = 0.034909.
+  FrictionalParams dil = f;
+  dil.dilatancy = true;
+  dil.dilatancy_coefficient = 2;
+  dil.dilatancy_packing = 0.6;
+  dil.dilatancy_rate = 0.31;
+  auto mu_dil = [&](double alpha) { return frictional_viscosity(M::mu_i, 100.0, 10.0, 0.0, dil, 0.0, &alpha) * 10.0 / 100.0; };
+  EXPECT_NEAR(mu_dil(0.62), 0.610990, 2e-6);
+  EXPECT_NEAR(mu_dil(0.5), 0.370990, 2e-6);
+  dil.dilatancy_coefficient = 20;
+  EXPECT_NEAR(mu_dil(0.5), 0.034909, 2e-6);
+  EXPECT_THROW(frictional_viscosity(M::mu_i, 100.0, 10.0, 0.0, dil, 0.0), std::logic_error);  // no αs given
   // Both take JohnsonJackson's pressure, floored at α_max − alphaDeltaMin.
   EXPECT_DOUBLE_EQ(frictional_pressure(M::mu_i, 0.69, f, 2500, 9.81, 2e-3),
                    frictional_pressure(M::johnson_jackson, 0.69, f, 2500, 9.81, 2e-3));
@@ -131,6 +145,12 @@ TEST(ClosureAlternatives, ImpossibleChoicesAreRefusedWithTheirKeys) {
   EXPECT_NE(refused("rigid_bed.toml", {"closures.dissipation=lun2"}).find("jenkins_extended"), std::string::npos);
   EXPECT_NE(refused("rigid_bed.toml", {"closures.correlation_constant=0"}).find("closures.correlation_constant"), std::string::npos);
   EXPECT_NE(refused("rigid_bed.toml", {"friction.mu_i_reference=-1"}).find("friction.mu_i_reference"), std::string::npos);
+  // Dilatancy adds to μ(I): refused with another frictional model, and its K and α_c are required.
+  const std::string dil = refused("rigid_bed.toml", {"closures.dilatancy=pailha_pouliquen", "friction.dilatancy_coefficient=2",
+                                                    "friction.dilatancy_packing=0.6"});
+  EXPECT_NE(dil.find("'closures.frictional_stress'"), std::string::npos) << dil;
+  EXPECT_NE(refused("rigid_bed.toml", {"closures.frictional_stress=mu_i", "closures.dilatancy=pailha_pouliquen"})
+                .find("friction.dilatancy_coefficient"), std::string::npos);
 }
 
 struct Alternative {
@@ -146,6 +166,8 @@ const std::vector<Alternative>& alternatives() {
       {"frictional restitution", {"closures.frictional_restitution=chialvo_sundaresan", "grains.contact_friction=0.5"}},
       {"johnson_jackson_schaeffer", {"closures.frictional_stress=johnson_jackson_schaeffer"}},
       {"mu_i", {"closures.frictional_stress=mu_i"}},
+      {"mu_i with dilatancy", {"closures.frictional_stress=mu_i", "closures.dilatancy=pailha_pouliquen",
+                               "friction.dilatancy_coefficient=2", "friction.dilatancy_packing=0.6"}},
   };
   return a;
 }

@@ -50,6 +50,10 @@ const std::vector<KeySpec>& case_schema() {
       number_key("friction.alpha_delta_min", false, "0.05", 0, true, 1, true, "johnson_jackson, johnson_jackson_schaeffer, mu_i: floor of α_max − αs (OpenFOAM alphaDeltaMin)"),
       number_key("friction.mu_i_increase", false, "0.26", 0, true, kInf, true, "mu_i: Δμ = μ_2 − μ_s of μ(I), μ_s = tan φ (Jop et al. 2006's glass beads: 0.26)"),
       number_key("friction.mu_i_reference", false, "0.279", 0, true, kInf, true, "mu_i: I_0 of μ(I) (Jop et al. 2006: 0.279)"),
+      text_key("closures.dilatancy", false, "none", {"none", "pailha_pouliquen"}, "mu_i: none | the dilatancy angle tan ψ = K (αs − α_c/(1 + b I)) added to μ(I) (Pailha & Pouliquen 2009; SedFoam's MuIdila)"),
+      number_key("friction.dilatancy_coefficient", true, "", 0, true, kInf, true, "K of the dilatancy angle tan ψ = K (αs − α_eq(I))", "closures.dilatancy = pailha_pouliquen"),
+      number_key("friction.dilatancy_packing", true, "", 0, true, 1, true, "α_c, the steady-state packing α_eq at I → 0", "closures.dilatancy = pailha_pouliquen"),
+      number_key("friction.dilatancy_rate", false, "0.31", 0, false, kInf, true, "b of α_eq = α_c/(1 + b I) (SedFoam's MuIdila: 0.31)"),
       number_key("wall.specularity", true, "", 0, false, 1, false, "ψ, wall roughness / specularity (Eqs. 20–21)", "scene.bed = rigid"),
       number_key("wall.restitution", true, "", 0, false, 1, false, "e_w, particle–wall restitution (Eq. 21)", "scene.bed = rigid"),
       number_key("wall.friction_angle_deg", false, "", 0, false, 90, true, "φ_w, wall friction angle [°]; default φ (the paper's tan φ in Eq. 20)"),
@@ -221,7 +225,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
                             "closures.fluid_fluctuation", "closures.viscosity", "closures.conductivity",
                             "closures.granular_pressure_gradient", "closures.wall", "closures.residual_alpha",
                             "closures.frictional_restitution", "closures.radial_distribution", "closures.random_close_packing",
-                            "closures.dissipation", "closures.correlation_constant"})
+                            "closures.dissipation", "closures.correlation_constant", "closures.dilatancy"})
       if (root.at_path(key))
         throw CaseError(fmt::format("{}: 'closures.preset' = \"openfoam\" sets '{}' itself; remove one of the two",
                                     source, key));
@@ -257,6 +261,15 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
         throw CaseError(fmt::format("{}: 'grains.restitution_dry' = {} with 'grains.contact_friction' = {} gives an effective "
                                     "restitution e_d − (3/2) μ exp(−3μ) = {:.4g} ≤ 0 ('closures.frictional_restitution')",
                                     source, s.grains.restitution_dry, s.grains.contact_friction, s.restitution_dry()));
+    }
+    if (in.text("closures.dilatancy") == "pailha_pouliquen") {
+      if (s.closures.frictional_stress != FrictionalStressModel::mu_i)
+        throw CaseError(fmt::format("{}: 'closures.dilatancy' = \"pailha_pouliquen\" adds to μ(I)'s friction: it needs "
+                                    "'closures.frictional_stress' = \"mu_i\", not \"{}\"", source, frictional));
+      s.friction.dilatancy = true;
+      s.friction.dilatancy_coefficient = in.number("friction.dilatancy_coefficient");
+      s.friction.dilatancy_packing = in.number("friction.dilatancy_packing");
+      s.friction.dilatancy_rate = in.number("friction.dilatancy_rate");
     }
     const std::string radial = in.text("closures.radial_distribution");
     s.closures.radial_distribution.model = radial == "torquato"             ? RadialDistributionModel::torquato
@@ -383,6 +396,10 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"closures.dissipation", s.closures.dissipation == DissipationModel::lun ? "lun" : "jenkins_extended"},
       {"closures.correlation_constant", g(s.closures.correlation_constant)},
       {"closures.frictional_stress", frictional[static_cast<int>(s.closures.frictional_stress)]},
+      {"closures.dilatancy", s.friction.dilatancy ? "pailha_pouliquen" : "none"},
+      {"friction.dilatancy_coefficient", s.friction.dilatancy ? g(s.friction.dilatancy_coefficient) : ""},
+      {"friction.dilatancy_packing", s.friction.dilatancy ? g(s.friction.dilatancy_packing) : ""},
+      {"friction.dilatancy_rate", s.friction.dilatancy ? g(s.friction.dilatancy_rate) : ""},
       {"closures.fluid_fluctuation", fluid_fluctuation[static_cast<int>(s.closures.fluid_fluctuation)]},
       {"closures.viscosity", s.closures.viscosity == ViscosityModel::lun ? "lun" : "gidaspow"},
       {"closures.conductivity", s.closures.conductivity == ConductivityModel::lun ? "lun" : "gidaspow"},

@@ -37,7 +37,7 @@ HomogeneousShear homogeneous_shear(const Scene& s, double solid_fraction, double
   h.collisional_pressure = c.pressure - c.p_f;
   h.frictional_pressure = c.p_f;
   const double mu_f = closures::frictional_viscosity(s.closures.frictional_stress, c.p_f, shear_rate, 0.0, s.friction,
-                                                     s.numerics.strain_rate_regularisation);
+                                                     s.numerics.strain_rate_regularisation, &solid_fraction);
   h.shear_stress = (c.mu_c + mu_f) * shear_rate;
   const double sink = dissipation_in_shear(s, c, rate2);
   h.correlation_length = sink > 0.0 ? c.dissipation / sink : 1.0;

@@ -110,7 +110,7 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     const double shear = (cell[hi].c.us.a - cell[lo].c.us.a) / (g.centres[hi] - g.centres[lo]);
     const double mu_f = s.homotopy.yield_weight * closures::frictional_viscosity(s.closures.frictional_stress,
                                                                                  cell[i].c.p_f.a, shear, 0.0, s.friction,
-                                                                                 s.numerics.strain_rate_regularisation);
+                                                                                 s.numerics.strain_rate_regularisation, &cell[i].a);
     cell[i].mu = cell[i].c.mu_c.a + mu_f;
     if (terms.bulk_viscosity) {
       CellState<double> q;

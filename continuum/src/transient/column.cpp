@@ -167,7 +167,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     const double rate = std::sqrt(shear * shear + 2.0 * divergence[i] * divergence[i]);
     const double mu_f = s.homotopy.yield_weight *
                         closures::frictional_viscosity(s.closures.frictional_stress, c[i].p_f, rate, divergence[i],
-                                                       s.friction, s.numerics.strain_rate_regularisation);
+                                                       s.friction, s.numerics.strain_rate_regularisation, &c[i].alpha);
     sigma_zz[i] = 4.0 / 3.0 * (c[i].mu_c + mu_f) * divergence[i];
     // OpenFOAM's kinetic theory adds Lun's bulk viscosity λ = (4/3) αs² ds R (1+e) √Θ/√π (times ρs)
     // to the normal stress (divDevRhoReff) and to the production of Θ (tau && gradU).

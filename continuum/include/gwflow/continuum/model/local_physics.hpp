@@ -184,8 +184,10 @@ FaceFlux<T> face_flux(const Scene& s, const T& shear_rate, const T& mu_c, const 
                       const T& fluid_fraction, const T& fluid_shear_rate, const T& kappa,
                       const T& theta_gradient) {
   FaceFlux<T> f;
-  const T mu_f = closures::frictional_viscosity(s.closures.frictional_stress, p_f, shear_rate, T(0.0),
-                                                s.friction, s.numerics.strain_rate_regularisation);
+  // The face's αs, for μ(I)'s dilatancy: 1 − the face's αf (the mean of its two sides').
+  const T alpha = s.friction.dilatancy ? T(1.0 - fluid_fraction) : T(0.0);
+  const T mu_f = closures::frictional_viscosity(s.closures.frictional_stress, p_f, shear_rate, T(0.0), s.friction,
+                                                s.numerics.strain_rate_regularisation, s.friction.dilatancy ? &alpha : nullptr);
   f.solid_stress = (mu_c + s.homotopy.yield_weight * mu_f) * shear_rate;
   f.fluid_stress = fluid_fraction * s.fluid_properties.viscosity * fluid_shear_rate;
   f.conduction = kappa * theta_gradient;

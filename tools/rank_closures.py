@@ -52,6 +52,27 @@ def shear_measures(path):
                                         for r in ok])}
 
 
+def walled_measures(path):
+    """The plane-shear cells between walls (tools/plane_shear_twins.py's walled.csv): the same measures
+    with the model's own bulk, and how far its bulk shear rate and solid fraction are from the DEM's."""
+    rows = list(csv.DictReader(open(path)))
+    ok = [r for r in rows if r["model_converged"] == "true" and r["model_shear_rate"] != ""]
+    if not ok:
+        return {"admitted": 0, "cells": len(rows)}
+
+    def rms(values):
+        return math.sqrt(sum(v * v for v in values) / len(values))
+
+    def log_ratio(model, dem):
+        return [math.log10(float(r[model]) / float(r[dem])) for r in ok]
+    return {"admitted": len(ok), "cells": len(rows),
+            "rms_log_pressure": rms(log_ratio("model_normal_stress", "normal_stress")),
+            "rms_stress_ratio": rms([float(r["model_stress_ratio"]) - float(r["stress_ratio"]) for r in ok]),
+            "rms_log_temperature": rms(log_ratio("model_granular_temperature", "granular_temperature")),
+            "rms_log_shear_rate": rms(log_ratio("model_shear_rate", "shear_rate")),
+            "rms_solid_fraction": rms([float(r["model_solid_fraction"]) - float(r["solid_fraction"]) for r in ok])}
+
+
 def read_profiles(path):
     rows = list(csv.DictReader(open(path)))
     return {k: [float(r[k]) if r[k] != "" else math.nan for r in rows] for k in rows[0]}
@@ -88,6 +109,8 @@ def main():
                 row["fitted"][s] = m
         sh = f"{d}/shear/shear.csv"
         row["plane_shear"] = shear_measures(sh) if os.path.exists(sh) else None
+        walled = f"{d}/walled/walled.csv"
+        row["plane_shear_walled"] = walled_measures(walled) if os.path.exists(walled) else None
         row["score_sedfoam"] = score(row["predicted"], SEDFOAM)
         row["score_target"] = score(row["predicted"], TARGET)
         table.append(row)
@@ -132,6 +155,21 @@ def main():
                 continue
             lines.append(f"| {r['set']} | {m['admitted']} of {m['cells']} | {m['rms_log_pressure']:.2f} | "
                          f"{m['rms_stress_ratio']:.3f} | {m['rms_log_temperature']:.2f} |")
+    if any(r.get("plane_shear_walled") for r in table):
+        lines += ["", "The same cells between Johnson–Jackson walls (scene.kind = plane_shear: the cell's gap, wall speed and "
+                  "nominal αs; the bulk's αs and γ̇ the model's):", "",
+                  "| set | cells solved | RMS log10(p/p_DEM) | RMS (τ/p − DEM) | RMS log10(Θ/Θ_DEM) | RMS log10(γ̇/γ̇_DEM) | RMS (αs − DEM) |",
+                  "|---|---|---|---|---|---|---|"]
+        for r in table:
+            m = r.get("plane_shear_walled")
+            if not m:
+                continue
+            if m["admitted"] == 0:
+                lines.append(f"| {r['set']} | 0 of {m['cells']} | | | | | |")
+                continue
+            lines.append(f"| {r['set']} | {m['admitted']} of {m['cells']} | {m['rms_log_pressure']:.2f} | "
+                         f"{m['rms_stress_ratio']:.3f} | {m['rms_log_temperature']:.2f} | {m['rms_log_shear_rate']:.2f} | "
+                         f"{m['rms_solid_fraction']:.3f} |")
     open(f"{out}/ranking.md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 

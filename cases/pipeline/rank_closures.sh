@@ -6,7 +6,8 @@
 # and predicted profiles are scored against the coarse-grained DEM with SedFoam's measures
 # (RMS(αs), RMS(u_s)/u_surface, RMS(Θ)/mean(Θ)); tools/rank_closures.py writes the table
 # (OUT/ranking.{md,csv,json}) and the predicted-slope figure (OUT/ranking.png). Each set then
-# predicts the DEM plane-shear cells of the same grains with no refit (OUT/ranking_plane_shear.png).
+# predicts the DEM plane-shear cells of the same grains with no refit, in the homogeneous limit at
+# the cells' own αs and γ̇ and between walls (OUT/ranking_plane_shear.png).
 #   cases/pipeline/rank_closures.sh [OUT]   (default out/ranking; DEM runs already in OUT are reused)
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -35,6 +36,9 @@ ac=closures.random_close_packing=0.55:0.66; c=closures.correlation_constant=0.05
 base_starts="grains.friction_angle_deg=15,20,25,30 friction.coefficient=1e-4,1e-2"
 e_starts="grains.restitution_dry=0.5,0.7,0.9"
 own_grains="closures.frictional_restitution=chialvo_sundaresan grains.contact_friction=0.5 grains.restitution_dry=0.8"
+# Pailha & Pouliquen's dilatancy on μ(I): K and α_c fitted, from K = 1 and α_c = 0.6.
+dilatancy="closures.dilatancy=pailha_pouliquen friction.dilatancy_coefficient=1 friction.dilatancy_packing=0.6"
+dil_k=friction.dilatancy_coefficient=0.05:50:log; dil_ac=friction.dilatancy_packing=0.5:0.65
 dense_keys="closures.radial_distribution=chialvo_sundaresan closures.dissipation=jenkins_extended closures.frictional_stress=mu_i"
 sets=(
   "paper||$e_d $phi $eta|$e_starts"
@@ -43,6 +47,7 @@ sets=(
   "extended_kinetic_theory|closures.dissipation=jenkins_extended|$e_d $phi $eta $c|$e_starts closures.correlation_constant=0.5,2,8"
   "frictional_restitution|$own_grains|$phi $eta|"
   "mu_i|closures.frictional_stress=mu_i|$e_d $phi $eta friction.mu_i_increase=0.01:1:log|$e_starts"
+  "mu_i_dilatancy|closures.frictional_stress=mu_i $dilatancy|$e_d $phi $eta friction.mu_i_increase=0.01:1:log $dil_k $dil_ac|$e_starts friction.dilatancy_coefficient=0.5,4"
   "dense|$dense_keys $own_grains|$phi $eta $ac $c|closures.correlation_constant=0.5,2,8"
   "dense_fitted_restitution|$dense_keys|$e_d $phi $eta $ac $c|$e_starts closures.correlation_constant=0.5,2,8"
 )
@@ -76,10 +81,17 @@ done
 series=${PLANE_SHEAR_SERIES:-$root/docs/data/dem_plane_shear_series.csv}
 read -r e_grains mu_grains < <($py -c "import tomllib, sys; c = tomllib.load(open(sys.argv[1], 'rb'))['contact']; print(c['restitution'], c['friction'])" \
   "$root/cases/dem/dry_series/slope_24.toml")
+read -r cell_gap cell_speed < <($py -c "import tomllib, sys; c = tomllib.load(open(sys.argv[1], 'rb')); print(c['shear']['gap_d'] * c['grains']['diameter'], c['shear']['wall_speed'])" \
+  "$root/cases/dem/plane_shear/cell.toml")
 for name in "${names[@]}"; do
   cal=$out/$name/calibrated
   [ -s "$cal/calibration.json" ] || continue
   $py "$root/tools/shear_points.py" "$series" "$cal/calibration.json" "$out/$name/shear_points.csv" "$e_grains" "$mu_grains"
   "$g" shear "$cal/calibrated.toml" --points "$out/$name/shear_points.csv" --out "$out/$name/shear" --no-plot > /dev/null || true
+  # … and between walls (scene.kind = plane_shear): the cell's gap, wall speed and nominal αs, walls
+  # of specularity PLANE_SHEAR_SPECULARITY (0.5 unless set) and the run's restitution; the bulk's αs
+  # and shear rate are then the model's, not the DEM's.
+  $py "$root/tools/plane_shear_twins.py" "$g" "$cal/calibrated.toml" "$out/$name/shear_points.csv" "$cell_gap" "$cell_speed" \
+    "${PLANE_SHEAR_SPECULARITY:-0.5}" "$out/$name/walled" || true
 done
 $py "$root/tools/rank_closures.py" "$out" "${names[@]}"

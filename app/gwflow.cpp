@@ -13,6 +13,7 @@
 #include "../calibrate/cli/closures.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/dem/dem_case.hpp"
+#include "gwflow/io/output_dir.hpp"
 
 #include <fmt/core.h>
 
@@ -45,6 +46,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const gwflow::OutputError& e) {  // a file that could not be written after the work: it is said, never half there
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {  // what no subcommand caught: a clear line, never `terminate`
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
   }
   return 0;
 }

@@ -24,13 +24,15 @@ assert abs(np.sum(p["alpha_s"]) * dz / (0.56 * 0.062) - 1) < 1e-12
 assert r["summary"]["mean_solid_fraction"] == r["summary"]["mean_solid_fraction"]  # not NaN
 assert r["parameters"]["scene.bed"] == "erodible"
 
-# The summary says what gwflow solve says, by the same names: the same keys as its summary.json and,
-# the solver being deterministic, the same values (but the wall time).
+# The summary says what gwflow solve says, by the same names: the same keys as its summary.json (but
+# its manifest) and, the solver being deterministic, the same values (but the wall time).
 with tempfile.TemporaryDirectory() as d:
     subprocess.run([gwflow_cli, "solve", os.path.join(cases, "erodible_bed.toml"), "--cells", "100", "--no-plot",
                     "--out", d], check=True, stdout=subprocess.DEVNULL)
     with open(os.path.join(d, "summary.json")) as f:
         cli = json.load(f)
+# "files" is the CLI's manifest of what it wrote: the module writes nothing.
+assert cli.pop("files") == ["fields.h5", "profiles.csv", "summary.json"], cli
 assert set(r["summary"]) == set(cli), set(r["summary"]) ^ set(cli)
 for key, value in cli.items():
     if key != "wall_time_s":

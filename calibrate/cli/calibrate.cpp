@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "gwflow/calibrate/calibration.hpp"
 #include "gwflow/continuum/case_file.hpp"
+#include "gwflow/io/output_dir.hpp"
 
 namespace gwflow::cli {
 namespace fs = std::filesystem;
@@ -148,6 +150,10 @@ int run_calibrate(CalibrateArgs a) {
   options.held_out = held_out;
   options.start_values = start_values;
   options.start_fits = a.start_fits;
+  const Scene scene = parse_case(text, a.case_path, a.sets);
+  const fs::path out = a.out_dir.empty() ? fs::path("out") / (scene.name + "_calibrated") : fs::path(a.out_dir);
+  std::optional<OutputDir> folder = prepare_output_dir(out);  // before the fit
+  if (!folder) return 2;
   CalibrationResult r;
   try {
     r = calibrate(text, a.case_path, a.sets, params, runs, options);
@@ -155,14 +161,10 @@ int run_calibrate(CalibrateArgs a) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
-  const Scene scene = parse_case(text, a.case_path, a.sets);
-  const fs::path out = a.out_dir.empty() ? fs::path("out") / (scene.name + "_calibrated") : fs::path(a.out_dir);
-  fs::create_directories(out);
   {
-    std::ofstream f(out / "calibrated.toml");
-    f << "# calibrated by gwflow calibrate from " << a.case_path << " against";
-    for (const auto& d : a.data) f << " " << d;
-    f << "\n" << r.calibrated_case;
+    std::string header = "# calibrated by gwflow calibrate from " + a.case_path + " against";
+    for (const auto& d : a.data) header += " " + d;
+    write_text(*folder, "calibrated.toml", header + "\n" + r.calibrated_case);
   }
   nlohmann::json j;
   j["converged"] = r.converged;
@@ -195,7 +197,7 @@ int run_calibrate(CalibrateArgs a) {
   for (size_t k = 0; k < runs.size(); ++k) {
     const std::string file = runs.size() == 1 ? "fitted.csv" : fmt::format("fitted_{}.csv", k + 1);
     const bool have = k < r.fitted_profiles.size() && !r.fitted_profiles[k].z.empty();
-    if (have) r.fitted_profiles[k].write_csv((out / file).string());
+    if (have) folder->write(file, [&](const std::string& path) { r.fitted_profiles[k].write_csv(path); });
     const double d = k < r.cold_start_difference.size() ? r.cold_start_difference[k] : NAN;
     nlohmann::json run{{"data", runs[k].label}, {"fitted_profiles", have ? file : ""}};
     run["cold_start_difference"] = std::isfinite(d) ? nlohmann::json(d) : nlohmann::json(nullptr);
@@ -211,7 +213,7 @@ int run_calibrate(CalibrateArgs a) {
   for (size_t k = 0; k < held_out.size(); ++k) {
     const std::string file = fmt::format("predicted_{}.csv", k + 1);
     const bool have = k < r.predicted_profiles.size() && !r.predicted_profiles[k].z.empty();
-    if (have) r.predicted_profiles[k].write_csv((out / file).string());
+    if (have) folder->write(file, [&](const std::string& path) { r.predicted_profiles[k].write_csv(path); });
     else warnings.push_back(fmt::format("{}: the calibrated model has no steady solution there", held_out[k].label));
     const double d = k < r.predicted_cold_start_difference.size() ? r.predicted_cold_start_difference[k] : NAN;
     j["predicted"].push_back({{"data", held_out[k].label}, {"predicted_profiles", have ? file : ""},
@@ -221,7 +223,8 @@ int run_calibrate(CalibrateArgs a) {
                                      "{} holds the solution on the fitted branch", held_out[k].label, d, file));
   }
   for (const auto& [field, rms] : r.predicted_rms_normalised_residual) j["predicted_rms_residual_in_sigma"][field] = rms;
-  std::ofstream(out / "calibration.json") << j.dump(2) << "\n";
+  write_text(*folder, "calibration.json", j.dump(2) + "\n");
+  folder->commit({"calibrated.toml", "calibration.json", "fitted.csv"});
   for (size_t k = 0; k < r.keys.size(); ++k)
     fmt::print("{:>28} = {:.6g} ± {:.2g}   (from {:.6g})\n", r.keys[k], r.values[k], r.standard_errors[k], r.initial[k]);
   for (const auto& [field, rms] : r.rms_normalised_residual) fmt::print("  RMS residual {:>8}: {:.3f} σ\n", field, rms);

@@ -3,14 +3,17 @@
 #include "closures.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <fmt/os.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <fstream>
 
 #include "gwflow/calibrate/closure_check.hpp"
 #include "gwflow/continuum/case_file.hpp"
+#include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 
 namespace gwflow::cli {
@@ -40,17 +43,17 @@ int run_closures(const ClosuresArgs& a) {
         if (j.contains("momentum_balance")) o.z_min = j["momentum_balance"]["from_z_m"].get<double>();
       }
     }
+    std::optional<OutputDir> folder = prepare_output_dir(a.out_dir);
+    if (!folder) return 2;
     const ClosureCheck c = check_closures(m, scene, o);
-    fs::create_directories(a.out_dir);
-    auto csv = fmt::output_file((fs::path(a.out_dir) / "closures.csv").string());
-    csv.print("closure,z,measured,measured_se,closure_case,closure_fitted\n");
+    std::string csv = "closure,z,measured,measured_se,closure_case,closure_fitted\n";
     nlohmann::json j;
     j["points"] = c.points;
     j["z_min_m"] = o.z_min;
     fmt::print("{} depths from z = {:.3g} mm (αs ≥ {}):\n", c.points, o.z_min * 1e3, a.min_alpha);
     for (const auto& k : c.closures) {
       for (std::size_t i = 0; i < k.z.size(); ++i)
-        csv.print("{},{:.6g},{:.6e},{:.3e},{:.6e},{:.6e}\n", k.name, k.z[i], k.measured[i], k.measured_error[i], k.closure_case[i],
+        csv += fmt::format("{},{:.6g},{:.6e},{:.3e},{:.6e},{:.6e}\n", k.name, k.z[i], k.measured[i], k.measured_error[i], k.closure_case[i],
                   k.closure_fitted[i]);
       j["closures"][k.name] = {{"constant", k.fitted_constant}, {"case_value", k.case_value}, {"fitted_value", k.fitted_value},
                                {"fitted_standard_error", k.fitted_error}, {"fit_at_bound", k.at_bound}, {"rms_relative_case", k.rms_relative_case},
@@ -60,12 +63,13 @@ int run_closures(const ClosuresArgs& a) {
                  100 * k.rms_relative_case, k.fitted_constant, k.case_value, 100 * k.rms_relative_fitted, k.fitted_constant,
                  k.fitted_value, k.fitted_error, k.at_bound ? " (on its bound)" : "");
     }
-    csv.close();
-    std::ofstream(fs::path(a.out_dir) / "closures.json") << j.dump(2) << "\n";
+    write_text(*folder, "closures.csv", csv);
+    write_text(*folder, "closures.json", j.dump(2) + "\n");
     if (a.plot)
-      run_plot_script("plot_closures.py", {(fs::path(a.out_dir) / "closures.csv").string(), (fs::path(a.out_dir) / "closures.png").string()},
-                      "closures.png");
-    fmt::print("wrote {}/{{closures.csv,closures.json{}}}\n", a.out_dir, a.plot ? ",closures.png" : "");
+      write_plot(*folder, "closures.png", "plot_closures.py",
+                 [&](const std::string& png) { return std::vector<std::string>{folder->file("closures.csv"), png}; });
+    folder->commit({"closures.csv", "closures.json", "closures.png"});
+    fmt::print("wrote {}/{{{}}}\n", a.out_dir, fmt::join(folder->written(), ","));
     return 0;
   } catch (const std::exception& e) {  // a refused case (CaseError), unreadable profiles, too few depths
     fmt::print(stderr, "error: {}\n", e.what());

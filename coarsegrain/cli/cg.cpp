@@ -8,8 +8,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "gwflow/coarsegrain/coarse_grain.hpp"
+#include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 
 namespace gwflow::cli {
@@ -80,11 +82,12 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
     o.threads = a.threads;
     o.origin_at_base = a.z_origin == "base";
 
-    const cg::CoarseGrainResult r = cg::coarse_grain(o);
     const fs::path out = a.out_dir.empty() ? fs::path("out") / "cg" : fs::path(a.out_dir);
-    fs::create_directories(out);
-    r.profiles.write_csv((out / "profiles.csv").string());
-    r.profiles.write_h5((out / "fields.h5").string());
+    std::optional<OutputDir> folder = prepare_output_dir(out);  // before the dumps are read
+    if (!folder) return 2;
+    const cg::CoarseGrainResult r = cg::coarse_grain(o);
+    folder->write("profiles.csv", [&](const std::string& path) { r.profiles.write_csv(path); });
+    folder->write("fields.h5", [&](const std::string& path) { r.profiles.write_h5(path); });
     nlohmann::json j;
     j["source"] = label;
     j["particle_files"] = o.particle_files.size();
@@ -117,7 +120,7 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
                                {"max_x_residual_over_base_shear_stress", r.balance_x_max_relative},
                                {"max_z_residual_over_base_normal_stress", r.balance_z_max_relative}};
     }
-    std::ofstream(out / "summary.json") << j.dump(2) << "\n";
+    write_text(*folder, "summary.json", j.dump(2) + "\n");
     fmt::print("{}: {} frames ({} skipped) of {} flowing particles, {} contacts per frame; kernel {} w = {:.3g} mm, {} cells\n",
                label, r.frames_used, r.frames_skipped, r.frames_used ? r.totals.flowing / r.frames_used : 0,
                r.frames_used ? r.totals.contacts / r.frames_used : 0, a.kernel, r.width * 1e3, r.grid.cells);
@@ -127,8 +130,11 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
                  r.balance_z_from * 1e3, r.balance_x_max_sigmas, r.balance_z_max_sigmas);
     fmt::print("  {:.3g} s, {:.3g} records/s; wrote {}/{{profiles.csv,fields.h5,summary.json{}}}\n", r.seconds,
                static_cast<double>(r.particle_records + r.contact_records) / r.seconds, out.string(), a.plot ? ",profiles.png" : "");
-    if (a.plot) run_plot_script("plot_profiles.py", {(out / "profiles.csv").string(), (out / "profiles.png").string(), label},
-                                (out / "profiles.png").string());
+    if (a.plot)
+      write_plot(*folder, "profiles.png", "plot_profiles.py", [&](const std::string& png) {
+        return std::vector<std::string>{folder->file("profiles.csv"), png, label};
+      });
+    folder->commit({"profiles.csv", "fields.h5", "summary.json", "profiles.png"});
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -27,6 +27,7 @@
 #include "case_input.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/foam_case.hpp"
+#include "gwflow/io/output_dir.hpp"
 
 namespace gwflow::cli {
 namespace fs = std::filesystem;
@@ -97,13 +98,17 @@ int run_foam_case(const FoamArgs& a) {
   const FoamOptions& o = a.options;
   const fs::path out = a.out_dir.empty() ? fs::path("out") / (scene.name + "_foam") : fs::path(a.out_dir);
   const fs::path dir = out / "case";
+  std::optional<OutputDir> folder = prepare_output_dir(out);
+  if (!folder) return 2;
   fs::remove_all(dir);
   try {
     write_foam_case(scene, dir.string(), o);
   } catch (const std::exception& e) {
+    fs::remove_all(dir);  // a refused case leaves no folder
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
+  folder->keep();  // the OpenFOAM case and its logs are in it
   fmt::print("{}: wrote the OpenFOAM case {} ({} cells, Δt = {:g} s)\n", scene.name, dir.string(), o.cells, o.time_step);
   if (a.write_only) return 0;
   if (!fs::exists("/usr/bin/twoPhaseEulerFoam")) {

@@ -18,6 +18,7 @@
 #include "gwflow/continuum/stability/waves.hpp"
 #include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/continuum/transient/column.hpp"
+#include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/progress.hpp"
 
@@ -224,7 +225,9 @@ int run_transient(const RunArgs& args) {
     return 2;
   }
   const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_run") : fs::path(args.out_dir);
-  fs::create_directories(out);
+  std::optional<OutputDir> folder = prepare_output_dir(out);
+  if (!folder) return 2;
+  folder->keep();  // history.csv is written as the run goes
   TransientProblem problem(scene, grid_of(scene));
   Vector y;
   if (args.from_steady) {
@@ -275,10 +278,10 @@ int run_transient(const RunArgs& args) {
     frames.push_back(problem.profiles(y.data()));
   }
   for (const auto& kv : resolved_parameters(problem.scene())) frames.front().attributes.push_back(kv);
-  write_profile_series_h5((out / "profiles.h5").string(), times, frames);
+  folder->write("profiles.h5", [&](const std::string& path) { write_profile_series_h5(path, times, frames); });
   Profiles last = frames.back();
   last.columns.resize(5);  // the steady profiles.csv columns: alpha_s, u_s, u_f, theta, p_s
-  last.write_csv((out / "profiles.csv").string());
+  folder->write("profiles.csv", [&](const std::string& path) { last.write_csv(path); });
   nlohmann::json j;
   j["case"] = scene.name;
   j["completed"] = rep.completed;
@@ -299,10 +302,12 @@ int run_transient(const RunArgs& args) {
   nlohmann::json params;
   for (const auto& [k, v] : resolved_parameters(scene)) params[k] = v;
   j["parameters"] = params;
-  std::ofstream(out / "summary.json") << j.dump(2) << "\n";
+  write_text(*folder, "summary.json", j.dump(2) + "\n");
   if (args.plot)
-    run_plot_script("plot_history.py", {(out / "history.csv").string(), (out / "history.png").string(), scene.name},
-                    (out / "history.png").string());
+    write_plot(*folder, "history.png", "plot_history.py", [&](const std::string& png) {
+      return std::vector<std::string>{folder->file("history.csv"), png, scene.name};
+    });
+  folder->commit({"profiles.h5", "profiles.csv", "summary.json", "history.png"});
   const TransientHistory h = history_of(problem, rep.end_time, y.data());
   fmt::print("{}: t = {:.4g} s in {} steps ({} residuals, {} Jacobians{}), {:.2f} s wall{}\n", scene.name, rep.end_time,
              rep.steps, rep.residual_evaluations, rep.jacobian_evaluations,
@@ -334,7 +339,9 @@ int run_stability(const RunArgs& args) {
   }
   const Scene& scene = doc->scene();
   const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_stability") : fs::path(args.out_dir);
-  fs::create_directories(out);
+  std::optional<OutputDir> folder = prepare_output_dir(out);
+  if (!folder) return 2;
+  folder->keep();  // the spectra are written as they are computed
   TransientProblem problem(scene, grid_of(scene));
   Vector y, x_steady;
   std::string msg;
@@ -424,7 +431,8 @@ int run_stability(const RunArgs& args) {
   }
   if (args.long_waves_only || args.waves <= 0 || !problem.terms().fluid_phase)
     for (const char* f : {"waves.csv", "waves_mode.csv"}) fs::remove(out / f);
-  std::ofstream(out / "stability.json") << j.dump(2) << "\n";
+  write_text(*folder, "stability.json", j.dump(2) + "\n");
+  folder->commit({"stability.json"});  // before the figure, which reads it
   if (args.plot)
     run_plot_script("plot_stability.py", {out.string(), scene.name}, (out / "stability.png").string());
   if (!args.long_waves_only)

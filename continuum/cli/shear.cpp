@@ -16,6 +16,7 @@
 #include "case_input.hpp"
 #include "gwflow/continuum/model/homogeneous_shear.hpp"
 #include "gwflow/io/csv_table.hpp"
+#include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 
 namespace gwflow::cli {
@@ -104,12 +105,8 @@ int run_shear(const ShearArgs& a) {
   }
   const Scene base = doc->scene();
   const fs::path out = a.out_dir.empty() ? fs::path("out") / (base.name + "_shear") : fs::path(a.out_dir);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out)) {
-    fmt::print(stderr, "error: --out {}: cannot create the folder ({})\n", out.string(), ec ? ec.message() : "a file is in the way");
-    return 2;
-  }
+  std::optional<OutputDir> folder = prepare_output_dir(out);
+  if (!folder) return 2;
   const int ia = points.text.column("solid_fraction"), ir = points.text.column("shear_rate");
   std::ostringstream csv;
   for (const auto& h : points.text.header) csv << h << ",";
@@ -133,29 +130,16 @@ int run_shear(const ShearArgs& a) {
         << (h.admissible ? "true" : "false") << "\n";
     admissible += h.admissible;
   }
-  const fs::path file = out / "shear.csv", tmp = out / "shear.csv.tmp";
-  {
-    std::ofstream f(tmp);
-    f << csv.str();
-    f.close();
-    if (!f) {
-      fmt::print(stderr, "error: cannot write {}\n", tmp.string());
-      fs::remove(tmp, ec);
-      return 2;
-    }
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fmt::print(stderr, "error: cannot write {}: {}\n", file.string(), ec.message());
-    return 2;
-  }
+  write_text(*folder, "shear.csv", csv.str());
+  const std::string file = folder->file("shear.csv");  // staged until the commit
   fmt::print("{}: homogeneous shear at {} points ({} admissible: αs below the packing limit {:.4g})\n  wrote {}\n",
-             base.name, points.rows.size(), admissible, base.packing_limit(), file.string());
+             base.name, points.rows.size(), admissible, base.packing_limit(), (folder->path() / "shear.csv").string());
   if (admissible < static_cast<int>(points.rows.size()))
     fmt::print("  {} points lie at or above the packing limit: the closures have no state there (empty model columns)\n",
                points.rows.size() - admissible);
-  if (a.plot && run_plot_script("plot_shear.py", {file.string(), (out / "shear.png").string()}, "shear.png"))
-    fmt::print("  wrote {}\n", (out / "shear.png").string());
+  if (a.plot && write_plot(*folder, "shear.png", "plot_shear.py", [&](const std::string& png) { return std::vector<std::string>{file, png}; }))
+    fmt::print("  wrote {}\n", (folder->path() / "shear.png").string());
+  folder->commit({"shear.csv", "shear.png"});
   return 0;
 }
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <fmt/core.h>
 #include <fmt/os.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -19,6 +20,7 @@
 #include "gwflow/continuum/steady/diagnostics.hpp"
 #include "gwflow/continuum/steady/profiles.hpp"
 #include "gwflow/continuum/steady/report_json.hpp"
+#include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 
@@ -37,6 +39,9 @@ struct SolveArgs {
   bool plot = true;
   bool grid_check = false;
 };
+
+int solve_into(const SolveArgs& args, const CaseDocument& doc, const Scene& scene, const std::string& cont_key,
+               double cont_from, double cont_to, OutputDir& folder);
 
 int run_solve(const SolveArgs& args) {
   std::optional<CaseDocument> doc = cli::read_case_or_refuse(args.case_path, args.sets, args.cells);
@@ -68,19 +73,36 @@ int run_solve(const SolveArgs& args) {
   }
 
   const fs::path out = args.out_dir.empty() ? fs::path("out") / scene.name : fs::path(args.out_dir);
+  std::optional<OutputDir> folder = prepare_output_dir(out);  // checked before any work
+  if (!folder) return 2;
+  try {
+    return solve_into(args, *doc, scene, cont_key, cont_from, cont_to, *folder);
+  } catch (const OutputError& e) {
+    // Nothing half-written stands: each file is complete or as it was; say what failed.
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+}
+
+// Every output this command can write; those a run does not write are an earlier run's, and go.
+const std::vector<std::string> kSolveOutputs = {"profiles.csv", "fields.h5", "profiles.png", "branch.csv", "summary.json"};
+
+int solve_into(const SolveArgs& args, const CaseDocument& doc_in, const Scene& scene, const std::string& cont_key,
+               double cont_from, double cont_to, OutputDir& folder) {
+  const std::optional<CaseDocument> doc(doc_in);
+  const fs::path out = folder.path();
   SteadyProblem problem(scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid,
                                           scene.numerics.bed_refinement));
   Vector x;
   SolveOptions options;
   options.verbose = args.verbose;
   SolveReport rep = solve_steady(problem, x, options);
-  fs::create_directories(out);
   nlohmann::json singular_points;  // along --continue's branch
-  if (rep.converged && !cont_key.empty()) {
+  if (rep.converged && !cont_key.empty()) folder.write("branch.csv", [&](const std::string& branch_path) {
     // Pseudo-arclength continuation in the key, writing the branch.
     // Each member is the case with the key at v: the parsed document with one more override.
     auto fam_scene = [&](double v) { return doc->with({fmt::format("{}={:.17g}", cont_key, v)}); };
-    auto branch = fmt::output_file((out / "branch.csv").string());
+    auto branch = fmt::output_file(branch_path);
     branch.print("{},mean_solid_fraction,surface_solid_velocity,max_theta,granular_surface_height,"
                  "flowing_layer_thickness,solid_discharge,corrector_iterations,jacobian_sign,bordered_sign\n", cont_key);
     ParameterFamily family{&problem, [&](double v) {
@@ -119,7 +141,7 @@ int run_solve(const SolveArgs& args) {
       singular_points.push_back({{"kind", sp.kind}, {"parameter_before", sp.parameter_before},
                                  {"parameter_after", sp.parameter_after}, {"step", sp.step}});
     fmt::print("branch: {}\n", (out / "branch.csv").string());
-  }
+  });
   const SteadySummary s = summarize(problem, x);
   auto summary = steady_report_json(problem, s, rep);
   if (!singular_points.is_null()) summary["continuation_singular_points"] = singular_points;
@@ -166,11 +188,17 @@ int run_solve(const SolveArgs& args) {
                                               d.max_growth_rate)
                                 : fmt::format("stable (leading Re λ {:.3g} 1/s)", d.max_growth_rate));
   }
-  {
-    std::ofstream f(out / "summary.json");
-    f << summary.dump(2) << "\n";
-  }
+  // summary.json comes last, with the files this run wrote (its manifest), then an earlier run's
+  // other outputs go.
+  auto write_summary = [&]() {
+    nlohmann::json files = folder.written();
+    files.push_back("summary.json");
+    summary["files"] = files;
+    write_text(folder, "summary.json", summary.dump(2) + "\n");
+    folder.commit(kSolveOutputs);
+  };
   if (!rep.converged) {
+    write_summary();
     if (rep.failed_starts.empty()) {
       fmt::print(stderr, "error: {}: {} — no profiles written (summary.json records the attempt)\n", scene.name,
                  rep.message);
@@ -198,12 +226,14 @@ int run_solve(const SolveArgs& args) {
     return 1;
   }
   Profiles profiles = steady_profiles(problem, x, true);
-  profiles.write_h5((out / "fields.h5").string());
+  folder.write("fields.h5", [&](const std::string& path) { profiles.write_h5(path); });
   profiles.columns.resize(5);  // profiles.csv: exactly alpha_s, u_s, u_f, theta, p_s
-  profiles.write_csv((out / "profiles.csv").string());
+  folder.write("profiles.csv", [&](const std::string& path) { profiles.write_csv(path); });
   if (args.plot)
-    run_plot_script("plot_profiles.py", {(out / "profiles.csv").string(), (out / "profiles.png").string(), scene.name},
-                    (out / "profiles.png").string());
+    write_plot(folder, "profiles.png", "plot_profiles.py", [&](const std::string& png) {
+      return std::vector<std::string>{folder.file("profiles.csv"), png, scene.name};
+    });
+  write_summary();
   fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
              scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);
   if (s.plane_shear) {
@@ -221,7 +251,7 @@ int run_solve(const SolveArgs& args) {
   }
   if (s.jammed)
     fmt::print("  the column is jammed: the grains only creep at the regularisation's rate (no flowing steady state)\n");
-  fmt::print("  wrote {}/{{profiles.csv,summary.json,fields.h5{}}}\n", out.string(), args.plot ? ",profiles.png" : "");
+  fmt::print("  wrote {}/{{{}}}\n", out.string(), fmt::join(folder.written(), ","));
   return 0;
 }
 

@@ -18,6 +18,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/sweep.hpp"
+#include "gwflow/io/output_dir.hpp"
 
 namespace gwflow::cli {
 namespace fs = std::filesystem;
@@ -84,7 +85,12 @@ int run_sweep(const SweepArgs& args) {
       for (const auto& c : cases) fmt::print("{}\n", sweep_case_command(spec, c));
     return finish(0);
   }
-  fs::create_directories(args.out_dir);
+  try {
+    OutputDir(args.out_dir).keep();  // every rank writes its part there
+  } catch (const OutputError& e) {
+    if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
+    return finish(2);
+  }
   const fs::path part = fs::path(args.out_dir) / fmt::format("sweep.rank{}.csv", rank);
   {
     auto f = fmt::output_file(part.string());

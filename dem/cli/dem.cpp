@@ -12,6 +12,7 @@
 
 #include "gwflow/dem/dem_case.hpp"
 #include "gwflow/dem/liggghts_input.hpp"
+#include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 
 #ifdef GWFLOW_WITH_LIGGGHTS
@@ -67,7 +68,9 @@ int run_parent(const DemArgs& a) {
     return 2;
   }
   const fs::path out = a.out_dir.empty() ? fs::path("out") / "dem" / c.name : fs::path(a.out_dir);
-  fs::create_directories(out);
+  std::optional<OutputDir> folder = prepare_output_dir(out);
+  if (!folder) return 2;
+  folder->keep();  // LIGGGHTS and the runner write into it
   const auto g = dem::dem_geometry(c);
   if (a.input_only) {
     const long spinup = std::lround(3.0 / g.timestep), sample = dem::sample_steps(c, g);

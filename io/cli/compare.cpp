@@ -3,12 +3,13 @@
 #include "compare.hpp"
 
 #include <fmt/core.h>
-#include <fmt/os.h>
-
-#include <filesystem>
-#include <fstream>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <optional>
+
+#include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/profiles.hpp"
 
@@ -23,6 +24,8 @@ struct CompareArgs {
 };
 
 int run_compare(const CompareArgs& args) {
+  std::optional<OutputDir> folder = prepare_output_dir(args.out_dir);
+  if (!folder) return 2;
   Profiles a, b;
   try {
     a = Profiles::read_csv(args.a);
@@ -37,28 +40,25 @@ int run_compare(const CompareArgs& args) {
     fmt::print(stderr, "error: no field in common with values on a common depth range ({} vs {})\n", args.a, args.b);
     return 2;
   }
-  fs::create_directories(args.out_dir);
-  auto csv = fmt::output_file((fs::path(args.out_dir) / "compare.csv").string());
-  csv.print("field,points,rms,max,relative_rms,relative_max\n");
+  std::string csv = "field,points,rms,max,relative_rms,relative_max\n";
   fmt::print("{:>9} {:>7} {:>12} {:>12} {:>12} {:>12}\n", "field", "points", "RMS", "max", "RMS/RMS(B)", "max/max|B|");
   for (const auto& r : rows) {
-    csv.print("{},{},{:.6e},{:.6e},{:.6e},{:.6e}\n", r.name, r.points, r.rms, r.max, r.relative_rms, r.relative_max);
+    csv += fmt::format("{},{},{:.6e},{:.6e},{:.6e},{:.6e}\n", r.name, r.points, r.rms, r.max, r.relative_rms, r.relative_max);
     fmt::print("{:>9} {:>7} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}\n", r.name, r.points, r.rms, r.max, r.relative_rms,
                r.relative_max);
   }
-  csv.close();
+  write_text(*folder, "compare.csv", csv);
   nlohmann::json j;
   j["a"] = args.a;
   j["b"] = args.b;
   for (const auto& r : rows)
     j["fields"][r.name] = {{"points", r.points}, {"rms", r.rms}, {"max", r.max}, {"relative_rms", r.relative_rms},
                            {"relative_max", r.relative_max}};
-  std::ofstream(fs::path(args.out_dir) / "compare.json") << j.dump(2) << "\n";
-  if (args.plot) {
-    const fs::path png = fs::path(args.out_dir) / "compare.png";
-    run_plot_script("plot_compare.py", {args.a, args.b, png.string()}, png.string());
-  }
-  fmt::print("wrote {}/{{compare.csv,compare.json{}}}\n", args.out_dir, args.plot ? ",compare.png" : "");
+  write_text(*folder, "compare.json", j.dump(2) + "\n");
+  if (args.plot)
+    write_plot(*folder, "compare.png", "plot_compare.py", [&](const std::string& png) { return std::vector<std::string>{args.a, args.b, png}; });
+  folder->commit({"compare.csv", "compare.json", "compare.png"});
+  fmt::print("wrote {}/{{{}}}\n", args.out_dir, fmt::join(folder->written(), ","));
   return 0;
 }
 }  // namespace

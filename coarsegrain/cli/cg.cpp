@@ -48,6 +48,7 @@ int run_cg(const CgArgs& a, const CLI::App& cmd) {
       o.particle_columns = m.particle_columns;
       o.contact_keywords = m.contact_keywords;
       o.frozen_types = m.frozen_types;
+      o.base_top = m.lower_wall_top;
       o.timestep = m.timestep;
       o.t0 = m.sample_start;
       o.gravity = m.gravity;
@@ -164,7 +165,7 @@ void add_cg_command(CLI::App& app) {
   cmd->add_option("--t1", a->t1, "end of the averaging window [s]");
   cmd->add_option("--fluid", a->fluid, "profiles.csv of the coupled fluid (its u_f is interpolated onto the grid)");
   cmd->add_option("--threads", a->threads, "threads (default: all cores)");
-  cmd->add_option("--z-origin", a->z_origin, "z from the box floor (box) or from the top of the frozen base (base: the continuum's bed)")
+  cmd->add_option("--z-origin", a->z_origin, "z from the box floor (box) or from the continuum's bed (base: the top of the frozen base; of a plane-shear cell's lower wall)")
       ->check(CLI::IsMember({"box", "base"}));
   cmd->add_option("--out", a->out_dir, "output folder (default out/cg)");
   cmd->add_flag("!--no-plot", a->plot, "do not draw profiles.png");

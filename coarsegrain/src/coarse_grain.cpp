@@ -59,6 +59,8 @@ RunManifest read_manifest(const std::string& run_dir) {
     if (j.contains("fluid") && j.at("fluid").contains("profiles")) m.fluid_profiles = j.at("fluid").at("profiles").get<std::string>();
     if (j.contains("fluid") && j.at("fluid").contains("density")) m.fluid_density = j.at("fluid").at("density").get<double>();
     if (j.contains("case")) m.case_name = j.at("case").get<std::string>();
+    if (j.contains("shear") && j.at("shear").contains("bottom_wall_top"))
+      m.lower_wall_top = j.at("shear").at("bottom_wall_top").get<double>();
   } catch (const nlohmann::json::exception& e) {
     throw DumpError(fmt::format("{}: {}", path.string(), e.what()));
   }
@@ -427,8 +429,12 @@ CoarseGrainResult coarse_grain(const CoarseGrainOptions& o) {
   a.emplace_back("stress_sign", "compressive positive; sigma_ab = sum f_a r_b; tau = -sigma_xz");
   if (has_gravity) a.emplace_back("gravity", fmt::format("{:.9g},{:.9g},{:.9g}", gravity[0], gravity[1], gravity[2]));
   if (o.origin_at_base) {
-    if (!(res.totals.frozen > 0)) throw DumpError("--z-origin base: the run has no frozen base particles (--frozen-types)");
-    res.z_origin = res.totals.frozen_top;
+    if (std::isfinite(o.base_top)) {
+      res.z_origin = o.base_top;
+    } else {
+      if (!(res.totals.frozen > 0)) throw DumpError("--z-origin base: the run has no frozen base particles (--frozen-types)");
+      res.z_origin = res.totals.frozen_top;
+    }
     for (double& zi : prof.z) zi -= res.z_origin;
     res.balance_z_from -= res.z_origin;
   }

@@ -28,6 +28,9 @@ struct RunManifest {
   std::string fluid_profiles;                        // coupled fluid's time-averaged profiles (optional)
   double fluid_density = 0.0;                        // [kg/m³] of the coupled fluid (0: a dry run)
   std::string case_name;
+  // A plane-shear cell's bed: the top of its lower wall's sphere layer [m] (run.json's
+  // shear.bottom_wall_top); NaN for a chute, whose bed is the frozen base's top.
+  double lower_wall_top = std::numeric_limits<double>::quiet_NaN();
 };
 // Throws DumpError naming the file and the key.
 RunManifest read_manifest(const std::string& run_dir);
@@ -50,6 +53,9 @@ struct CoarseGrainOptions {
   // the buoyancy αs ρf |g_z| of the hydrostatic pressure.
   double fluid_density = 0.0;
   bool origin_at_base = false;                       // z from the top of the frozen base (the continuum's bed), not the box floor
+  // With origin_at_base, the bed's height where it is not the frozen particles' top: a plane-shear
+  // cell's lower wall (its upper wall is frozen too). NaN: the frozen top.
+  double base_top = std::numeric_limits<double>::quiet_NaN();
   int threads = 0;                                   // 0: all cores
   bool progress = true;
 };

@@ -15,6 +15,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady/diagnostics.hpp"
+#include "gwflow/continuum/steady/profiles.hpp"
 #include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/continuum/transient/column.hpp"
 
@@ -55,6 +56,11 @@ TEST(PlaneShear, WallsCarryTheSameStressAndTheBudgetsClose) {
     for (int f = 0; f <= N; ++f)
       EXPECT_NEAR(s.x[s.problem->index_log_pressure(f)], s.x[s.problem->index_log_pressure(0)], 1e-9) << "face " << f;
     EXPECT_NEAR(b.solid_fraction_integral / (s.scene.mean_solid_fraction * s.scene.depth), 1.0, 1e-9);
+    // Dry, the grains' own shear stress is the same everywhere: the profiles' τ is the walls'.
+    if (!s.scene.has_fluid()) {
+      const Profiles p = steady_profiles(*s.problem, s.x);
+      for (double tau : p.get("tau")) EXPECT_NEAR(tau / lower, 1.0, 1e-9);
+    }
   }
 }
 

@@ -4,7 +4,8 @@
 # gravity) at nominal αs 0.3, 0.4, 0.5 and 0.6 → coarse-grained with z from the lower wall's
 # layer (the continuum's bed) → each closure set below calibrated on 0.3, 0.4 and 0.6 as the
 # continuum's plane shear between walls (cases/plane_shear.toml: e_d, φ, Eq. 19's η and the walls'
-# specularity ψ fitted, plus the set's own constants) → 0.5 predicted with no refit. The table
+# specularity ψ fitted, plus the set's own constants; on the profiles, or on the profiles and the
+# grains' stresses) → 0.5 predicted with no refit. The table
 # (OUT/plane_shear_fit.md) gives RMS(αs), RMS(u_s)/RMS(u_s,DEM) and RMS(Θ)/RMS(Θ_DEM) across the
 # gap, fitted and predicted, the constants, and the held-out cell's wall stresses (not fitted)
 # against the DEM's; the figure (OUT/plane_shear_fit.png) the held-out cell's profiles.
@@ -28,22 +29,28 @@ done
 kernel=$($py -c "import json, sys; m = json.load(open(sys.argv[1])); print(f\"{m['kernel']}:{m['kernel_width_m']}\")" "$out/cg_0.3/summary.json")
 base_fits="--fit grains.restitution_dry=0.3:0.99 --fit grains.friction_angle_deg=10:40 --fit friction.coefficient=1e-5:0.1:log --fit wall.specularity=0.01:1:log"
 starts="--start grains.friction_angle_deg=15,25 --start friction.coefficient=1e-4,1e-2 --start wall.specularity=0.1,0.8 --start-fits 3"
-# name | case keys | the set's own fits
+# name | case keys | the set's own fits | the fields fitted (the profiles, or the stresses too: the
+# grains' σ_zz and τ across the gap, which the profiles alone leave at half the DEM's)
+profiles=alpha_s,u_s,theta; stresses=alpha_s,u_s,theta,sigma_zz,tau
+radial="closures.radial_distribution=chialvo_sundaresan closures.random_close_packing=0.63|--fit closures.random_close_packing=0.605:0.66"
 sets=(
-  "paper||"
-  "radial_chialvo_sundaresan|closures.radial_distribution=chialvo_sundaresan closures.random_close_packing=0.63|--fit closures.random_close_packing=0.605:0.66"
-  "mu_i|closures.frictional_stress=mu_i|--fit friction.mu_i_increase=0.01:1:log"
+  "paper|||$profiles"
+  "radial_chialvo_sundaresan|$radial|$profiles"
+  "mu_i|closures.frictional_stress=mu_i|--fit friction.mu_i_increase=0.01:1:log|$profiles"
+  "paper_with_stresses|||$stresses"
+  "radial_chialvo_sundaresan_with_stresses|$radial|$stresses"
 )
 names=()
 for entry in "${sets[@]}"; do
-  IFS='|' read -r name keys own <<<"$entry"
+  IFS='|' read -r name keys own fields <<<"$entry"
   names+=("$name")
   rm -rf "$out/$name"; mkdir -p "$out/$name"
   args=(); for kv in $keys; do args+=(--set "$kv"); done
   echo "== $name"
   # shellcheck disable=SC2086
   "$g" calibrate --kernel "$kernel" "$root/cases/plane_shear.toml" "${data[0.3]}" "${data[0.4]}" "${data[0.6]}" \
-    --predict "${data[0.5]}" "${args[@]}" $base_fits $own $starts --out "$out/$name/calibrated" > "$out/$name/calibrate.log" 2>&1 || true
+    --predict "${data[0.5]}" "${args[@]}" --fields "$fields" $base_fits $own $starts --out "$out/$name/calibrated" \
+    > "$out/$name/calibrate.log" 2>&1 || true
   grep -E " = |steady solves|warning|error" "$out/$name/calibrate.log" || true
   for pair in fitted_1:0.3 fitted_2:0.4 fitted_3:0.6 predicted_1:0.5; do
     f=${pair%%:*}; a=${pair##*:}
@@ -82,9 +89,10 @@ for n in names:
         ps = json.load(open(sj))["plane_shear"]
         walls = f"{ps['normal_stress_Pa'] / dem['wall_normal_stress']:.2f}, {ps['shear_stress_Pa'] / dem['wall_shear_stress']:.2f}"
     lines.append(f"| {n} | {consts} | " + " | ".join(cells) + f" | {walls} |")
-lines += ["", "Each cell: RMS(αs) / RMS(u_s)/RMS(u_s,DEM) / RMS(Θ)/RMS(Θ_DEM) across the gap (gwflow compare). The walls' "
-          f"stresses (not fitted) against the DEM cell's, σ_n = {dem['wall_normal_stress']:.3g} ± {dem['wall_normal_stress_se']:.2g} Pa, "
-          f"τ = {dem['wall_shear_stress']:.3g} ± {dem['wall_shear_stress_se']:.2g} Pa, from a cold `gwflow solve` of the held-out cell."]
+lines += ["", "Each cell: RMS(αs) / RMS(u_s)/RMS(u_s,DEM) / RMS(Θ)/RMS(Θ_DEM) across the gap (gwflow compare). The held-out "
+          "cell's wall stresses (a cold `gwflow solve` of it; the _with_stresses sets fitted the other cells' σ_zz and τ) against the "
+          f"DEM cell's, σ_n = {dem['wall_normal_stress']:.3g} ± {dem['wall_normal_stress_se']:.2g} Pa, "
+          f"τ = {dem['wall_shear_stress']:.3g} ± {dem['wall_shear_stress_se']:.2g} Pa."]
 open(os.path.join(out, "plane_shear_fit.md"), "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY

@@ -208,6 +208,30 @@ PlaneShearSummary plane_shear_summary(const SteadyProblem& problem, const Vector
 }
 }  // namespace
 
+std::vector<double> face_solid_shear_stress(const SteadyProblem& problem, const Vector& x) {
+  const Scene& s = problem.scene();
+  const Grid& g = problem.grid();
+  const auto c = problem.cell_states(x);
+  const int N = g.cells();
+  const ClosureParams cp = ClosureParams::of(s);
+  std::vector<double> tau(N + 1, 0.0);
+  tau[0] = bed_half_cell(s, cp, c[0], x[problem.index_log_pressure(0)], x[problem.index_wall_slip()],
+                         x[problem.index_wall_log_theta()], g.face_spacing[0], s.lower_wall_velocity())
+               .flux.solid_stress;
+  for (int i = 1; i < N; ++i) {
+    const double delta = g.face_spacing[i];
+    tau[i] = face_flux(s, (c[i].us - c[i - 1].us) / delta, 0.5 * (c[i].mu_c + c[i - 1].mu_c), 0.5 * (c[i].p_f + c[i - 1].p_f),
+                       0.5 * (c[i].alpha_f + c[i - 1].alpha_f), (c[i].uf - c[i - 1].uf) / delta,
+                       0.5 * (c[i].kappa + c[i - 1].kappa), (c[i].theta - c[i - 1].theta) / delta)
+                 .solid_stress;
+  }
+  if (s.is_plane_shear())  // the upper wall's half cell, its gradient (cell − wall)/δ: the upward one negated
+    tau[N] = -bed_half_cell(s, cp, c[N - 1], x[problem.index_log_pressure(N)], x[problem.index_upper_wall_slip()],
+                            x[problem.index_upper_wall_log_theta()], g.faces[N] - g.centres[N - 1], s.upper_wall_velocity())
+                  .flux.solid_stress;
+  return tau;
+}
+
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
   const Scene& s = problem.scene();
   const Grid& g = problem.grid();

@@ -26,6 +26,16 @@ Profiles steady_profiles(const SteadyProblem& problem, const Vector& x, bool clo
   p.add("u_f", column(cells, [wet](const auto& c) { return wet ? c.uf : NAN; }));
   p.add("theta", column(cells, [](const auto& c) { return c.theta; }));
   p.add("p_s", column(cells, [](const auto& c) { return c.pressure; }));
+  // The grains' stresses as the coarse-graining names them (compressive positive, τ = −σ_xz): the
+  // normal stress is p_s (steady simple shear has no normal deviator), τ the mean of the cell's
+  // two faces' (what gwflow calibrate --fields sigma_zz,tau fits against the DEM's).
+  p.add("sigma_zz", column(cells, [](const auto& c) { return c.pressure; }));
+  {
+    const std::vector<double> faces = face_solid_shear_stress(problem, x);
+    std::vector<double> tau(cells.size());
+    for (size_t i = 0; i < cells.size(); ++i) tau[i] = 0.5 * (faces[i] + faces[i + 1]);
+    p.add("tau", std::move(tau));
+  }
   if (closure_fields) {
     p.add("restitution", column(cells, [](const auto& c) { return c.restitution; }));
     p.add("p_s_frictional", column(cells, [](const auto& c) { return c.p_f; }));

@@ -115,6 +115,11 @@ struct SteadyBudgets {
 };
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x);
 
+// The grains' shear stress τ_s = (μs^c + μs^f) du_s/dz on each of the N + 1 faces [Pa], as the
+// residual's fluxes have it: the bed's half cell at face 0; at face N zero under a chute's water
+// surface, plane shear's upper wall's half cell.
+std::vector<double> face_solid_shear_stress(const SteadyProblem& problem, const Vector& x);
+
 // The worst of the three budgets (solid and fluid x-momentum over the gravity drive, fluctuation
 // energy over production + dissipation) as a fraction; closed means below kBudgetTolerance. The
 // energy budget's denominator is floored at what the converged residual can leave unbalanced

@@ -15,11 +15,62 @@
 #include "gwflow/dem/dem_case.hpp"
 #include "gwflow/io/output_dir.hpp"
 
+#include <ceres/version.h>
 #include <fmt/core.h>
+#include <sundials/sundials_config.h>
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace {
+
+// What `gwflow --version` says: gwflow's own version, the libraries it was built with, and the
+// external programs it drives as they are found on this machine.
+std::string version_text() {
+  std::string openfoam = "not found (gwflow foam needs Debian's openfoam)";
+  if (std::ifstream("/usr/bin/twoPhaseEulerFoam")) {
+    openfoam = "twoPhaseEulerFoam found";
+    std::ifstream rc("/usr/share/openfoam/etc/bashrc");
+    const std::regex version_line("WM_PROJECT_VERSION=(\\S+)");
+    std::smatch m;
+    for (std::string line; std::getline(rc, line);)
+      if (std::regex_search(line, m, version_line)) {
+        openfoam = "OpenFOAM " + m[1].str() + " (twoPhaseEulerFoam found)";
+        break;
+      }
+  }
+  return fmt::format("gwflow {}\n  built with SUNDIALS {}, Ceres {}, Eigen {}.{}.{}, CLI11 {}\n  LIGGGHTS: linked as a library "
+                     "(Debian's libliggghts)\n  OpenFOAM: {}",
+                     GWFLOW_VERSION, SUNDIALS_VERSION, CERES_VERSION_STRING, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
+                     EIGEN_MINOR_VERSION, CLI11_VERSION, openfoam);
+}
+
+// Levenshtein distance, for the closest subcommand to one mistyped.
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", version_text());
   gwflow::cli::add_solve_command(app);
   {  // every case-file key of a schema, its range, default and meaning (docs/user-guide.md's tables)
     auto* keys = app.add_subcommand("keys", "print every case-file key, its range, default and meaning");
@@ -39,6 +90,22 @@ int main(int argc, char** argv) {
   gwflow::cli::add_cg_command(app);
   gwflow::cli::add_dem_command(app);
   gwflow::cli::add_closures_command(app);
+  // A first word that is no subcommand: name it and the closest one (CLI11 would only say that a
+  // subcommand is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    const auto all = app.get_subcommands([](const CLI::App*) { return true; });
+    if (std::none_of(all.begin(), all.end(), [&](const CLI::App* c) { return c->get_name() == word; })) {
+      const CLI::App* best = *std::min_element(all.begin(), all.end(), [&](const CLI::App* a, const CLI::App* b) {
+        return edit_distance(word, a->get_name()) < edit_distance(word, b->get_name());
+      });
+      std::string names;
+      for (const CLI::App* c : all) names += (names.empty() ? "" : ", ") + c->get_name();
+      fmt::print(stderr, "error: '{}' is not a gwflow subcommand{}; the subcommands: {}\n", word,
+                 edit_distance(word, best->get_name()) <= 3 ? fmt::format(" (did you mean '{}'?)", best->get_name()) : "", names);
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

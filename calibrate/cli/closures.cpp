@@ -1,6 +1,7 @@
 // Thin front end of the closure checks: read the coarse-grained profiles and the case (the DEM's
 // material and the closures' constants), compare, write closures.csv, closures.json, closures.png.
 #include "closures.hpp"
+#include "../../io/cli/common_options.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -87,7 +88,7 @@ void add_closures_command(CLI::App& app) {
   cmd->add_option("--z-min", a->z_min, "ignore depths below [m] (default: where gwflow cg's balance check starts)");
   cmd->add_option("--min-alpha", a->min_alpha, "ignore depths below this solid fraction (default 0.05)");
   cmd->add_option("--out", a->out_dir, "output folder (default out/closures)");
-  cmd->add_flag("!--no-plot", a->plot, "do not draw closures.png");
+  add_no_plot(cmd, a->plot, "closures.png");
   cmd->callback([a]() { throw CLI::RuntimeError(run_closures(*a)); });
 }
 

@@ -1,6 +1,7 @@
 // Thin front end: gather the inputs (run manifest, then the command line), coarse-grain, write
 // profiles.csv, fields.h5, summary.json and profiles.png, report.
 #include "cg.hpp"
+#include "../../io/cli/common_options.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -168,7 +169,7 @@ void add_cg_command(CLI::App& app) {
   cmd->add_option("--z-origin", a->z_origin, "z from the box floor (box) or from the continuum's bed (base: the top of the frozen base; of a plane-shear cell's lower wall)")
       ->check(CLI::IsMember({"box", "base"}));
   cmd->add_option("--out", a->out_dir, "output folder (default out/cg)");
-  cmd->add_flag("!--no-plot", a->plot, "do not draw profiles.png");
+  add_no_plot(cmd, a->plot, "profiles.png");
   cmd->callback([a, cmd]() { throw CLI::RuntimeError(run_cg(*a, *cmd)); });
 }
 

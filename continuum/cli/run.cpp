@@ -1,6 +1,7 @@
 // Thin front ends of the transient column (`gwflow run`) and of the linear stability of its
 // steady state (`gwflow stability`).
 #include "run.hpp"
+#include "../../io/cli/common_options.hpp"
 
 #include <fmt/core.h>
 #include <fmt/os.h>
@@ -475,7 +476,7 @@ void common_options(CLI::App* cmd, RunArgs& a) {
   cmd->add_option_function<int>(
       "--cells", [&a](const int& n) { a.cells = n; }, "number of cells (overrides numerics.cells)");
   cmd->add_option("--set", a.sets, "override a case key: dotted.key=value (repeatable)");
-  cmd->add_flag("!--no-plot", a.plot, "do not draw the figure");
+  add_no_plot(cmd, a.plot, "the figure");
 }
 
 }  // namespace

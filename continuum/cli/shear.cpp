@@ -2,6 +2,7 @@
 // at uniform solid fractions and shear rates — a range, or the points of a CSV file (as a DEM
 // plane-shear series gives them) — written as shear.csv with Bagnold's scalings.
 #include "shear.hpp"
+#include "../../io/cli/common_options.hpp"
 
 #include <fmt/core.h>
 #include <fmt/os.h>
@@ -155,7 +156,7 @@ void add_shear_command(CLI::App& app) {
                   "e.g. grains.restitution_dry) set per row; every column is carried into shear.csv");
   cmd->add_option("--set", a->sets, "override a case key: dotted.key=value (repeatable)");
   cmd->add_option("--out", a->out_dir, "output folder (default out/<case name>_shear/)");
-  cmd->add_flag("!--no-plot", a->plot, "do not draw shear.png");
+  add_no_plot(cmd, a->plot, "shear.png");
   cmd->callback([a]() { throw CLI::RuntimeError(run_shear(*a)); });
 }
 

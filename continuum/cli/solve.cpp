@@ -1,5 +1,6 @@
 // Thin front end: parse arguments, call the library, write the outputs, report.
 #include "solve.hpp"
+#include "../../io/cli/common_options.hpp"
 
 #include <fmt/core.h>
 #include <fmt/os.h>
@@ -270,7 +271,7 @@ void add_solve_command(CLI::App& app) {
   cmd->add_flag("--verbose,-v", args->verbose, "print Newton and continuation progress");
   cmd->add_flag("--grid-check", args->grid_check,
                 "carry the steady flow to twice the cells and report the change of the surface velocity (summary.json: grid_check)");
-  cmd->add_flag("!--no-plot", args->plot, "do not draw profiles.png");
+  add_no_plot(cmd, args->plot, "profiles.png");
   cmd->callback([args]() { throw CLI::RuntimeError(run_solve(*args)); });
 }
 

@@ -2,6 +2,7 @@
 // (the same program, under mpirun for --np > 1): LIGGGHTS aborts the process on an error, and the
 // parent turns that abort into a clear message from LIGGGHTS' log.
 #include "dem.hpp"
+#include "../../io/cli/common_options.hpp"
 
 #include <fmt/core.h>
 #include <sys/wait.h>
@@ -173,7 +174,7 @@ void add_dem_command(CLI::App& app) {
   cmd->add_flag("--input-only", a->input_only, "only write in.liggghts (to run LIGGGHTS yourself)");
   cmd->add_flag("--worker", a->worker, "(internal) run the DEM in this process")->group("");
   cmd->add_flag("--terminal", a->terminal, "(internal) redraw one progress line")->group("");
-  cmd->add_flag("!--no-plot", a->plot, "do not draw steady.png");
+  add_no_plot(cmd, a->plot, "steady.png");
   cmd->callback([a]() {
 #ifdef GWFLOW_WITH_LIGGGHTS
     if (a->worker) throw CLI::RuntimeError(run_worker(*a));

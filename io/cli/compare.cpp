@@ -1,6 +1,7 @@
 // Thin front end: read two profile files, compare them field by field on their common depths,
 // write compare.csv, compare.json and a side-by-side plot.
 #include "compare.hpp"
+#include "common_options.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -70,7 +71,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("b", args->b, "reference profiles.csv")->required();
   cmd->add_option("--out", args->out_dir, "output folder (default out/compare)");
   cmd->add_option("--fields", args->fields, "fields to compare (default alpha_s u_s u_f theta p_s)")->delimiter(',');
-  cmd->add_flag("!--no-plot", args->plot, "do not draw compare.png");
+  add_no_plot(cmd, args->plot, "compare.png");
   cmd->callback([args]() { throw CLI::RuntimeError(run_compare(*args)); });
 }
 

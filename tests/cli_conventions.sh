@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The command-line conventions a new user meets first: `gwflow --version` names gwflow's version
+# and what it was built with; a mistyped subcommand is named with the closest one (exit 2); no
+# subcommand's --help shows a flag as if it took a value (`--no-plot{false}`).
+set -u
+gwflow=$1
+fail=0
+out=$("$gwflow" --version 2>&1); rc=$?
+[ $rc -eq 0 ] && grep -q "^gwflow [0-9]" <<<"$out" && grep -q "SUNDIALS" <<<"$out" || { echo "FAIL: --version (rc=$rc) -> $out"; fail=1; }
+out=$("$gwflow" sovle case.toml 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "did you mean 'solve'" <<<"$out" || { echo "FAIL: a mistyped subcommand (rc=$rc) -> $out"; fail=1; }
+out=$("$gwflow" frobnicate 2>&1); rc=$?
+[ $rc -eq 2 ] && grep -q "not a gwflow subcommand" <<<"$out" && ! grep -q "did you mean" <<<"$out" || { echo "FAIL: a far word (rc=$rc) -> $out"; fail=1; }
+for cmd in solve keys sweep run stability foam shear compare calibrate cg dem closures; do
+  help=$("$gwflow" "$cmd" --help 2>&1)
+  if grep -q "{false}\|{true}" <<<"$help"; then echo "FAIL: $cmd --help shows a flag's default as a value"; fail=1; fi
+done
+[ $fail -eq 0 ] && echo "the conventions hold"
+exit $fail

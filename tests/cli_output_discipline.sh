@@ -6,7 +6,8 @@
 #    that run (its staged files are removed; no half set, no temporary left);
 #  - a failed re-solve into an old folder leaves one run's files: its summary, not the old profiles;
 #  - summary.json's "files" lists exactly what the run wrote;
-#  - gwflow cg on a dump with binary junk exits 2 and writes nothing.
+#  - gwflow cg on a dump with binary junk exits 2 and writes nothing;
+#  - SIGINT or SIGTERM ends gwflow run cleanly: exit 130 or 143, its files complete and saying so.
 set -u
 gwflow=$1; cases=$2; data=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -67,6 +68,28 @@ printf 'ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp ff\n
 out=$("$gwflow" cg "$tmp/run" --out "$tmp/cg" --no-plot 2>&1); rc=$?
 [ $rc -eq 2 ] || { echo "FAIL (rc=$rc, want 2): cg on junk -> $out"; fail=1; }
 [ -z "$(ls -A "$tmp/cg" 2>/dev/null)" ] || { echo "FAIL (cg on junk wrote: $(ls -A "$tmp/cg"))"; fail=1; }
+
+# SIGINT or SIGTERM ends gwflow run after its current step: exit 128 + the signal, every history
+# row complete, the summary saying so; the next run's signal replaces the set whole.
+for sig in INT TERM; do
+  "$gwflow" run "$cases/rigid_bed_transient.toml" --until 1e9 --out "$tmp/signal" --no-plot > "$tmp/signal.log" 2>&1 &
+  pid=$!
+  sleep 2
+  kill -$sig $pid
+  wait $pid; rc=$?
+  want=$([ $sig = INT ] && echo 130 || echo 143)
+  [ $rc -eq $want ] || { echo "FAIL (rc=$rc, want $want): gwflow run stopped by SIG$sig -> $(tail -2 "$tmp/signal.log")"; fail=1; }
+  /usr/bin/python3 - "$tmp/signal" "SIG$sig" <<'PY' || fail=1
+import csv, json, os, sys
+d, sig = sys.argv[1], sys.argv[2]
+s = json.load(open(os.path.join(d, "summary.json")))
+assert s["interrupted"] == sig and not s["completed"], (s["interrupted"], s["message"])
+rows = list(csv.reader(open(os.path.join(d, "history.csv"))))
+assert len(rows) > 2 and all(len(r) == len(rows[0]) for r in rows), "a history row cut short"
+assert float(rows[-1][0]) <= float(s["end_time_s"]) + 1e-9
+assert not [f for f in os.listdir(d) if f.startswith(".partial")], os.listdir(d)
+PY
+done
 
 [ $fail -eq 0 ] && echo "every output refusal and failure as the discipline says"
 exit $fail

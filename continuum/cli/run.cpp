@@ -19,6 +19,7 @@
 #include "gwflow/continuum/stability/waves.hpp"
 #include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/continuum/transient/column.hpp"
+#include "gwflow/io/interrupt.hpp"
 #include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
 #include "gwflow/io/progress.hpp"
@@ -228,7 +229,6 @@ int run_transient(const RunArgs& args) {
   const fs::path out = args.out_dir.empty() ? fs::path("out") / (scene.name + "_run") : fs::path(args.out_dir);
   std::optional<OutputDir> folder = prepare_output_dir(out);
   if (!folder) return 2;
-  folder->keep();  // history.csv is written as the run goes
   TransientProblem problem(scene, grid_of(scene));
   Vector y;
   if (args.from_steady) {
@@ -243,7 +243,9 @@ int run_transient(const RunArgs& args) {
 
   std::vector<double> times;
   std::vector<Profiles> frames;
-  auto history = fmt::output_file((out / "history.csv").string());
+  // Staged like every output: an interrupted or failed run leaves an earlier run's history and
+  // summary together, never its own half beside them.
+  auto history = fmt::output_file(folder->stage("history.csv"));
   history.print("time,mean_solid_velocity,surface_velocity,solid_discharge,fluid_discharge,kinetic_energy,"
                 "fluctuation_energy,max_normal_velocity,solid_volume\n");
   ProgressBar bar(scene.name, until, "s simulated");
@@ -268,7 +270,16 @@ int run_transient(const RunArgs& args) {
     frames.push_back(problem.profiles(yy));
   };
   opt.on_progress = [&](double t) { bar.update(t); };
-  const TransientReport rep = integrate_transient(problem, y, opt);
+  // SIGINT or SIGTERM ends the run after its current step: the files are written up to there, the
+  // summary says so, and the exit status is 128 + the signal's number.
+  const InterruptGuard interrupts;
+  opt.on_step = [](double, const double*) { return InterruptGuard::received() == 0; };
+  TransientReport rep = integrate_transient(problem, y, opt);
+  const int signal = InterruptGuard::received();
+  if (signal) {
+    rep.completed = false;
+    rep.message = fmt::format("interrupted by {} at t = {:.6g} s", InterruptGuard::name(signal), rep.end_time);
+  }
   bar.finish();
   history.close();
 
@@ -300,6 +311,7 @@ int run_transient(const RunArgs& args) {
   j["wall_time_s"] = rep.wall_seconds;
   j["cells"] = problem.grid().cells();
   j["message"] = rep.message;
+  j["interrupted"] = signal ? nlohmann::json(InterruptGuard::name(signal)) : nlohmann::json(false);
   nlohmann::json params;
   for (const auto& [k, v] : resolved_parameters(scene)) params[k] = v;
   j["parameters"] = params;
@@ -308,7 +320,7 @@ int run_transient(const RunArgs& args) {
     write_plot(*folder, "history.png", "plot_history.py", [&](const std::string& png) {
       return std::vector<std::string>{folder->file("history.csv"), png, scene.name};
     });
-  folder->commit({"profiles.h5", "profiles.csv", "summary.json", "history.png"});
+  folder->commit({"history.csv", "profiles.h5", "profiles.csv", "summary.json", "history.png"});
   const TransientHistory h = history_of(problem, rep.end_time, y.data());
   fmt::print("{}: t = {:.4g} s in {} steps ({} residuals, {} Jacobians{}), {:.2f} s wall{}\n", scene.name, rep.end_time,
              rep.steps, rep.residual_evaluations, rep.jacobian_evaluations,
@@ -325,7 +337,7 @@ int run_transient(const RunArgs& args) {
              args.plot ? ",history.png" : "");
   if (!rep.completed) {
     fmt::print(stderr, "error: {}\n", rep.message);
-    return 1;
+    return signal ? 128 + signal : 1;
   }
   return 0;
 }

@@ -75,6 +75,13 @@ void OutputDir::write(const std::string& name, const std::function<void(const st
   if (std::find(written_.begin(), written_.end(), name) == written_.end()) written_.push_back(name);
 }
 
+std::string OutputDir::stage(const std::string& name) {
+  const fs::path temporary = path_ / fmt::format(".partial-{}-{}", static_cast<long>(::getpid()), name);
+  staged_[name] = temporary;
+  if (std::find(written_.begin(), written_.end(), name) == written_.end()) written_.push_back(name);
+  return temporary.string();
+}
+
 void OutputDir::commit(const std::vector<std::string>& outputs) {
   std::error_code ec;
   for (const auto& name : written_) {

@@ -41,6 +41,10 @@ class OutputDir {
   // temporary is removed and OutputError says which file and why; `name` itself is untouched.
   void write(const std::string& name, const std::function<void(const std::string& path)>& write);
 
+  // Stages `name` to be written as the run goes (a history): its temporary path, which the caller
+  // writes and closes before commit().
+  std::string stage(const std::string& name);
+
   // Renames every staged file over its name, then removes each of `outputs` that this run did not
   // write (an earlier run's). Throws OutputError where a rename fails.
   void commit(const std::vector<std::string>& outputs = {});

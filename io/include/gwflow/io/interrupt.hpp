@@ -1,0 +1,25 @@
+#pragma once
+// SIGINT and SIGTERM as a request to stop: while an InterruptGuard lives, either signal only sets
+// a flag that a long run polls (between its steps) to end cleanly — its files complete up to the
+// last step and a summary that says it was interrupted — instead of dying mid-write. A second
+// signal of the same kind while the first is being honoured ends the process as usual.
+#include <csignal>
+
+namespace gwflow {
+
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  // The signal received since the guard was made (SIGINT, SIGTERM), or 0.
+  static int received();
+  // "SIGINT", "SIGTERM".
+  static const char* name(int signal);
+
+ private:
+  struct sigaction old_int_{}, old_term_{};
+};
+
+}  // namespace gwflow

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# gwflow solve writes the four outputs; profiles.csv has exactly the documented header.
+# gwflow solve writes the four outputs; profiles.csv has exactly the documented header; summary.json
+# says what its convergence checked.
 set -eu
 gwflow=$1; cases=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -9,6 +10,17 @@ if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then test -s "$tmp/e/pro
 test "$(head -1 "$tmp/e/profiles.csv")" = "z,alpha_s,u_s,u_f,theta,p_s"
 test "$(($(wc -l < "$tmp/e/profiles.csv") - 1))" -eq 100
 grep -q '"converged": true' "$tmp/e/summary.json"
+# "converged" says what it checked: the tolerance met, or a round-off floor above it (the rigid
+# case's plug: ~4e-8 against 1e-10), each with the residual that makes it so.
+"$gwflow" solve "$cases/rigid_bed.toml" --no-plot --out "$tmp/r" > /dev/null
+/usr/bin/python3 - "$tmp/e/summary.json" "$tmp/r/summary.json" <<'PY'
+import json, sys
+for path, want in zip(sys.argv[1:], ("tolerance", "round-off floor")):
+    s = json.load(open(path))
+    assert s["converged"] and s["converged_to"] == want, (path, s["converged_to"])
+    assert (s["final_residual_norm"] <= s["tolerance"]) == (want == "tolerance"), (s["final_residual_norm"], s["tolerance"])
+    assert want == "tolerance" or s["final_residual_norm"] < s["tolerance"] ** 0.5
+PY
 # A dry scene leaves u_f empty.
 "$gwflow" solve "$cases/erodible_bed.toml" --cells 60 --set scene.fluid=none --set scene.slope_deg=20 --no-plot --out "$tmp/d"
 sed -n 2p "$tmp/d/profiles.csv" | grep -q '^[^,]*,[^,]*,[^,]*,,'

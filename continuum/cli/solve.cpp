@@ -235,8 +235,12 @@ int solve_into(const SolveArgs& args, const CaseDocument& doc_in, const Scene& s
       return std::vector<std::string>{folder.file("profiles.csv"), png, scene.name};
     });
   write_summary();
-  fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}\n",
-             scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm);
+  fmt::print("{}: converged in {} Newton iterations ({} continuation steps), {:.1f} ms, final residual {:.1e}{}\n",
+             scene.name, rep.newton_iterations, rep.continuation_steps, 1e3 * rep.wall_seconds, rep.residual_norm,
+             rep.residual_norm <= scene.numerics.tolerance
+                 ? ""
+                 : fmt::format(" (a round-off floor above numerics.tolerance = {:.0e}, below its square root: "
+                               "Newton lowers it no further)", scene.numerics.tolerance));
   if (s.plane_shear) {
     const PlaneShearSummary& p = *s.plane_shear;
     fmt::print("  mean αs {:.4f}, τ {:.4g} Pa, σ_n {:.4g} Pa, τ/σ_n {:.4f}, slip {:.4g} / {:.4g} m/s at the walls\n",

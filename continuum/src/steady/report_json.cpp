@@ -44,6 +44,13 @@ nlohmann::json steady_report_json(const SteadyProblem& problem, const SteadySumm
   j["continuation_steps"] = rep.continuation_steps;
   j["warm_start"] = rep.warm_start;
   j["final_residual_norm"] = rep.residual_norm;
+  // What "converged" checked: the residual at or below numerics.tolerance, or, above it, a
+  // round-off floor (the full Newton step below the state's round-off, or Newton stagnated at the
+  // end of a continuation, with the residual below √tolerance) — a frictional plug's stiff rows.
+  j["tolerance"] = problem.scene().numerics.tolerance;
+  j["converged_to"] = !rep.converged ? nlohmann::json(nullptr)
+                      : rep.residual_norm <= problem.scene().numerics.tolerance ? nlohmann::json("tolerance")
+                                                                               : nlohmann::json("round-off floor");
   j["wall_time_s"] = rep.wall_seconds;
   j["message"] = rep.message;
   if (rep.transient_column != ColumnMotion::unjudged) j["transient_start_column"] = to_string(rep.transient_column);

@@ -17,6 +17,7 @@
 
 #include <ceres/version.h>
 #include <fmt/core.h>
+#include <glog/logging.h>
 #include <sundials/sundials_config.h>
 #include <Eigen/Core>
 
@@ -68,6 +69,12 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ceres logs through glog: its warnings ("Logging before InitGoogleLogging()", a rank-deficient
+  // covariance) are not the user's to read — each subcommand says what a fit's σ means itself;
+  // errors still show.
+  google::InitGoogleLogging("gwflow");
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_ERROR;
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
   app.require_subcommand(1);
   app.set_version_flag("--version", version_text());

@@ -18,6 +18,7 @@ check "grains.density" "$cases/erodible_bed.toml" --set grains.density=-1
 check "mean_solid_fraction" "$cases/erodible_bed.toml" --set scene.mean_solid_fraction=0.8
 check "alpha_min" "$cases/erodible_bed.toml" --set friction.alpha_min=0.71
 check "slope_deg" "$cases/erodible_bed.toml" --set scene.slope_deg=95
+check "gwflow run" "$cases/rigid_bed.toml" --set scene.slope_deg=0  # a level chute: nothing to solve for
 check "restitution" "$cases/rigid_bed.toml" --set wall.restitution=2
 check "must be a number" "$cases/erodible_bed.toml" --set 'scene.depth="deep"'
 check "numerics.cells" "$cases/erodible_bed.toml" --cells -5

@@ -226,7 +226,10 @@ int run_calibrate(CalibrateArgs a) {
   write_text(*folder, "calibration.json", j.dump(2) + "\n");
   folder->commit({"calibrated.toml", "calibration.json", "fitted.csv"});
   for (size_t k = 0; k < r.keys.size(); ++k)
-    fmt::print("{:>28} = {:.6g} ± {:.2g}   (from {:.6g})\n", r.keys[k], r.values[k], r.standard_errors[k], r.initial[k]);
+    fmt::print("{:>28} = {:.6g} {}   (from {:.6g})\n", r.keys[k], r.values[k],
+               std::isfinite(r.standard_errors[k]) ? fmt::format("± {:.2g}", r.standard_errors[k])
+                                                   : std::string("(σ not defined: the data do not constrain it)"),
+               r.initial[k]);
   for (const auto& [field, rms] : r.rms_normalised_residual) fmt::print("  RMS residual {:>8}: {:.3f} σ\n", field, rms);
   for (const auto& [field, rms] : r.predicted_rms_normalised_residual)
     fmt::print("  RMS residual {:>8}: {:.3f} σ (predicted, not fitted)\n", field, rms);

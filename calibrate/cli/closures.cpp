@@ -8,6 +8,7 @@
 #include <fmt/os.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <fstream>
@@ -60,9 +61,11 @@ int run_closures(const ClosuresArgs& a) {
                                {"fitted_standard_error", k.fitted_error}, {"fit_at_bound", k.at_bound}, {"rms_relative_case", k.rms_relative_case},
                                {"rms_relative_fitted", k.rms_relative_fitted}, {"chi2_per_point_case", k.chi2_per_point_case},
                                {"chi2_per_point_fitted", k.chi2_per_point_fitted}};
-      fmt::print("  {:<13} RMS error {:6.1f} % with the case's {} = {:.4g}; {:6.1f} % with {} = {:.4g} ± {:.2g} fitted{}\n", k.name,
+      // σ is not a number where the fit's covariance is rank-deficient (the data do not tell the constant).
+      const std::string sigma = std::isfinite(k.fitted_error) ? fmt::format("± {:.2g}", k.fitted_error) : "(σ not defined: the data do not constrain it)";
+      fmt::print("  {:<13} RMS error {:6.1f} % with the case's {} = {:.4g}; {:6.1f} % with {} = {:.4g} {} fitted{}\n", k.name,
                  100 * k.rms_relative_case, k.fitted_constant, k.case_value, 100 * k.rms_relative_fitted, k.fitted_constant,
-                 k.fitted_value, k.fitted_error, k.at_bound ? " (on its bound)" : "");
+                 k.fitted_value, sigma, k.at_bound ? " (on its bound)" : "");
     }
     write_text(*folder, "closures.csv", csv);
     write_text(*folder, "closures.json", j.dump(2) + "\n");

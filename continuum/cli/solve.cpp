@@ -73,6 +73,13 @@ int run_solve(const SolveArgs& args) {
     return 2;
   }
 
+  if (!scene.is_plane_shear() && scene.slope == 0.0) {
+    // Nothing drives a level chute: its steady state is the column at rest, Θ = 0, which the
+    // solver's ln Θ cannot hold; the transient settles it.
+    fmt::print(stderr, "error: {}: 'scene.slope_deg' = 0: a level chute has no steady flow to solve for (its steady state is "
+               "the column at rest, Θ = 0); `gwflow run` settles the column from rest\n", args.case_path);
+    return 2;
+  }
   const fs::path out = args.out_dir.empty() ? fs::path("out") / scene.name : fs::path(args.out_dir);
   std::optional<OutputDir> folder = prepare_output_dir(out);  // checked before any work
   if (!folder) return 2;
@@ -206,8 +213,10 @@ int solve_into(const SolveArgs& args, const CaseDocument& doc_in, const Scene& s
     } else {
       // Every start of the cold path failed: a line each, cut short; the whole account (each start's
       // own tries, the coarse start's nested ones) is summary.json's "message".
-      fmt::print(stderr, "error: {}: no steady state found on {} cells: all {} starts failed — no profiles written\n",
-                 scene.name, problem.grid().cells(), rep.failed_starts.size());
+      fmt::print(stderr, "error: {}: no steady state found on {} cells: {} — no profiles written\n", scene.name,
+                 problem.grid().cells(),
+                 rep.failed_starts.size() == 1 ? std::string("its only start failed")
+                                               : fmt::format("all {} starts failed", rep.failed_starts.size()));
       constexpr size_t kLine = 320;
       for (const auto& f : rep.failed_starts) {
         std::string why = f.why;

@@ -87,6 +87,24 @@ check "numerics.cells" "$cases/erodible_bed.toml" --cells 0
 refused sweep "--samples" "$cases/sweeps/stress.toml" --samples 0
 refused sweep "--samples" "$cases/sweeps/stress.toml" --samples -3
 refused stability "scene.slop_deg" "$cases/erodible_bed.toml" --set scene.slop_deg=8 --no-plot
+# gwflow compare reads every value or says which it cannot (file, line, column); a field asked for
+# by --fields must be in both files; what it leaves out it says (a file cut short: the depths
+# outside its range).
+"$gwflow" solve "$cases/rigid_bed.toml" --cells 60 --no-plot --out "$tmp/ref" > /dev/null
+ref="$tmp/ref/profiles.csv"
+awk -F, 'NR == 5 {$2 = "nan"} {print}' OFS=, "$ref" > "$tmp/nan.csv"
+awk -F, 'NR == 6 {$3 = "inf"} {print}' OFS=, "$ref" > "$tmp/inf.csv"
+awk -F, 'NR == 7 {$3 = "abc"} {print}' OFS=, "$ref" > "$tmp/text.csv"
+cut -d, -f1-4,6 "$ref" > "$tmp/notheta.csv"
+refused compare "nan.csv:5: column 'alpha_s': 'nan' is not a finite number" "$tmp/nan.csv" "$ref" --no-plot
+refused compare "inf.csv:6: column 'u_s': 'inf' is not a finite number" "$tmp/inf.csv" "$ref" --no-plot
+refused compare "text.csv:7: column 'u_s': 'abc' is not a finite number" "$tmp/text.csv" "$ref" --no-plot
+refused compare "has no column 'theta'" "$tmp/notheta.csv" "$ref" --fields alpha_s,theta --no-plot
+head -20 "$ref" > "$tmp/cut.csv"
+out=$("$gwflow" compare "$tmp/cut.csv" "$ref" --out "$tmp/cmp" --no-plot 2>&1)
+grep -q "41 of B's 60 depths lie outside A's z range" <<<"$out" || { echo "FAIL (a file cut short compared without a word): $out"; fail=1; }
+rm -rf "$tmp/cmp"
+
 # Plane shear: a chute's keys refused by name, and the paths that do not take it.
 check "scene.slope_deg" "$cases/plane_shear.toml" --set scene.slope_deg=5
 check "shear.wall_speed" "$cases/rigid_bed.toml" --set shear.wall_speed=1

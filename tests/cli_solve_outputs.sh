@@ -87,11 +87,16 @@ echo "compare ok"
 set +e; "$gwflow" calibrate --case "$cases/erodible_bed.toml" --params zeta "$tmp/e/profiles.csv" 2>/dev/null; rc=$?; set -e
 test $rc -eq 2
 test -s "$tmp/cmp/compare.json"
-# A data point whose value is not a number is left out, and said: the count in calibration.json and
-# a warning naming the run and field (one Θ of 100 turned into nan).
-awk -F, 'NR == 11 { $5 = "nan" } { print }' OFS=, "$tmp/e/profiles.csv" > "$tmp/nan.csv"
-out=$("$gwflow" calibrate "$cases/erodible_bed.toml" "$tmp/nan.csv" --set numerics.cells=100 --fit grains.restitution_dry=0.5:0.98 \
+# A data point without a value (an empty field) is left out, and said: the count in calibration.json
+# and a warning naming the run and field (one Θ of 100 emptied); one that is not a number ("nan") is
+# refused, naming the file, line and column.
+awk -F, 'NR == 11 { $5 = "" } { print }' OFS=, "$tmp/e/profiles.csv" > "$tmp/empty.csv"
+out=$("$gwflow" calibrate "$cases/erodible_bed.toml" "$tmp/empty.csv" --set numerics.cells=100 --fit grains.restitution_dry=0.5:0.98 \
   --sigma alpha_s=0.005 --sigma u_s=0.005 --sigma theta=1e-4 --out "$tmp/cal3")
+awk -F, 'NR == 11 { $5 = "nan" } { print }' OFS=, "$tmp/e/profiles.csv" > "$tmp/nan.csv"
+set +e; nan=$("$gwflow" calibrate "$cases/erodible_bed.toml" "$tmp/nan.csv" --set numerics.cells=100 \
+  --fit grains.restitution_dry=0.5:0.98 --sigma alpha_s=0.005 --sigma u_s=0.005 --sigma theta=1e-4 --out "$tmp/cal4" 2>&1); rc=$?; set -e
+test $rc -eq 2 && grep -q "nan.csv:11: column 'theta': 'nan' is not a finite number" <<<"$nan"
 grep -q "theta: 1 data point inside the model's column left out" <<<"$out"
 /usr/bin/python3 -c "import json,sys; u=json.load(open('$tmp/cal3/calibration.json'))['unusable_points']; sys.exit(list(u.values()) != [1])"
 echo "calibrate ok"

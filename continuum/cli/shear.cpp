@@ -52,9 +52,8 @@ Table read_table(const std::string& path) {
   for (const auto& fields : csv.rows) {
     std::vector<double> v;
     for (const auto& s : fields) {
-      char* end = nullptr;
-      const double x = std::strtod(s.c_str(), &end);
-      v.push_back(!s.empty() && end && *end == '\0' ? x : NAN);
+      double x;
+      v.push_back(parse_number(s, x) ? x : NAN);  // the columns it reads are checked below
     }
     t.rows.push_back(std::move(v));
   }

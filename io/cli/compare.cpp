@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 
@@ -21,6 +22,7 @@ namespace {
 struct CompareArgs {
   std::string a, b, out_dir = "out/compare";
   std::vector<std::string> fields{"alpha_s", "u_s", "u_f", "theta", "p_s"};
+  bool fields_given = false;  // --fields named them: each must be in both files
   bool plot = true;
 };
 
@@ -35,26 +37,52 @@ int run_compare(const CompareArgs& args) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
+  // A field named by --fields that a file lacks is an error; of the default fields, one that is not
+  // in both files (u_f of a dry run) is said, not compared.
+  std::vector<std::string> not_compared;
+  for (const auto& f : args.fields)
+    for (const auto& [p, path] : {std::pair{&a, &args.a}, std::pair{&b, &args.b}})
+      if (!p->has(f)) {
+        if (args.fields_given) {
+          fmt::print(stderr, "error: --fields {}: {} has no column '{}'\n", f, *path, f);
+          return 2;
+        }
+        if (std::find(not_compared.begin(), not_compared.end(), f) == not_compared.end()) not_compared.push_back(f);
+      }
   // On b's depths inside a's range; a is interpolated.
   const auto rows = compare_profiles(a, b, args.fields, true);
   if (rows.empty()) {
     fmt::print(stderr, "error: no field in common with values on a common depth range ({} vs {})\n", args.a, args.b);
     return 2;
   }
-  std::string csv = "field,points,rms,max,relative_rms,relative_max\n";
+  for (const auto& f : args.fields)
+    if (a.has(f) && b.has(f) && std::none_of(rows.begin(), rows.end(), [&](const FieldComparison& r) { return r.name == f; }))
+      not_compared.push_back(f);  // no value at any common depth (an empty column)
+  std::string csv = "field,points,left_out,outside_range,rms,max,relative_rms,relative_max\n";
   fmt::print("{:>9} {:>7} {:>12} {:>12} {:>12} {:>12}\n", "field", "points", "RMS", "max", "RMS/RMS(B)", "max/max|B|");
   for (const auto& r : rows) {
-    csv += fmt::format("{},{},{:.6e},{:.6e},{:.6e},{:.6e}\n", r.name, r.points, r.rms, r.max, r.relative_rms, r.relative_max);
+    csv += fmt::format("{},{},{},{},{:.6e},{:.6e},{:.6e},{:.6e}\n", r.name, r.points, r.left_out, r.outside, r.rms, r.max,
+                       r.relative_rms, r.relative_max);
     fmt::print("{:>9} {:>7} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}\n", r.name, r.points, r.rms, r.max, r.relative_rms,
                r.relative_max);
   }
   write_text(*folder, "compare.csv", csv);
+  // What was not compared, said: nothing is dropped without a word.
+  for (const auto& r : rows)
+    if (r.left_out > 0)
+      fmt::print(stderr, "warning: {}: {} of B's depths in range have no value in A or B (an empty field) and are left out\n",
+                 r.name, r.left_out);
+  if (!rows.empty() && rows.front().outside > 0)
+    fmt::print(stderr, "warning: {} of B's {} depths lie outside A's z range ({:.4g} to {:.4g} m): compared on the {} inside it only\n",
+               rows.front().outside, b.z.size(), a.z.front(), a.z.back(), b.z.size() - rows.front().outside);
+  if (!not_compared.empty()) fmt::print("not compared (not in both files, or no values): {}\n", fmt::join(not_compared, ", "));
   nlohmann::json j;
   j["a"] = args.a;
   j["b"] = args.b;
   for (const auto& r : rows)
-    j["fields"][r.name] = {{"points", r.points}, {"rms", r.rms}, {"max", r.max}, {"relative_rms", r.relative_rms},
-                           {"relative_max", r.relative_max}};
+    j["fields"][r.name] = {{"points", r.points}, {"left_out", r.left_out}, {"outside_range", r.outside}, {"rms", r.rms},
+                           {"max", r.max}, {"relative_rms", r.relative_rms}, {"relative_max", r.relative_max}};
+  j["not_compared"] = not_compared;
   write_text(*folder, "compare.json", j.dump(2) + "\n");
   if (args.plot)
     write_plot(*folder, "compare.png", "plot_compare.py", [&](const std::string& png) { return std::vector<std::string>{args.a, args.b, png}; });
@@ -70,7 +98,9 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("a", args->a, "profiles.csv to judge")->required();
   cmd->add_option("b", args->b, "reference profiles.csv")->required();
   cmd->add_option("--out", args->out_dir, "output folder (default out/compare)");
-  cmd->add_option("--fields", args->fields, "fields to compare (default alpha_s u_s u_f theta p_s)")->delimiter(',');
+  cmd->add_option("--fields", args->fields, "fields to compare, each in both files (default alpha_s,u_s,u_f,theta,p_s: those in both)")
+      ->delimiter(',')
+      ->each([args](const std::string&) { args->fields_given = true; });
   add_no_plot(cmd, args->plot, "compare.png");
   cmd->callback([args]() { throw CLI::RuntimeError(run_compare(*args)); });
 }

@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -20,6 +22,23 @@ std::vector<std::string> split(std::string line) {
 }
 }  // namespace
 
+bool parse_number(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end && *end == '\0';
+}
+
+double CsvTable::number(size_t row, size_t col, bool empty_allowed) const {
+  const std::string& text = rows.at(row).at(col);
+  if (text.empty() && empty_allowed) return NAN;
+  double v;
+  if (!parse_number(text, v) || !std::isfinite(v))
+    throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not a finite number{}", path, lines.at(row), header.at(col),
+                                         text, empty_allowed ? " (an empty field is the missing value)" : ""));
+  return v;
+}
+
 int CsvTable::column(const std::string& name) const {
   for (size_t k = 0; k < header.size(); ++k)
     if (header[k] == name) return static_cast<int>(k);
@@ -32,6 +51,7 @@ CsvTable read_csv_table(const std::string& path) {
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
   CsvTable t;
+  t.path = path;
   t.header = split(line);
   for (int row = 2; std::getline(in, line); ++row) {
     if (line.empty() || line == "\r") continue;

@@ -52,9 +52,9 @@ Profiles Profiles::read_csv(const std::string& path) {
   if (header.empty() || header[0] != "z") throw std::runtime_error(path + ": the first column must be z");
   Profiles p;
   std::vector<std::vector<double>> cols(header.size() - 1);
-  for (const auto& cells : t.rows) {
-    p.z.push_back(std::stod(cells[0]));
-    for (size_t k = 1; k < cells.size(); ++k) cols[k - 1].push_back(cells[k].empty() ? NAN : std::stod(cells[k]));
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    p.z.push_back(t.number(r, 0, false));
+    for (size_t k = 1; k < header.size(); ++k) cols[k - 1].push_back(t.number(r, k, true));
   }
   for (size_t k = 1; k < header.size(); ++k) p.columns.emplace_back(header[k], std::move(cols[k - 1]));
   return p;
@@ -167,12 +167,18 @@ std::vector<FieldComparison> compare_profiles(const Profiles& a, const Profiles&
     if (!a.has(name) || !b.has(name)) continue;
     const auto& va = a.get(name);
     const auto& vb = b.get(name);
-    FieldComparison c{name, 0, 0.0, 0.0, 0.0, 0.0};
+    FieldComparison c{name, 0, 0, 0, 0.0, 0.0, 0.0, 0.0};
     double sum_b2 = 0, max_b = 0, sum_d2 = 0;
     for (size_t i = 0; i < b.z.size(); ++i) {
-      if (common_range_only && (b.z[i] < a.z.front() || b.z[i] > a.z.back())) continue;
+      if (common_range_only && (b.z[i] < a.z.front() || b.z[i] > a.z.back())) {
+        ++c.outside;
+        continue;
+      }
       const double v = vb[i], d = at(va, b.z[i]) - v;
-      if (!std::isfinite(v) || !std::isfinite(d)) continue;
+      if (!std::isfinite(v) || !std::isfinite(d)) {
+        ++c.left_out;
+        continue;
+      }
       ++c.points;
       sum_b2 += v * v;
       max_b = std::max(max_b, std::abs(v));

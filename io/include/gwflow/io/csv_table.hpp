@@ -13,8 +13,16 @@ struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::vector<int> lines;  // each row's line number in the file (the header is line 1)
+  std::string path;        // the file, for messages
   int column(const std::string& name) const;  // its index, −1 if absent
+  // The field of row `row` in column `col` as a finite number; an empty field is NaN (the missing
+  // value) where `empty_allowed`. Throws std::runtime_error "PATH:LINE: column 'NAME': 'TEXT' is not
+  // a finite number" for text, "nan" or "inf" (a reader never drops what it cannot read).
+  double number(size_t row, size_t col, bool empty_allowed) const;
 };
+
+// The text as a number where all of it is one (strtod's syntax), else false.
+bool parse_number(const std::string& text, double& value);
 
 // Throws std::runtime_error ("PATH: cannot open", "PATH: empty file", "PATH:LINE: n fields, header has m").
 CsvTable read_csv_table(const std::string& path);

@@ -42,6 +42,8 @@ namespace gwflow {
 struct FieldComparison {
   std::string name;
   int points;                        // depths of b compared
+  int left_out = 0;                  // depths of b in range where a or b has no value (an empty field)
+  int outside = 0;                   // depths of b outside a's z range (with common_range_only)
   double rms, max;                   // of a − b, in the field's units
   double relative_rms, relative_max; // over the RMS and the max of |b|
 };

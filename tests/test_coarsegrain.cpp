@@ -4,6 +4,7 @@
 // correlated series with a known standard error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -556,6 +557,50 @@ TEST(DumpReading, BadFramesAreReportedSkippedAndCounted) {
         EXPECT_DOUBLE_EQ(a[i], b[i]) << name;
       }
   }
+}
+
+// Particle ids map to rows in memory proportional to the particles: ids scaled by 1e12 (a dense
+// table would need 8 TB) give the same profiles. A particle whose z is not a number, or an id that
+// appears twice, makes its frame skipped and said, not the particle silently dropped (which
+// changed the mass without a word).
+TEST(DumpReading, SparseIdsAndUnreadableParticlesAreHandledAndSaid) {
+  TempDir dir;
+  auto frames = moving_frames(4);
+  {
+    std::ofstream ok(dir.path / "ok.txt");
+    for (const auto& f : frames) write_text_frame(ok, f);
+  }
+  auto column = [](const cg::Table& t, const std::string& name) {
+    return static_cast<std::size_t>(std::find(t.columns.begin(), t.columns.end(), name) - t.columns.begin());
+  };
+  auto sparse = frames;
+  for (auto& f : sparse) {
+    const std::size_t id = column(f, "id");
+    for (std::size_t r = 0; r < f.rows(); ++r) f.values[r * f.columns.size() + id] *= 1e12;
+  }
+  auto bad = frames;
+  bad[1].values[3 * bad[1].columns.size() + column(bad[1], "z")] = NAN;                      // a particle's z
+  bad[2].values[5 * bad[2].columns.size() + column(bad[2], "id")] = bad[2].values[column(bad[2], "id")];  // id twice
+  {
+    std::ofstream s(dir.path / "sparse.txt"), b(dir.path / "bad.txt");
+    for (const auto& f : sparse) write_text_frame(s, f);
+    for (const auto& f : bad) write_text_frame(b, f);
+  }
+  const auto ref = cg::coarse_grain(options_for({(dir.path / "ok.txt").string()}));
+  const auto sp = cg::coarse_grain(options_for({(dir.path / "sparse.txt").string()}));
+  EXPECT_EQ(sp.frames_used, 4);
+  for (const auto& name : {"alpha_s", "u_s", "theta"}) {
+    const auto& a = sp.profiles.get(name);
+    const auto& b = ref.profiles.get(name);
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!std::isnan(b[i])) EXPECT_DOUBLE_EQ(a[i], b[i]) << name;
+  }
+  const auto r = cg::coarse_grain(options_for({(dir.path / "bad.txt").string()}));
+  EXPECT_EQ(r.frames_used, 2);
+  EXPECT_EQ(r.frames_skipped, 2);
+  ASSERT_EQ(r.problems.size(), 2u);
+  EXPECT_NE(r.problems[0].find("not a finite number"), std::string::npos) << r.problems[0];
+  EXPECT_NE(r.problems[1].find("appears twice"), std::string::npos) << r.problems[1];
 }
 
 // A missing column is named with the columns the frame does have; a binary dump without column

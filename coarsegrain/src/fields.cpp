@@ -105,8 +105,41 @@ struct Particle {
   bool frozen;
 };
 
+// A frame's particle ids to their rows, in memory proportional to the particles, not to the largest
+// id (a dump's ids may be sparse: LIGGGHTS' tags after deletions, another code's 64-bit ids): a
+// dense table where the ids are compact (the usual 1…N), else sorted (id, row) pairs.
+class IdIndex {
+ public:
+  void build(std::vector<std::pair<std::int64_t, std::int64_t>> id_rows, std::int64_t timestep) {
+    std::sort(id_rows.begin(), id_rows.end());
+    for (std::size_t k = 1; k < id_rows.size(); ++k)
+      if (id_rows[k].first == id_rows[k - 1].first)
+        throw DumpError(fmt::format("particle frame at timestep {}: particle id {} appears twice", timestep, id_rows[k].first));
+    dense_.clear();
+    sparse_.clear();
+    const std::int64_t largest = id_rows.empty() ? 0 : id_rows.back().first;
+    if (!id_rows.empty() && id_rows.front().first >= 0 && largest <= 8 * static_cast<std::int64_t>(id_rows.size()) + 1024) {
+      dense_.assign(static_cast<std::size_t>(largest) + 1, -1);
+      for (const auto& [id, row] : id_rows) dense_[static_cast<std::size_t>(id)] = row;
+    } else {
+      sparse_ = std::move(id_rows);
+    }
+  }
+  // The row of `id`, −1 where the frame has no such particle.
+  std::int64_t row_of(std::int64_t id) const {
+    if (!dense_.empty() || sparse_.empty())
+      return id >= 0 && id < static_cast<std::int64_t>(dense_.size()) ? dense_[static_cast<std::size_t>(id)] : -1;
+    const auto it = std::lower_bound(sparse_.begin(), sparse_.end(), std::pair<std::int64_t, std::int64_t>{id, INT64_MIN});
+    return it != sparse_.end() && it->first == id ? it->second : -1;
+  }
+
+ private:
+  std::vector<std::int64_t> dense_;
+  std::vector<std::pair<std::int64_t, std::int64_t>> sparse_;
+};
+
 template <class PointKernelFor, class LineKernel>
-std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vector<std::int64_t>& id_to_row,
+std::vector<double> accumulate(const std::vector<Particle>& ps, const IdIndex& id_to_row,
                                const Table* contacts, const CoarseGrainSettings& s, double area, FrameStats& stats,
                                PointKernelFor&& point_kernel, const LineKernel& line_kernel) {
   const Grid& g = s.grid;
@@ -198,10 +231,7 @@ std::vector<double> accumulate(const std::vector<Particle>& ps, const std::vecto
     for (std::size_t r = 0; r < c.rows(); ++r) {
       ++stats.contacts;
       const auto id1 = static_cast<std::int64_t>(c.at(r, cid1)), id2 = static_cast<std::int64_t>(c.at(r, cid2));
-      auto row_of = [&](std::int64_t id) -> std::int64_t {
-        return id >= 0 && id < static_cast<std::int64_t>(id_to_row.size()) ? id_to_row[id] : -1;
-      };
-      const std::int64_t r1 = row_of(id1), r2 = row_of(id2);
+      const std::int64_t r1 = id_to_row.row_of(id1), r2 = id_to_row.row_of(id2);
       if (r1 < 0 || r2 < 0)
         throw DumpError(fmt::format("contact frame at timestep {}: particle id {} is not in the particle frame", c.timestep,
                                     r1 < 0 ? id1 : id2));
@@ -285,9 +315,8 @@ std::vector<double> coarse_grain_frame(const Table& t, const Table* contacts, co
   if (!(area > 0.0)) throw DumpError(fmt::format("frame at timestep {}: the box has no x–y area", t.timestep));
 
   std::vector<Particle> ps(t.rows());
-  std::int64_t max_id = 0;
-  for (std::size_t r = 0; r < t.rows(); ++r) max_id = std::max<std::int64_t>(max_id, static_cast<std::int64_t>(t.at(r, cid)));
-  std::vector<std::int64_t> id_to_row(static_cast<std::size_t>(max_id) + 1, -1);
+  std::vector<std::pair<std::int64_t, std::int64_t>> id_rows;
+  id_rows.reserve(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     Particle& q = ps[r];
     q.x = t.at(r, cx);
@@ -300,8 +329,13 @@ std::vector<double> coarse_grain_frame(const Table& t, const Table* contacts, co
     q.v[1] = t.at(r, cvy);
     q.v[2] = t.at(r, cvz);
     q.frozen = ctype >= 0 && s.frozen_types.count(static_cast<int>(t.at(r, ctype))) > 0;
-    const auto id = static_cast<std::int64_t>(t.at(r, cid));
-    if (id >= 0) id_to_row[static_cast<std::size_t>(id)] = static_cast<std::int64_t>(r);
+    // A particle the fields cannot place or weigh is not dropped: its frame is refused (and skipped,
+    // counted and said by the caller).
+    for (const double v : {q.x, q.y, q.z, q.r, q.m, q.v[0], q.v[1], q.v[2]})
+      if (!std::isfinite(v))
+        throw DumpError(fmt::format("particle frame at timestep {}: particle id {:.0f} has a position, size, mass or velocity "
+                                    "that is not a finite number", t.timestep, t.at(r, cid)));
+    id_rows.emplace_back(static_cast<std::int64_t>(t.at(r, cid)), static_cast<std::int64_t>(r));
     ++stats.particles;
     if (q.frozen) {
       ++stats.frozen;
@@ -313,6 +347,8 @@ std::vector<double> coarse_grain_frame(const Table& t, const Table* contacts, co
       stats.diameter_sum += 2.0 * q.r;
     }
   }
+  IdIndex id_to_row;
+  id_to_row.build(std::move(id_rows), t.timestep);
   if (contacts && contacts->timestep != t.timestep)
     throw DumpError(fmt::format("contact frame at timestep {} paired with particle frame at timestep {}", contacts->timestep,
                                 t.timestep));

@@ -23,6 +23,7 @@ check "restitution" "$cases/rigid_bed.toml" --set wall.restitution=2
 check "must be a number" "$cases/erodible_bed.toml" --set 'scene.depth="deep"'
 check "numerics.cells" "$cases/erodible_bed.toml" --cells -5
 check "cannot open" "$tmp/missing.toml"
+check "is a folder, not a case file" "$cases"
 printf '[scene]\nbed = "erodible"\n' > "$tmp/short.toml"
 check "missing key" "$tmp/short.toml"
 printf 'this is = = not toml\n' > "$tmp/bad.toml"

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -207,6 +208,9 @@ std::string case_stem(const std::string& path) {
 }
 
 std::string read_case_text(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw CaseError(fmt::format("{}: is a folder, not a case file (a .toml file; cases/ holds examples)", path));
   std::ifstream f(path);
   if (!f) throw CaseError(fmt::format("{}: cannot open the case file", path));
   std::stringstream ss;

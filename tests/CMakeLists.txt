@@ -26,6 +26,8 @@ add_test(NAME docs.keys_tables COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs_key
 # The command line as a user meets it: each class of bad input is refused with exit status 2 and
 # no output written; the two Table 1 cases write the four outputs.
 add_test(NAME cli.bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
+# gwflow sweep --resume: an interrupted sweep, resumed, is the uninterrupted one (but the timings).
+add_test(NAME cli.sweep_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_resume.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
 # The conventions a new user meets first: --version, a mistyped subcommand, flags in --help.
 add_test(NAME cli.conventions COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions.sh $<TARGET_FILE:gwflow>)
 # The output discipline: folders checked before any work, files staged and committed together.

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -36,7 +37,42 @@ struct SweepArgs {
   std::vector<std::string> sets;  // appended to sweep.sets
   bool print_cases = false;
   bool grid_check = false;
+  bool resume = false;  // keep the finished rows already in --out and run the rest
 };
+
+// The complete rows of a sweep's row file: each line ended by a newline and with the header's
+// number of fields (a sweep killed mid-write leaves its last line short or unterminated), keyed by
+// the case index; a case's first complete row wins.
+void read_finished_rows(const fs::path& file, std::map<int, std::string>& rows) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = sweep_csv_header();
+  const auto fields = std::count(header.begin(), header.end(), ',') + 1;
+  for (size_t at = 0, end; (end = text.find('\n', at)) != std::string::npos; at = end + 1) {
+    const std::string line = text.substr(at, end - at);
+    if (line.empty() || std::count(line.begin(), line.end(), ',') + 1 != fields) continue;
+    try {
+      size_t used = 0;
+      const int index = std::stoi(line, &used);
+      if (used == line.find(',')) rows.emplace(index, line);
+    } catch (const std::exception&) {
+      // not a row: its first field is no case index
+    }
+  }
+}
+
+// The row files a sweep in `dir` leaves: each rank's, and the rows an earlier --resume gathered.
+std::vector<fs::path> row_files(const fs::path& dir) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if ((name.rfind("sweep.rank", 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".csv") || name == "sweep.finished.csv")
+      files.push_back(e.path());
+  }
+  return files;
+}
 
 int run_sweep(const SweepArgs& args) {
   int rank = 0, size = 1;
@@ -91,6 +127,33 @@ int run_sweep(const SweepArgs& args) {
     if (rank == 0) fmt::print(stderr, "error: {}\n", e.what());
     return finish(2);
   }
+  // --resume: the finished rows of an earlier run in this folder (its ranks' files, whatever their
+  // number, and what an earlier resume gathered) go into sweep.finished.csv, and only the other
+  // cases run, shared among this run's ranks as a full run shares them. Without it an earlier
+  // run's rows are dropped: each row file starts empty.
+  std::map<int, std::string> finished;
+  if (rank == 0) {
+    if (args.resume)
+      for (const auto& f : row_files(args.out_dir)) read_finished_rows(f, finished);
+    for (const auto& f : row_files(args.out_dir)) fs::remove(f);
+    if (!finished.empty()) {
+      auto f = fmt::output_file((fs::path(args.out_dir) / "sweep.finished.csv").string());
+      for (const auto& [index, line] : finished) f.print("{}\n", line);
+    }
+  }
+#ifdef GWFLOW_WITH_MPI
+  MPI_Barrier(MPI_COMM_WORLD);
+#endif
+  if (args.resume && rank != 0) read_finished_rows(fs::path(args.out_dir) / "sweep.finished.csv", finished);
+  {
+    std::vector<SweepCase> remaining;
+    for (const auto& c : cases)
+      if (!finished.count(c.index)) remaining.push_back(c);
+    if (rank == 0 && args.resume)
+      fmt::print("sweep: resuming with {} finished case(s) of {}; {} to run\n", cases.size() - remaining.size(), cases.size(),
+                 remaining.size());
+    cases = std::move(remaining);
+  }
   const fs::path part = fs::path(args.out_dir) / fmt::format("sweep.rank{}.csv", rank);
   {
     auto f = fmt::output_file(part.string());
@@ -110,15 +173,9 @@ int run_sweep(const SweepArgs& args) {
   MPI_Barrier(MPI_COMM_WORLD);
 #endif
   if (rank == 0) {
-    std::vector<std::pair<int, std::string>> rows;
-    for (int r = 0; r < size; ++r) {
-      const fs::path p = fs::path(args.out_dir) / fmt::format("sweep.rank{}.csv", r);
-      std::ifstream in(p);
-      std::string line;
-      while (std::getline(in, line)) rows.emplace_back(std::stoi(line.substr(0, line.find(','))), line);
-      fs::remove(p);
-    }
-    std::sort(rows.begin(), rows.end());
+    std::map<int, std::string> merged;
+    for (const auto& f : row_files(args.out_dir)) read_finished_rows(f, merged);
+    const std::vector<std::pair<int, std::string>> rows(merged.begin(), merged.end());
     std::map<std::string, int> counts, transient_counts, long_wave_counts, failed_columns, grid_changes, depth_counts,
         failed_depth_counts;
     double seconds = 0;
@@ -164,6 +221,7 @@ int run_sweep(const SweepArgs& args) {
     for (const auto& [k, v] : failed_depth_counts) fmt::print("  {:>13}: {}\n", k, v);
     if (!grid_changes.empty()) fmt::print("  grid check on the steady flows, |Δu_s| / u_s from N to 2N cells:\n");
     for (const auto& [k, v] : grid_changes) fmt::print("  {:>13}: {}\n", k.substr(2), v);
+    for (const auto& f : row_files(args.out_dir)) fs::remove(f);  // merged into sweep.csv
     fmt::print("  wrote {}\n", (fs::path(args.out_dir) / "sweep.csv").string());
   }
   return finish(0);
@@ -196,6 +254,9 @@ void add_sweep_command(CLI::App& app) {
                   "override a key of both base cases (after sweep.sets), e.g. --set closures.dissipation=jenkins_extended (repeatable)");
   cmd->add_flag("--grid-check", args->grid_check,
                 "carry each steady flow to N/2 and 2N cells: the grid's error estimate, case by case (grid_change_* columns)");
+  cmd->add_flag("--resume", args->resume,
+                "keep the finished rows an interrupted sweep left in --out (its sweep.rank*.csv) and run only the other "
+                "cases: the same sweep.csv as one uninterrupted run, but for the timings");
   cmd->add_flag("--print-cases", args->print_cases,
                 "print each case (all, or those of --only) as a gwflow solve command line with its exact inputs, "
                 "and run nothing");

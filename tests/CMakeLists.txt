@@ -1,6 +1,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# COST on the default suite's slowest tests (tens of seconds each) starts them first where ctest has
+# no timings yet (a fresh build, as CI's), so that two cores share the work instead of one ending it.
+#
 # The default suite's unit and integration tests, and the cold path's slow regression scenes in an
 # executable of their own under the label `regression` (ctest -L regression; the default suite,
 # ./run_tests.sh, leaves them out).
@@ -48,7 +51,7 @@ set_tests_properties(long.foam_rigid PROPERTIES LABELS long TIMEOUT 3600)
 # OpenFOAM and closures.preset = openfoam agree (issue 7): the rigid case on 16 cells in the default
 # suite (~40 s); both Table 1 cases on 62 cells as a long test (~20 min).
 add_test(NAME cli.foam_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam_agree.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
-set_tests_properties(cli.foam_agree PROPERTIES TIMEOUT 600)
+set_tests_properties(cli.foam_agree PROPERTIES TIMEOUT 600 COST 700)
 add_test(NAME long.foam_agree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_foam_agree.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases long)
 set_tests_properties(long.foam_agree PROPERTIES LABELS long TIMEOUT 3600)
 # The full stress test (1,000 cases, minutes): ctest -L long
@@ -71,19 +74,19 @@ if(TARGET gwflow_python)
 endif()
 # Coarse-graining a real LIGGGHTS run (a small steady chute, about a minute).
 add_test(NAME cg.small_chute COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cg_small_chute.sh $<TARGET_FILE:gwflow> ${CMAKE_CURRENT_SOURCE_DIR}/data)
-set_tests_properties(cg.small_chute PROPERTIES TIMEOUT 600)
+set_tests_properties(cg.small_chute PROPERTIES TIMEOUT 600 COST 800)
 # gwflow dem: the small chute to its steady state, its energy balance, and gwflow cg on its output.
 if(GWFLOW_WITH_LIGGGHTS)
   add_test(NAME dem.small_chute COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_small_chute.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
-  set_tests_properties(dem.small_chute PROPERTIES TIMEOUT 900)
+  set_tests_properties(dem.small_chute PROPERTIES TIMEOUT 900 COST 900)
 endif()
 if(GWFLOW_WITH_LIGGGHTS)
   add_test(NAME dem.collision COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_collision.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
-  set_tests_properties(dem.collision PROPERTIES TIMEOUT 300)
+  set_tests_properties(dem.collision PROPERTIES TIMEOUT 300 COST 600)
   add_test(NAME dem.plane_shear COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_plane_shear.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
-  set_tests_properties(dem.plane_shear PROPERTIES TIMEOUT 300)
+  set_tests_properties(dem.plane_shear PROPERTIES TIMEOUT 300 COST 400)
   add_test(NAME dem.coupled COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_coupled.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases)
-  set_tests_properties(dem.coupled PROPERTIES TIMEOUT 600)
+  set_tests_properties(dem.coupled PROPERTIES TIMEOUT 600 COST 400)
 endif()
 if(GWFLOW_WITH_LIGGGHTS)
   add_test(NAME long.dem_dry_series COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dem_long.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases series)

@@ -36,20 +36,34 @@ def score(m, tol):
     return max(m[k] / t for k, t in zip(KEYS, tol)) if m else math.inf
 
 
-def shear_measures(path):
-    """The plane-shear prediction's measures from `gwflow shear`'s shear.csv (DEM columns kept)."""
-    rows = list(csv.DictReader(open(path)))
-    ok = [r for r in rows if r["model_admissible"] == "true"]
+def rms(values):
+    return math.sqrt(sum(v * v for v in values) / len(values))
+
+
+def cell_measures(rows, ok, model_pressure, extra=()):
+    """RMS of log10(p/p_DEM), of τ/p − DEM and of log10(Θ/Θ_DEM) over the admitted cells `ok`,
+    and of each (name, model column, DEM column, log) in `extra`; None-free for a table row."""
     if not ok:
         return {"admitted": 0, "cells": len(rows)}
 
-    def rms(values):
-        return math.sqrt(sum(v * v for v in values) / len(values))
-    return {"admitted": len(ok), "cells": len(rows),
-            "rms_log_pressure": rms([math.log10(float(r["model_pressure"]) / float(r["normal_stress"])) for r in ok]),
-            "rms_stress_ratio": rms([float(r["model_stress_ratio"]) - float(r["stress_ratio"]) for r in ok]),
-            "rms_log_temperature": rms([math.log10(float(r["model_granular_temperature"]) / float(r["granular_temperature"]))
-                                        for r in ok])}
+    def log_ratio(model, dem):
+        return [math.log10(float(r[model]) / float(r[dem])) for r in ok]
+
+    def difference(model, dem):
+        return [float(r[model]) - float(r[dem]) for r in ok]
+    m = {"admitted": len(ok), "cells": len(rows),
+         "rms_log_pressure": rms(log_ratio(model_pressure, "normal_stress")),
+         "rms_stress_ratio": rms(difference("model_stress_ratio", "stress_ratio")),
+         "rms_log_temperature": rms(log_ratio("model_granular_temperature", "granular_temperature"))}
+    for name, model, dem, log in extra:
+        m[name] = rms(log_ratio(model, dem) if log else difference(model, dem))
+    return m
+
+
+def shear_measures(path):
+    """The plane-shear prediction's measures from `gwflow shear`'s shear.csv (DEM columns kept)."""
+    rows = list(csv.DictReader(open(path)))
+    return cell_measures(rows, [r for r in rows if r["model_admissible"] == "true"], "model_pressure")
 
 
 def walled_measures(path):
@@ -57,20 +71,24 @@ def walled_measures(path):
     with the model's own bulk, and how far its bulk shear rate and solid fraction are from the DEM's."""
     rows = list(csv.DictReader(open(path)))
     ok = [r for r in rows if r["model_converged"] == "true" and r["model_shear_rate"] != ""]
-    if not ok:
-        return {"admitted": 0, "cells": len(rows)}
+    return cell_measures(rows, ok, "model_normal_stress",
+                         (("rms_log_shear_rate", "model_shear_rate", "shear_rate", True),
+                          ("rms_solid_fraction", "model_solid_fraction", "solid_fraction", False)))
 
-    def rms(values):
-        return math.sqrt(sum(v * v for v in values) / len(values))
 
-    def log_ratio(model, dem):
-        return [math.log10(float(r[model]) / float(r[dem])) for r in ok]
-    return {"admitted": len(ok), "cells": len(rows),
-            "rms_log_pressure": rms(log_ratio("model_normal_stress", "normal_stress")),
-            "rms_stress_ratio": rms([float(r["model_stress_ratio"]) - float(r["stress_ratio"]) for r in ok]),
-            "rms_log_temperature": rms(log_ratio("model_granular_temperature", "granular_temperature")),
-            "rms_log_shear_rate": rms(log_ratio("model_shear_rate", "shear_rate")),
-            "rms_solid_fraction": rms([float(r["model_solid_fraction"]) - float(r["solid_fraction"]) for r in ok])}
+def measure_table(table, key, header, columns):
+    """A markdown table of each set's `key` measures: `columns` are (measure, format) after the count."""
+    lines = [header, "|" + "---|" * (2 + len(columns))]
+    for r in table:
+        m = r.get(key)
+        if not m:
+            continue
+        if m["admitted"] == 0:
+            lines.append(f"| {r['set']} | 0 of {m['cells']} |" + " |" * len(columns))
+            continue
+        lines.append(f"| {r['set']} | {m['admitted']} of {m['cells']} | " +
+                     " | ".join(format(m[k], f) for k, f in columns) + " |")
+    return lines
 
 
 def read_profiles(path):
@@ -143,33 +161,17 @@ def main():
                  "predicted slope over SedFoam's 0.03 / 0.04 / 0.4 (≤ 1 accepts). Cold solve same: a cold "
                  "`gwflow solve calibrated.toml` lands on the fitted and predicted states (else the scene has another "
                  "steady state that the cold path finds, and the fit's is in fitted_<k>.csv, predicted_<k>.csv).")
+    common = (("rms_log_pressure", ".2f"), ("rms_stress_ratio", ".3f"), ("rms_log_temperature", ".2f"))
     if any(r["plane_shear"] for r in table):
-        lines += ["", "Predicted DEM plane-shear cells of the same grains (no refit):", "",
-                  "| set | cells admitted | RMS log10(p/p_DEM) | RMS (τ/p − DEM) | RMS log10(Θ/Θ_DEM) |", "|---|---|---|---|---|"]
-        for r in table:
-            m = r["plane_shear"]
-            if not m:
-                continue
-            if m["admitted"] == 0:
-                lines.append(f"| {r['set']} | 0 of {m['cells']} | | | |")
-                continue
-            lines.append(f"| {r['set']} | {m['admitted']} of {m['cells']} | {m['rms_log_pressure']:.2f} | "
-                         f"{m['rms_stress_ratio']:.3f} | {m['rms_log_temperature']:.2f} |")
+        lines += ["", "Predicted DEM plane-shear cells of the same grains (no refit):", ""]
+        lines += measure_table(table, "plane_shear", "| set | cells admitted | RMS log10(p/p_DEM) | RMS (τ/p − DEM) | "
+                               "RMS log10(Θ/Θ_DEM) |", common)
     if any(r.get("plane_shear_walled") for r in table):
         lines += ["", "The same cells between Johnson–Jackson walls (scene.kind = plane_shear: the cell's gap, wall speed and "
-                  "nominal αs; the bulk's αs and γ̇ the model's):", "",
-                  "| set | cells solved | RMS log10(p/p_DEM) | RMS (τ/p − DEM) | RMS log10(Θ/Θ_DEM) | RMS log10(γ̇/γ̇_DEM) | RMS (αs − DEM) |",
-                  "|---|---|---|---|---|---|---|"]
-        for r in table:
-            m = r.get("plane_shear_walled")
-            if not m:
-                continue
-            if m["admitted"] == 0:
-                lines.append(f"| {r['set']} | 0 of {m['cells']} | | | | | |")
-                continue
-            lines.append(f"| {r['set']} | {m['admitted']} of {m['cells']} | {m['rms_log_pressure']:.2f} | "
-                         f"{m['rms_stress_ratio']:.3f} | {m['rms_log_temperature']:.2f} | {m['rms_log_shear_rate']:.2f} | "
-                         f"{m['rms_solid_fraction']:.3f} |")
+                  "nominal αs; the bulk's αs and γ̇ the model's):", ""]
+        lines += measure_table(table, "plane_shear_walled", "| set | cells solved | RMS log10(p/p_DEM) | RMS (τ/p − DEM) | "
+                               "RMS log10(Θ/Θ_DEM) | RMS log10(γ̇/γ̇_DEM) | RMS (αs − DEM) |",
+                               common + (("rms_log_shear_rate", ".2f"), ("rms_solid_fraction", ".3f")))
     open(f"{out}/ranking.md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 

@@ -85,8 +85,25 @@ int run_closures(const ClosuresArgs& a) {
 void add_closures_command(CLI::App& app) {
   auto a = std::make_shared<ClosuresArgs>();
   auto* cmd = app.add_subcommand("closures", "check the pressure, shear-stress and Θ-budget closures against coarse-grained fields");
-  cmd->add_option("profiles", a->profiles, "profiles.csv from gwflow cg (alpha_s, theta, p_s, tau, shear_rate, with _se)")->required();
-  cmd->add_option("--case", a->case_path, "continuum case with the DEM's material and the closures' constants")->required();
+  // The case first, as every subcommand takes it: `gwflow closures CASE PROFILES`; `PROFILES --case
+  // CASE`, the older spelling, still reads.
+  auto positionals = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("case_and_profiles", *positionals,
+                  "CASE PROFILES: the continuum case (the DEM's material, the closures' constants), then profiles.csv "
+                  "from gwflow cg (alpha_s, theta, p_s, tau, shear_rate, with _se)")
+      ->expected(1, 2)
+      ->required();
+  cmd->add_option("--case", a->case_path, "the case, where only PROFILES is given (the older spelling)");
+  cmd->parse_complete_callback([a, positionals, cmd]() {
+    if (positionals->size() == 2 && a->case_path.empty()) {
+      a->case_path = (*positionals)[0];
+      a->profiles = (*positionals)[1];
+    } else if (positionals->size() == 1 && !a->case_path.empty()) {
+      a->profiles = (*positionals)[0];
+    } else {
+      throw CLI::ValidationError("closures", "give CASE PROFILES (or PROFILES --case CASE)");
+    }
+  });
   cmd->add_option("--set", a->sets, "override a case key (repeatable)");
   cmd->add_option("--z-min", a->z_min, "ignore depths below [m] (default: where gwflow cg's balance check starts)");
   cmd->add_option("--min-alpha", a->min_alpha, "ignore depths below this solid fraction (default 0.05)");

@@ -3,7 +3,7 @@
 # Usage: ./setup.sh            (as root on a fresh Debian machine; re-running is cheap)
 set -euo pipefail
 cd "$(dirname "$0")"
-packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libsuitesparse-dev libhdf5-dev libtomlplusplus-dev libcli11-dev
+packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libgoogle-glog-dev libsuitesparse-dev libhdf5-dev libtomlplusplus-dev libcli11-dev
           libfmt-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev python3-matplotlib python3-dev pybind11-dev libopenmpi-dev openmpi-bin liblapack-dev libsundials-dev
           liggghts libliggghts-dev openfoam procps)
 missing=()

@@ -349,9 +349,9 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
     };
     std::vector<std::pair<double, std::vector<double>>> ranked{{cost_at(p), p}};
     result.start_costs.push_back(ranked.front().first);
-    for (const auto& start : starts) {
+    for (const auto& values : starts) {
       std::vector<double> q;
-      for (size_t k = 0; k < parameters.size(); ++k) q.push_back(internal_of(parameters[k], start[k]));
+      for (size_t k = 0; k < parameters.size(); ++k) q.push_back(internal_of(parameters[k], values[k]));
       ranked.emplace_back(cost_at(q), q);
       result.start_costs.push_back(ranked.back().first);
     }

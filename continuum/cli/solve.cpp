@@ -95,9 +95,8 @@ int run_solve(const SolveArgs& args) {
 // Every output this command can write; those a run does not write are an earlier run's, and go.
 const std::vector<std::string> kSolveOutputs = {"profiles.csv", "fields.h5", "profiles.png", "branch.csv", "summary.json"};
 
-int solve_into(const SolveArgs& args, const CaseDocument& doc_in, const Scene& scene, const std::string& cont_key,
+int solve_into(const SolveArgs& args, const CaseDocument& doc, const Scene& scene, const std::string& cont_key,
                double cont_from, double cont_to, OutputDir& folder) {
-  const std::optional<CaseDocument> doc(doc_in);
   const fs::path out = folder.path();
   SteadyProblem problem(scene, Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid,
                                           scene.numerics.bed_refinement));
@@ -109,7 +108,7 @@ int solve_into(const SolveArgs& args, const CaseDocument& doc_in, const Scene& s
   if (rep.converged && !cont_key.empty()) folder.write("branch.csv", [&](const std::string& branch_path) {
     // Pseudo-arclength continuation in the key, writing the branch.
     // Each member is the case with the key at v: the parsed document with one more override.
-    auto fam_scene = [&](double v) { return doc->with({fmt::format("{}={:.17g}", cont_key, v)}); };
+    auto fam_scene = [&](double v) { return doc.with({fmt::format("{}={:.17g}", cont_key, v)}); };
     auto branch = fmt::output_file(branch_path);
     branch.print("{},mean_solid_fraction,surface_solid_velocity,max_theta,granular_surface_height,"
                  "flowing_layer_thickness,solid_discharge,corrector_iterations,jacobian_sign,bordered_sign\n", cont_key);

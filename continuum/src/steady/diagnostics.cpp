@@ -208,28 +208,33 @@ PlaneShearSummary plane_shear_summary(const SteadyProblem& problem, const Vector
 }
 }  // namespace
 
-std::vector<double> face_solid_shear_stress(const SteadyProblem& problem, const Vector& x) {
+SteadyFaceFluxes steady_face_fluxes(const SteadyProblem& problem, const Vector& x, const std::vector<CellState<double>>& c) {
   const Scene& s = problem.scene();
   const Grid& g = problem.grid();
-  const auto c = problem.cell_states(x);
   const int N = g.cells();
   const ClosureParams cp = ClosureParams::of(s);
-  std::vector<double> tau(N + 1, 0.0);
-  tau[0] = bed_half_cell(s, cp, c[0], x[problem.index_log_pressure(0)], x[problem.index_wall_slip()],
-                         x[problem.index_wall_log_theta()], g.face_spacing[0], s.lower_wall_velocity())
-               .flux.solid_stress;
+  SteadyFaceFluxes out{std::vector<FaceFlux<double>>(N + 1), std::vector<double>(N + 1, 0.0)};
+  out.flux[0] = bed_half_cell(s, cp, c[0], x[problem.index_log_pressure(0)], x[problem.index_wall_slip()],
+                              x[problem.index_wall_log_theta()], g.face_spacing[0], s.lower_wall_velocity())
+                    .flux;
+  out.production_length[0] = g.face_spacing[0];
   for (int i = 1; i < N; ++i) {
     const double delta = g.face_spacing[i];
-    tau[i] = face_flux(s, (c[i].us - c[i - 1].us) / delta, 0.5 * (c[i].mu_c + c[i - 1].mu_c), 0.5 * (c[i].p_f + c[i - 1].p_f),
-                       0.5 * (c[i].alpha_f + c[i - 1].alpha_f), (c[i].uf - c[i - 1].uf) / delta,
-                       0.5 * (c[i].kappa + c[i - 1].kappa), (c[i].theta - c[i - 1].theta) / delta)
-                 .solid_stress;
+    out.flux[i] = face_flux(s, (c[i].us - c[i - 1].us) / delta, 0.5 * (c[i].mu_c + c[i - 1].mu_c), 0.5 * (c[i].p_f + c[i - 1].p_f),
+                            0.5 * (c[i].alpha_f + c[i - 1].alpha_f), (c[i].uf - c[i - 1].uf) / delta,
+                            0.5 * (c[i].kappa + c[i - 1].kappa), (c[i].theta - c[i - 1].theta) / delta);
+    out.production_length[i] = delta;
   }
-  if (s.is_plane_shear())  // the upper wall's half cell, its gradient (cell − wall)/δ: the upward one negated
-    tau[N] = -bed_half_cell(s, cp, c[N - 1], x[problem.index_log_pressure(N)], x[problem.index_upper_wall_slip()],
-                            x[problem.index_upper_wall_log_theta()], g.faces[N] - g.centres[N - 1], s.upper_wall_velocity())
-                  .flux.solid_stress;
-  return tau;
+  if (s.is_plane_shear()) {
+    // The upper wall's half cell, as the residual's: its gradients are (cell − wall)/δ, the upward ones negated.
+    const double top = g.faces[N] - g.centres[N - 1];
+    const FaceFlux<double> lid = bed_half_cell(s, cp, c[N - 1], x[problem.index_log_pressure(N)], x[problem.index_upper_wall_slip()],
+                                               x[problem.index_upper_wall_log_theta()], top, s.upper_wall_velocity())
+                                     .flux;
+    out.flux[N] = FaceFlux<double>{-lid.solid_stress, -lid.fluid_stress, -lid.conduction, lid.production};
+    out.production_length[N] = top;
+  }
+  return out;
 }
 
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
@@ -256,36 +261,16 @@ SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x) {
     }
     b.theta_fluid += c[i].gamma * dz;
     b.solid_fraction_integral += c[i].alpha * dz;
-    if (i > 0) {
-      const double delta = g.face_spacing[i];
-      const FaceFlux<double> f = face_flux(s, (c[i].us - c[i - 1].us) / delta, 0.5 * (c[i].mu_c + c[i - 1].mu_c),
-                                           0.5 * (c[i].p_f + c[i - 1].p_f), 0.5 * (c[i].alpha_f + c[i - 1].alpha_f),
-                                           (c[i].uf - c[i - 1].uf) / delta, 0.5 * (c[i].kappa + c[i - 1].kappa),
-                                           (c[i].theta - c[i - 1].theta) / delta);
-      b.theta_production += f.production * delta;
-    }
   }
-  const double delta = g.face_spacing[0];
-  const ClosureParams cp = ClosureParams::of(s);
-  const FaceFlux<double> bed = bed_half_cell(s, cp, c[0], x[problem.index_log_pressure(0)], x[problem.index_wall_slip()],
-                                             x[problem.index_wall_log_theta()], delta, s.lower_wall_velocity())
-                                   .flux;
-  if (s.is_plane_shear()) {
-    // The upper wall's half cell, as the residual's (its gradients (cell − wall)/δ: the upward ones negated).
-    const double top = g.faces[N] - g.centres[N - 1];
-    const FaceFlux<double> lid = bed_half_cell(s, cp, c[N - 1], x[problem.index_log_pressure(N)],
-                                               x[problem.index_upper_wall_slip()], x[problem.index_upper_wall_log_theta()],
-                                               top, s.upper_wall_velocity())
-                                     .flux;
-    b.theta_production += lid.production * top;
-    b.solid_top_stress = -lid.solid_stress;
-    b.fluid_top_stress = problem.terms().fluid_phase ? -lid.fluid_stress : 0.0;
-    b.theta_top_flux = -lid.conduction;
-  }
-  b.theta_production += bed.production * delta;
-  b.solid_bed_stress = bed.solid_stress;
-  b.fluid_bed_stress = problem.terms().fluid_phase ? bed.fluid_stress : 0.0;
-  b.theta_bed_flux = -bed.conduction;
+  const SteadyFaceFluxes f = steady_face_fluxes(problem, x, c);
+  for (int k = 0; k <= N; ++k) b.theta_production += f.flux[k].production * f.production_length[k];
+  const bool wet = problem.terms().fluid_phase;
+  b.solid_bed_stress = f.flux[0].solid_stress;
+  b.fluid_bed_stress = wet ? f.flux[0].fluid_stress : 0.0;
+  b.theta_bed_flux = -f.flux[0].conduction;
+  b.solid_top_stress = f.flux[N].solid_stress;  // 0 under a chute's water surface
+  b.fluid_top_stress = wet ? f.flux[N].fluid_stress : 0.0;
+  b.theta_top_flux = f.flux[N].conduction;
   b.pressure_drop = std::exp(x[problem.index_log_pressure(0)]) - std::exp(x[problem.index_log_pressure(N)]);
   return b;
 }

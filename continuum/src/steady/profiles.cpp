@@ -31,9 +31,9 @@ Profiles steady_profiles(const SteadyProblem& problem, const Vector& x, bool clo
   // two faces' (what gwflow calibrate --fields sigma_zz,tau fits against the DEM's).
   p.add("sigma_zz", column(cells, [](const auto& c) { return c.pressure; }));
   {
-    const std::vector<double> faces = face_solid_shear_stress(problem, x);
+    const SteadyFaceFluxes faces = steady_face_fluxes(problem, x, cells);
     std::vector<double> tau(cells.size());
-    for (size_t i = 0; i < cells.size(); ++i) tau[i] = 0.5 * (faces[i] + faces[i + 1]);
+    for (size_t i = 0; i < cells.size(); ++i) tau[i] = 0.5 * (faces.flux[i].solid_stress + faces.flux[i + 1].solid_stress);
     p.add("tau", std::move(tau));
   }
   if (closure_fields) {

@@ -115,10 +115,16 @@ struct SteadyBudgets {
 };
 SteadyBudgets budgets(const SteadyProblem& problem, const Vector& x);
 
-// The grains' shear stress τ_s = (μs^c + μs^f) du_s/dz on each of the N + 1 faces [Pa], as the
-// residual's fluxes have it: the bed's half cell at face 0; at face N zero under a chute's water
-// surface, plane shear's upper wall's half cell.
-std::vector<double> face_solid_shear_stress(const SteadyProblem& problem, const Vector& x);
+// The fluxes on each of the N + 1 faces as the residual's cells take them (upward: stresses
+// μ du/dz, conduction κ dΘ/dz): the bed's half cell at face 0; at face N nothing under a chute's
+// water surface, plane shear's upper wall's half cell. `production_length[f]` is the depth the
+// face's shear production stands for (the half cells whole, an interior face its centres' spacing).
+struct SteadyFaceFluxes {
+  std::vector<FaceFlux<double>> flux;
+  std::vector<double> production_length;
+};
+SteadyFaceFluxes steady_face_fluxes(const SteadyProblem& problem, const Vector& x,
+                                    const std::vector<CellState<double>>& cells);
 
 // The worst of the three budgets (solid and fluid x-momentum over the gravity drive, fluctuation
 // energy over production + dissipation) as a fraction; closed means below kBudgetTolerance. The

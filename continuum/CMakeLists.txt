@@ -21,6 +21,8 @@ add_library(gwflow_continuum
   src/steady/starts/coarse_start.cpp
   src/steady/starts/front_following_start.cpp
   src/transient/column.cpp
+  src/plane2d/problem.cpp
+  src/plane2d/integrate.cpp
   src/stability/depth_modes.cpp
   src/stability/waves.cpp
   src/stability/long_wave.cpp
@@ -28,10 +30,15 @@ add_library(gwflow_continuum
   src/sweep.cpp
   src/foam_case.cpp
 )
+# PETSc (Debian's petsc-dev: DMDA, TS, SNES, MUMPS) for the (x, z) model, on Open MPI.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSc REQUIRED IMPORTED_TARGET PETSc)
+find_package(MPI REQUIRED COMPONENTS C CXX)
 target_include_directories(gwflow_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(gwflow_continuum PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)  # the solver's internal headers
 target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)
 target_link_libraries(gwflow_continuum
   PUBLIC gwflow_io Eigen3::Eigen Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::PETSc MPI::MPI_C
   PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsolband_shared SUNDIALS::sunmatrixband_shared tomlplusplus::tomlplusplus klu amd colamd btf suitesparseconfig
   PRIVATE gwflow_warnings)

@@ -21,6 +21,14 @@ foreach(t gwflow_tests gwflow_regression_tests)
   target_link_libraries(${t} PRIVATE ${GWFLOW_TEST_LIBRARIES} tomlplusplus::tomlplusplus)
 endforeach()
 gtest_discover_tests(gwflow_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The (x, z) model on PETSc: its own executable (it owns PETSc's initialisation), on 1 rank and on 2.
+add_executable(gwflow_plane2d_tests test_plane2d.cpp)
+target_compile_definitions(gwflow_plane2d_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
+find_package(MPI REQUIRED COMPONENTS C CXX)
+target_link_libraries(gwflow_plane2d_tests PRIVATE gwflow_continuum GTest::gtest MPI::MPI_C MPI::MPI_CXX gwflow_warnings)
+add_test(NAME plane2d.one_rank COMMAND $<TARGET_FILE:gwflow_plane2d_tests>)
+add_test(NAME plane2d.two_ranks COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root -n 2 $<TARGET_FILE:gwflow_plane2d_tests>)
 gtest_discover_tests(gwflow_regression_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS regression)
 
 # The key tables of docs/user-guide.md are `gwflow keys`'s output, to the byte.

@@ -89,6 +89,13 @@ const std::vector<KeySpec>& case_schema() {
       number_key("transient.steady_tolerance", false, "0", 0, false, 1, true, "gwflow run: stop once max |∂y/∂t|·√(h/g)/scale < this; 0 runs to `until`"),
       number_key("transient.initial_temperature", false, "", 0, true, kInf, false, "gwflow run: Θ of the column at rest [m²/s²]; default 1e-4 g ds"),
       number_key("transient.strain_rate_regularisation", false, "0.1", 0, true, kInf, true, "gwflow run / stability: Ŝ_r of Eq. 18 [1/s] (the steady default 1e-3 makes IDA's steps tiny; docs/stability.md)"),
+      text_key("domain.model", false, "column", {"column", "plane2d"}, "gwflow run: the 1D depth column | the (x, z) model on PETSc, periodic along x under a lid (docs/plane2d.md)"),
+      number_key("domain.length", true, "", 0, true, kInf, true, "plane2d: L, the periodic box's length along the slope [m]", "domain.model = plane2d"),
+      KeySpec{"domain.cells_x", KeySpec::integer, true, "", 3, 1e5, false, false, {}, "plane2d: Nx, columns along x (a multiple of 3: PETSc's colouring of the Jacobian of a periodic grid)", "domain.model = plane2d"},
+      text_key("domain.boundary_x", false, "periodic", {"periodic"}, "plane2d: the box's ends along x"),
+      text_key("domain.initial", false, "rest", {"rest", "steady"}, "plane2d: every column at rest | the steady 1D solution in every column"),
+      number_key("domain.perturbation", false, "0", 0, false, 1, true, "plane2d: A, each column's grain inventory × (1 + A sin(2π m x/L)) at the start"),
+      integer_key("domain.perturbation_wavelengths", "1", 1, 1e5, "plane2d: m, the perturbation's wavelengths in the box"),
       text_key("transient.changes", false, "", {}, "gwflow run: parameter changes during the run, \"T: key=value; T2: key=value\" (T in s)"),
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
       KeySpec{"numerics.transient_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every easy start fails: run the transient column from rest and solve from where it settles", ""},
@@ -329,6 +336,28 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   s.transient.initial_temperature = in.number("transient.initial_temperature");
   s.transient.strain_rate_regularisation = in.number("transient.strain_rate_regularisation");
   s.transient.changes = in.text("transient.changes");
+  s.domain.plane2d = in.text("domain.model") == "plane2d";
+  if (s.domain.plane2d) {
+    s.domain.length = in.number("domain.length");
+    s.domain.cells_x = in.integer("domain.cells_x");
+    if (s.domain.cells_x % 3 != 0)
+      throw CaseError(fmt::format("{}: 'domain.cells_x' = {} is not a multiple of 3 (PETSc colours the Jacobian of a "
+                                  "periodic grid in threes; try {})", source, s.domain.cells_x, 3 * ((s.domain.cells_x + 2) / 3)));
+    in.text("domain.boundary_x");
+    s.domain.start_from_steady = in.text("domain.initial") == "steady";
+    s.domain.perturbation = in.number("domain.perturbation");
+    s.domain.perturbation_wavelengths = in.integer("domain.perturbation_wavelengths");
+    if (2 * s.domain.perturbation_wavelengths > s.domain.cells_x)
+      throw CaseError(fmt::format("{}: 'domain.perturbation_wavelengths' = {} needs at least {} columns ('domain.cells_x' = {})",
+                                  source, s.domain.perturbation_wavelengths, 2 * s.domain.perturbation_wavelengths, s.domain.cells_x));
+    if (s.is_plane_shear())
+      throw CaseError(fmt::format("{}: 'domain.model' = \"plane2d\" takes a chute; plane shear is a 1D scene", source));
+  } else {
+    for (const char* key : {"domain.length", "domain.cells_x", "domain.boundary_x", "domain.initial", "domain.perturbation",
+                            "domain.perturbation_wavelengths"})
+      if (root.at_path(key))
+        throw CaseError(fmt::format("{}: '{}' is a key of domain.model = \"plane2d\" (the 1D column has no x)", source, key));
+  }
   return s;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "gwflow/continuum/transient/column.hpp"
+#include "gwflow/continuum/transient/smooth_upwind.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -57,21 +58,16 @@ FacePressures face_pressures(double p, double w) {
 // A cell that the grains leave (the top of a settling column) empties exponentially; IDA's
 // predictor overshoots it to αs ≤ 0, well inside the tolerance on V (~1e-5 in αs). So the
 // closures and the storage coefficients see a C¹ floor of αs at the residual fraction (as
-// OpenFOAM's residualAlpha), while the fluxes, which conserve the grains, see αs itself.
-constexpr double kResidualFraction = 1e-6;
+// OpenFOAM's residualAlpha; smooth_upwind.hpp), while the fluxes, which conserve the grains, see αs itself.
+using smooth_upwind::effective_fraction;
+using smooth_upwind::kResidualFraction;
+using smooth_upwind::Effective;
 constexpr double kRefusedFraction = -1e-3;  // below this the step is refused (the predictor went wild)
-struct Effective {
-  double value, slope;  // α_eff and dα_eff/dαs
-};
-Effective effective_fraction(double a) {
-  const double r = std::sqrt(a * a + 4.0 * kResidualFraction * kResidualFraction);
-  return {0.5 * (a + r), 0.5 * (1.0 + a / r)};
-}
 }  // namespace
 
-std::vector<double> TransientProblem::solid_fractions(const double* y) const {
+std::vector<double> TransientProblem::solid_fractions(const double* y, double top_volume) const {
   std::vector<double> a(cells_);
-  const double total = scene_.mean_solid_fraction * scene_.depth;
+  const double total = std::isnan(top_volume) ? scene_.mean_solid_fraction * scene_.depth : top_volume;
   for (int i = 0; i < cells_; ++i) {
     const double lo = i == 0 ? 0.0 : y[index_volume(i)];
     const double hi = i == cells_ - 1 ? total : y[index_volume(i + 1)];
@@ -80,8 +76,8 @@ std::vector<double> TransientProblem::solid_fractions(const double* y) const {
   return a;
 }
 
-std::vector<CellState<double>> TransientProblem::cell_states(const double* y) const {
-  const std::vector<double> a = solid_fractions(y);
+std::vector<CellState<double>> TransientProblem::cell_states(const double* y, double top_volume) const {
+  const std::vector<double> a = solid_fractions(y, top_volume);
   std::vector<CellState<double>> c(cells_);
   for (int i = 0; i < cells_; ++i)
     c[i] = cell_state_from_solid_fraction(scene_, terms_, params_, effective_fraction(a[i]).value, y[index_us(i)],
@@ -180,15 +176,9 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
   flux.assign(N + 1, 0.0);
   upwind.assign(N + 1, 0.0);
   // How far a cell holds grains to give: α_eff/(α_eff + α_r), 0 where it is empty, 1 where αs ≫ α_r.
-  auto holding = [](double a) {
-    const double e = effective_fraction(a).value;
-    return e / (e + kResidualFraction);
-  };
-  auto face_value = [&](int f, double below, double above) {
-    return 0.5 * (below + above) + 0.5 * upwind[f] * (below - above);
-  };
+  auto face_value = [&](int f, double below, double above) { return smooth_upwind::face_value(upwind[f], below, above); };
   for (int f = 1; f < N; ++f) {
-    upwind[f] = std::tanh(ws[f] / w_eps);
+    upwind[f] = smooth_upwind::weight(ws[f], w_eps);
     // The smooth upwind value is (1 − |t|) × the mean + |t| × the giving cell's αs. Where |w_s| <
     // w_eps its mean part would let a cell next to a dense one go on giving grains it does not
     // hold (in a dry column from rest, the cell between the settling bed and the dilute top falls
@@ -198,10 +188,7 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     // halved at αs = 0, 1 % of it left at −1e-4, inside the tolerance on V); between cells with
     // αs ≫ α_r = 1e-6 nothing changes, nor does ∂(flux)/∂w_s at w_s = 0 (the mean's), so neither
     // do the equilibria nor, but for nearly empty cells, their linearisation.
-    const double a_below = alpha[f - 1], a_above = alpha[f];
-    const double t = std::abs(upwind[f]);
-    const double mean = 0.5 * (a_below + a_above) * holding(a_below) * holding(a_above);
-    flux[f] = ws[f] * ((1.0 - t) * mean + t * (ws[f] > 0.0 ? a_below : a_above));
+    flux[f] = ws[f] * smooth_upwind::solid_fraction(upwind[f], alpha[f - 1], alpha[f], ws[f]);
   }
   flux[N] = ws[N] * alpha[N - 1];
 
@@ -264,7 +251,11 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     const double K = 0.5 * (c[f - 1].drag_K + c[f].drag_K);
     const double delta = grid_.face_spacing[f];
     const double up_force = (P_above[f - 1] - P_below[f]) / delta + (sigma_zz[f] - sigma_zz[f - 1]) / delta;
-    F[index_ws(f)] = (mass * yp[index_ws(f)] - up_force + K * ws[f] / (af * af)) / x_scale;
+    double row = mass * yp[index_ws(f)] - up_force + K * ws[f] / (af * af);
+    // The mixture's normal volume flux j (the (x, z) model's; 0 in the column): the fluid moves at
+    // w_f = (j − αs w_s)/αf, which adds its drag and the fluid's inertia (see the header).
+    if (top.mixture_flux) row -= K * top.mixture_flux[f] / (af * af) + rho_f * a / af * top.mixture_flux_rate[f];
+    F[index_ws(f)] = row / x_scale;
   }
   for (int k = 0; k < n_; ++k)
     if (!std::isfinite(F[k])) return false;

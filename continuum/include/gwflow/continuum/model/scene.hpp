@@ -132,6 +132,16 @@ struct TransientSettings {
   std::string changes;                      // "T: key=value; …" parameter changes during the run
 };
 
+// `gwflow run` on the (x, z) model (continuum/plane2d/; [domain] in a case file, docs/plane2d.md).
+struct DomainSettings {
+  bool plane2d = false;              // false: the 1D depth column
+  double length = 0.0;               // L, the periodic box's length along the slope [m]
+  int cells_x = 0;                   // Nx, columns along x
+  bool start_from_steady = false;    // the steady 1D solution in every column, else the column at rest
+  double perturbation = 0.0;         // A: each column's grain inventory × (1 + A sin(2π m x/L))
+  int perturbation_wavelengths = 1;  // m
+};
+
 // Weights that the continuation moves from 0 (easy scene) to 1 (the scene as given).
 struct Homotopy {
   double restitution_weight = 1.0;  // e = (1−w) e_d + w e_model(Θ)
@@ -165,6 +175,7 @@ struct Scene {
   Numerics numerics{};
   Homotopy homotopy{};
   TransientSettings transient{};
+  DomainSettings domain{};
 
   bool has_fluid() const { return fluid == FluidType::water; }
   bool is_plane_shear() const { return kind == SceneKind::plane_shear; }

@@ -68,8 +68,13 @@ class TransientProblem {
   // The column's top as the downslope-wave operator moves it (wave_stability.hpp): the grain
   // volume below the top face (NaN: the inventory α0 h) and its rate, and the grains' normal
   // velocity there (0 under the lid; the grains leave the top cell with the top cell's αs).
+  // The (x, z) model (plane2d/) also gives the mixture's normal volume flux j = αs w_s + αf w_f at
+  // the faces 0…N and its rate (nullptr: 0, the column's impermeable bed and lid), which moves the
+  // fluid at w_f = (j − αs w_s)/αf: the normal rows gain − K j/αf² − ρf (αs/αf) ∂j/∂t.
   struct TopFace {
     double volume = NAN, volume_rate = 0.0, velocity = 0.0;
+    const double* mixture_flux = nullptr;
+    const double* mixture_flux_rate = nullptr;
   };
   bool residual(const double* y, const double* yp, double* F, const TopFace& top) const;
   // The αs the closures and the storage see (a C¹ floor at a residual fraction 1e-6, as OpenFOAM's
@@ -94,8 +99,9 @@ class TransientProblem {
   // cells' weights, hung from the top cell's p_s; exact at an equilibrium with w_s = 0).
   Vector to_steady(const SteadyProblem& steady, const double* y) const;
 
-  std::vector<double> solid_fractions(const double* y) const;
-  std::vector<CellState<double>> cell_states(const double* y) const;
+  // The cells' αs and states; `top_volume`: the grain volume below the top face (NaN: α0 h).
+  std::vector<double> solid_fractions(const double* y, double top_volume = NAN) const;
+  std::vector<CellState<double>> cell_states(const double* y, double top_volume = NAN) const;
   Profiles profiles(const double* y) const;  // the steady profiles.csv fields, plus w_s at the centres
 
  private:

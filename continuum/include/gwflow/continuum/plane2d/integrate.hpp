@@ -1,0 +1,60 @@
+#pragma once
+// The method for plane2d/problem.hpp: PETSc (docs/plane2d.md). The box's columns are a periodic
+// DMDA along x with the column's unknowns as the degrees of freedom of each point, so MPI ranks
+// split the box into runs of whole columns (a column's continuity rows sum down its depth, so the
+// column is the unit of locality). TS integrates F(t, y, y') = 0 by variable-step BDF with error
+// control (the lid pressures are left out of the error test: they are Lagrange multipliers); the
+// Jacobian ∂F/∂y + σ ∂F/∂y' comes by coloured differences over the DMDA's stencil, and each
+// Newton step is solved by MUMPS's LU.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "gwflow/continuum/plane2d/problem.hpp"
+
+namespace gwflow {
+
+// PETSc (and MPI) from construction to destruction; one per process.
+class PetscSession {
+ public:
+  PetscSession();
+  ~PetscSession();
+  PetscSession(const PetscSession&) = delete;
+  PetscSession& operator=(const PetscSession&) = delete;
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  // Every rank's flag together: true where it is true on every rank.
+  bool all(bool flag) const;
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+struct PlaneOptions {
+  double until = 1.0;            // [s]
+  double output_interval = 0.1;  // [s]
+  double tolerance = 1e-6;       // relative; absolute = tolerance × scales()
+  long max_steps = 1000000;
+  // At t = 0 and every output time, on rank 0 only, with every column's unknowns in column order.
+  std::function<void(double t, const std::vector<double>& state)> on_output;
+  std::function<void(double t)> on_progress;  // rank 0, after every step
+  // Every rank, after every step: false ends the run there (a signal).
+  std::function<bool()> keep_going;
+};
+
+struct PlaneReport {
+  bool completed = false;
+  bool stopped = false;  // keep_going said so
+  double end_time = 0.0;
+  long steps = 0, rejected_steps = 0, nonlinear_iterations = 0, linear_iterations = 0;
+  long residual_evaluations = 0, jacobian_evaluations = 0, nonlinear_failures = 0;
+  double wall_seconds = 0.0;
+  int ranks = 1;
+  std::string message;
+};
+
+// Collective: every rank passes the same `state` (every column's unknowns, column order) and gets
+// the last state back.
+PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& state, const PlaneOptions& options);
+
+}  // namespace gwflow

@@ -1,0 +1,99 @@
+#pragma once
+// The paper's model in (x, z) (docs/plane2d.md): a periodic box of Nx columns along the slope,
+// each column the transient depth column of transient/column.hpp (its unknowns, its rows, its
+// closures), coupled to its neighbours by the downslope terms. With ∂/∂x = 0 the rows are the
+// column's to round-off, so the 1D column is the x-invariant special case of this discretisation.
+//
+// Unknowns per column i (x_i = (i + ½) Δx): the column's (V at its faces, w_s, u_s, u_f, ln Θ, the
+// bed's u_w and ln Θ_w), then V_N,i, the grain volume below the lid (fixed at α0 h in the column;
+// here it changes as grains move along x), and p_i+½, the lid's pressure at the column's right face.
+//
+// What x adds, on the finite volumes Δx × Δz_k (faces between columns at the same level k):
+//   - grains' continuity (Eq. 2): the downslope volume flux Q_s = v α̂s, v = ½(u_s,i + u_s,i+1),
+//     α̂s the column's smooth upwind solid fraction (smooth_upwind.hpp); V at face f gains
+//     Σ_{k<f} Δz_k (Q_s,i+½,k − Q_s,i−½,k)/Δx, and V_N,i the whole column's;
+//   - the mixture's continuity (Eqs. 1 + 2): the mixture flux at a face is the mean of the two
+//     columns' q = αs u_s + αf u_f, so j, the mixture's normal volume flux, is
+//     −Σ_{k<f} Δz_k ∂q/∂x (impermeable bed), which moves the fluid in the normal rows; the fluid's
+//     downslope flux is the mixture's less the grains';
+//   - the lid: j = 0 at z = h, which the columns' discharges ∫ q dz, all equal, give. That is one
+//     row per lid pressure p_i+½: Q_i+1 − Q_i = 0 (the first column's row fixes the level, p_½ = 0,
+//     and the row it leaves out follows from the others), and each column's phases feel
+//     −α (p_i+½ − p_i−½)/Δx. The hydrostatic part of p_f has no x-gradient under a flat lid;
+//   - x-momentum (Eqs. 3, 4): advection ∂(ρ α u u)/∂x (the same smooth upwind), the lid's pressure
+//     gradient, and the granular pressure gradient −∂p_s/∂x (centred);
+//   - fluctuation energy (Eq. 12): advection (3/2) ρs ∂(αs u_s Θ)/∂x and the compression work
+//     p_s^c ∂u_s/∂x.
+// Left out for now (docs/plane2d.md says what each would change): the non-hydrostatic part of the
+// fluid pressure's x-gradient, the stresses' x-derivatives (τ_xx, the ∂w/∂x parts of τ_xz and of the
+// production), the conduction of Θ along x, and a free water surface.
+#include <vector>
+
+#include "gwflow/continuum/model/local_physics.hpp"
+#include "gwflow/continuum/transient/column.hpp"
+
+namespace gwflow {
+
+class PlaneProblem {
+ public:
+  // The scene's depth column on `grid`, in scene.domain's periodic box.
+  PlaneProblem(const Scene& scene, Grid grid);
+  const Scene& scene() const { return column_.scene(); }
+  const TransientProblem& column() const { return column_; }
+  int columns() const { return columns_; }
+  double dx() const { return dx_; }
+  double x_centre(int i) const { return (i + 0.5) * dx_; }
+  // Unknowns per column.
+  int dof() const { return column_.size() + 2; }
+  int index_top_volume() const { return column_.size(); }
+  int index_lid_pressure() const { return column_.size() + 1; }
+
+  // What a column gives its neighbours' rows (fields_of), from its unknowns y and their rates yp.
+  struct ColumnFields {
+    std::vector<double> alpha, alpha_rate;   // raw αs and ∂αs/∂t per cell (the fluxes see these)
+    std::vector<CellState<double>> cells;    // the closures' states (floored αs)
+    std::vector<double> mixture, mixture_rate;  // q = αs u_s + αf u_f per cell and its rate
+    double discharge = 0.0;                  // Q = Σ q Δz [m²/s]
+    double lid_pressure = 0.0;               // p at the column's right face [Pa]
+    bool admissible = true;
+  };
+  ColumnFields fields_of(const double* y, const double* yp) const;
+
+  // The rows of column `i` (0 ≤ i < Nx), given its neighbours' fields and its own unknowns; false
+  // where a state is not admissible (the integrator then takes a smaller step).
+  bool residual(int i, const ColumnFields& left, const ColumnFields& here, const ColumnFields& right,
+                const double* y, const double* yp, double* F) const;
+
+  // 1 for a differential unknown, 0 for an algebraic one (the bed's, the lid pressure).
+  std::vector<double> differential() const;
+  // Each unknown's scale (the column's; h for V_N; ρs g h for the lid pressure).
+  std::vector<double> scales() const;
+
+  // A column's state in the box's unknowns (V_N = its last face's inventory α0 h, p = 0).
+  std::vector<double> from_column(const Vector& column_state) const;
+  // Every column the same state, the inventory of column i scaled by 1 + A sin(2π m x_i/L) (scene.domain).
+  // Throws std::invalid_argument where the scaled αs would reach the packing limit.
+  std::vector<double> initial_state(const Vector& column_state) const;
+
+ private:
+  TransientProblem column_;
+  int columns_;
+  double dx_;
+};
+
+// The box's totals at one time (history.csv), over the whole box per unit width.
+struct PlaneHistory {
+  double time = 0.0;
+  double solid_volume = 0.0;        // Σ αs Δz Δx [m²]
+  double fluid_volume = 0.0;        // Σ αf Δz Δx [m²]
+  double solid_discharge = 0.0;     // the box's mean Σ αs u_s Δz [m²/s]
+  double fluid_discharge = 0.0;     // the box's mean Σ αf u_f Δz [m²/s]
+  double kinetic_energy = 0.0;      // Σ ½ (ρs αs |u_s|² + ρf αf u_f²) Δz Δx [J/m]
+  double fluctuation_energy = 0.0;  // Σ (3/2) ρs αs Θ Δz Δx [J/m]
+  double inventory_min = 0.0, inventory_max = 0.0;  // min and max over x of the column's grain volume V_N [m]
+  double max_normal_velocity = 0.0;  // max |w_s| [m/s]
+};
+// `state`: all columns' unknowns, column after column.
+PlaneHistory plane_history(const PlaneProblem& problem, double t, const std::vector<double>& state);
+
+}  // namespace gwflow

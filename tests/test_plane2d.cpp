@@ -1,0 +1,200 @@
+// The (x, z) model (plane2d/): the 1D column is its x-invariant special case — the rows of a box
+// of identical columns are the column's to round-off, and a run from an x-invariant start is the
+// column's run to the integrators' tolerances — and its downslope fluxes conserve both phases.
+// Runs under mpirun too (tests/CMakeLists.txt: on 1 and 2 ranks).
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+#include <random>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/plane2d/integrate.hpp"
+#include "gwflow/continuum/transient/column.hpp"
+
+namespace gwflow {
+namespace {
+
+Scene box(const std::string& file, int cells, int columns, std::vector<std::string> sets = {}) {
+  sets.push_back("numerics.cells=" + std::to_string(cells));
+  sets.push_back("numerics.strain_rate_regularisation=0.1");  // the transient's default Ŝ_r
+  sets.push_back("domain.model=\"plane2d\"");
+  sets.push_back("domain.length=0.3");
+  sets.push_back("domain.cells_x=" + std::to_string(columns));
+  return load_case(std::string(GWFLOW_CASES_DIR) + "/" + file, sets);
+}
+
+Grid grid_of(const Scene& s) { return Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement); }
+
+// A state of the column away from any equilibrium: the column at rest with velocities, normal
+// velocities and Θ varying with depth, and rates of every unknown.
+void column_state(const TransientProblem& tp, Vector& y, Vector& yp, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> r(-1.0, 1.0);
+  const int N = tp.grid().cells();
+  y = tp.state_at_rest(1e-4);
+  yp = Vector::Zero(tp.size());
+  for (int i = 0; i < N; ++i) {
+    y[tp.index_us(i)] = 0.1 * (1.0 + 0.3 * r(gen)) * tp.grid().centres[i] / tp.scene().depth;
+    if (tp.terms().fluid_phase) y[tp.index_uf(i)] = y[tp.index_us(i)] * (1.0 + 0.2 * r(gen));
+    y[tp.index_log_theta(i)] += r(gen);
+    if (i > 0) {
+      y[tp.index_ws(i)] = 1e-3 * r(gen);
+      y[tp.index_volume(i)] *= 1.0 + 0.02 * r(gen);
+      yp[tp.index_volume(i)] = 1e-3 * r(gen);
+      yp[tp.index_ws(i)] = 1e-2 * r(gen);
+    }
+    yp[tp.index_us(i)] = r(gen);
+    if (tp.terms().fluid_phase) yp[tp.index_uf(i)] = r(gen);
+    yp[tp.index_log_theta(i)] = r(gen);
+  }
+}
+
+// Every column's rows, from the box's state (column after column).
+std::vector<double> box_residual(const PlaneProblem& p, const std::vector<double>& y, const std::vector<double>& yp, bool& ok) {
+  const int n = p.dof(), nx = p.columns();
+  std::vector<PlaneProblem::ColumnFields> f(nx);
+  for (int i = 0; i < nx; ++i) f[i] = p.fields_of(&y[i * n], &yp[i * n]);
+  std::vector<double> F(y.size());
+  ok = true;
+  for (int i = 0; i < nx; ++i)
+    ok = ok && p.residual(i, f[(i + nx - 1) % nx], f[i], f[(i + 1) % nx], &y[i * n], &yp[i * n], &F[i * n]);
+  return F;
+}
+
+// A box of identical columns: every column row is the column's (transient/column.hpp) to round-off,
+// the top volume's row is its rate, and the lid's rows vanish. Wet (the rigid Table 1 case) and dry.
+TEST(Plane2D, RowsOfABoxOfIdenticalColumnsAreTheColumns) {
+  for (const char* fluid : {"water", "none"}) {
+    const Scene s = box("rigid_bed.toml", 24, 6, {std::string("scene.fluid=\"") + fluid + "\""});
+    const PlaneProblem p(s, grid_of(s));
+    const TransientProblem& tp = p.column();
+    Vector y1, yp1;
+    column_state(tp, y1, yp1, 7);
+    std::vector<double> F1(tp.size());
+    ASSERT_TRUE(tp.residual(y1.data(), yp1.data(), F1.data()));
+    std::vector<double> y, yp;
+    for (int i = 0; i < p.columns(); ++i) {
+      const std::vector<double> c = p.from_column(y1), cp = p.from_column(yp1);
+      y.insert(y.end(), c.begin(), c.end());
+      yp.insert(yp.end(), cp.begin(), cp.end());
+      yp[yp.size() - 2] = 0.0;  // V_N's rate: none along an x-invariant box
+    }
+    bool ok = false;
+    const std::vector<double> F = box_residual(p, y, yp, ok);
+    ASSERT_TRUE(ok);
+    double largest = 0.0, diff = 0.0;
+    for (int i = 0; i < p.columns(); ++i) {
+      for (int r = 0; r < tp.size(); ++r) {
+        largest = std::max(largest, std::abs(F1[r]));
+        diff = std::max(diff, std::abs(F[i * p.dof() + r] - F1[r]));
+      }
+      EXPECT_EQ(F[i * p.dof() + p.index_top_volume()], 0.0);
+      EXPECT_NEAR(F[i * p.dof() + p.index_lid_pressure()], 0.0, 1e-15);
+    }
+    EXPECT_GT(largest, 1e-3);  // the state is away from equilibrium: the rows are not trivially 0
+    EXPECT_LE(diff, 1e-13 * largest) << fluid;
+  }
+}
+
+// Columns that differ: the downslope fluxes telescope over the periodic box, so the box's grain
+// inventory has no rate (Σ of the V_N rows with V_N's rates 0 is Σ of the fluxes' differences,
+// 0 to round-off) — which, with αf = 1 − αs, is the fluid's too.
+TEST(Plane2D, DownslopeFluxesConserveTheGrains) {
+  const Scene s = box("rigid_bed.toml", 24, 6);
+  const PlaneProblem p(s, grid_of(s));
+  const TransientProblem& tp = p.column();
+  std::vector<double> y, yp;
+  double flux_scale = 0.0;
+  for (int i = 0; i < p.columns(); ++i) {
+    Vector y1, yp1;
+    column_state(tp, y1, yp1, 11 + i);
+    std::vector<double> c = p.from_column(y1), cp = p.from_column(yp1);
+    cp[p.index_top_volume()] = 0.0;
+    y.insert(y.end(), c.begin(), c.end());
+    yp.insert(yp.end(), cp.begin(), cp.end());
+  }
+  bool ok = false;
+  const std::vector<double> F = box_residual(p, y, yp, ok);
+  ASSERT_TRUE(ok);
+  double sum = 0.0;
+  for (int i = 0; i < p.columns(); ++i) {
+    const double row = F[i * p.dof() + p.index_top_volume()];
+    sum += row;
+    flux_scale = std::max(flux_scale, std::abs(row));
+  }
+  EXPECT_GT(flux_scale, 1e-6);  // the columns exchange grains
+  EXPECT_LE(std::abs(sum), 1e-13 * flux_scale);
+}
+
+// An x-invariant start stays x-invariant and is the column's run: the rigid Table 1 case from rest
+// on 12 cells for 0.02 s (the column settles: its stiffest stretch), PETSc's BDF at two tolerances
+// against the column's run by SUNDIALS' IDA at 1e-11 (itself within 4e-8 of its 1e-10 run). The
+// box's difference from it is its integration error: it falls with the tolerance (at least 10×
+// for a tolerance 100× tighter: BDF2's global error goes as the tolerance), and at 1e-8 is below
+// 1e-4 of each unknown's scale. The columns stay identical to round-off.
+TEST(Plane2D, AnXInvariantRunIsTheColumnsRun) {
+  const Scene s = box("rigid_bed.toml", 12, 3);
+  const PlaneProblem p(s, grid_of(s));
+  TransientProblem tp(s, grid_of(s));
+  const double until = 0.02, interval = 0.01;
+  const Vector start = tp.state_at_rest(tp.rest_temperature());
+  std::vector<std::vector<double>> column_frames;
+  TransientOptions o;
+  o.until = until;
+  o.output_interval = interval;
+  o.tolerance = 1e-11;
+  o.on_output = [&](double, const double* yy) { column_frames.emplace_back(yy, yy + tp.size()); };
+  Vector y1 = start;
+  const TransientReport r1 = integrate_transient(tp, y1, o);
+  ASSERT_TRUE(r1.completed) << r1.message;
+
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const std::vector<double> sc = tp.scales(), alg = tp.differential();
+  double error[2] = {0.0, 0.0};
+  const double tolerances[2] = {1e-6, 1e-8};
+  for (int run = 0; run < 2; ++run) {
+    std::vector<std::vector<double>> box_frames;
+    PlaneOptions po;
+    po.until = until;
+    po.output_interval = interval;
+    po.tolerance = tolerances[run];
+    po.on_output = [&](double, const std::vector<double>& st) { box_frames.push_back(st); };
+    std::vector<double> state = p.initial_state(start);
+    const PlaneReport r2 = integrate_plane(p, state, po);
+    ASSERT_TRUE(r2.completed) << r2.message;
+    if (rank != 0) continue;  // the frames are gathered on rank 0
+    ASSERT_EQ(box_frames.size(), column_frames.size());
+    double spread = 0.0;
+    for (size_t k = 0; k < box_frames.size(); ++k)
+      for (int i = 0; i < p.columns(); ++i)
+        for (int r = 0; r < tp.size(); ++r) {
+          const double b = box_frames[k][i * p.dof() + r];
+          // At t = 0 the column's bed unknowns are IDA's consistent ones, the box's the start's.
+          if (k > 0 || alg[r] != 0.0) error[run] = std::max(error[run], std::abs(b - column_frames[k][r]) / sc[r]);
+          spread = std::max(spread, std::abs(b - box_frames[k][r]) / sc[r]);
+        }
+    EXPECT_LE(spread, 1e-11);
+    std::printf("tolerance %g: x-invariant box vs column %.3g of the scales; columns apart %.3g; %ld steps, %ld Jacobians, %.2f s\n",
+                tolerances[run], error[run], spread, r2.steps, r2.jacobian_evaluations, r2.wall_seconds);
+  }
+  if (rank != 0) return;
+  EXPECT_LE(error[1], 1e-4);
+  EXPECT_LE(error[1], 0.1 * error[0]);
+}
+
+}  // namespace
+}  // namespace gwflow
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  gwflow::PetscSession petsc;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank != 0) {  // one report: rank 0's (every rank runs and checks the same tests)
+    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  return RUN_ALL_TESTS();
+}

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "case_input.hpp"
+#include "plane2d.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/stability/long_wave.hpp"
 #include "gwflow/continuum/stability/depth_modes.hpp"
@@ -204,6 +205,14 @@ nlohmann::json write_long_wave(const LongWaveResult& lw, const Scene& scene, con
 int run_transient(const RunArgs& args) {
   std::optional<CaseDocument> doc = load(args);
   if (!doc) return 2;
+  if (doc->scene().domain.plane2d) {
+    if (!doc->scene().transient.changes.empty()) {
+      fmt::print(stderr, "error: {}: 'transient.changes' is the column's; the (x, z) model (domain.model = \"plane2d\") "
+                 "does not take changes during a run yet\n", args.case_path);
+      return 2;
+    }
+    return run_plane2d(*doc, PlaneRunRequest{args.case_path, args.out_dir, args.until, args.from_steady, args.plot});
+  }
   if (doc->scene().is_plane_shear() && doc->scene().shear.pressure_control) {
     fmt::print(stderr, "error: {}: gwflow run takes plane shear at a fixed gap ('shear.control' = \"volume\"); a "
                "pressure-controlled upper wall would move, and the column's grid does not (gwflow solve takes it)\n",

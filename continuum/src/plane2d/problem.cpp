@@ -48,7 +48,7 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y, const double
     }
     if (!std::isfinite(f.cells[k].pressure) || !std::isfinite(f.cells[k].theta)) f.admissible = false;
   }
-  f.lid_pressure = y[index_lid_pressure()];
+  f.lid_pressure = y[index_lid_pressure()] * lid_pressure_scale();
   return f;
 }
 
@@ -92,7 +92,6 @@ bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields&
   // The column's row scales (column.cpp): stresses by ρs a ds per ds, Θ by ρs a ds √(a ds), volumes by U.
   const double u_scale = s.velocity_scale(), a_scale = s.acceleration_scale();
   const double x_scale = rho_s * a_scale, theta_scale = rho_s * a_scale * std::sqrt(a_scale * s.grains.diameter);
-  const double pressure_scale = x_scale * s.depth;
   const double width = s.numerics.sign_velocity;
 
   thread_local std::vector<DownslopeFace> up, down;  // the faces upslope (i − ½) and downslope (i + ½)
@@ -141,7 +140,7 @@ bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields&
                                   (c.pressure - c.p_f) * (right.cells[k].us - left.cells[k].us) / (2.0 * dx_)) / theta_scale;
   }
   // The lid: the columns' discharges equal (the first column's row fixes the pressure's level).
-  F[index_lid_pressure()] = (!wet || i == 0) ? y[index_lid_pressure()] / pressure_scale
+  F[index_lid_pressure()] = (!wet || i == 0) ? y[index_lid_pressure()]
                                              : (right.discharge - here.discharge) / (u_scale * s.depth);
   for (int r = 0; r < dof(); ++r)
     if (!std::isfinite(F[r])) return false;
@@ -158,7 +157,7 @@ std::vector<double> PlaneProblem::differential() const {
 std::vector<double> PlaneProblem::scales() const {
   std::vector<double> sc = column_.scales();
   sc.push_back(scene().depth);
-  sc.push_back(scene().grains.density * scene().acceleration_scale() * scene().depth);
+  sc.push_back(1.0);
   return sc;
 }
 
@@ -185,6 +184,26 @@ std::vector<double> PlaneProblem::initial_state(const Vector& column_state) cons
     std::copy(one.begin(), one.end(), c);
     for (int f = 1; f < N; ++f) c[column_.index_volume(f)] *= factor;
     c[index_top_volume()] *= factor;
+  }
+  // The lid's constraint at the start: each column's discharge is the box's mean, both phases'
+  // velocities shifted by one constant per column (the slip kept). A start that breaks it would
+  // have its velocities jump in BDF's first step, whatever its size.
+  if (column_.terms().fluid_phase) {
+    const std::vector<double> none(n, 0.0);
+    std::vector<double> discharge(columns_);
+    double mean = 0.0;
+    for (int i = 0; i < columns_; ++i) {
+      discharge[i] = fields_of(y.data() + static_cast<size_t>(n) * i, none.data()).discharge;
+      mean += discharge[i] / columns_;
+    }
+    for (int i = 0; i < columns_; ++i) {
+      double* c = y.data() + static_cast<size_t>(n) * i;
+      const double shift = (mean - discharge[i]) / scene().depth;
+      for (int k = 0; k < N; ++k) {
+        c[column_.index_us(k)] += shift;
+        c[column_.index_uf(k)] += shift;
+      }
+    }
   }
   return y;
 }

@@ -6,7 +6,8 @@
 //
 // Unknowns per column i (x_i = (i + ½) Δx): the column's (V at its faces, w_s, u_s, u_f, ln Θ, the
 // bed's u_w and ln Θ_w), then V_N,i, the grain volume below the lid (fixed at α0 h in the column;
-// here it changes as grains move along x), and p_i+½, the lid's pressure at the column's right face.
+// here it changes as grains move along x), and p_i+½ / (ρs g h), the lid's pressure at the column's
+// right face over its scale (an unknown of order 1: the Jacobian's differences step it by √ε).
 //
 // What x adds, on the finite volumes Δx × Δz_k (faces between columns at the same level k):
 //   - grains' continuity (Eq. 2): the downslope volume flux Q_s = v α̂s, v = ½(u_s,i + u_s,i+1),
@@ -47,6 +48,7 @@ class PlaneProblem {
   int dof() const { return column_.size() + 2; }
   int index_top_volume() const { return column_.size(); }
   int index_lid_pressure() const { return column_.size() + 1; }
+  double lid_pressure_scale() const { return scene().grains.density * scene().acceleration_scale() * scene().depth; }
 
   // What a column gives its neighbours' rows (fields_of), from its unknowns y and their rates yp.
   struct ColumnFields {
@@ -66,7 +68,7 @@ class PlaneProblem {
 
   // 1 for a differential unknown, 0 for an algebraic one (the bed's, the lid pressure).
   std::vector<double> differential() const;
-  // Each unknown's scale (the column's; h for V_N; ρs g h for the lid pressure).
+  // Each unknown's scale (the column's; h for V_N; 1 for the scaled lid pressure).
   std::vector<double> scales() const;
 
   // A column's state in the box's unknowns (V_N = its last face's inventory α0 h, p = 0).

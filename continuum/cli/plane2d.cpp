@@ -1,0 +1,205 @@
+// Thin front end of the (x, z) model (`gwflow run` on a case with domain.model = "plane2d";
+// `mpirun -np N gwflow run …` shares its columns among N ranks): the start, the run, and its
+// files — history.csv, fields.h5 + fields.xmf (ParaView), snapshot.csv and snapshot.png, summary.json.
+#include "plane2d.hpp"
+
+#include <fmt/core.h>
+#include <fmt/os.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <optional>
+
+#include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/plane2d/integrate.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
+#include "gwflow/io/field_series.hpp"
+#include "gwflow/io/interrupt.hpp"
+#include "gwflow/io/output_dir.hpp"
+#include "gwflow/io/plot.hpp"
+#include "gwflow/io/progress.hpp"
+
+namespace gwflow::cli {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kFieldNames[] = {"alpha_s", "u_s", "u_f", "theta", "p_s", "w_s"};
+
+// The cell-centred fields of every column (kFieldNames, Nz × Nx, x fastest).
+std::vector<std::vector<double>> fields_of(const PlaneProblem& p, const std::vector<double>& state) {
+  const TransientProblem& col = p.column();
+  const int N = col.grid().cells(), nx = p.columns(), n = p.dof();
+  const bool wet = col.terms().fluid_phase;
+  std::vector<std::vector<double>> out(std::size(kFieldNames), std::vector<double>(static_cast<size_t>(N) * nx));
+  for (int i = 0; i < nx; ++i) {
+    const double* y = state.data() + static_cast<size_t>(n) * i;
+    const auto c = col.cell_states(y, y[p.index_top_volume()]);
+    const auto a = col.solid_fractions(y, y[p.index_top_volume()]);
+    for (int k = 0; k < N; ++k) {
+      const size_t at = static_cast<size_t>(k) * nx + i;
+      const double w_lo = k > 0 ? y[col.index_ws(k)] : 0.0, w_hi = k + 1 < N ? y[col.index_ws(k + 1)] : 0.0;
+      out[0][at] = a[k];
+      out[1][at] = c[k].us;
+      out[2][at] = wet ? c[k].uf : NAN;
+      out[3][at] = c[k].theta;
+      out[4][at] = c[k].pressure;
+      out[5][at] = 0.5 * (w_lo + w_hi);
+    }
+  }
+  return out;
+}
+}  // namespace
+
+int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
+  PetscSession petsc;
+  const bool root = petsc.rank() == 0;
+  Scene scene = doc.scene();
+  if (request.from_steady) scene.domain.start_from_steady = true;
+  const fs::path out = request.out_dir.empty() ? fs::path("out") / (scene.name + "_run") : fs::path(request.out_dir);
+  std::optional<OutputDir> folder = root ? prepare_output_dir(out) : std::nullopt;
+  if (!petsc.all(!root || folder.has_value())) return 2;
+  if (scene.domain.cells_x < petsc.size()) {
+    if (root)
+      fmt::print(stderr, "error: {}: 'domain.cells_x' = {} cannot be shared among {} ranks (each takes one column at least)\n",
+                 request.case_path, scene.domain.cells_x, petsc.size());
+    return 2;
+  }
+  const Grid grid = Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement);
+  const PlaneProblem problem(scene, grid);
+  const TransientProblem& column = problem.column();
+  std::vector<double> state;
+  try {
+    Vector start = column.state_at_rest(column.rest_temperature());
+    if (scene.domain.start_from_steady) {  // every rank solves the same steady problem
+      SteadyProblem sp(scene, grid);
+      Vector x;
+      const SolveReport r = solve_steady(sp, x);
+      if (!r.converged || r.front_following_start) {
+        if (root)
+          fmt::print(stderr, "error: domain.initial = \"steady\": {}\n",
+                     r.converged ? "the steady state lies on a grid of its own (front-following start); start from rest"
+                                 : "the steady solver did not converge: " + r.message);
+        return 1;
+      }
+      start = column.from_steady(sp, x);
+    }
+    state = problem.initial_state(start);
+  } catch (const std::invalid_argument& e) {
+    if (root) fmt::print(stderr, "error: {}: {}\n", request.case_path, e.what());
+    return 2;
+  }
+  const double until = std::isnan(request.until) ? scene.transient.until : request.until;
+
+  FieldSeries series;
+  series.x_faces.resize(problem.columns() + 1);
+  for (int i = 0; i <= problem.columns(); ++i) series.x_faces[i] = i * problem.dx();
+  series.z_faces = grid.faces;
+  series.names.assign(std::begin(kFieldNames), std::end(kFieldNames));
+  std::optional<fmt::ostream> history;
+  if (root) {
+    history.emplace(fmt::output_file(folder->stage("history.csv")));
+    history->print("time,solid_volume,fluid_volume,solid_discharge,fluid_discharge,kinetic_energy,fluctuation_energy,"
+                   "inventory_min,inventory_max,max_normal_velocity\n");
+  }
+  std::vector<PlaneHistory> rows;
+  std::optional<ProgressBar> bar;
+  if (root) bar.emplace(scene.name, until, "s simulated");
+  PlaneOptions opt;
+  opt.until = until;
+  opt.output_interval = scene.transient.output_interval;
+  opt.tolerance = scene.transient.tolerance;
+  opt.on_output = [&](double t, const std::vector<double>& st) {
+    const PlaneHistory h = plane_history(problem, t, st);
+    rows.push_back(h);
+    history->print("{:.9g},{:.17g},{:.17g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time, h.solid_volume,
+                   h.fluid_volume, h.solid_discharge, h.fluid_discharge, h.kinetic_energy, h.fluctuation_energy,
+                   h.inventory_min, h.inventory_max, h.max_normal_velocity);
+    series.times.push_back(t);
+    series.frames.push_back(fields_of(problem, st));
+  };
+  opt.on_progress = [&](double t) { bar->update(t); };
+  const InterruptGuard interrupts;
+  opt.keep_going = [] { return InterruptGuard::received() == 0; };
+  PlaneReport rep;
+  try {
+    rep = integrate_plane(problem, state, opt);
+  } catch (const std::exception& e) {
+    if (root) fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+  const int signal = InterruptGuard::received();
+  if (!root) return rep.completed ? 0 : (signal ? 128 + signal : 1);
+  bar->finish();
+  history->close();
+  if (series.times.empty() || rep.end_time > series.times.back()) {
+    series.times.push_back(rep.end_time);
+    series.frames.push_back(fields_of(problem, state));
+    rows.push_back(plane_history(problem, rep.end_time, state));
+  }
+  folder->write("fields.h5", [&](const std::string& path) { write_field_series_h5(path, series); });
+  write_text(*folder, "fields.xmf", field_series_xdmf("fields.h5", series));
+  folder->write("snapshot.csv", [&](const std::string& path) {
+    auto f = fmt::output_file(path);
+    f.print("x,z");
+    for (const char* name : kFieldNames) f.print(",{}", name);
+    f.print("\n");
+    const auto& last = series.frames.back();
+    for (int k = 0; k < grid.cells(); ++k)
+      for (int i = 0; i < problem.columns(); ++i) {
+        f.print("{:.9g},{:.9g}", problem.x_centre(i), grid.centres[k]);
+        for (const auto& field : last) f.print(",{:.9g}", field[static_cast<size_t>(k) * problem.columns() + i]);
+        f.print("\n");
+      }
+  });
+  const PlaneHistory& first = rows.front();
+  const PlaneHistory& last = rows.back();
+  const double cell_steps = static_cast<double>(problem.columns()) * grid.cells() * rep.steps;
+  nlohmann::json j;
+  j["case"] = scene.name;
+  j["model"] = "plane2d: periodic along x, under a lid (docs/plane2d.md)";
+  j["completed"] = rep.completed;
+  j["end_time_s"] = rep.end_time;
+  j["columns"] = problem.columns();
+  j["cells"] = grid.cells();
+  j["ranks"] = rep.ranks;
+  j["steps"] = rep.steps;
+  j["rejected_steps"] = rep.rejected_steps;
+  j["nonlinear_iterations"] = rep.nonlinear_iterations;
+  j["nonlinear_failures"] = rep.nonlinear_failures;
+  j["residual_evaluations"] = rep.residual_evaluations;
+  j["jacobian_evaluations"] = rep.jacobian_evaluations;
+  j["wall_time_s"] = rep.wall_seconds;
+  j["cell_steps_per_second"] = rep.wall_seconds > 0 ? cell_steps / rep.wall_seconds : 0.0;
+  j["solid_volume_m2"] = {first.solid_volume, last.solid_volume};
+  j["solid_volume_relative_change"] = (last.solid_volume - first.solid_volume) / first.solid_volume;
+  j["fluid_volume_relative_change"] = (last.fluid_volume - first.fluid_volume) / first.fluid_volume;
+  j["inventory_amplitude_m"] = {0.5 * (first.inventory_max - first.inventory_min), 0.5 * (last.inventory_max - last.inventory_min)};
+  j["solid_discharge_m2_s"] = last.solid_discharge;
+  j["message"] = rep.message;
+  j["interrupted"] = signal ? nlohmann::json(InterruptGuard::name(signal)) : nlohmann::json(false);
+  nlohmann::json params;
+  for (const auto& [k, v] : resolved_parameters(scene)) params[k] = v;
+  j["parameters"] = params;
+  write_text(*folder, "summary.json", j.dump(2) + "\n");
+  if (request.plot)
+    write_plot(*folder, "snapshot.png", "plot_plane2d.py", [&](const std::string& png) {
+      return std::vector<std::string>{folder->file("snapshot.csv"), folder->file("history.csv"), png, scene.name};
+    });
+  folder->commit({"history.csv", "fields.h5", "fields.xmf", "snapshot.csv", "summary.json", "snapshot.png"});
+  fmt::print("{}: t = {:.4g} s on {} × {} cells, {} rank{}: {} steps ({} rejected, {} Jacobians), {:.2f} s wall, {:.3g} cell-steps/s\n",
+             scene.name, rep.end_time, problem.columns(), grid.cells(), rep.ranks, rep.ranks > 1 ? "s" : "", rep.steps,
+             rep.rejected_steps, rep.jacobian_evaluations, rep.wall_seconds, j["cell_steps_per_second"].get<double>());
+  fmt::print("  grains' volume {:.6g} → {:.6g} m² (relative change {:.2e}); inventory amplitude {:.3g} → {:.3g} m; "
+             "solid discharge {:.4e} m²/s\n", first.solid_volume, last.solid_volume,
+             j["solid_volume_relative_change"].get<double>(), 0.5 * (first.inventory_max - first.inventory_min),
+             0.5 * (last.inventory_max - last.inventory_min), last.solid_discharge);
+  fmt::print("  wrote {}/{{history.csv,fields.h5,fields.xmf,snapshot.csv,summary.json{}}}\n", out.string(),
+             request.plot ? ",snapshot.png" : "");
+  if (!rep.completed) {
+    fmt::print(stderr, "error: {}\n", rep.message);
+    return signal ? 128 + signal : 1;
+  }
+  return 0;
+}
+
+}  // namespace gwflow::cli

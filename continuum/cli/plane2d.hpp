@@ -1,0 +1,20 @@
+#pragma once
+// `gwflow run` on the (x, z) model (plane2d.cpp); run.cpp hands it the cases with domain.model = "plane2d".
+#include <cmath>
+#include <string>
+
+#include "gwflow/continuum/case_file.hpp"
+
+namespace gwflow::cli {
+
+struct PlaneRunRequest {
+  std::string case_path, out_dir;
+  double until = NAN;        // --until, NaN: transient.until
+  bool from_steady = false;  // --from-steady: domain.initial = "steady"
+  bool plot = true;
+};
+
+// Initialises PETSc (and MPI), runs, and returns the exit status (2: refused before any work).
+int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request);
+
+}  // namespace gwflow::cli

@@ -114,9 +114,16 @@ TEST(Plane2D, DownslopeFluxesConserveTheGrains) {
     y.insert(y.end(), c.begin(), c.end());
     yp.insert(yp.end(), cp.begin(), cp.end());
   }
+  p.fill_sums(y);
   bool ok = false;
   const std::vector<double> F = box_residual(p, y, yp, ok);
   ASSERT_TRUE(ok);
+  for (int i = 0; i < p.columns(); ++i)  // the sums filled are their rows' solutions
+    for (int k = 0; k < p.column().grid().cells(); ++k) {
+      EXPECT_NEAR(F[i * p.dof() + p.index_solid_sum(k)], 0.0, 1e-12);
+      EXPECT_NEAR(F[i * p.dof() + p.index_mixture_flux(k)], 0.0, 1e-12);
+      EXPECT_NEAR(F[i * p.dof() + p.index_discharge_sum(k)], 0.0, 1e-12);
+    }
   double sum = 0.0;
   for (int i = 0; i < p.columns(); ++i) {
     const double row = F[i * p.dof() + p.index_top_volume()];
@@ -125,6 +132,51 @@ TEST(Plane2D, DownslopeFluxesConserveTheGrains) {
   }
   EXPECT_GT(flux_scale, 1e-6);  // the columns exchange grains
   EXPECT_LE(std::abs(sum), 1e-13 * flux_scale);
+}
+
+// The coloured Jacobian (integrate.cpp) is the plain one: every unknown of every column perturbed
+// on its own, on a box of differing columns (6 × 8 cells, wet), ∂F/∂y + σ ∂F/∂y' with σ = 1e3 1/s.
+// Expected: the same one-sided differences, so equal to a few 1e-7 of the largest entry (the
+// increments' truncation and round-off); an entry the colouring dropped or mixed would be O(1).
+TEST(Plane2D, ColouredJacobianIsThePlainOne) {
+  const Scene s = box("rigid_bed.toml", 8, 6);
+  const PlaneProblem p(s, grid_of(s));
+  const TransientProblem& tp = p.column();
+  std::vector<double> y, yp;
+  for (int i = 0; i < p.columns(); ++i) {
+    Vector y1, yp1;
+    column_state(tp, y1, yp1, 21 + i);
+    std::vector<double> c = p.from_column(y1), cp = p.from_column(yp1);
+    c[p.index_lid_pressure()] = 0.01 * i;
+    y.insert(y.end(), c.begin(), c.end());
+    yp.insert(yp.end(), cp.begin(), cp.end());
+  }
+  p.fill_sums(y);
+  const double shift = 1e3;
+  const Eigen::MatrixXd J = plane_jacobian(p, y, yp, shift);
+  const int n = static_cast<int>(y.size());
+  const std::vector<double> sc = p.scales();
+  bool ok = false;
+  const std::vector<double> F0 = box_residual(p, y, yp, ok);
+  ASSERT_TRUE(ok);
+  Eigen::MatrixXd plain(n, n);
+  for (int c = 0; c < n; ++c) {
+    const double h = 1.5e-8 * std::max(std::abs(y[c]), 1e-6 * sc[c % p.dof()]);
+    std::vector<double> y1 = y, yp1 = yp;
+    y1[c] += h;
+    yp1[c] += shift * h;
+    const std::vector<double> F1 = box_residual(p, y1, yp1, ok);
+    ASSERT_TRUE(ok);
+    for (int r = 0; r < n; ++r) plain(r, c) = (F1[r] - F0[r]) / h;
+  }
+  const double largest = plain.cwiseAbs().maxCoeff();
+  Eigen::Index wr, wc;
+  const double worst = (J - plain).cwiseAbs().maxCoeff(&wr, &wc);
+  if (worst > 1e-6 * largest)
+    std::printf("worst at row %d (column %d, level %d) unknown %d (column %d, level %d): coloured %g plain %g\n", int(wr),
+                int(wr / p.dof()), p.level_of(int(wr % p.dof())), int(wc), int(wc / p.dof()), p.level_of(int(wc % p.dof())),
+                J(wr, wc), plain(wr, wc));
+  EXPECT_LE((J - plain).cwiseAbs().maxCoeff(), 1e-6 * largest);
 }
 
 // An x-invariant start stays x-invariant and is the column's run: the rigid Table 1 case from rest

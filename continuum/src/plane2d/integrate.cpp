@@ -26,6 +26,11 @@ struct Context {
   size_t next_output = 0;
   Vec work = nullptr;
   bool stopped = false;
+  std::vector<double> scales;
+  struct Colours {
+    std::vector<std::vector<int>> groups;
+    std::vector<int> row_level;
+  } colours;
 };
 
 // F(t, y, y') over the rank's columns.
@@ -62,9 +67,138 @@ PetscErrorCode ifunction(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, Vec F, voi
   return 0;
 }
 
-PetscErrorCode ijacobian(TS ts, PetscReal t, Vec U, Vec Udot, PetscReal shift, Mat A, Mat B, void* ctx) {
-  ++static_cast<Context*>(ctx)->jacobians;
-  return TSComputeIJacobianDefaultColor(ts, t, U, Udot, shift, A, B, nullptr);
+// J = ∂F/∂y + σ ∂F/∂y' by coloured one-sided differences: one colour perturbs one unknown slot of
+// the cells at one level modulo 2 kReach + 1 in every third column (a row reaches one column and
+// kReach cells each way: no two unknowns of a colour reach one row), the lid pressures in a colour
+// of their own per third of the columns. Each colour costs one residual of the rank's columns —
+// 3 ((2 kReach + 1) × the slots of a cell + 1) colours, whatever the depth grid; PETSc's colouring
+// of the DMDA, which knows only that a column's unknowns couple, needed 3 × a column's unknowns. Every structural entry is
+// set, zeros too, so the pattern (and MUMPS's analysis of it) stays the same.
+// The unknowns of each colour within a column, and each row's level (the lid row: the top cell's).
+using Colouring = Context::Colours;
+Colouring colouring(const PlaneProblem& p) {
+  const int n = p.dof(), nv = p.column().vars_per_cell(), n_col = p.column().size(), period = 2 * PlaneProblem::kReach + 1;
+  const int slots = nv + p.auxiliary_per_cell() + 1;
+  Colouring c;
+  std::vector<std::vector<int>> by_key(static_cast<size_t>(slots) * period);
+  c.row_level.resize(n);
+  for (int r = 0; r < n; ++r) {
+    const int level = p.level_of(r);
+    c.row_level[r] = level < 0 ? p.column().grid().cells() - 1 : level;
+    if (level < 0) continue;
+    const int slot = r < n_col ? r % nv : r < p.index_top_volume() ? nv + (r - n_col) % p.auxiliary_per_cell() : slots - 1;
+    by_key[static_cast<size_t>(slot) * period + level % period].push_back(r);
+  }
+  for (auto& g : by_key)
+    if (!g.empty()) c.groups.push_back(std::move(g));
+  c.groups.push_back({p.index_lid_pressure()});
+  return c;
+}
+
+PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal shift, Mat /*A*/, Mat B, void* ctx) {
+  auto* c = static_cast<Context*>(ctx);
+  ++c->jacobians;
+  const PlaneProblem& p = *c->problem;
+  const int n = p.dof(), nx = p.columns();
+  Vec ul, vl;
+  DMGetLocalVector(c->da, &ul);
+  DMGetLocalVector(c->da, &vl);
+  DMGlobalToLocalBegin(c->da, U, INSERT_VALUES, ul);
+  DMGlobalToLocalEnd(c->da, U, INSERT_VALUES, ul);
+  DMGlobalToLocalBegin(c->da, Udot, INSERT_VALUES, vl);
+  DMGlobalToLocalEnd(c->da, Udot, INSERT_VALUES, vl);
+  PetscScalar **u, **ud;
+  DMDAVecGetArrayDOF(c->da, ul, &u);
+  DMDAVecGetArrayDOF(c->da, vl, &ud);
+  PetscInt xs, xm;
+  DMDAGetCorners(c->da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
+  auto slot = [&](PetscInt i) { return static_cast<size_t>(i - xs + 1); };  // local + ghost index
+  std::vector<PlaneProblem::ColumnFields> base(xm + 2);
+  for (PetscInt i = xs - 1; i <= xs + xm; ++i) base[slot(i)] = p.fields_of(u[i], ud[i]);
+  std::vector<double> F0(static_cast<size_t>(xm) * n), F1(n);
+  std::vector<std::vector<double>> h(xm + 2, std::vector<double>(n));  // each column's increments
+  for (PetscInt i = xs; i < xs + xm; ++i)
+    p.residual(static_cast<int>(i), base[slot(i - 1)], base[slot(i)], base[slot(i + 1)], u[i], ud[i], &F0[(i - xs) * n]);
+  const std::vector<double>& scales = c->scales;
+  const int reach = PlaneProblem::kReach;
+  std::vector<PlaneProblem::ColumnFields> moved(xm + 2);
+  std::vector<PetscInt> rows(n);
+  std::vector<PetscScalar> values(n);
+  MatZeroEntries(B);
+  for (int phase = 0; phase < 3; ++phase) {
+    auto perturbed = [&](PetscInt i) { return ((i % nx + nx) % nx) % 3 == phase; };
+    for (const std::vector<int>& group : c->colours.groups) {
+      for (PetscInt i = xs - 1; i <= xs + xm; ++i) {
+        if (!perturbed(i)) continue;
+        for (int r : group) {
+          double& step = h[slot(i)][r];
+          step = 1.5e-8 * std::max(std::abs(u[i][r]), 1e-6 * scales[r]);
+          u[i][r] += step;
+          ud[i][r] += shift * step;
+        }
+        moved[slot(i)] = p.fields_of(u[i], ud[i]);
+      }
+      auto fields = [&](PetscInt i) -> const PlaneProblem::ColumnFields& { return perturbed(i) ? moved[slot(i)] : base[slot(i)]; };
+      for (PetscInt ic = xs; ic < xs + xm; ++ic) {
+        const PetscInt ip = perturbed(ic - 1) ? ic - 1 : perturbed(ic) ? ic : ic + 1;  // the one perturbed column it sees
+        p.residual(static_cast<int>(ic), fields(ic - 1), fields(ic), fields(ic + 1), u[ic], ud[ic], F1.data());
+        const double* f0 = &F0[(ic - xs) * n];
+        const PetscInt column_base = ((ip % nx + nx) % nx) * n;
+        for (int r : group) {
+          const int level = p.level_of(r);
+          int count = 0;
+          for (int row = 0; row < n; ++row) {
+            if (level >= 0 && std::abs(c->colours.row_level[row] - level) > reach) continue;
+            rows[count] = ic * n + row;
+            values[count++] = (F1[row] - f0[row]) / h[slot(ip)][r];
+          }
+          const PetscInt col = column_base + r;
+          MatSetValues(B, count, rows.data(), 1, &col, values.data(), INSERT_VALUES);
+        }
+      }
+      for (PetscInt i = xs - 1; i <= xs + xm; ++i) {
+        if (!perturbed(i)) continue;
+        for (int r : group) {
+          u[i][r] -= h[slot(i)][r];
+          ud[i][r] -= shift * h[slot(i)][r];
+        }
+      }
+    }
+  }
+  DMDAVecRestoreArrayDOF(c->da, ul, &u);
+  DMDAVecRestoreArrayDOF(c->da, vl, &ud);
+  DMRestoreLocalVector(c->da, &ul);
+  DMRestoreLocalVector(c->da, &vl);
+  MatAssemblyBegin(B, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(B, MAT_FINAL_ASSEMBLY);
+  return 0;
+}
+
+// The box's DMDA (periodic in x, a column's unknowns per point) and what the callbacks need.
+void set_up(Context& c, const PlaneProblem& problem) {
+  c.problem = &problem;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &c.rank);
+  check(DMDACreate1d(PETSC_COMM_WORLD, DM_BOUNDARY_PERIODIC, problem.columns(), problem.dof(), 1, nullptr, &c.da), "DMDACreate1d");
+  check(DMSetFromOptions(c.da), "DMSetFromOptions");
+  check(DMSetUp(c.da), "DMSetUp");
+  c.scales = problem.scales();
+  c.colours = colouring(problem);
+}
+
+// The Jacobian's matrix: each row reaches three columns' unknowns at 2 kReach + 1 levels, their
+// volumes below the lid and two lid pressures (an upper bound per row, for the preallocation).
+Mat jacobian_matrix(const Context& c) {
+  const PlaneProblem& p = *c.problem;
+  const PetscInt dof = p.dof(), nx = p.columns();
+  PetscInt xs, xm;
+  DMDAGetCorners(c.da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
+  const int per_level = p.column().vars_per_cell() + p.auxiliary_per_cell();
+  const PetscInt reach = std::min<PetscInt>(3 * ((2 * PlaneProblem::kReach + 1) * per_level + 2), 3 * dof);
+  Mat J;
+  check(MatCreateAIJ(PETSC_COMM_WORLD, xm * dof, xm * dof, nx * dof, nx * dof, std::min(reach, xm * dof), nullptr,
+                     reach, nullptr, &J), "MatCreateAIJ");
+  MatSetOption(J, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_FALSE);
+  return J;
 }
 
 // Every column's unknowns in column order: on rank 0 (to_all false) or on every rank.
@@ -140,9 +274,7 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   const int nx = problem.columns(), dof = problem.dof();
   if (state.size() != static_cast<size_t>(nx) * dof) throw std::invalid_argument("integrate_plane: the state has the wrong size");
   Context c;
-  c.problem = &problem;
   c.options = &options;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &c.rank);
   PlaneReport report;
   MPI_Comm_size(PETSC_COMM_WORLD, &report.ranks);
   if (nx < report.ranks)
@@ -154,16 +286,13 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   }
   c.outputs.push_back(options.until);
 
-  check(DMDACreate1d(PETSC_COMM_WORLD, DM_BOUNDARY_PERIODIC, nx, dof, 1, nullptr, &c.da), "DMDACreate1d");
-  check(DMSetFromOptions(c.da), "DMSetFromOptions");
-  check(DMSetUp(c.da), "DMSetUp");
-  check(DMSetMatType(c.da, MATAIJ), "DMSetMatType");
+  set_up(c, problem);
   Vec U, atol, rtol;
   Mat J;
   check(DMCreateGlobalVector(c.da, &U), "DMCreateGlobalVector");
   VecDuplicate(U, &atol);
   VecDuplicate(U, &rtol);
-  check(DMCreateMatrix(c.da, &J), "DMCreateMatrix");
+  J = jacobian_matrix(c);
   {
     PetscInt xs, xm;
     DMDAGetCorners(c.da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
@@ -212,9 +341,10 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   SNES snes;
   TSGetSNES(ts, &snes);
   SNESSetTolerances(snes, 1e-12, 1e-10, 1e-12, 12, PETSC_DEFAULT);
-  // The Jacobian is kept for three Newton iterations, across steps (it is most of a step's cost:
-  // 2.6× faster on the x-invariant test's run, same steps).
-  SNESSetLagJacobian(snes, 3);
+  // The Jacobian and its factors are kept for ten Newton iterations, across steps: with both
+  // most of a step's cost, the rigid box of cases/plane2d ran 0.05 s in 8.3 s so, in 14.8 s with
+  // three, and the steps are the same.
+  SNESSetLagJacobian(snes, 10);
   SNESSetLagJacobianPersists(snes, PETSC_TRUE);
   KSP ksp;
   SNESGetKSP(snes, &ksp);
@@ -223,6 +353,9 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   KSPGetPC(ksp, &pc);
   PCSetType(pc, PCLU);
   PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+  // METIS's nested dissection for MUMPS (ICNTL(7) = 5): a third less fill-in work on an (x, z)
+  // grid than its default (9.5 s against 13.0 s of factorisations on the same run).
+  PetscOptionsSetValue(nullptr, "-mat_mumps_icntl_7", "5");
   check(TSSetFromOptions(ts), "TSSetFromOptions");  // PETSC_OPTIONS may tune the method
 
   const PetscErrorCode solved = TSSolve(ts, U);
@@ -261,6 +394,48 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   DMDestroy(&c.da);
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+Eigen::MatrixXd plane_jacobian(const PlaneProblem& problem, const std::vector<double>& y, const std::vector<double>& yp,
+                               double shift) {
+  const int nx = problem.columns(), dof = problem.dof();
+  Context c;
+  set_up(c, problem);
+  Vec U, Ud;
+  DMCreateGlobalVector(c.da, &U);
+  VecDuplicate(U, &Ud);
+  PetscInt xs, xm;
+  DMDAGetCorners(c.da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
+  PetscScalar **u, **ud;
+  DMDAVecGetArrayDOF(c.da, U, &u);
+  DMDAVecGetArrayDOF(c.da, Ud, &ud);
+  for (PetscInt i = xs; i < xs + xm; ++i)
+    for (int d = 0; d < dof; ++d) {
+      u[i][d] = y[static_cast<size_t>(i) * dof + d];
+      ud[i][d] = yp[static_cast<size_t>(i) * dof + d];
+    }
+  DMDAVecRestoreArrayDOF(c.da, U, &u);
+  DMDAVecRestoreArrayDOF(c.da, Ud, &ud);
+  Mat J = jacobian_matrix(c);
+  ijacobian(nullptr, 0.0, U, Ud, shift, J, J, &c);
+  const PetscInt n = static_cast<PetscInt>(nx) * dof;
+  std::vector<double> mine(static_cast<size_t>(n) * n, 0.0), all(mine.size());
+  PetscInt lo, hi;
+  MatGetOwnershipRange(J, &lo, &hi);
+  for (PetscInt r = lo; r < hi; ++r) {
+    PetscInt count;
+    const PetscInt* cols;
+    const PetscScalar* vals;
+    MatGetRow(J, r, &count, &cols, &vals);
+    for (PetscInt k = 0; k < count; ++k) mine[static_cast<size_t>(r) * n + cols[k]] = vals[k];
+    MatRestoreRow(J, r, &count, &cols, &vals);
+  }
+  MPI_Allreduce(mine.data(), all.data(), static_cast<int>(mine.size()), MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+  MatDestroy(&J);
+  VecDestroy(&U);
+  VecDestroy(&Ud);
+  DMDestroy(&c.da);
+  return Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(all.data(), n, n);
 }
 
 }  // namespace gwflow

@@ -11,7 +11,11 @@
 namespace gwflow {
 
 PlaneProblem::PlaneProblem(const Scene& scene, Grid grid)
-    : column_(scene, std::move(grid)), columns_(scene.domain.cells_x), dx_(scene.domain.length / scene.domain.cells_x) {
+    : column_(scene, std::move(grid)),
+      columns_(scene.domain.cells_x),
+      cells_(column_.grid().cells()),
+      auxiliary_(column_.terms().fluid_phase ? 3 : 1),
+      dx_(scene.domain.length / scene.domain.cells_x) {
   if (!(columns_ >= 3) || !(dx_ > 0.0))
     throw std::invalid_argument(fmt::format("the (x, z) model needs domain.cells_x ≥ 3 and domain.length > 0 (got {} and {} m)",
                                             columns_, scene.domain.length));
@@ -34,20 +38,14 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y, const double
   f.cells = col.cell_states(y, top);
   f.alpha_rate.resize(N);
   f.mixture.assign(N, 0.0);
-  f.mixture_rate.assign(N, 0.0);
   for (int k = 0; k < N; ++k) {
     const double lo = k == 0 ? 0.0 : yp[col.index_volume(k)];
     const double hi = k == N - 1 ? yp[index_top_volume()] : yp[col.index_volume(k + 1)];
     f.alpha_rate[k] = (hi - lo) / g.widths[k];
-    if (wet) {
-      const double a = f.alpha[k], ar = f.alpha_rate[k];
-      const double us = y[col.index_us(k)], uf = y[col.index_uf(k)];
-      f.mixture[k] = a * us + (1.0 - a) * uf;
-      f.mixture_rate[k] = ar * (us - uf) + a * yp[col.index_us(k)] + (1.0 - a) * yp[col.index_uf(k)];
-      f.discharge += f.mixture[k] * g.widths[k];
-    }
+    if (wet) f.mixture[k] = f.alpha[k] * y[col.index_us(k)] + (1.0 - f.alpha[k]) * y[col.index_uf(k)];
     if (!std::isfinite(f.cells[k].pressure) || !std::isfinite(f.cells[k].theta)) f.admissible = false;
   }
+  if (wet) f.discharge = y[index_discharge_sum(N - 1)];
   f.lid_pressure = y[index_lid_pressure()] * lid_pressure_scale();
   return f;
 }
@@ -58,7 +56,7 @@ struct DownslopeFace {
   double solid = 0.0;             // Q_s = v α̂s [m/s]
   double solid_momentum = 0.0;    // Q_s û_s
   double fluctuation = 0.0;       // Q_s Θ̂
-  double mixture = 0.0, mixture_rate = 0.0;  // the mean of the columns' q, and its rate
+  double mixture = 0.0;           // the mean of the columns' q
   double fluid_momentum = 0.0;    // (q̂ − Q_s) û_f
 };
 DownslopeFace downslope_face(const PlaneProblem::ColumnFields& a, const PlaneProblem::ColumnFields& b, int k, bool wet,
@@ -72,7 +70,6 @@ DownslopeFace downslope_face(const PlaneProblem::ColumnFields& a, const PlanePro
   face.fluctuation = face.solid * smooth_upwind::face_value(t, ca.theta, cb.theta);
   if (wet) {
     face.mixture = 0.5 * (a.mixture[k] + b.mixture[k]);
-    face.mixture_rate = 0.5 * (a.mixture_rate[k] + b.mixture_rate[k]);
     const double tf = smooth_upwind::weight(0.5 * (ca.uf + cb.uf), sign_width);
     face.fluid_momentum = (face.mixture - face.solid) * smooth_upwind::face_value(tf, ca.uf, cb.uf);
   }
@@ -95,19 +92,18 @@ bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields&
   const double width = s.numerics.sign_velocity;
 
   thread_local std::vector<DownslopeFace> up, down;  // the faces upslope (i − ½) and downslope (i + ½)
-  thread_local std::vector<double> volume_below, j, j_rate;
+  thread_local std::vector<double> j, j_rate;  // the mixture's normal flux at the faces 0…N, and its rate
   up.resize(N);
   down.resize(N);
-  volume_below.assign(N + 1, 0.0);
   j.assign(N + 1, 0.0);
   j_rate.assign(N + 1, 0.0);
   for (int k = 0; k < N; ++k) {
     up[k] = downslope_face(left, here, k, wet, width);
     down[k] = downslope_face(here, right, k, wet, width);
-    const double dz = g.widths[k];
-    volume_below[k + 1] = volume_below[k] + dz * (down[k].solid - up[k].solid) / dx_;
-    j[k + 1] = j[k] - dz * (down[k].mixture - up[k].mixture) / dx_;
-    j_rate[k + 1] = j_rate[k] - dz * (down[k].mixture_rate - up[k].mixture_rate) / dx_;
+    if (wet) {
+      j[k + 1] = y[index_mixture_flux(k)];
+      j_rate[k + 1] = yp[index_mixture_flux(k)];
+    }
   }
   TransientProblem::TopFace top;
   top.volume = y[index_top_volume()];
@@ -118,8 +114,19 @@ bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields&
   }
   if (!col.residual(y, yp, F, top)) return false;
 
-  for (int f = 1; f < N; ++f) F[col.index_volume(f)] += volume_below[f] / u_scale;
-  F[index_top_volume()] = (yp[index_top_volume()] + volume_below[N]) / u_scale;
+  // The sums' recursions, cell by cell up the column (the sums below the bed are 0).
+  for (int k = 0; k < N; ++k) {
+    const double dz = g.widths[k];
+    const double s_below = k > 0 ? y[index_solid_sum(k - 1)] : 0.0;
+    F[index_solid_sum(k)] = (y[index_solid_sum(k)] - s_below - dz * (down[k].solid - up[k].solid) / dx_) / u_scale;
+    if (wet) {
+      F[index_mixture_flux(k)] = (y[index_mixture_flux(k)] - j[k] + dz * (down[k].mixture - up[k].mixture) / dx_) / u_scale;
+      const double d_below = k > 0 ? y[index_discharge_sum(k - 1)] : 0.0;
+      F[index_discharge_sum(k)] = (y[index_discharge_sum(k)] - d_below - here.mixture[k] * dz) / (u_scale * s.depth);
+    }
+  }
+  for (int f = 1; f < N; ++f) F[col.index_volume(f)] += y[index_solid_sum(f - 1)] / u_scale;
+  F[index_top_volume()] = (yp[index_top_volume()] + y[index_solid_sum(N - 1)]) / u_scale;
   const double lid_gradient = (here.lid_pressure - left.lid_pressure) / dx_;
   for (int k = 0; k < N; ++k) {
     const CellState<double>& c = here.cells[k];
@@ -147,25 +154,83 @@ bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields&
   return true;
 }
 
+int PlaneProblem::level_of(int r) const {
+  const int n = column_.size();
+  if (r < n) return std::min(r / column_.vars_per_cell(), cells_ - 1);
+  if (r < index_top_volume()) return (r - n) / auxiliary_;
+  if (r == index_top_volume()) return cells_ - 1;
+  return -1;
+}
+
 std::vector<double> PlaneProblem::differential() const {
   std::vector<double> id = column_.differential();
-  id.push_back(1.0);  // V_N
-  id.push_back(0.0);  // the lid pressure
+  id.resize(dof(), 0.0);  // the sums and the lid pressure are algebraic
+  id[index_top_volume()] = 1.0;
   return id;
 }
 
 std::vector<double> PlaneProblem::scales() const {
   std::vector<double> sc = column_.scales();
-  sc.push_back(scene().depth);
-  sc.push_back(1.0);
+  const double u = scene().velocity_scale();
+  sc.resize(dof(), 1.0);
+  for (int k = 0; k < cells_; ++k) {
+    sc[index_solid_sum(k)] = u;
+    if (auxiliary_ > 1) {
+      sc[index_mixture_flux(k)] = u;
+      sc[index_discharge_sum(k)] = u * scene().depth;
+    }
+  }
+  sc[index_top_volume()] = scene().depth;
   return sc;
 }
 
 std::vector<double> PlaneProblem::from_column(const Vector& column_state) const {
   std::vector<double> y(column_state.data(), column_state.data() + column_state.size());
-  y.push_back(scene().mean_solid_fraction * scene().depth);
-  y.push_back(0.0);
+  y.resize(dof(), 0.0);
+  y[index_top_volume()] = scene().mean_solid_fraction * scene().depth;
+  if (auxiliary_ > 1) {  // D: the column's discharge below each face
+    const std::vector<double> a = column_.solid_fractions(y.data(), y[index_top_volume()]);
+    double d = 0.0;
+    for (int k = 0; k < cells_; ++k) {
+      d += (a[k] * y[column_.index_us(k)] + (1.0 - a[k]) * y[column_.index_uf(k)]) * column_.grid().widths[k];
+      y[index_discharge_sum(k)] = d;
+    }
+  }
   return y;
+}
+
+void PlaneProblem::fill_sums(std::vector<double>& state) const {
+  const int n = dof();
+  const bool wet = auxiliary_ > 1;
+  const std::vector<double> none(n, 0.0);
+  std::vector<ColumnFields> f(columns_);
+  // D first (fields_of reads the discharge from it), then the fields, then S and j.
+  for (int i = 0; i < columns_; ++i) {
+    double* y = state.data() + static_cast<size_t>(n) * i;
+    const std::vector<double> a = column_.solid_fractions(y, y[index_top_volume()]);
+    double d = 0.0;
+    for (int k = 0; k < cells_ && wet; ++k) {
+      d += (a[k] * y[column_.index_us(k)] + (1.0 - a[k]) * y[column_.index_uf(k)]) * column_.grid().widths[k];
+      y[index_discharge_sum(k)] = d;
+    }
+  }
+  for (int i = 0; i < columns_; ++i) f[i] = fields_of(state.data() + static_cast<size_t>(n) * i, none.data());
+  const double width = scene().numerics.sign_velocity;
+  for (int i = 0; i < columns_; ++i) {
+    const ColumnFields &left = f[(i + columns_ - 1) % columns_], &here = f[i], &right = f[(i + 1) % columns_];
+    double* y = state.data() + static_cast<size_t>(n) * i;
+    double solid = 0.0, mixture = 0.0;
+    for (int k = 0; k < cells_; ++k) {
+      const DownslopeFace up = downslope_face(left, here, k, wet, width), down = downslope_face(here, right, k, wet, width);
+      const double dz = column_.grid().widths[k];
+      solid += dz * (down.solid - up.solid) / dx_;
+      y[index_solid_sum(k)] = solid;
+      if (wet) {
+        mixture -= dz * (down.mixture - up.mixture) / dx_;
+        y[index_mixture_flux(k)] = mixture;
+      }
+    }
+  }
 }
 
 std::vector<double> PlaneProblem::initial_state(const Vector& column_state) const {
@@ -189,11 +254,11 @@ std::vector<double> PlaneProblem::initial_state(const Vector& column_state) cons
   // velocities shifted by one constant per column (the slip kept). A start that breaks it would
   // have its velocities jump in BDF's first step, whatever its size.
   if (column_.terms().fluid_phase) {
-    const std::vector<double> none(n, 0.0);
+    fill_sums(y);
     std::vector<double> discharge(columns_);
     double mean = 0.0;
     for (int i = 0; i < columns_; ++i) {
-      discharge[i] = fields_of(y.data() + static_cast<size_t>(n) * i, none.data()).discharge;
+      discharge[i] = y[static_cast<size_t>(n) * i + index_discharge_sum(N - 1)];
       mean += discharge[i] / columns_;
     }
     for (int i = 0; i < columns_; ++i) {
@@ -205,6 +270,7 @@ std::vector<double> PlaneProblem::initial_state(const Vector& column_state) cons
       }
     }
   }
+  fill_sums(y);
   return y;
 }
 

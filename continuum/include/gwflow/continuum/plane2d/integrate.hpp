@@ -1,11 +1,13 @@
 #pragma once
 // The method for plane2d/problem.hpp: PETSc (docs/plane2d.md). The box's columns are a periodic
-// DMDA along x with the column's unknowns as the degrees of freedom of each point, so MPI ranks
-// split the box into runs of whole columns (a column's continuity rows sum down its depth, so the
-// column is the unit of locality). TS integrates F(t, y, y') = 0 by variable-step BDF with error
-// control (the lid pressures are left out of the error test: they are Lagrange multipliers); the
-// Jacobian ∂F/∂y + σ ∂F/∂y' comes by coloured differences over the DMDA's stencil, and each
-// Newton step is solved by MUMPS's LU.
+// DMDA along x with a column's unknowns as the degrees of freedom of each point, so MPI ranks split
+// the box into runs of whole columns (the column's depth grid is small, its x extent not). TS
+// integrates F(t, y, y') = 0 by BDF with error control (the algebraic unknowns — the bed's, the
+// sums, the lid pressures — are left out of the error test); the Jacobian ∂F/∂y + σ ∂F/∂y' comes
+// by coloured differences that follow the rows' reach (integrate.cpp), and each Newton step is
+// solved by MUMPS's LU.
+#include <Eigen/Core>
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -56,5 +58,10 @@ struct PlaneReport {
 // Collective: every rank passes the same `state` (every column's unknowns, column order) and gets
 // the last state back.
 PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& state, const PlaneOptions& options);
+
+// The Jacobian ∂F/∂y + shift ∂F/∂y' that integrate_plane assembles, dense, on every rank (a check
+// for small boxes: the tests compare it with plain differences).
+Eigen::MatrixXd plane_jacobian(const PlaneProblem& problem, const std::vector<double>& y, const std::vector<double>& yp,
+                               double shift);
 
 }  // namespace gwflow

@@ -5,9 +5,16 @@
 // column's to round-off, so the 1D column is the x-invariant special case of this discretisation.
 //
 // Unknowns per column i (x_i = (i + ½) Δx): the column's (V at its faces, w_s, u_s, u_f, ln Θ, the
-// bed's u_w and ln Θ_w), then V_N,i, the grain volume below the lid (fixed at α0 h in the column;
-// here it changes as grains move along x), and p_i+½ / (ρs g h), the lid's pressure at the column's
-// right face over its scale (an unknown of order 1: the Jacobian's differences step it by √ε).
+// bed's u_w and ln Θ_w); per cell k, the sums over the cells below its upper face that make the
+// downslope terms local in z (algebraic, each with its one-cell recursion as its row):
+//   S_k+1 = Σ_{k'≤k} Δz ∂Q_s/∂x (what the grains' downslope flux takes from below the face),
+//   and, wet, j_k+1 (the mixture's normal volume flux at the face) and D_k+1 = Σ_{k'≤k} q Δz;
+// then V_N,i, the grain volume below the lid (fixed at α0 h in the column; here it changes as
+// grains move along x), and p_i+½ / (ρs g h), the lid's pressure at the column's right face over
+// its scale (an unknown of order 1: the Jacobian's differences step it by √ε).
+// Every row then reaches two cells up and down its column and one column along x, but for the lid
+// pressure, which acts on all of its two columns: the Jacobian's colouring (plane2d/integrate.cpp)
+// follows from that.
 //
 // What x adds, on the finite volumes Δx × Δz_k (faces between columns at the same level k):
 //   - grains' continuity (Eq. 2): the downslope volume flux Q_s = v α̂s, v = ½(u_s,i + u_s,i+1),
@@ -45,17 +52,25 @@ class PlaneProblem {
   double dx() const { return dx_; }
   double x_centre(int i) const { return (i + 0.5) * dx_; }
   // Unknowns per column.
-  int dof() const { return column_.size() + 2; }
-  int index_top_volume() const { return column_.size(); }
-  int index_lid_pressure() const { return column_.size() + 1; }
+  int dof() const { return column_.size() + auxiliary_ * cells_ + 2; }
+  int auxiliary_per_cell() const { return auxiliary_; }  // 3 wet (S, j, D), 1 dry (S)
+  int index_solid_sum(int k) const { return column_.size() + auxiliary_ * k; }       // S at cell k's upper face
+  int index_mixture_flux(int k) const { return column_.size() + auxiliary_ * k + 1; } // j there (wet)
+  int index_discharge_sum(int k) const { return column_.size() + auxiliary_ * k + 2; } // D there (wet)
+  int index_top_volume() const { return column_.size() + auxiliary_ * cells_; }
+  int index_lid_pressure() const { return index_top_volume() + 1; }
   double lid_pressure_scale() const { return scene().grains.density * scene().acceleration_scale() * scene().depth; }
+  // The cell an unknown (and its row) belongs to, for the colouring: -1 for the lid pressure, which
+  // reaches every row of its two columns. Rows reach kReach cells each way.
+  int level_of(int unknown) const;
+  static constexpr int kReach = 2;
 
   // What a column gives its neighbours' rows (fields_of), from its unknowns y and their rates yp.
   struct ColumnFields {
     std::vector<double> alpha, alpha_rate;   // raw αs and ∂αs/∂t per cell (the fluxes see these)
     std::vector<CellState<double>> cells;    // the closures' states (floored αs)
-    std::vector<double> mixture, mixture_rate;  // q = αs u_s + αf u_f per cell and its rate
-    double discharge = 0.0;                  // Q = Σ q Δz [m²/s]
+    std::vector<double> mixture;             // q = αs u_s + αf u_f per cell
+    double discharge = 0.0;                  // D at the lid: Q = Σ q Δz [m²/s]
     double lid_pressure = 0.0;               // p at the column's right face [Pa]
     bool admissible = true;
   };
@@ -71,15 +86,18 @@ class PlaneProblem {
   // Each unknown's scale (the column's; h for V_N; 1 for the scaled lid pressure).
   std::vector<double> scales() const;
 
-  // A column's state in the box's unknowns (V_N = its last face's inventory α0 h, p = 0).
+  // A column's state in the box's unknowns (V_N = its last face's inventory α0 h, p = 0, the sums 0).
   std::vector<double> from_column(const Vector& column_state) const;
-  // Every column the same state, the inventory of column i scaled by 1 + A sin(2π m x_i/L) (scene.domain).
+  // The sums S, j, D of every column from the columns' states (the values their rows give).
+  void fill_sums(std::vector<double>& state) const;
+  // Every column the same state, the inventory of column i scaled by 1 + A sin(2π m x_i/L)
+  // (scene.domain), its velocities shifted to the box's mean discharge (the lid's constraint), its sums filled.
   // Throws std::invalid_argument where the scaled αs would reach the packing limit.
   std::vector<double> initial_state(const Vector& column_state) const;
 
  private:
   TransientProblem column_;
-  int columns_;
+  int columns_, cells_, auxiliary_;
   double dx_;
 };
 

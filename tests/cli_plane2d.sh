@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# gwflow run on the (x, z) model as a user runs it: a small wet box (the rigid Table 1 case, 6
+# columns × 12 cells, from the steady flow with its inventory perturbed) on 1 rank and on 2 under
+# mpirun writes every output; the grains' and the fluid's volumes are conserved to round-off
+# (relative 1e-13: a sum of ~1e2 terms of 1e-16 each); the two runs agree to 1e-7 relative (the
+# same method; the ranks only change the order of the sums); bad input is refused with status 2,
+# the key named and no output.
+set -eu
+gwflow=$1; cases=$2; mpiexec=$3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+small=(--cells 12 --until 0.05 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot)
+"$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/one"
+"$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/two"
+for run in one two; do
+  for f in history.csv fields.h5 fields.xmf snapshot.csv summary.json; do
+    [ -s "$tmp/$run/$f" ] || { echo "FAIL: $run has no $f"; exit 1; }
+  done
+done
+/usr/bin/python3 - "$tmp" <<'PY'
+import csv, json, sys
+tmp = sys.argv[1]
+def history(run):
+    return list(csv.DictReader(open(f"{tmp}/{run}/history.csv")))
+one, two = history("one"), history("two")
+assert len(one) == len(two) == 3, (len(one), len(two))
+for name in ("solid_volume", "fluid_volume"):
+    v = [float(r[name]) for r in one]
+    assert max(abs(x - v[0]) for x in v) <= 1e-13 * v[0], (name, v)
+worst = 0.0
+for a, b in zip(one, two):
+    for k in a:
+        x, y = float(a[k]), float(b[k])
+        worst = max(worst, abs(x - y) / max(abs(x), 1e-30))
+assert worst <= 1e-7, worst
+s1, s2 = (json.load(open(f"{tmp}/{run}/summary.json")) for run in ("one", "two"))
+assert s1["completed"] and s2["completed"] and s1["ranks"] == 1 and s2["ranks"] == 2
+assert abs(s1["solid_volume_relative_change"]) <= 1e-13
+xmf = open(f"{tmp}/one/fields.xmf").read()
+assert xmf.count("<Time Value=") == 3 and "fields.h5:/alpha_s" in xmf
+print(f"plane2d: 1 and 2 ranks agree to {worst:.2e}; volumes kept to {abs(s1['solid_volume_relative_change']):.1e}")
+PY
+fail=0
+refused() {  # refused <expected text> <args...>: exit 2, the message, no output
+  local want=$1; shift
+  out=$("$@" --out "$tmp/out" 2>&1); rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL (rc=$rc, want 2): $*"; fail=1; fi
+  if ! grep -q -- "$want" <<<"$out"; then echo "FAIL (message lacks '$want'): $* -> $out"; fail=1; fi
+  if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): $*"; fail=1; rm -rf "$tmp/out"; fi
+}
+set +e
+refused "domain.cells_x" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=7
+refused "domain.cells_x" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=0
+refused "domain.length" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.length=-1
+refused "domain.perturbation_wavelengths" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.perturbation_wavelengths=13
+refused "packing limit" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.perturbation=0.5 --cells 12
+refused "domain.length" "$gwflow" run "$cases/rigid_bed.toml" --set domain.length=1
+refused "plane shear" "$gwflow" run "$cases/plane_shear.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=3
+refused "transient.changes" "$gwflow" run "$cases/rigid_bed_transient.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=3
+refused "ranks" "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=3 --cells 12
+exit $fail

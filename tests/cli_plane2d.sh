@@ -3,8 +3,8 @@
 # columns × 12 cells, from the steady flow with its inventory perturbed) on 1 rank and on 2 under
 # mpirun writes every output; the grains' and the fluid's volumes are conserved to round-off
 # (relative 1e-13: a sum of ~1e2 terms of 1e-16 each); the two runs agree to 1e-7 relative (the
-# same method; the ranks only change the order of the sums); bad input is refused with status 2,
-# the key named and no output.
+# same method; the ranks only change the order of the sums); a killed run resumes; bad input is
+# refused with status 2, the key named and no output.
 set -eu
 gwflow=$1; cases=$2; mpiexec=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -39,6 +39,32 @@ xmf = open(f"{tmp}/one/fields.xmf").read()
 assert xmf.count("<Time Value=") == 3 and "fields.h5:/alpha_s" in xmf
 print(f"plane2d: 1 and 2 ranks agree to {worst:.2e}; volumes kept to {abs(s1['solid_volume_relative_change']):.1e}")
 PY
+# Restart and resume: a run killed (SIGKILL) once its second restart is written goes on with
+# --resume to the end: every output time once in history.csv, the volumes kept, and the end state
+# the uninterrupted run's to 1e-4 relative in the discharges and energies (BDF restarts at first
+# order and takes other steps; its tolerance is the case's 1e-5).
+( "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/killed" > /dev/null 2>&1 & pid=$!
+  for _ in $(seq 600); do [ -e "$tmp/killed/restart.h5" ] && break; sleep 0.02; done
+  first=$(stat -c %s "$tmp/killed/restart.h5" 2>/dev/null || echo 0)  # t = 0's; wait for the next output's
+  for _ in $(seq 600); do [ "$(stat -c %s "$tmp/killed/restart.h5" 2>/dev/null || echo 0)" != "$first" ] && break; sleep 0.02; done
+  kill -9 $pid 2>/dev/null || true; wait $pid 2>/dev/null || true )
+[ -e "$tmp/killed/restart.h5" ] || { echo "FAIL: no restart.h5 before the kill"; exit 1; }
+"$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/killed" --resume > /dev/null
+/usr/bin/python3 - "$tmp" <<'PY'
+import csv, json, sys
+tmp = sys.argv[1]
+whole = list(csv.DictReader(open(f"{tmp}/one/history.csv")))
+resumed = list(csv.DictReader(open(f"{tmp}/killed/history.csv")))
+assert [r["time"] for r in resumed] == [r["time"] for r in whole], [r["time"] for r in resumed]
+v = [float(r["solid_volume"]) for r in resumed]
+assert max(abs(x - v[0]) for x in v) <= 1e-13 * v[0]
+for k in ("solid_discharge", "fluid_discharge", "kinetic_energy", "fluctuation_energy"):
+    a, b = float(whole[-1][k]), float(resumed[-1][k])
+    assert abs(a - b) <= 1e-4 * abs(a), (k, a, b)
+s = json.load(open(f"{tmp}/killed/summary.json"))
+assert s["completed"] and s["resumed_from_s"] is not None
+print(f"plane2d: killed and resumed from t = {s['resumed_from_s']} s to the end")
+PY
 fail=0
 refused() {  # refused <expected text> <args...>: exit 2, the message, no output
   local want=$1; shift
@@ -56,5 +82,11 @@ refused "packing limit" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set 
 refused "domain.length" "$gwflow" run "$cases/rigid_bed.toml" --set domain.length=1
 refused "plane shear" "$gwflow" run "$cases/plane_shear.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=3
 refused "transient.changes" "$gwflow" run "$cases/rigid_bed_transient.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=3
+refused "no restart file" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --resume
+cp -r "$tmp/one" "$tmp/other"
+out=$("$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --cells 12 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot --set grains.density=2000 --until 0.075 --resume --out "$tmp/other" 2>&1); rc=$?
+{ [ $rc -eq 2 ] && grep -q "grains.density" <<<"$out"; } || { echo "FAIL (rc=$rc): a restart of other parameters resumed: $out"; fail=1; }
+out=$("$gwflow" run "$cases/rigid_bed_transient.toml" --resume --out "$tmp/col" 2>&1); rc=$?
+{ [ $rc -eq 2 ] && [ ! -e "$tmp/col" ]; } || { echo "FAIL (rc=$rc): --resume on a column: $out"; fail=1; }
 refused "ranks" "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=3 --cells 12
 exit $fail

@@ -7,7 +7,9 @@
 #include <fmt/os.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 
 #include "gwflow/continuum/case_file.hpp"
@@ -48,6 +50,42 @@ std::vector<std::vector<double>> fields_of(const PlaneProblem& p, const std::vec
   }
   return out;
 }
+// A history row as numbers (restart.h5's `history`, one row per output time) and back.
+constexpr int kHistoryColumns = 10;
+std::vector<double> history_numbers(const PlaneHistory& h) {
+  return {h.time, h.solid_volume, h.fluid_volume, h.solid_discharge, h.fluid_discharge, h.kinetic_energy,
+          h.fluctuation_energy, h.inventory_min, h.inventory_max, h.max_normal_velocity};
+}
+PlaneHistory history_row(const double* v) {
+  PlaneHistory h;
+  h.time = v[0];
+  h.solid_volume = v[1];
+  h.fluid_volume = v[2];
+  h.solid_discharge = v[3];
+  h.fluid_discharge = v[4];
+  h.kinetic_energy = v[5];
+  h.fluctuation_energy = v[6];
+  h.inventory_min = v[7];
+  h.inventory_max = v[8];
+  h.max_normal_velocity = v[9];
+  return h;
+}
+void print_history(fmt::ostream& f, const PlaneHistory& h) {
+  f.print("{:.9g},{:.17g},{:.17g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time, h.solid_volume, h.fluid_volume,
+          h.solid_discharge, h.fluid_discharge, h.kinetic_energy, h.fluctuation_energy, h.inventory_min, h.inventory_max,
+          h.max_normal_velocity);
+}
+
+// The parameters a restart must share with the case that resumes it: every resolved one but the
+// end time, which a resumed run may move on.
+std::string restart_parameters(const Scene& scene) {
+  nlohmann::json j;
+  for (const auto& [k, v] : resolved_parameters(scene))
+    if (k != "transient.until") j[k] = v;
+  j["domain.cells_x"] = scene.domain.cells_x;
+  j["domain.length"] = scene.domain.length;
+  return j.dump();
+}
 }  // namespace
 
 int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
@@ -67,8 +105,49 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   const Grid grid = Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement);
   const PlaneProblem problem(scene, grid);
   const TransientProblem& column = problem.column();
+  const double until = std::isnan(request.until) ? scene.transient.until : request.until;
+  const fs::path restart_path = out / "restart.h5";
   std::vector<double> state;
-  try {
+  FieldSeries series;
+  std::vector<PlaneHistory> rows;
+  double start_time = 0.0;
+  if (request.resume) {  // every rank reads the restart: the state, and rank 0 the series so far
+    std::string why;
+    try {
+      if (!fs::exists(restart_path)) throw std::runtime_error("no restart file, " + restart_path.string() + ": nothing to resume");
+      series = read_field_series_h5(restart_path.string(), {"state", "history"}, {"parameters"});
+      const auto* st = series.find("state");
+      const auto* hist = series.find("history");
+      if (st->values.size() != static_cast<size_t>(problem.columns()) * problem.dof() || series.times.empty() ||
+          hist->shape.size() != 2 || hist->shape[1] != static_cast<size_t>(kHistoryColumns) || hist->shape[0] != series.times.size())
+        throw std::runtime_error(restart_path.string() + " is a restart of another box (its columns or unknowns differ)");
+      state = st->values;
+      for (size_t k = 0; k < hist->shape[0]; ++k) rows.push_back(history_row(&hist->values[k * kHistoryColumns]));
+      start_time = series.times.back();
+      series.extra.clear();
+      if (!(until > start_time))
+        throw std::runtime_error(fmt::format("the restart is at t = {:.6g} s, at or past the end {:.6g} s: give a later --until",
+                                             start_time, until));
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (!why.empty()) {
+      if (root) fmt::print(stderr, "error: --resume: {}\n", why);
+      return 2;
+    }
+    const std::string written = series.attributes.front().second;
+    series.attributes.clear();
+    if (written != restart_parameters(scene)) {
+      const nlohmann::json a = nlohmann::json::parse(written), b = nlohmann::json::parse(restart_parameters(scene));
+      std::string keys;
+      for (const auto& [k, v] : b.items())
+        if (!a.contains(k) || a[k] != v) keys += (keys.empty() ? "" : ", ") + k;
+      if (root)
+        fmt::print(stderr, "error: --resume: {} was written by a run with other parameters ({}); only the end time may change\n",
+                   restart_path.string(), keys.empty() ? "the set of keys" : keys);
+      return 2;
+    }
+  } else try {
     Vector start = column.state_at_rest(column.rest_temperature());
     if (scene.domain.start_from_steady) {  // every rank solves the same steady problem
       SteadyProblem sp(scene, grid);
@@ -88,34 +167,49 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
     if (root) fmt::print(stderr, "error: {}: {}\n", request.case_path, e.what());
     return 2;
   }
-  const double until = std::isnan(request.until) ? scene.transient.until : request.until;
 
-  FieldSeries series;
-  series.x_faces.resize(problem.columns() + 1);
-  for (int i = 0; i <= problem.columns(); ++i) series.x_faces[i] = i * problem.dx();
-  series.z_faces = grid.faces;
-  series.names.assign(std::begin(kFieldNames), std::end(kFieldNames));
+  if (!request.resume) {
+    series.x_faces.resize(problem.columns() + 1);
+    for (int i = 0; i <= problem.columns(); ++i) series.x_faces[i] = i * problem.dx();
+    series.z_faces = grid.faces;
+    series.names.assign(std::begin(kFieldNames), std::end(kFieldNames));
+  }
   std::optional<fmt::ostream> history;
   if (root) {
     history.emplace(fmt::output_file(folder->stage("history.csv")));
     history->print("time,solid_volume,fluid_volume,solid_discharge,fluid_discharge,kinetic_energy,fluctuation_energy,"
                    "inventory_min,inventory_max,max_normal_velocity\n");
+    for (const PlaneHistory& h : rows) print_history(*history, h);  // a resumed run's rows so far
   }
-  std::vector<PlaneHistory> rows;
   std::optional<ProgressBar> bar;
   if (root) bar.emplace(scene.name, until, "s simulated");
   PlaneOptions opt;
+  opt.start_time = start_time;
+  opt.output_at_start = !request.resume;
   opt.until = until;
   opt.output_interval = scene.transient.output_interval;
   opt.tolerance = scene.transient.tolerance;
+  // At every output time the restart (the state, and the series and history so far) is rewritten
+  // whole and renamed over the last one: a run killed at any moment leaves a complete restart.
+  const std::string parameters = restart_parameters(scene);
   opt.on_output = [&](double t, const std::vector<double>& st) {
     const PlaneHistory h = plane_history(problem, t, st);
     rows.push_back(h);
-    history->print("{:.9g},{:.17g},{:.17g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time, h.solid_volume,
-                   h.fluid_volume, h.solid_discharge, h.fluid_discharge, h.kinetic_energy, h.fluctuation_energy,
-                   h.inventory_min, h.inventory_max, h.max_normal_velocity);
+    print_history(*history, h);
     series.times.push_back(t);
     series.frames.push_back(fields_of(problem, st));
+    FieldSeries restart = series;
+    restart.extra.push_back({"state", {st.size()}, st});
+    FieldSeries::Array hist{"history", {rows.size(), static_cast<size_t>(kHistoryColumns)}, {}};
+    for (const PlaneHistory& r : rows) {
+      const std::vector<double> v = history_numbers(r);
+      hist.values.insert(hist.values.end(), v.begin(), v.end());
+    }
+    restart.extra.push_back(std::move(hist));
+    restart.attributes.push_back({"parameters", parameters});
+    const fs::path partial = out / "restart.h5.partial";
+    write_field_series_h5(partial.string(), restart);
+    fs::rename(partial, restart_path);
   };
   opt.on_progress = [&](double t) { bar->update(t); };
   const InterruptGuard interrupts;
@@ -151,6 +245,7 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
         f.print("\n");
       }
   });
+  if (rows.empty()) rows.push_back(plane_history(problem, rep.end_time, state));
   const PlaneHistory& first = rows.front();
   const PlaneHistory& last = rows.back();
   const double cell_steps = static_cast<double>(problem.columns()) * grid.cells() * rep.steps;
@@ -176,6 +271,7 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   j["inventory_amplitude_m"] = {0.5 * (first.inventory_max - first.inventory_min), 0.5 * (last.inventory_max - last.inventory_min)};
   j["solid_discharge_m2_s"] = last.solid_discharge;
   j["message"] = rep.message;
+  j["resumed_from_s"] = request.resume ? nlohmann::json(start_time) : nlohmann::json(nullptr);
   j["interrupted"] = signal ? nlohmann::json(InterruptGuard::name(signal)) : nlohmann::json(false);
   nlohmann::json params;
   for (const auto& [k, v] : resolved_parameters(scene)) params[k] = v;
@@ -193,8 +289,8 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
              "solid discharge {:.4e} m²/s\n", first.solid_volume, last.solid_volume,
              j["solid_volume_relative_change"].get<double>(), 0.5 * (first.inventory_max - first.inventory_min),
              0.5 * (last.inventory_max - last.inventory_min), last.solid_discharge);
-  fmt::print("  wrote {}/{{history.csv,fields.h5,fields.xmf,snapshot.csv,summary.json{}}}\n", out.string(),
-             request.plot ? ",snapshot.png" : "");
+  fmt::print("  wrote {}/{{history.csv,fields.h5,fields.xmf,snapshot.csv,summary.json{}}} and restart.h5 (--resume goes on from it)\n",
+             out.string(), request.plot ? ",snapshot.png" : "");
   if (!rep.completed) {
     fmt::print(stderr, "error: {}\n", rep.message);
     return signal ? 128 + signal : 1;

@@ -11,6 +11,7 @@ struct PlaneRunRequest {
   std::string case_path, out_dir;
   double until = NAN;        // --until, NaN: transient.until
   bool from_steady = false;  // --from-steady: domain.initial = "steady"
+  bool resume = false;       // --resume: from the output folder's restart.h5
   bool plot = true;
 };
 

@@ -36,6 +36,7 @@ struct RunArgs {
   double until = NAN;
   std::vector<std::string> sets;
   bool from_steady = false;
+  bool resume = false;
   bool long_waves_only = false;
   bool family_differences = false;
   bool plot = true;
@@ -211,7 +212,11 @@ int run_transient(const RunArgs& args) {
                  "does not take changes during a run yet\n", args.case_path);
       return 2;
     }
-    return run_plane2d(*doc, PlaneRunRequest{args.case_path, args.out_dir, args.until, args.from_steady, args.plot});
+    return run_plane2d(*doc, PlaneRunRequest{args.case_path, args.out_dir, args.until, args.from_steady, args.resume, args.plot});
+  }
+  if (args.resume) {
+    fmt::print(stderr, "error: --resume is the (x, z) model's (domain.model = \"plane2d\"); the column runs from its start\n");
+    return 2;
   }
   if (doc->scene().is_plane_shear() && doc->scene().shear.pressure_control) {
     fmt::print(stderr, "error: {}: gwflow run takes plane shear at a fixed gap ('shear.control' = \"volume\"); a "
@@ -514,6 +519,8 @@ void add_run_command(CLI::App& app) {
           },
           "TIME > 0"));
   cmd->add_flag("--from-steady", args->from_steady, "start from the steady solver's solution instead of rest");
+  cmd->add_flag("--resume", args->resume,
+                "(x, z) model: go on from the output folder's restart.h5 (written at every output time) to --until");
   cmd->callback([args]() { throw CLI::RuntimeError(run_transient(*args)); });
 }
 

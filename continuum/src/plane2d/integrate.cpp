@@ -279,10 +279,11 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   MPI_Comm_size(PETSC_COMM_WORLD, &report.ranks);
   if (nx < report.ranks)
     throw std::invalid_argument(fmt::format("{} columns cannot be shared among {} ranks: each needs one at least", nx, report.ranks));
-  for (int k = 0;; ++k) {
+  if (options.output_at_start) c.outputs.push_back(options.start_time);
+  for (long k = static_cast<long>(std::floor(options.start_time / options.output_interval)) + 1;; ++k) {
     const double t = k * options.output_interval;
     if (t > options.until * (1.0 - 1e-12)) break;
-    c.outputs.push_back(t);
+    if (t > options.start_time * (1.0 + 1e-12)) c.outputs.push_back(t);
   }
   c.outputs.push_back(options.until);
 
@@ -324,7 +325,7 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   TSSetType(ts, TSBDF);
   TSSetIFunction(ts, nullptr, ifunction, &c);
   TSSetIJacobian(ts, J, J, ijacobian, &c);
-  TSSetTime(ts, 0.0);
+  TSSetTime(ts, options.start_time);
   const Scene& s = problem.scene();
   TSSetTimeStep(ts, 1e-4 * std::sqrt(s.depth / s.acceleration_scale()));
   TSSetMaxTime(ts, options.until);

@@ -33,11 +33,14 @@ class PetscSession {
 };
 
 struct PlaneOptions {
+  double start_time = 0.0;       // [s]: where `state` is (a resumed run's restart time)
+  bool output_at_start = true;   // on_output at start_time too (a resumed run has it already)
   double until = 1.0;            // [s]
   double output_interval = 0.1;  // [s]
   double tolerance = 1e-6;       // relative; absolute = tolerance × scales()
   long max_steps = 1000000;
-  // At t = 0 and every output time, on rank 0 only, with every column's unknowns in column order.
+  // At the start (output_at_start) and at every multiple of output_interval after it, and at
+  // `until`, on rank 0 only, with every column's unknowns in column order.
   std::function<void(double t, const std::vector<double>& state)> on_output;
   std::function<void(double t)> on_progress;  // rank 0, after every step
   // Every rank, after every step: false ends the run there (a signal).

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libgoogle-glog-dev libsuitesparse-dev libhdf5-dev libtomlplusplus-dev libcli11-dev
           libfmt-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev python3-matplotlib python3-dev pybind11-dev libopenmpi-dev openmpi-bin liblapack-dev libsundials-dev petsc-dev
-          liggghts libliggghts-dev openfoam procps)
+          liggghts libliggghts-dev openfoam procps time)
 missing=()
 for p in "${packages[@]}"; do dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

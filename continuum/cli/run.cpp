@@ -332,7 +332,7 @@ int run_transient(const RunArgs& args) {
   write_text(*folder, "summary.json", j.dump(2) + "\n");
   if (args.plot)
     write_plot(*folder, "history.png", "plot_history.py", [&](const std::string& png) {
-      return std::vector<std::string>{folder->file("history.csv"), png, scene.name};
+      return std::vector<std::string>{folder->file("history.csv"), png, scene.name, scene.transient.changes};
     });
   folder->commit({"history.csv", "profiles.h5", "profiles.csv", "summary.json", "history.png"});
   const TransientHistory h = history_of(problem, rep.end_time, y.data());

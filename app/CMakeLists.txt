@@ -1,4 +1,4 @@
-add_executable(gwflow gwflow.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/solve.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/sweep.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/run.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/plane2d.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/foam.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/case_input.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/shear.cpp
+add_executable(gwflow gwflow.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/solve.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/sweep.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/run.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/plane2d.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/restart.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/foam.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/case_input.cpp ${PROJECT_SOURCE_DIR}/continuum/cli/shear.cpp
   ${PROJECT_SOURCE_DIR}/io/cli/compare.cpp ${PROJECT_SOURCE_DIR}/calibrate/cli/calibrate.cpp
   ${PROJECT_SOURCE_DIR}/coarsegrain/cli/cg.cpp
   ${PROJECT_SOURCE_DIR}/dem/cli/dem.cpp ${PROJECT_SOURCE_DIR}/calibrate/cli/closures.cpp)

@@ -86,7 +86,5 @@ refused "no restart file" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${s
 cp -r "$tmp/one" "$tmp/other"
 out=$("$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --cells 12 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot --set grains.density=2000 --until 0.075 --resume --out "$tmp/other" 2>&1); rc=$?
 { [ $rc -eq 2 ] && grep -q "grains.density" <<<"$out"; } || { echo "FAIL (rc=$rc): a restart of other parameters resumed: $out"; fail=1; }
-out=$("$gwflow" run "$cases/rigid_bed_transient.toml" --resume --out "$tmp/col" 2>&1); rc=$?
-{ [ $rc -eq 2 ] && [ ! -e "$tmp/col" ]; } || { echo "FAIL (rc=$rc): --resume on a column: $out"; fail=1; }
 refused "ranks" "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=3 --cells 12
 exit $fail

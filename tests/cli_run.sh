@@ -26,6 +26,29 @@ s = json.load(open(f"{out}/summary.json"))
 assert s["completed"] and s["steps"] > 0
 print(f"run: mean u_s {u[5.0]:.4f} m/s at 22°, {u[9.0]:.4f} m/s after the change to 24°; inventory exact")
 PY
+# --resume: the same run stopped at 4 s (its restart.h5 written at every output time) and resumed
+# to 9 s has every output time once and ends within 1e-5 of the run in one go (IDA restarts at
+# first order at 4 s, inside its tolerance 1e-6 of the scales); the slope change at 6 s still
+# comes; a folder without a restart is refused with status 2.
+"$gwflow" run "$cases/rigid_bed_transient.toml" --cells 50 --until 4 --out "$tmp/resumed" --no-plot > /dev/null
+"$gwflow" run "$cases/rigid_bed_transient.toml" --cells 50 --until 9 --out "$tmp/resumed" --no-plot --resume > /dev/null
+/usr/bin/python3 - "$tmp" <<'PY'
+import csv, json, sys
+tmp = sys.argv[1]
+whole = list(csv.DictReader(open(f"{tmp}/run/history.csv")))
+resumed = list(csv.DictReader(open(f"{tmp}/resumed/history.csv")))
+assert [r["time"] for r in resumed] == [r["time"] for r in whole]
+for k in ("mean_solid_velocity", "surface_velocity", "solid_discharge", "fluid_discharge"):
+    a, b = float(whole[-1][k]), float(resumed[-1][k])
+    assert abs(a - b) <= 1e-5 * abs(a), (k, a, b)
+assert json.load(open(f"{tmp}/resumed/summary.json"))["resumed_from_s"] == 4.0
+print("run --resume: stopped at 4 s, resumed to 9 s, the end the whole run's")
+PY
+if "$gwflow" run "$cases/rigid_bed_transient.toml" --cells 50 --until 9 --out "$tmp/none" --resume 2> "$tmp/err"; then
+  echo "FAIL: --resume without a restart ran"; exit 1
+elif [ $? -ne 2 ] || ! grep -q "no restart file" "$tmp/err" || [ -e "$tmp/none" ]; then
+  echo "FAIL: --resume without a restart: $(cat "$tmp/err")"; exit 1
+fi
 # A change of what makes the column (here its depth) is refused before the run, with status 2 and
 # the key named (IDA would fail on it mid-run with no word of why).
 set +e; msg=$("$gwflow" run "$cases/rigid_bed_transient.toml" --cells 20 --until 0.1 --out "$tmp/bad" --no-plot \

@@ -2,6 +2,7 @@
 // `mpirun -np N gwflow run …` shares its columns among N ranks): the start, the run, and its
 // files — history.csv, fields.h5 + fields.xmf (ParaView), snapshot.csv and snapshot.png, summary.json.
 #include "plane2d.hpp"
+#include "restart.hpp"
 
 #include <fmt/core.h>
 #include <fmt/os.h>
@@ -76,16 +77,6 @@ void print_history(fmt::ostream& f, const PlaneHistory& h) {
           h.max_normal_velocity);
 }
 
-// The parameters a restart must share with the case that resumes it: every resolved one but the
-// end time, which a resumed run may move on.
-std::string restart_parameters(const Scene& scene) {
-  nlohmann::json j;
-  for (const auto& [k, v] : resolved_parameters(scene))
-    if (k != "transient.until") j[k] = v;
-  j["domain.cells_x"] = scene.domain.cells_x;
-  j["domain.length"] = scene.domain.length;
-  return j.dump();
-}
 }  // namespace
 
 int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
@@ -106,45 +97,20 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   const PlaneProblem problem(scene, grid);
   const TransientProblem& column = problem.column();
   const double until = std::isnan(request.until) ? scene.transient.until : request.until;
-  const fs::path restart_path = out / "restart.h5";
   std::vector<double> state;
   FieldSeries series;
   std::vector<PlaneHistory> rows;
   double start_time = 0.0;
   if (request.resume) {  // every rank reads the restart: the state, and rank 0 the series so far
-    std::string why;
     try {
-      if (!fs::exists(restart_path)) throw std::runtime_error("no restart file, " + restart_path.string() + ": nothing to resume");
-      series = read_field_series_h5(restart_path.string(), {"state", "history"}, {"parameters"});
-      const auto* st = series.find("state");
-      const auto* hist = series.find("history");
-      if (st->values.size() != static_cast<size_t>(problem.columns()) * problem.dof() || series.times.empty() ||
-          hist->shape.size() != 2 || hist->shape[1] != static_cast<size_t>(kHistoryColumns) || hist->shape[0] != series.times.size())
-        throw std::runtime_error(restart_path.string() + " is a restart of another box (its columns or unknowns differ)");
-      state = st->values;
-      for (size_t k = 0; k < hist->shape[0]; ++k) rows.push_back(history_row(&hist->values[k * kHistoryColumns]));
-      start_time = series.times.back();
-      series.extra.clear();
-      if (!(until > start_time))
-        throw std::runtime_error(fmt::format("the restart is at t = {:.6g} s, at or past the end {:.6g} s: give a later --until",
-                                             start_time, until));
+      Restart r = read_restart(out, static_cast<size_t>(problem.columns()) * problem.dof(), kHistoryColumns,
+                               restart_parameters(scene), until);
+      series = std::move(r.series);
+      state = std::move(r.state);
+      for (const auto& row : r.history) rows.push_back(history_row(row.data()));
+      start_time = r.time;
     } catch (const std::exception& e) {
-      why = e.what();
-    }
-    if (!why.empty()) {
-      if (root) fmt::print(stderr, "error: --resume: {}\n", why);
-      return 2;
-    }
-    const std::string written = series.attributes.front().second;
-    series.attributes.clear();
-    if (written != restart_parameters(scene)) {
-      const nlohmann::json a = nlohmann::json::parse(written), b = nlohmann::json::parse(restart_parameters(scene));
-      std::string keys;
-      for (const auto& [k, v] : b.items())
-        if (!a.contains(k) || a[k] != v) keys += (keys.empty() ? "" : ", ") + k;
-      if (root)
-        fmt::print(stderr, "error: --resume: {} was written by a run with other parameters ({}); only the end time may change\n",
-                   restart_path.string(), keys.empty() ? "the set of keys" : keys);
+      if (root) fmt::print(stderr, "error: --resume: {}\n", e.what());
       return 2;
     }
   } else try {
@@ -198,18 +164,9 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
     print_history(*history, h);
     series.times.push_back(t);
     series.frames.push_back(fields_of(problem, st));
-    FieldSeries restart = series;
-    restart.extra.push_back({"state", {st.size()}, st});
-    FieldSeries::Array hist{"history", {rows.size(), static_cast<size_t>(kHistoryColumns)}, {}};
-    for (const PlaneHistory& r : rows) {
-      const std::vector<double> v = history_numbers(r);
-      hist.values.insert(hist.values.end(), v.begin(), v.end());
-    }
-    restart.extra.push_back(std::move(hist));
-    restart.attributes.push_back({"parameters", parameters});
-    const fs::path partial = out / "restart.h5.partial";
-    write_field_series_h5(partial.string(), restart);
-    fs::rename(partial, restart_path);
+    std::vector<std::vector<double>> numbers;
+    for (const PlaneHistory& r : rows) numbers.push_back(history_numbers(r));
+    write_restart(out, series, st, numbers, parameters);
   };
   opt.on_progress = [&](double t) { bar->update(t); };
   const InterruptGuard interrupts;

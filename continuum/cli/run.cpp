@@ -14,6 +14,7 @@
 
 #include "case_input.hpp"
 #include "plane2d.hpp"
+#include "restart.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/stability/long_wave.hpp"
 #include "gwflow/continuum/stability/depth_modes.hpp"
@@ -29,6 +30,8 @@ namespace gwflow::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr size_t kColumnHistoryColumns = 9;  // history.csv's columns (TransientHistory)
 
 struct RunArgs {
   std::string case_path, out_dir;
@@ -214,10 +217,6 @@ int run_transient(const RunArgs& args) {
     }
     return run_plane2d(*doc, PlaneRunRequest{args.case_path, args.out_dir, args.until, args.from_steady, args.resume, args.plot});
   }
-  if (args.resume) {
-    fmt::print(stderr, "error: --resume is the (x, z) model's (domain.model = \"plane2d\"); the column runs from its start\n");
-    return 2;
-  }
   if (doc->scene().is_plane_shear() && doc->scene().shear.pressure_control) {
     fmt::print(stderr, "error: {}: gwflow run takes plane shear at a fixed gap ('shear.control' = \"volume\"); a "
                "pressure-controlled upper wall would move, and the column's grid does not (gwflow solve takes it)\n",
@@ -245,7 +244,38 @@ int run_transient(const RunArgs& args) {
   if (!folder) return 2;
   TransientProblem problem(scene, grid_of(scene));
   Vector y;
-  if (args.from_steady) {
+  // The restart's parameters are the case's before any change: the changes are part of the run.
+  const std::string parameters = restart_parameters(doc->scene());
+  std::vector<double> times;
+  std::vector<Profiles> frames;
+  std::vector<std::vector<double>> history_rows;
+  double start_time = 0.0;
+  if (args.resume) {
+    try {
+      Restart r = read_restart(out, static_cast<size_t>(problem.size()), kColumnHistoryColumns, parameters, until);
+      if (r.series.z_faces != problem.grid().faces)
+        throw std::runtime_error("its grid is not the case's (a run from the steady state on a grid of its own)");
+      y = Eigen::Map<const Vector>(r.state.data(), static_cast<Eigen::Index>(r.state.size()));
+      start_time = r.time;
+      history_rows = r.history;
+      times = r.series.times;
+      for (const auto& frame : r.series.frames) {
+        Profiles p;
+        p.z = problem.grid().centres;
+        for (size_t f = 0; f < r.series.names.size(); ++f) p.add(r.series.names[f], frame[f]);
+        frames.push_back(std::move(p));
+      }
+      // The changes the run had made by then, made again (each stays applied, as in the run).
+      for (const auto& ch : changes)
+        if (ch.time <= start_time) {
+          doc->apply({ch.set});
+          problem.set_scene(doc->scene());
+        }
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: --resume: {}\n", e.what());
+      return 2;
+    }
+  } else if (args.from_steady) {
     std::string msg;
     if (!steady_state(scene, problem, y, msg)) {
       fmt::print(stderr, "error: --from-steady: the steady solver did not converge: {}\n", msg);
@@ -255,13 +285,16 @@ int run_transient(const RunArgs& args) {
     y = problem.state_at_rest(problem.rest_temperature());
   }
 
-  std::vector<double> times;
-  std::vector<Profiles> frames;
   // Staged like every output: an interrupted or failed run leaves an earlier run's history and
   // summary together, never its own half beside them.
   auto history = fmt::output_file(folder->stage("history.csv"));
   history.print("time,mean_solid_velocity,surface_velocity,solid_discharge,fluid_discharge,kinetic_energy,"
                 "fluctuation_energy,max_normal_velocity,solid_volume\n");
+  auto print_row = [&](const std::vector<double>& v) {
+    history.print("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.17g}\n", v[0], v[1], v[2], v[3], v[4], v[5], v[6],
+                  v[7], v[8]);
+  };
+  for (const auto& row : history_rows) print_row(row);  // a resumed run's rows so far
   ProgressBar bar(scene.name, until, "s simulated");
   TransientOptions opt;
   opt.until = until;
@@ -275,13 +308,29 @@ int run_transient(const RunArgs& args) {
     doc->apply({set});
     return doc->scene();
   };
+  // The series so far as the restart keeps it: one column of cells.
+  FieldSeries restart_series;
+  restart_series.x_faces = {0.0, 1.0};
+  restart_series.z_faces = problem.grid().faces;
+  opt.start_time = start_time;
+  opt.output_at_start = !args.resume;
   opt.on_output = [&](double t, const double* yy) {
     const TransientHistory h = history_of(problem, t, yy);
-    history.print("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.17g}\n", h.time, h.mean_solid_velocity,
-                  h.surface_velocity, h.solid_discharge, h.fluid_discharge, h.kinetic_energy, h.fluctuation_energy,
-                  h.max_normal_velocity, h.solid_volume);
+    history_rows.push_back({h.time, h.mean_solid_velocity, h.surface_velocity, h.solid_discharge, h.fluid_discharge,
+                            h.kinetic_energy, h.fluctuation_energy, h.max_normal_velocity, h.solid_volume});
+    print_row(history_rows.back());
     times.push_back(t);
     frames.push_back(problem.profiles(yy));
+    restart_series.times = times;
+    restart_series.names.clear();
+    restart_series.frames.clear();
+    for (const auto& [name, v] : frames.front().columns) restart_series.names.push_back(name);
+    for (const Profiles& f : frames) {
+      std::vector<std::vector<double>> fields;
+      for (const auto& kv : f.columns) fields.push_back(kv.second);
+      restart_series.frames.push_back(std::move(fields));
+    }
+    write_restart(out, restart_series, std::vector<double>(yy, yy + problem.size()), history_rows, parameters);
   };
   opt.on_progress = [&](double t) { bar.update(t); };
   // SIGINT or SIGTERM ends the run after its current step: the files are written up to there, the
@@ -326,6 +375,7 @@ int run_transient(const RunArgs& args) {
   j["cells"] = problem.grid().cells();
   j["message"] = rep.message;
   j["interrupted"] = signal ? nlohmann::json(InterruptGuard::name(signal)) : nlohmann::json(false);
+  j["resumed_from_s"] = args.resume ? nlohmann::json(start_time) : nlohmann::json(nullptr);
   nlohmann::json params;
   for (const auto& [k, v] : resolved_parameters(scene)) params[k] = v;
   j["parameters"] = params;
@@ -347,8 +397,8 @@ int run_transient(const RunArgs& args) {
              rep.reached_steady ? fmt::format(", steady at {:.4g} s", rep.steady_time) : "");
   fmt::print("  mean u_s {:.4f} m/s, surface u_s {:.4f} m/s, solid discharge {:.4e} m²/s, max |w_s| {:.2e} m/s\n",
              h.mean_solid_velocity, h.surface_velocity, h.solid_discharge, h.max_normal_velocity);
-  fmt::print("  wrote {}/{{history.csv,profiles.h5,profiles.csv,summary.json{}}}\n", out.string(),
-             args.plot ? ",history.png" : "");
+  fmt::print("  wrote {}/{{history.csv,profiles.h5,profiles.csv,summary.json{}}} and restart.h5 (--resume goes on from it)\n",
+             out.string(), args.plot ? ",history.png" : "");
   if (!rep.completed) {
     fmt::print(stderr, "error: {}\n", rep.message);
     return signal ? 128 + signal : 1;
@@ -519,8 +569,7 @@ void add_run_command(CLI::App& app) {
           },
           "TIME > 0"));
   cmd->add_flag("--from-steady", args->from_steady, "start from the steady solver's solution instead of rest");
-  cmd->add_flag("--resume", args->resume,
-                "(x, z) model: go on from the output folder's restart.h5 (written at every output time) to --until");
+  cmd->add_flag("--resume", args->resume, "go on from the output folder's restart.h5 (written at every output time) to --until");
   cmd->callback([args]() { throw CLI::RuntimeError(run_transient(*args)); });
 }
 

@@ -521,7 +521,7 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
     SUNContext_Free(&ctx);
   };
   try {
-    check_ida(IDAInit(mem, ida_residual, 0.0, yy, yp), "IDAInit");
+    check_ida(IDAInit(mem, ida_residual, opt.start_time, yy, yp), "IDAInit");
     check_ida(IDASetUserData(mem, &jac_data), "IDASetUserData");
     // IDA's own messages would print to stderr even for failures that a restart recovers; the
     // report's message carries the one that ends a run.
@@ -542,8 +542,8 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
       check_ida(IDACalcIC(mem, IDA_YA_YDP_INIT, t + 1e-3 * first_out), "IDACalcIC (consistent initial values)");
       check_ida(IDAGetConsistentIC(mem, yy, yp), "IDAGetConsistentIC");
     };
-    consistent(0.0);
-    if (opt.on_output) opt.on_output(0.0, N_VGetArrayPointer(yy));
+    consistent(opt.start_time);
+    if (opt.on_output && opt.output_at_start) opt.on_output(opt.start_time, N_VGetArrayPointer(yy));
     const Scene& scene = problem.scene();
     const double T = scene.is_plane_shear() ? scene.depth / scene.shear.wall_speed : std::sqrt(scene.depth / scene.gravity);
     // IDAReInit zeroes IDA's counters: add them up before each one.
@@ -562,9 +562,11 @@ TransientReport integrate_transient(TransientProblem& problem, Vector& y0, const
       rep.convergence_failures += v;
     };
     size_t next_change = 0;
-    int out_k = 1;
+    while (next_change < opt.changes.size() && opt.changes[next_change].time <= opt.start_time) ++next_change;
+    long out_k = static_cast<long>(std::floor(opt.start_time / opt.output_interval)) + 1;
+    while (out_k * opt.output_interval <= opt.start_time * (1.0 + 1e-12)) ++out_k;
     double last_restart_time = -1.0;
-    double t = 0.0;
+    double t = opt.start_time;
     // The accepted state one step before the last (t < 0: none since the last fresh start), for a
     // restart whose consistent values fail at the last one.
     struct Accepted {

@@ -141,6 +141,8 @@ std::vector<ParameterChange> parse_changes(const std::string& text, const std::s
 void check_transient_change(const Scene& now, const Scene& next, const ParameterChange& change);
 
 struct TransientOptions {
+  double start_time = 0.0;          // [s]: where y0 is (a resumed run's restart time); changes at or before it are the caller's
+  bool output_at_start = true;      // on_output at start_time too (a resumed run has it already)
   double until = 10.0;              // [s]
   double output_interval = 0.1;     // [s]
   double tolerance = 1e-6;          // relative; absolute = tolerance × scales()
@@ -148,7 +150,7 @@ struct TransientOptions {
   long max_steps = 500000;
   std::vector<ParameterChange> changes;
   std::function<Scene(const std::string& set, const Scene& current)> apply_change;  // required with changes
-  std::function<void(double t, const double* y)> on_output;  // at every output time (and t = 0)
+  std::function<void(double t, const double* y)> on_output;  // at every output time (and the start)
   std::function<void(double t)> on_progress;                  // after every internal step
   // After every internal step, with the state: watches the run without the output times' stops
   // (an output time clips IDA's step, so it changes the trajectory a little). Returning false ends

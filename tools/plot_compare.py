@@ -1,32 +1,57 @@
 #!/usr/bin/env python3
-"""Side-by-side profiles of two profile files (A dashed, reference B solid), one panel per field.
+"""Two profile files side by side (gwflow compare): each field's profiles (A dashed, reference B
+solid) and below them A − B at B's depths, so that an agreement to 1e-4 is as visible as one to 1e-1.
 usage: plot_compare.py A.csv B.csv out.png"""
 import csv
 import math
+import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+LABELS = {"alpha_s": r"$\alpha_s$ [–]", "u_s": r"$u_s$ [m/s]", "u_f": r"$u_f$ [m/s]", "theta": r"$\Theta$ [m²/s²]",
+          "p_s": r"$p_s$ [Pa]"}
 
 
 def read(path):
     rows = list(csv.DictReader(open(path)))
-    return {k: [float(r[k]) if r[k] != "" else math.nan for r in rows] for k in rows[0]}
+    return {k: np.array([float(r[k]) if r[k] != "" else math.nan for r in rows]) for k in rows[0]}
+
+
+def short(path):
+    """The file with its folder: what tells two runs apart."""
+    parts = os.path.normpath(path).split(os.sep)
+    return os.sep.join(parts[-2:])
 
 
 def main():
     a, b = read(sys.argv[1]), read(sys.argv[2])
-    fields = [f for f in ("alpha_s", "u_s", "u_f", "theta", "p_s") if f in a and f in b]
-    fig, ax = plt.subplots(1, len(fields), figsize=(3.2 * len(fields), 4.2), sharey=True)
-    for axis, f in zip(ax, fields):
-        axis.plot(b[f], [z * 1e3 for z in b["z"]], "k-", label="B " + sys.argv[2].split("/")[-2:][0])
-        axis.plot(a[f], [z * 1e3 for z in a["z"]], "r--", label="A " + sys.argv[1].split("/")[-2:][0])
-        axis.set_xlabel(f)
-        axis.grid(alpha=0.3)
-    ax[0].set_ylabel("z [mm]")
-    ax[0].legend(fontsize=7)
+    fields = [f for f in LABELS if f in a and f in b]
+    fig, ax = plt.subplots(2, len(fields), figsize=(3.2 * len(fields), 7), sharey=True, squeeze=False)
+    for k, f in enumerate(fields):
+        top, bottom = ax[0][k], ax[1][k]
+        top.plot(b[f], b["z"] * 1e3, "k-", label="B: " + short(sys.argv[2]))
+        top.plot(a[f], a["z"] * 1e3, "r--", label="A: " + short(sys.argv[1]))
+        top.set_xlabel(LABELS[f])
+        top.grid(alpha=0.3)
+        # A at B's depths (inside A's range only, as gwflow compare measures).
+        inside = (b["z"] >= np.nanmin(a["z"])) & (b["z"] <= np.nanmax(a["z"]))
+        diff = np.interp(b["z"][inside], a["z"], a[f]) - b[f][inside]
+        bottom.plot(diff, b["z"][inside] * 1e3, "b-")
+        bottom.axvline(0.0, color="0.6", linewidth=0.8)
+        bottom.set_xlabel("A − B, " + LABELS[f])
+        bottom.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
+        bottom.grid(alpha=0.3)
+        scale = np.nanmax(np.abs(b[f])) if np.any(np.isfinite(b[f])) else math.nan
+        if scale and np.isfinite(scale) and diff.size:
+            bottom.set_title(f"max |A − B| = {np.nanmax(np.abs(diff)) / scale:.2g} of max |B|", fontsize=8)
+    for row in ax:
+        row[0].set_ylabel("z [mm]")
+    ax[0][0].legend(fontsize=7, loc="best")
     fig.tight_layout()
     fig.savefig(sys.argv[3], dpi=110)
 

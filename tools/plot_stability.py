@@ -93,8 +93,14 @@ def main():
     panels = (4 if has_depth else 0) + (1 if has_long else 0) + (1 if has_wave_mode else 0)
     if panels == 0:
         sys.exit("plot_stability.py: nothing to draw")
-    fig, ax = plt.subplots(1, panels, figsize=(3.8 * panels + 0.5, 4), squeeze=False)
-    ax = ax[0]
+    # At most three panels a row (six in one row made a 2562 × 440 strip, unreadable at page size).
+    columns = min(panels, 3)
+    rows = (panels + columns - 1) // columns
+    fig, grid = plt.subplots(rows, columns, figsize=(4.6 * columns, 4.0 * rows + 0.6), squeeze=False)
+    ax = list(grid.flat)
+    for spare in ax[panels:]:
+        spare.set_visible(False)
+    ax = ax[:panels]
     if has_depth:
         depth_panels(out, info, ax)
     if has_long:
@@ -102,7 +108,7 @@ def main():
     if has_wave_mode:
         wave_mode_panel(out, info, ax[-1])
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.96))  # room for the title (it was clipped)
     fig.savefig(os.path.join(out, "stability.png"), dpi=110)
 
 

@@ -33,23 +33,42 @@ struct Context {
   } colours;
 };
 
+// The rank's columns of y and y' with one ghost column each side, as u[i][d] (i the global
+// column, ghosts included), for as long as it lives; xs, xm: the rank's first column and count.
+struct LocalState {
+  DM da;
+  Vec ul = nullptr, vl = nullptr;
+  PetscScalar **u = nullptr, **ud = nullptr;
+  PetscInt xs = 0, xm = 0;
+  LocalState(DM dm, Vec U, Vec Udot) : da(dm) {
+    DMGetLocalVector(da, &ul);
+    DMGetLocalVector(da, &vl);
+    DMGlobalToLocalBegin(da, U, INSERT_VALUES, ul);
+    DMGlobalToLocalEnd(da, U, INSERT_VALUES, ul);
+    DMGlobalToLocalBegin(da, Udot, INSERT_VALUES, vl);
+    DMGlobalToLocalEnd(da, Udot, INSERT_VALUES, vl);
+    DMDAVecGetArrayDOF(da, ul, &u);
+    DMDAVecGetArrayDOF(da, vl, &ud);
+    DMDAGetCorners(da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
+  }
+  ~LocalState() {
+    DMDAVecRestoreArrayDOF(da, ul, &u);
+    DMDAVecRestoreArrayDOF(da, vl, &ud);
+    DMRestoreLocalVector(da, &ul);
+    DMRestoreLocalVector(da, &vl);
+  }
+  LocalState(const LocalState&) = delete;
+  LocalState& operator=(const LocalState&) = delete;
+};
+
 // F(t, y, y') over the rank's columns.
 PetscErrorCode ifunction(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, Vec F, void* ctx) {
   auto* c = static_cast<Context*>(ctx);
   const PlaneProblem& p = *c->problem;
-  Vec ul, vl;
-  DMGetLocalVector(c->da, &ul);
-  DMGetLocalVector(c->da, &vl);
-  DMGlobalToLocalBegin(c->da, U, INSERT_VALUES, ul);
-  DMGlobalToLocalEnd(c->da, U, INSERT_VALUES, ul);
-  DMGlobalToLocalBegin(c->da, Udot, INSERT_VALUES, vl);
-  DMGlobalToLocalEnd(c->da, Udot, INSERT_VALUES, vl);
-  PetscScalar **u, **ud, **f;
-  DMDAVecGetArrayDOFRead(c->da, ul, &u);
-  DMDAVecGetArrayDOFRead(c->da, vl, &ud);
+  const LocalState local(c->da, U, Udot);
+  PetscScalar **u = local.u, **ud = local.ud, **f;
   DMDAVecGetArrayDOF(c->da, F, &f);
-  PetscInt xs, xm;
-  DMDAGetCorners(c->da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
+  const PetscInt xs = local.xs, xm = local.xm;
   c->fields.resize(xm + 2);
   for (PetscInt i = xs - 1; i <= xs + xm; ++i) c->fields[i - xs + 1] = p.fields_of(u[i], ud[i]);
   bool ok = true;
@@ -58,11 +77,7 @@ PetscErrorCode ifunction(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, Vec F, voi
   if (!ok)  // a state the model refuses: NaN makes every rank's norm NaN, so every rank's Newton fails together
     for (PetscInt i = xs; i < xs + xm; ++i)
       for (int d = 0; d < p.dof(); ++d) f[i][d] = NAN;
-  DMDAVecRestoreArrayDOFRead(c->da, ul, &u);
-  DMDAVecRestoreArrayDOFRead(c->da, vl, &ud);
   DMDAVecRestoreArrayDOF(c->da, F, &f);
-  DMRestoreLocalVector(c->da, &ul);
-  DMRestoreLocalVector(c->da, &vl);
   ++c->residuals;
   return 0;
 }
@@ -100,18 +115,9 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
   ++c->jacobians;
   const PlaneProblem& p = *c->problem;
   const int n = p.dof(), nx = p.columns();
-  Vec ul, vl;
-  DMGetLocalVector(c->da, &ul);
-  DMGetLocalVector(c->da, &vl);
-  DMGlobalToLocalBegin(c->da, U, INSERT_VALUES, ul);
-  DMGlobalToLocalEnd(c->da, U, INSERT_VALUES, ul);
-  DMGlobalToLocalBegin(c->da, Udot, INSERT_VALUES, vl);
-  DMGlobalToLocalEnd(c->da, Udot, INSERT_VALUES, vl);
-  PetscScalar **u, **ud;
-  DMDAVecGetArrayDOF(c->da, ul, &u);
-  DMDAVecGetArrayDOF(c->da, vl, &ud);
-  PetscInt xs, xm;
-  DMDAGetCorners(c->da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
+  const LocalState local(c->da, U, Udot);  // its arrays are perturbed and restored column by column below
+  PetscScalar **u = local.u, **ud = local.ud;
+  const PetscInt xs = local.xs, xm = local.xm;
   auto slot = [&](PetscInt i) { return static_cast<size_t>(i - xs + 1); };  // local + ghost index
   std::vector<PlaneProblem::ColumnFields> base(xm + 2);
   for (PetscInt i = xs - 1; i <= xs + xm; ++i) base[slot(i)] = p.fields_of(u[i], ud[i]);
@@ -165,10 +171,6 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
       }
     }
   }
-  DMDAVecRestoreArrayDOF(c->da, ul, &u);
-  DMDAVecRestoreArrayDOF(c->da, vl, &ud);
-  DMRestoreLocalVector(c->da, &ul);
-  DMRestoreLocalVector(c->da, &vl);
   MatAssemblyBegin(B, MAT_FINAL_ASSEMBLY);
   MatAssemblyEnd(B, MAT_FINAL_ASSEMBLY);
   return 0;

@@ -210,7 +210,7 @@ void add_foam_command(CLI::App& app) {
   cmd->add_option("case", args->case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out_dir, "output folder (default out/<case>_foam)");
   cmd->add_option("--set", args->sets, "override a case key: dotted.key=value");
-  cmd->add_option("--cells", args->options.cells, "cells over the depth (default 62)")->check(CLI::Range(4, 100000));
+  cmd->add_option("--cells", args->options.cells, "cells over the depth (default 62)")->check(CLI::Range(4, 1000000));  // numerics.cells' range, as solve's
   cmd->add_option("--until", args->options.until, "stop at this time at the latest [s] (default 60)")->check(CLI::PositiveNumber);
   cmd->add_option("--chunk", args->options.chunk, "simulated time between resets of the p_rgh jump [s] (default 0.5)")
       ->check(CLI::PositiveNumber);

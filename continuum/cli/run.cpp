@@ -546,9 +546,9 @@ int run_stability(const RunArgs& args) {
   return 0;
 }
 
-void common_options(CLI::App* cmd, RunArgs& a) {
+void common_options(CLI::App* cmd, RunArgs& a, const std::string& folder_suffix) {
   cmd->add_option("case", a.case_path, "case file (TOML)")->required();
-  cmd->add_option("--out", a.out_dir, "output folder");
+  cmd->add_option("--out", a.out_dir, "output folder (default out/<case name>" + folder_suffix + "/)");
   cmd->add_option_function<int>(
       "--cells", [&a](const int& n) { a.cells = n; }, "number of cells (overrides numerics.cells)");
   cmd->add_option("--set", a.sets, "override a case key: dotted.key=value (repeatable)");
@@ -559,8 +559,9 @@ void common_options(CLI::App* cmd, RunArgs& a) {
 
 void add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
-  auto* cmd = app.add_subcommand("run", "transient column from rest (or from the steady state): history and profiles in time");
-  common_options(cmd, *args);
+  auto* cmd = app.add_subcommand("run", "transient column from rest (or from the steady state): history and profiles in time; "
+                                        "a domain.model = \"plane2d\" case: the (x, z) box on PETSc (mpirun -np N: N ranks)");
+  common_options(cmd, *args, "_run");
   cmd->add_option("--until", args->until, "end time [s] (overrides transient.until)")
       ->check(CLI::Validator(
           [](std::string& text) {
@@ -576,7 +577,7 @@ void add_run_command(CLI::App& app) {
 void add_stability_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("stability", "linear stability of the steady uniform flow: depth-only modes, downslope waves in the full model, and long waves (depth-averaged)");
-  common_options(cmd, *args);
+  common_options(cmd, *args, "_stability");
   cmd->add_option("--modes", args->modes, "number of leading modes written to modes.csv")->check(CLI::Range(0, 100000));
   cmd->add_flag("--long-waves-only", args->long_waves_only,
                 "only the long downslope waves of the depth-averaged reduction (the steady solve and ~10 ms: no depth-only "

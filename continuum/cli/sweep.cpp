@@ -11,6 +11,7 @@
 #include <iterator>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #ifdef GWFLOW_WITH_MPI
@@ -19,6 +20,7 @@
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/sweep.hpp"
+#include "gwflow/io/progress.hpp"
 #include "gwflow/io/output_dir.hpp"
 
 namespace gwflow::cli {
@@ -157,17 +159,19 @@ int run_sweep(const SweepArgs& args) {
   const fs::path part = fs::path(args.out_dir) / fmt::format("sweep.rank{}.csv", rank);
   {
     auto f = fmt::output_file(part.string());
-    const bool tty = rank == 0 && isatty(STDERR_FILENO);
     int done = 0, mine = 0;
     for (size_t i = rank; i < cases.size(); i += size) ++mine;
+    // Rank 0's share, on a terminal as a bar, off one a line every 30 s (a case can take minutes).
+    std::optional<ProgressBar> bar;
+    if (rank == 0) bar.emplace(fmt::format("sweep ({} ranks; rank 0's cases)", size), mine, "cases");
     for (size_t i = rank; i < cases.size(); i += size) {
       const SweepRow row = run_sweep_case(cases[i]);
       f.print("{}\n", sweep_csv_row(cases[i], row));
       f.flush();  // a sweep stopped early keeps its rank's finished rows (a failure can take 25 min)
       ++done;
-      if (tty) fmt::print(stderr, "\rsweep: {}/{} cases on rank 0 ({} ranks)", done, mine, size);
+      if (bar) bar->update(done);
     }
-    if (tty) fmt::print(stderr, "\n");
+    if (bar) bar->finish();
   }
 #ifdef GWFLOW_WITH_MPI
   MPI_Barrier(MPI_COMM_WORLD);

@@ -1,6 +1,7 @@
 #pragma once
-// A one-line progress bar on stderr for long runs (coarse-graining big dumps, transient runs):
-// drawn only when stderr is a terminal, at most every 0.2 s, with the rate and the time left.
+// Progress on stderr for long runs (coarse-graining big dumps, transient runs, sweeps): on a
+// terminal a one-line bar at most every 0.2 s, with the rate and the time left; off one (a log, a
+// pipe) a plain line after 10 s and every 30 s after.
 #include <chrono>
 #include <string>
 
@@ -18,7 +19,7 @@ class ProgressBar {
  private:
   std::string label_, unit_;
   double total_;
-  bool active_, drawn_ = false;
+  bool active_, terminal_, drawn_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

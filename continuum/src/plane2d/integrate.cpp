@@ -344,9 +344,9 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   SNES snes;
   TSGetSNES(ts, &snes);
   SNESSetTolerances(snes, 1e-12, 1e-10, 1e-12, 12, PETSC_DEFAULT);
-  // The Jacobian and its factors are kept for ten Newton iterations, across steps: with both
-  // most of a step's cost, the rigid box of cases/plane2d ran 0.05 s in 8.3 s so, in 14.8 s with
-  // three, and the steps are the same.
+  // The Jacobian and its factors are kept for ten Newton iterations, across steps: together they
+  // are most of a step's cost, and a Jacobian a few steps old still converges Newton in a few
+  // iterations (docs/plane2d.md, "The method").
   SNESSetLagJacobian(snes, 10);
   SNESSetLagJacobianPersists(snes, PETSC_TRUE);
   KSP ksp;
@@ -356,9 +356,11 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   KSPGetPC(ksp, &pc);
   PCSetType(pc, PCLU);
   PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
-  // METIS's nested dissection for MUMPS (ICNTL(7) = 5): a third less fill-in work on an (x, z)
-  // grid than its default (9.5 s against 13.0 s of factorisations on the same run).
-  PetscOptionsSetValue(nullptr, "-mat_mumps_icntl_7", "5");
+  // METIS's nested dissection for MUMPS (ICNTL(7) = 5) orders an (x, z) grid with less fill-in
+  // than MUMPS's default; PETSC_OPTIONS may still choose another.
+  PetscBool ordering_given = PETSC_FALSE;
+  PetscOptionsHasName(nullptr, nullptr, "-mat_mumps_icntl_7", &ordering_given);
+  if (!ordering_given) PetscOptionsSetValue(nullptr, "-mat_mumps_icntl_7", "5");
   check(TSSetFromOptions(ts), "TSSetFromOptions");  // PETSC_OPTIONS may tune the method
 
   const PetscErrorCode solved = TSSolve(ts, U);

@@ -4,14 +4,16 @@
 # mpirun writes every output; the grains' and the fluid's volumes are conserved to round-off
 # (relative 1e-13: a sum of ~1e2 terms of 1e-16 each); the two runs agree to 1e-7 relative (the
 # same method; the ranks only change the order of the sums); a killed run resumes; bad input is
-# refused with status 2, the key named and no output.
+# refused with status 2, the key named and no output. A box of 7 columns (not a multiple of 3:
+# the colouring's runs of 4) runs on 2 ranks.
 set -eu
 gwflow=$1; cases=$2; mpiexec=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 small=(--cells 12 --until 0.05 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot)
 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/one"
 "$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/two"
-for run in one two; do
+"$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --set domain.cells_x=7 --out "$tmp/seven" > /dev/null
+for run in one two seven; do
   for f in history.csv fields.h5 fields.xmf snapshot.csv summary.json; do
     [ -s "$tmp/$run/$f" ] || { echo "FAIL: $run has no $f"; exit 1; }
   done
@@ -74,7 +76,7 @@ refused() {  # refused <expected text> <args...>: exit 2, the message, no output
   if [ -e "$tmp/out" ]; then echo "FAIL (wrote output): $*"; fail=1; rm -rf "$tmp/out"; fi
 }
 set +e
-refused "domain.cells_x" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=7
+refused "domain.cells_x" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=2
 refused "domain.cells_x" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=0
 refused "domain.length" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.length=-1
 refused "domain.perturbation_wavelengths" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.perturbation_wavelengths=13

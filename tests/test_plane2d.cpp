@@ -135,11 +135,14 @@ TEST(Plane2D, DownslopeFluxesConserveTheGrains) {
 }
 
 // The coloured Jacobian (integrate.cpp) is the plain one: every unknown of every column perturbed
-// on its own, on a box of differing columns (6 × 8 cells, wet), ∂F/∂y + σ ∂F/∂y' with σ = 1e3 1/s.
+// on its own, on boxes of differing columns (4–8 columns × 8 cells, wet: each way of phasing the
+// columns), ∂F/∂y + σ ∂F/∂y' with σ = 1e3 1/s.
 // Expected: the same one-sided differences, so equal to a few 1e-7 of the largest entry (the
 // increments' truncation and round-off); an entry the colouring dropped or mixed would be O(1).
 TEST(Plane2D, ColouredJacobianIsThePlainOne) {
-  const Scene s = box("rigid_bed.toml", 8, 6);
+  for (int columns : {6, 7, 8, 5, 4}) {  // every third column; runs of 3 and 4 phases; one phase per column
+  SCOPED_TRACE(columns);
+  const Scene s = box("rigid_bed.toml", 8, columns);
   const PlaneProblem p(s, grid_of(s));
   const TransientProblem& tp = p.column();
   std::vector<double> y, yp;
@@ -177,6 +180,7 @@ TEST(Plane2D, ColouredJacobianIsThePlainOne) {
                 int(wr / p.dof()), p.level_of(int(wr % p.dof())), int(wc), int(wc / p.dof()), p.level_of(int(wc % p.dof())),
                 J(wr, wc), plain(wr, wc));
   EXPECT_LE((J - plain).cwiseAbs().maxCoeff(), 1e-6 * largest);
+  }
 }
 
 // An x-invariant start stays x-invariant and is the column's run: the rigid Table 1 case from rest

@@ -91,7 +91,7 @@ const std::vector<KeySpec>& case_schema() {
       number_key("transient.strain_rate_regularisation", false, "0.1", 0, true, kInf, true, "gwflow run / stability: Ŝ_r of Eq. 18 [1/s] (the steady default 1e-3 makes IDA's steps tiny; docs/stability.md)"),
       text_key("domain.model", false, "column", {"column", "plane2d"}, "gwflow run: the 1D depth column | the (x, z) model on PETSc, periodic along x under a lid (docs/plane2d.md)"),
       number_key("domain.length", true, "", 0, true, kInf, true, "plane2d: L, the periodic box's length along the slope [m]", "domain.model = plane2d"),
-      KeySpec{"domain.cells_x", KeySpec::integer, true, "", 3, 1e5, false, false, {}, "plane2d: Nx, columns along x (a multiple of 3: PETSc's colouring of the Jacobian of a periodic grid)", "domain.model = plane2d"},
+      KeySpec{"domain.cells_x", KeySpec::integer, true, "", 3, 1e5, false, false, {}, "plane2d: Nx, columns along x", "domain.model = plane2d"},
       text_key("domain.boundary_x", false, "periodic", {"periodic"}, "plane2d: the box's ends along x"),
       text_key("domain.initial", false, "rest", {"rest", "steady"}, "plane2d: every column at rest | the steady 1D solution in every column"),
       number_key("domain.perturbation", false, "0", 0, false, 1, true, "plane2d: A, each column's grain inventory × (1 + A sin(2π m x/L)) at the start"),
@@ -340,9 +340,6 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   if (s.domain.plane2d) {
     s.domain.length = in.number("domain.length");
     s.domain.cells_x = in.integer("domain.cells_x");
-    if (s.domain.cells_x % 3 != 0)
-      throw CaseError(fmt::format("{}: 'domain.cells_x' = {} is not a multiple of 3 (PETSc colours the Jacobian of a "
-                                  "periodic grid in threes; try {})", source, s.domain.cells_x, 3 * ((s.domain.cells_x + 2) / 3)));
     in.text("domain.boundary_x");
     s.domain.start_from_steady = in.text("domain.initial") == "steady";
     s.domain.perturbation = in.number("domain.perturbation");

@@ -4,6 +4,7 @@
 #include <petscdmda.h>
 #include <petscts.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -27,6 +28,7 @@ struct Context {
   Vec work = nullptr;
   bool stopped = false;
   std::vector<double> scales;
+  std::vector<int> column_colours;  // each column's phase of the colouring
   struct Colours {
     std::vector<std::vector<int>> groups;
     std::vector<int> row_level;
@@ -83,12 +85,31 @@ PetscErrorCode ifunction(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, Vec F, voi
 }
 
 // J = ∂F/∂y + σ ∂F/∂y' by coloured one-sided differences: one colour perturbs one unknown slot of
-// the cells at one level modulo 2 kReach + 1 in every third column (a row reaches one column and
-// kReach cells each way: no two unknowns of a colour reach one row), the lid pressures in a colour
-// of their own per third of the columns. Each colour costs one residual of the rank's columns —
-// 3 ((2 kReach + 1) × the slots of a cell + 1) colours, whatever the depth grid; PETSc's colouring
-// of the DMDA, which knows only that a column's unknowns couple, needed 3 × a column's unknowns. Every structural entry is
+// the cells at one level modulo 2 kReach + 1 in the columns of one phase (a row reaches one column
+// and kReach cells each way: no two unknowns of a colour reach one row), the lid pressures in a
+// colour of their own per phase. Each colour costs one residual of the rank's columns — per phase
+// (2 kReach + 1) × the slots of a cell + 1 colours, whatever the depth grid; PETSc's colouring of
+// the DMDA, which knows only that a column's unknowns couple, needed 3 × a column's unknowns. Every structural entry is
 // set, zeros too, so the pattern (and MUMPS's analysis of it) stays the same.
+// The columns' phases: no two columns of a phase within two of each other round the periodic box
+// (so no row sees two of them). Every third column where Nx is a multiple of 3; else runs of 3
+// and (one or two) runs of 4 phases, 0 1 2 … 0 1 2 3, which keep the distance across every join;
+// a box of 4 or 5 columns takes one phase per column.
+std::vector<int> column_colours(int nx) {
+  std::vector<int> colour(nx);
+  const int fours = nx % 3 == 0 ? 0 : nx % 3 == 1 ? 1 : 2;
+  if (nx < 3 || 4 * fours > nx) {
+    for (int i = 0; i < nx; ++i) colour[i] = i;
+    return colour;
+  }
+  int i = 0;
+  for (int b = 0; b < fours; ++b)
+    for (int k = 0; k < 4; ++k) colour[i++] = k;
+  while (i < nx)
+    for (int k = 0; k < 3; ++k) colour[i++] = k;
+  return colour;
+}
+
 // The unknowns of each colour within a column, and each row's level (the lid row: the top cell's).
 using Colouring = Context::Colours;
 Colouring colouring(const PlaneProblem& p) {
@@ -131,8 +152,9 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
   std::vector<PetscInt> rows(n);
   std::vector<PetscScalar> values(n);
   MatZeroEntries(B);
-  for (int phase = 0; phase < 3; ++phase) {
-    auto perturbed = [&](PetscInt i) { return ((i % nx + nx) % nx) % 3 == phase; };
+  const int phases = 1 + *std::max_element(c->column_colours.begin(), c->column_colours.end());
+  for (int phase = 0; phase < phases; ++phase) {
+    auto perturbed = [&](PetscInt i) { return c->column_colours[(i % nx + nx) % nx] == phase; };
     for (const std::vector<int>& group : c->colours.groups) {
       for (PetscInt i = xs - 1; i <= xs + xm; ++i) {
         if (!perturbed(i)) continue;
@@ -146,7 +168,10 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
       }
       auto fields = [&](PetscInt i) -> const PlaneProblem::ColumnFields& { return perturbed(i) ? moved[slot(i)] : base[slot(i)]; };
       for (PetscInt ic = xs; ic < xs + xm; ++ic) {
-        const PetscInt ip = perturbed(ic - 1) ? ic - 1 : perturbed(ic) ? ic : ic + 1;  // the one perturbed column it sees
+        // The one perturbed column it sees, if any (columns of a phase are three or more apart).
+        // (The ghost left of column 0 is column −1.)
+        if (!perturbed(ic - 1) && !perturbed(ic) && !perturbed(ic + 1)) continue;
+        const PetscInt ip = perturbed(ic - 1) ? ic - 1 : perturbed(ic) ? ic : ic + 1;
         p.residual(static_cast<int>(ic), fields(ic - 1), fields(ic), fields(ic + 1), u[ic], ud[ic], F1.data());
         const double* f0 = &F0[(ic - xs) * n];
         const PetscInt column_base = ((ip % nx + nx) % nx) * n;
@@ -185,6 +210,7 @@ void set_up(Context& c, const PlaneProblem& problem) {
   check(DMSetUp(c.da), "DMSetUp");
   c.scales = problem.scales();
   c.colours = colouring(problem);
+  c.column_colours = column_colours(problem.columns());
 }
 
 // The Jacobian's matrix: each row reaches three columns' unknowns at 2 kReach + 1 levels, their

@@ -31,6 +31,8 @@ add_test(NAME plane2d.one_rank COMMAND $<TARGET_FILE:gwflow_plane2d_tests>)
 add_test(NAME plane2d.two_ranks COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root -n 2 $<TARGET_FILE:gwflow_plane2d_tests>)
 # gwflow run on a plane2d case, on 1 and 2 ranks, and its bad input.
 add_test(NAME cli.plane2d COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_plane2d.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases ${MPIEXEC_EXECUTABLE})
+add_test(NAME long.plane2d_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_plane2d.sh $<TARGET_FILE:gwflow> ${PROJECT_SOURCE_DIR}/cases ${MPIEXEC_EXECUTABLE} four)
+set_tests_properties(long.plane2d_ranks PROPERTIES LABELS long TIMEOUT 900)
 gtest_discover_tests(gwflow_regression_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS regression)
 
 # The key tables of docs/user-guide.md are `gwflow keys`'s output, to the byte.

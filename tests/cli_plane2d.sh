@@ -1,19 +1,26 @@
 #!/usr/bin/env bash
 # gwflow run on the (x, z) model as a user runs it: a small wet box (the rigid Table 1 case, 6
-# columns × 12 cells, from the steady flow with its inventory perturbed) on 1 rank and on 2 under
-# mpirun writes every output; the grains' and the fluid's volumes are conserved to round-off
-# (relative 1e-13: a sum of ~1e2 terms of 1e-16 each); the two runs agree to 1e-7 relative (the
+# columns × 12 cells, from the steady flow with its inventory perturbed) on 1 rank and on 2 (and,
+# labelled long, on 4 oversubscribed) under mpirun writes every output; the grains' and the fluid's volumes are conserved to round-off
+# (relative 1e-13: a sum of ~1e2 terms of 1e-16 each); the runs agree to 1e-7 relative (the
 # same method; the ranks only change the order of the sums); a killed run resumes; bad input is
 # refused with status 2, the key named and no output. A box of 7 columns (not a multiple of 3:
 # the colouring's runs of 4) runs on 2 ranks.
 set -eu
-gwflow=$1; cases=$2; mpiexec=$3
+gwflow=$1; cases=$2; mpiexec=$3  # [four]: also on 4 ranks
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 small=(--cells 12 --until 0.05 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot)
 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/one"
 "$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/two"
+# 4 ranks oversubscribe 2 cores, where Open MPI's ranks spin on each other (~50 s for this box,
+# against 1 s on one rank): only with the fourth argument `four` (the labelled test long.plane2d_ranks).
+if [ "${4:-}" = four ]; then
+  "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/four" > /dev/null
+else
+  cp -r "$tmp/two" "$tmp/four"
+fi
 "$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --set domain.cells_x=7 --out "$tmp/seven" > /dev/null
-for run in one two seven; do
+for run in one two four seven; do
   for f in history.csv fields.h5 fields.xmf snapshot.csv summary.json; do
     [ -s "$tmp/$run/$f" ] || { echo "FAIL: $run has no $f"; exit 1; }
   done
@@ -23,23 +30,24 @@ import csv, json, sys
 tmp = sys.argv[1]
 def history(run):
     return list(csv.DictReader(open(f"{tmp}/{run}/history.csv")))
-one, two = history("one"), history("two")
-assert len(one) == len(two) == 3, (len(one), len(two))
+one, two, four = history("one"), history("two"), history("four")
+assert len(one) == len(two) == len(four) == 3, (len(one), len(two), len(four))
 for name in ("solid_volume", "fluid_volume"):
     v = [float(r[name]) for r in one]
     assert max(abs(x - v[0]) for x in v) <= 1e-13 * v[0], (name, v)
 worst = 0.0
-for a, b in zip(one, two):
-    for k in a:
-        x, y = float(a[k]), float(b[k])
-        worst = max(worst, abs(x - y) / max(abs(x), 1e-30))
+for other in (two, four):
+    for a, b in zip(one, other):
+        for k in a:
+            x, y = float(a[k]), float(b[k])
+            worst = max(worst, abs(x - y) / max(abs(x), 1e-30))
 assert worst <= 1e-7, worst
 s1, s2 = (json.load(open(f"{tmp}/{run}/summary.json")) for run in ("one", "two"))
 assert s1["completed"] and s2["completed"] and s1["ranks"] == 1 and s2["ranks"] == 2
 assert abs(s1["solid_volume_relative_change"]) <= 1e-13
 xmf = open(f"{tmp}/one/fields.xmf").read()
 assert xmf.count("<Time Value=") == 3 and "fields.h5:/alpha_s" in xmf
-print(f"plane2d: 1 and 2 ranks agree to {worst:.2e}; volumes kept to {abs(s1['solid_volume_relative_change']):.1e}")
+print(f"plane2d: the ranks' runs agree to {worst:.2e}; volumes kept to {abs(s1['solid_volume_relative_change']):.1e}")
 PY
 # Restart and resume: a run killed (SIGKILL) once its second restart is written goes on with
 # --resume to the end: every output time once in history.csv, the volumes kept, and the end state

@@ -12,8 +12,9 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 small=(--cells 12 --until 0.05 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot)
 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/one"
 "$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/two"
-# 4 ranks oversubscribe 2 cores, where Open MPI's ranks spin on each other (~50 s for this box,
-# against 1 s on one rank): only with the fourth argument `four` (the labelled test long.plane2d_ranks).
+# 4 ranks oversubscribe 2 cores: 1.4 s alone, but ~50 s beside one other busy process (Open MPI's
+# waiting ranks spin), as under ctest -j2; so only with the fourth argument `four` (the labelled
+# test long.plane2d_ranks).
 if [ "${4:-}" = four ]; then
   "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/four" > /dev/null
 else

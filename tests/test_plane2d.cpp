@@ -54,7 +54,7 @@ void column_state(const TransientProblem& tp, Vector& y, Vector& yp, unsigned se
 std::vector<double> box_residual(const PlaneProblem& p, const std::vector<double>& y, const std::vector<double>& yp, bool& ok) {
   const int n = p.dof(), nx = p.columns();
   std::vector<PlaneProblem::ColumnFields> f(nx);
-  for (int i = 0; i < nx; ++i) f[i] = p.fields_of(&y[i * n], &yp[i * n]);
+  for (int i = 0; i < nx; ++i) f[i] = p.fields_of(&y[i * n]);
   std::vector<double> F(y.size());
   ok = true;
   for (int i = 0; i < nx; ++i)
@@ -80,6 +80,7 @@ TEST(Plane2D, RowsOfABoxOfIdenticalColumnsAreTheColumns) {
       yp.insert(yp.end(), cp.begin(), cp.end());
       yp[yp.size() - 2] = 0.0;  // V_N's rate: none along an x-invariant box
     }
+    p.fill_sums(y);
     bool ok = false;
     const std::vector<double> F = box_residual(p, y, yp, ok);
     ASSERT_TRUE(ok);

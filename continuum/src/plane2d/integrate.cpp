@@ -72,7 +72,7 @@ PetscErrorCode ifunction(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, Vec F, voi
   DMDAVecGetArrayDOF(c->da, F, &f);
   const PetscInt xs = local.xs, xm = local.xm;
   c->fields.resize(xm + 2);
-  for (PetscInt i = xs - 1; i <= xs + xm; ++i) c->fields[i - xs + 1] = p.fields_of(u[i], ud[i]);
+  for (PetscInt i = xs - 1; i <= xs + xm; ++i) c->fields[i - xs + 1] = p.fields_of(u[i]);
   bool ok = true;
   for (PetscInt i = xs; i < xs + xm && ok; ++i)
     ok = p.residual(static_cast<int>(i), c->fields[i - xs], c->fields[i - xs + 1], c->fields[i - xs + 2], u[i], ud[i], f[i]);
@@ -141,7 +141,7 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
   const PetscInt xs = local.xs, xm = local.xm;
   auto slot = [&](PetscInt i) { return static_cast<size_t>(i - xs + 1); };  // local + ghost index
   std::vector<PlaneProblem::ColumnFields> base(xm + 2);
-  for (PetscInt i = xs - 1; i <= xs + xm; ++i) base[slot(i)] = p.fields_of(u[i], ud[i]);
+  for (PetscInt i = xs - 1; i <= xs + xm; ++i) base[slot(i)] = p.fields_of(u[i]);
   std::vector<double> F0(static_cast<size_t>(xm) * n), F1(n);
   std::vector<std::vector<double>> h(xm + 2, std::vector<double>(n));  // each column's increments
   for (PetscInt i = xs; i < xs + xm; ++i)
@@ -164,7 +164,7 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
           u[i][r] += step;
           ud[i][r] += shift * step;
         }
-        moved[slot(i)] = p.fields_of(u[i], ud[i]);
+        moved[slot(i)] = p.fields_of(u[i]);
       }
       auto fields = [&](PetscInt i) -> const PlaneProblem::ColumnFields& { return perturbed(i) ? moved[slot(i)] : base[slot(i)]; };
       for (PetscInt ic = xs; ic < xs + xm; ++ic) {

@@ -21,7 +21,7 @@ PlaneProblem::PlaneProblem(const Scene& scene, Grid grid)
                                             columns_, scene.domain.length));
 }
 
-PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y, const double* yp) const {
+PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
   const TransientProblem& col = column_;
   const Grid& g = col.grid();
   const int N = g.cells();
@@ -36,12 +36,8 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y, const double
       return f;
     }
   f.cells = col.cell_states(y, top);
-  f.alpha_rate.resize(N);
   f.mixture.assign(N, 0.0);
   for (int k = 0; k < N; ++k) {
-    const double lo = k == 0 ? 0.0 : yp[col.index_volume(k)];
-    const double hi = k == N - 1 ? yp[index_top_volume()] : yp[col.index_volume(k + 1)];
-    f.alpha_rate[k] = (hi - lo) / g.widths[k];
     if (wet) f.mixture[k] = f.alpha[k] * y[col.index_us(k)] + (1.0 - f.alpha[k]) * y[col.index_uf(k)];
     if (!std::isfinite(f.cells[k].pressure) || !std::isfinite(f.cells[k].theta)) f.admissible = false;
   }
@@ -188,21 +184,12 @@ std::vector<double> PlaneProblem::from_column(const Vector& column_state) const 
   std::vector<double> y(column_state.data(), column_state.data() + column_state.size());
   y.resize(dof(), 0.0);
   y[index_top_volume()] = scene().mean_solid_fraction * scene().depth;
-  if (auxiliary_ > 1) {  // D: the column's discharge below each face
-    const std::vector<double> a = column_.solid_fractions(y.data(), y[index_top_volume()]);
-    double d = 0.0;
-    for (int k = 0; k < cells_; ++k) {
-      d += (a[k] * y[column_.index_us(k)] + (1.0 - a[k]) * y[column_.index_uf(k)]) * column_.grid().widths[k];
-      y[index_discharge_sum(k)] = d;
-    }
-  }
   return y;
 }
 
 void PlaneProblem::fill_sums(std::vector<double>& state) const {
   const int n = dof();
   const bool wet = auxiliary_ > 1;
-  const std::vector<double> none(n, 0.0);
   std::vector<ColumnFields> f(columns_);
   // D first (fields_of reads the discharge from it), then the fields, then S and j.
   for (int i = 0; i < columns_; ++i) {
@@ -214,7 +201,7 @@ void PlaneProblem::fill_sums(std::vector<double>& state) const {
       y[index_discharge_sum(k)] = d;
     }
   }
-  for (int i = 0; i < columns_; ++i) f[i] = fields_of(state.data() + static_cast<size_t>(n) * i, none.data());
+  for (int i = 0; i < columns_; ++i) f[i] = fields_of(state.data() + static_cast<size_t>(n) * i);
   const double width = scene().numerics.sign_velocity;
   for (int i = 0; i < columns_; ++i) {
     const ColumnFields &left = f[(i + columns_ - 1) % columns_], &here = f[i], &right = f[(i + 1) % columns_];

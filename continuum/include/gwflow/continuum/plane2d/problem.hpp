@@ -65,16 +65,16 @@ class PlaneProblem {
   int level_of(int unknown) const;
   static constexpr int kReach = 2;
 
-  // What a column gives its neighbours' rows (fields_of), from its unknowns y and their rates yp.
+  // What a column gives its neighbours' rows (fields_of), from its unknowns y.
   struct ColumnFields {
-    std::vector<double> alpha, alpha_rate;   // raw αs and ∂αs/∂t per cell (the fluxes see these)
+    std::vector<double> alpha;               // raw αs per cell (the fluxes see it)
     std::vector<CellState<double>> cells;    // the closures' states (floored αs)
     std::vector<double> mixture;             // q = αs u_s + αf u_f per cell
     double discharge = 0.0;                  // D at the lid: Q = Σ q Δz [m²/s]
     double lid_pressure = 0.0;               // p at the column's right face [Pa]
     bool admissible = true;
   };
-  ColumnFields fields_of(const double* y, const double* yp) const;
+  ColumnFields fields_of(const double* y) const;
 
   // The rows of column `i` (0 ≤ i < Nx), given its neighbours' fields and its own unknowns; false
   // where a state is not admissible (the integrator then takes a smaller step).
@@ -86,7 +86,8 @@ class PlaneProblem {
   // Each unknown's scale (the column's; h for V_N; 1 for the scaled lid pressure).
   std::vector<double> scales() const;
 
-  // A column's state in the box's unknowns (V_N = its last face's inventory α0 h, p = 0, the sums 0).
+  // A column's state in the box's unknowns (V_N = its last face's inventory α0 h, p = 0, the sums 0:
+  // fill_sums gives them their values).
   std::vector<double> from_column(const Vector& column_state) const;
   // The sums S, j, D of every column from the columns' states (the values their rows give).
   void fill_sums(std::vector<double>& state) const;

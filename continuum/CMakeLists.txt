@@ -23,6 +23,7 @@ add_library(gwflow_continuum
   src/transient/column.cpp
   src/plane2d/problem.cpp
   src/plane2d/integrate.cpp
+  src/plane2d/linear_waves.cpp
   src/stability/depth_modes.cpp
   src/stability/waves.cpp
   src/stability/long_wave.cpp

@@ -13,7 +13,7 @@ add_executable(gwflow_tests
   test_cold_path.cpp test_depth_stability.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp
   test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp test_transient.cpp test_long_wave.cpp
   test_wave_stability.cpp test_foam.cpp test_openfoam_preset.cpp test_closure_alternatives.cpp
-  test_plane_shear.cpp)
+  test_plane_shear.cpp test_plane2d_waves.cpp)
 add_executable(gwflow_regression_tests test_cold_path_regression.cpp)
 foreach(t gwflow_tests gwflow_regression_tests)
   target_compile_definitions(${t} PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases"

@@ -5,11 +5,16 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <chrono>
 #include <cmath>
+#include <complex>
 #include <random>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/plane2d/integrate.hpp"
+#include "gwflow/continuum/plane2d/linear_waves.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
+#include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/continuum/transient/column.hpp"
 
 namespace gwflow {
@@ -182,6 +187,91 @@ TEST(Plane2D, ColouredJacobianIsThePlainOne) {
                 J(wr, wc), plain(wr, wc));
   EXPECT_LE((J - plain).cwiseAbs().maxCoeff(), 1e-6 * largest);
   }
+}
+
+// A small wave in the box is the box's own linear wave (plane2d/linear_waves.hpp): the rigid
+// Table 1 flow on 12 cells in a box of one wavelength (0.36 m, kh = 0.54) in 12 columns, started
+// from the steady flow plus 1e-4 of the leading eigenvector of the box's linearised rows at
+// k = 2π/L (every unknown's departure ≤ 1e-4 of its scale). Its projection on that mode, a(t),
+// then follows e^{λt}: the run's amplitude and phase against the eigenvalue's after 0.1 s
+// (a(0.1)/a(0) e^{−λt} = 1), and the state keeps the mode's shape. Expected: the departure is
+// BDF2's global error on the perturbation, so it falls with TS's tolerance as tol^(2/3) (measured
+// 1.3e-2 at 1e-9, 7e-4 at 1e-11; the perturbation, 1e-4 of the scales, is what the absolute
+// tolerance must resolve) — at least 10× for 100× — to below 1.5e-3 at 1e-11; the neglected
+// second order is 1e-4. A rate or a speed the box's rows do not have would leave a departure that
+// does not fall (the next mode decays 2× faster, its frequency half the leading one's).
+TEST(Plane2D, ASmallWaveGrowsAtTheBoxsLinearRate) {
+  const int cells = 12, columns = 12;
+  std::vector<std::string> sets = {"domain.length=0.36"};
+  const Scene s = box("rigid_bed.toml", cells, columns, sets);
+  const Grid g = grid_of(s);
+  SteadyProblem sp(s, g);
+  Vector x;
+  ASSERT_TRUE(solve_steady(sp, x).converged);
+  const PlaneProblem p(s, g);
+  double given = 0.0, residual = 0.0;
+  const Vector eq = polished_equilibrium(p.column(), p.column().from_steady(sp, x), given, residual);
+  const double k = 2.0 * M_PI / s.domain.length;
+  const WaveOperator op = plane_wave_operator(p, eq, k);
+  const WaveSpectrum w = wave_spectrum(op, true);
+  const std::complex<double> lambda = w.eigenvalues.front();
+  const int n = p.dof();
+  const std::vector<double> sc = p.scales(), diff = p.differential();
+  Eigen::VectorXcd v = w.leading_vector;
+  double largest = 0.0;
+  for (int q = 0; q < n; ++q) largest = std::max(largest, std::abs(v[q]) / sc[q]);
+  v *= 1e-4 / largest;
+  std::vector<double> base(static_cast<size_t>(n) * columns), state;
+  const std::vector<double> one = p.from_column(eq);
+  for (int i = 0; i < columns; ++i) std::copy(one.begin(), one.end(), base.begin() + n * i);
+  p.fill_sums(base);
+  state = base;
+  for (int i = 0; i < columns; ++i)
+    for (int q = 0; q < n; ++q) state[n * i + q] += (v[q] * std::exp(std::complex<double>(0.0, k * p.x_centre(i)))).real();
+  // The projection on the mode (the differential unknowns, each over its scale), and what is left.
+  auto project = [&](const std::vector<double>& y, double& off_mode) {
+    std::complex<double> num = 0.0;
+    double den = 0.0;
+    std::vector<std::complex<double>> dft(n, 0.0);
+    for (int q = 0; q < n; ++q) {
+      if (diff[q] == 0.0) continue;
+      for (int i = 0; i < columns; ++i)
+        dft[q] += (2.0 / columns) * (y[n * i + q] - base[n * i + q]) * std::exp(std::complex<double>(0.0, -k * p.x_centre(i)));
+      num += std::conj(v[q]) * dft[q] / (sc[q] * sc[q]);
+      den += std::norm(v[q]) / (sc[q] * sc[q]);
+    }
+    const std::complex<double> a = num / den;
+    double left = 0.0, all = 0.0;
+    for (int q = 0; q < n; ++q)
+      if (diff[q] != 0.0) {
+        left += std::norm(dft[q] - a * v[q]) / (sc[q] * sc[q]);
+        all += std::norm(dft[q]) / (sc[q] * sc[q]);
+      }
+    off_mode = std::sqrt(left / all);
+    return a;
+  };
+  double off0 = 0.0;
+  const std::complex<double> a0 = project(state, off0);
+  EXPECT_LT(off0, 1e-9);
+  double departure[2];
+  const double tolerances[2] = {1e-9, 1e-11};
+  for (int t = 0; t < 2; ++t) {
+    std::vector<double> y = state;
+    PlaneOptions po;
+    po.until = 0.1;
+    po.output_interval = 0.1;
+    po.tolerance = tolerances[t];
+    const PlaneReport r = integrate_plane(p, y, po);
+    ASSERT_TRUE(r.completed) << r.message;
+    double off = 0.0;
+    const std::complex<double> ratio = project(y, off) / a0 * std::exp(-lambda * po.until);
+    departure[t] = std::abs(ratio - 1.0);
+    std::printf("tolerance %g: λ = %.6g %+.6gi 1/s; a(0.1)/a(0) e^{-λt} − 1 = %.3e %+.3ei; off the mode %.1e; %ld steps\n",
+                tolerances[t], lambda.real(), lambda.imag(), ratio.real() - 1.0, ratio.imag(), off, r.steps);
+    EXPECT_LT(off, 1e-3);
+  }
+  EXPECT_GE(departure[0] / departure[1], 10.0);
+  EXPECT_LT(departure[1], 1.5e-3);
 }
 
 // An x-invariant start stays x-invariant and is the column's run: the rigid Table 1 case from rest

@@ -39,7 +39,8 @@ struct FaceBase {
 };
 }  // namespace
 
-WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, double k, double step) {
+WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, double k, const WaveOptions& options,
+                           double step) {
   const Scene& s = problem.scene();
   const Terms& terms = problem.terms();
   const bool wet = terms.fluid_phase;
@@ -54,6 +55,7 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
   const double x_scale = rho_s * grav, theta_scale = rho_s * grav * std::sqrt(grav * d);
   const double cos_t = std::cos(s.slope);
   const double total = s.mean_solid_fraction * h;
+  const bool lid = options.top == WaveTop::lid, full = options.terms == WaveTerms::full;
   if (!(k >= 0.0) || !std::isfinite(k)) throw std::invalid_argument(fmt::format("wave_operator: the wavenumber must be ≥ 0 and finite, not {}", k));
 
   if (!wet)
@@ -182,15 +184,23 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
   // The full shear stresses' perturbations at the inner faces (the ∂w/∂x part included).
   std::vector<Form> tau_s(N + 1, zero), tau_f(N + 1, zero);
   for (int f = 1; f < N; ++f) {
-    tau_s[f] = face_delta(f, face[f].flux.solid_stress) + ik * face[f].flux.solid_stress.v[8] * W(f);
-    tau_f[f] = face_delta(f, face[f].flux.fluid_stress) + ik * (face[f].b * mu_water) * X[f];
+    tau_s[f] = face_delta(f, face[f].flux.solid_stress);
+    tau_f[f] = face_delta(f, face[f].flux.fluid_stress);
+    if (full) {  // the ∂w/∂x parts
+      tau_s[f] += ik * face[f].flux.solid_stress.v[8] * W(f);
+      tau_f[f] += ik * (face[f].b * mu_water) * X[f];
+    }
   }
-  tau_s[N] = -solid_stress_gradient_top * unit(iE);
-  tau_f[N] = -fluid_stress_gradient_top * unit(iE);
-  // δp_f at the cells, in two parts: P = P0 + λ P1, integrated down from the moved surface.
+  if (!lid) {  // the shear stresses vanish on the moved surface
+    tau_s[N] = -solid_stress_gradient_top * unit(iE);
+    tau_f[N] = -fluid_stress_gradient_top * unit(iE);
+  }
+  // δp_f at the cells, in two parts: P = P0 + λ P1, integrated down from the moved surface (or the
+  // lid, where it is the lid's pressure); the box's terms keep the surface's value at every height.
   std::vector<Form> P0(N + 1, zero), P1(N + 1, zero);
-  P0[N] = rho_f * grav * cos_t * unit(iE);
-  for (int f = N; f >= 1; --f) {
+  P0[N] = (lid ? rho_s * grav * h : rho_f * grav * cos_t) * unit(iE);
+  for (int f = N; f >= 1 && !full; --f) P0[f - 1] = P0[N];
+  for (int f = N; f >= 1 && full; --f) {
     const bool top = f == N;
     const double delta = top ? 0.5 * dz_top : g.face_spacing[f];
     const double a = top ? cell[N - 1].a : face[f].a, b = 1.0 - a;
@@ -225,10 +235,12 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
                          ? Form((b.c.pressure.v[0] * b.slope) * A(i))
                          : cell_delta(i, b.c.pressure);
     Form xs = rho_s * ik * (2.0 * b.a * us * U(i) + us * us * b.slope * A(i)) + ik * dps;
-    xs -= -(4.0 / 3.0) * k2 * b.mu * U(i) - (2.0 / 3.0) * ik * b.mu * dWdz;
-    if (b.bulk > 0.0) xs -= ik * b.bulk * (ik * U(i) + dWdz);
-    if (i + 1 < N) xs -= ik * face[i + 1].flux.solid_stress.v[8] * W(i + 1) / dz;
-    if (i > 0) xs += ik * face[i].flux.solid_stress.v[8] * W(i) / dz;
+    if (full) {  // ∂τ_xx/∂x and the ∂w/∂x part of τ_xz
+      xs -= -(4.0 / 3.0) * k2 * b.mu * U(i) - (2.0 / 3.0) * ik * b.mu * dWdz;
+      if (b.bulk > 0.0) xs -= ik * b.bulk * (ik * U(i) + dWdz);
+      if (i + 1 < N) xs -= ik * face[i + 1].flux.solid_stress.v[8] * W(i + 1) / dz;
+      if (i > 0) xs += ik * face[i].flux.solid_stress.v[8] * W(i) / dz;
+    }
     if (i == N - 1) xs -= tau_s[N] / dz;
     xs += ik * b.a * P0[i];
     J.row(problem.index_us(i)) += xs / x_scale;
@@ -238,9 +250,11 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     Form xf = rho_f * ik * (2.0 * bf * uf * V(i) - uf * uf * b.slope * A(i));
     const double uf_up = i + 1 < N ? face[i + 1].uf : uf, uf_lo = i > 0 ? face[i].uf : 0.0;
     xf += rho_f * (j[i + 1] * uf_up - j[i] * uf_lo) / dz;  // the normal flux beyond αf w_f = −αs w_s
-    xf -= -(4.0 / 3.0) * k2 * bf * mu_water * V(i) - (2.0 / 3.0) * ik * bf * mu_water * (X[i + 1] - X[i]) / dz;
-    if (i + 1 < N) xf -= ik * face[i + 1].b * mu_water * X[i + 1] / dz;
-    if (i > 0) xf += ik * face[i].b * mu_water * X[i] / dz;
+    if (full) {
+      xf -= -(4.0 / 3.0) * k2 * bf * mu_water * V(i) - (2.0 / 3.0) * ik * bf * mu_water * (X[i + 1] - X[i]) / dz;
+      if (i + 1 < N) xf -= ik * face[i + 1].b * mu_water * X[i + 1] / dz;
+      if (i > 0) xf += ik * face[i].b * mu_water * X[i] / dz;
+    }
     if (i == N - 1) xf -= tau_f[N] / dz;
     xf += ik * bf * P0[i];
     J.row(problem.index_uf(i)) += xf / x_scale;
@@ -249,10 +263,12 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     const double collisional_pressure = b.c.pressure.a - b.c.p_f.a;
     Form th = 1.5 * rho_s * ik * (b.a * us * theta * T(i) + b.a * theta * U(i) + us * theta * b.slope * A(i)) +
               collisional_pressure * ik * U(i);
-    th -= -k2 * b.c.kappa.a * theta * T(i);
-    if (i > 0) th -= 0.5 * g.face_spacing[i] * face[i].flux.production.v[8] * ik * W(i) / dz;
-    if (i + 1 < N) th -= 0.5 * g.face_spacing[i + 1] * face[i + 1].flux.production.v[8] * ik * W(i + 1) / dz;
-    if (i == N - 1) th -= -conduction_gradient_top * unit(iE) / dz;
+    if (full) {  // conduction along x, the ∂w/∂x part of the production
+      th -= -k2 * b.c.kappa.a * theta * T(i);
+      if (i > 0) th -= 0.5 * g.face_spacing[i] * face[i].flux.production.v[8] * ik * W(i) / dz;
+      if (i + 1 < N) th -= 0.5 * g.face_spacing[i + 1] * face[i + 1].flux.production.v[8] * ik * W(i + 1) / dz;
+    }
+    if (i == N - 1 && !lid) th -= -conduction_gradient_top * unit(iE) / dz;
     J.row(problem.index_log_theta(i)) += th / theta_scale;
   }
   // ---- Normal momentum of the grains, the fluid's pressure eliminated (transient1d.hpp).
@@ -260,32 +276,49 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
   for (int f = 1; f < N; ++f) {
     const double delta = g.face_spacing[f];
     const double a = face[f].a, b = 1.0 - a;
-    Form zr = rho_s * a * ik * face[f].us * W(f) - ik * tau_s[f];
-    // The ∂u_s/∂x part of τ_zz (Eq. 15, and Lun's bulk viscosity), differenced across the face.
-    auto normal_part = [&](int i) -> Form { return (-(2.0 / 3.0) * cell[i].mu + cell[i].bulk) * ik * U(i); };
-    zr -= (normal_part(f) - normal_part(f - 1)) / delta;
-    // The fluid's part of the eliminated pair: its inertia and drag on the flux j beyond αf w_f = −αs w_s,
-    // and ∂τ_f,zx/∂x.
-    zr += -a * rho_f * ik * face[f].uf * X[f] - (face[f].K / b) * j[f] / b + (a / b) * ik * tau_f[f];
+    // The fluid's part of the eliminated pair: its drag (and below, its inertia) on the flux j
+    // beyond αf w_f = −αs w_s.
+    Form zr = -(face[f].K / b) * j[f] / b;
+    if (full) {
+      // Advection, ∂τ_zx/∂x, the ∂u_s/∂x part of τ_zz (Eq. 15, and Lun's bulk viscosity)
+      // differenced across the face, and the fluid's advection and ∂τ_f,zx/∂x.
+      zr += rho_s * a * ik * face[f].us * W(f) - ik * tau_s[f];
+      auto normal_part = [&](int i) -> Form { return (-(2.0 / 3.0) * cell[i].mu + cell[i].bulk) * ik * U(i); };
+      zr -= (normal_part(f) - normal_part(f - 1)) / delta;
+      zr += -a * rho_f * ik * face[f].uf * X[f] + (a / b) * ik * tau_f[f];
+    }
     M.row(problem.index_ws(f)) += -a * rho_f * j[f] / b / x_scale;
     J.row(problem.index_ws(f)) += zr / x_scale;
   }
   // ---- The surface.
   const double us_top = cell[N - 1].c.us.a, uf_top = cell[N - 1].c.uf.a;
-  // The grains move the surface (∂η/∂t + u_s ∂η/∂x = w_s at h) as the water does, which they do not leave.
-  M(iE, iE) += 1.0 / u_scale;
-  J.row(iE) += (ik * us_top * unit(iE) - unit(iW)) / u_scale;
+  if (lid) {
+    // j(h) = −ik ∫ δq dz = 0: the discharge's perturbation vanishes (k > 0); at k = 0 the lid's
+    // pressure acts on nothing and its row fixes it.
+    if (k > 0.0)
+      J.row(iE) += j[N] / (-ik * u_scale * h);
+    else
+      J(iE, iE) = 1.0;
+  } else {
+    // The grains move the surface (∂η/∂t + u_s ∂η/∂x = w_s at h) as the water does, which they do not leave.
+    M(iE, iE) += 1.0 / u_scale;
+    J.row(iE) += (ik * us_top * unit(iE) - unit(iW)) / u_scale;
+  }
 
   WaveOperator op;
   op.wavenumber = k;
   op.index_top_volume = iV;
   op.index_top_velocity = iW;
   op.index_surface = iE;
+  op.top = options.top;
+  if (lid) op.algebraic.push_back(iE);
+  if (lid && k > 0.0) op.multiplier = iE;
   {
-    // Both phases' kinematic conditions, with w_f = (j − αs w_s)/αf at h, leave w_s(h) = j(h) −
-    // ik αf (u_f − u_s) η: no rate in it, so it is substituted into J and M alike.
+    // Free surface: both phases' kinematic conditions, with w_f = (j − αs w_s)/αf at h, leave
+    // w_s(h) = j(h) − ik αf (u_f − u_s) η: no rate in it, so it is substituted into J and M alike.
+    // Under the lid the grains do not cross it: w_s(h) = 0.
     const double b_top = 1.0 - alpha[N - 1];
-    const Form ws_top = j[N] - ik * b_top * (uf_top - us_top) * unit(iE);
+    const Form ws_top = lid ? zero : Form(j[N] - ik * b_top * (uf_top - us_top) * unit(iE));
     const Eigen::VectorXcd Jc = J.col(iW), Mc = M.col(iW);
     for (int q = 0; q < ne; ++q) {
       if (ws_top[q] == cd(0.0)) continue;
@@ -310,39 +343,69 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
 
 WaveSpectrum wave_spectrum(const WaveOperator& op, bool want_vector) {
   const int ne = static_cast<int>(op.J.rows());
-  std::vector<int> dyn;
+  const int mult = op.multiplier;
+  // The unknowns eliminated as index 1 (the algebraic ones but the multiplier), and the rest:
+  // the dynamic unknowns, then the multiplier where there is one.
+  std::vector<int> alg, dyn;
   {
     std::vector<char> is_alg(ne, 0);
     for (int q : op.algebraic) is_alg[q] = 1;
     for (int q = 0; q < ne; ++q)
-      if (!is_alg[q]) dyn.push_back(q);
+      if (q == mult) continue;
+      else (is_alg[q] ? alg : dyn).push_back(q);
   }
-  const int na = static_cast<int>(op.algebraic.size()), nd = static_cast<int>(dyn.size());
-  // The algebraic rows are those with no rate in them (the bed's conditions; the substituted slot).
+  const int nd = static_cast<int>(dyn.size());
+  std::vector<int> kept = dyn;
+  if (mult >= 0) kept.push_back(mult);
+  // The algebraic rows are those with no rate in them (the bed's conditions, the substituted slot,
+  // the box's sums), the multiplier's constraint apart.
   std::vector<int> alg_rows, dyn_rows;
-  for (int r = 0; r < ne; ++r) (op.M.row(r).cwiseAbs().maxCoeff() == 0.0 ? alg_rows : dyn_rows).push_back(r);
-  if (static_cast<int>(alg_rows.size()) != na)
-    throw std::runtime_error(fmt::format("wave_spectrum: {} rows without a rate against {} unknowns without one", alg_rows.size(), na));
+  for (int r = 0; r < ne; ++r)
+    if (r == mult) continue;
+    else (op.M.row(r).cwiseAbs().maxCoeff() == 0.0 ? alg_rows : dyn_rows).push_back(r);
+  if (alg_rows.size() != alg.size() || dyn_rows.size() != dyn.size())
+    throw std::runtime_error(fmt::format("wave_spectrum: {} rows without a rate against {} unknowns without one", alg_rows.size(), alg.size()));
   auto block = [&](const Eigen::MatrixXcd& Z, const std::vector<int>& rows, const std::vector<int>& cols) {
     Eigen::MatrixXcd B(rows.size(), cols.size());
     for (size_t r = 0; r < rows.size(); ++r)
       for (size_t c = 0; c < cols.size(); ++c) B(r, c) = Z(rows[r], cols[c]);
     return B;
   };
-  const Eigen::MatrixXcd Jdd = block(op.J, dyn_rows, dyn), Jda = block(op.J, dyn_rows, op.algebraic),
-                         Jad = block(op.J, alg_rows, dyn), Jaa = block(op.J, alg_rows, op.algebraic);
-  const Eigen::MatrixXcd Mdd = block(op.M, dyn_rows, dyn);
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> aa(Jaa);
-  const Eigen::MatrixXcd elim = aa.solve(Jad);  // algebraic = −elim · dynamic
-  const Eigen::MatrixXcd Jr = Jdd - Jda * elim;
-  Eigen::MatrixXcd Aop = -Mdd.partialPivLu().solve(Jr);
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> aa(block(op.J, alg_rows, alg));
+  const Eigen::MatrixXcd elim = aa.solve(block(op.J, alg_rows, kept));  // algebraic = −elim · kept
+  // An algebraic unknown may still carry a rate into the dynamic rows (the box's mixture flux j,
+  // whose rate is the fluid's normal inertia): it is eliminated from M as from J.
+  const Eigen::MatrixXcd Jr = block(op.J, dyn_rows, kept) - block(op.J, dyn_rows, alg) * elim;
+  const Eigen::MatrixXcd Mr = block(op.M, dyn_rows, kept) - block(op.M, dyn_rows, alg) * elim;
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> mass(Mr.leftCols(nd));
+  Eigen::MatrixXcd Aop = -mass.solve(Jr.leftCols(nd));
+  // Index 2: the multiplier p (the lid's pressure) has no rate and is absent from its own row, the
+  // constraint c v = 0. Differentiating the constraint fixes it, p = G v with
+  // G = −(c M⁻¹ b)⁻¹ c M⁻¹ J (b its column), and v' = −M⁻¹ (J + b G) v keeps v in c's null space;
+  // the eigenproblem is that operator on an orthonormal basis Q of the null space (its extra,
+  // spurious eigenvalue 0, the constraint's own direction, left out).
+  Eigen::MatrixXcd Q, G;
+  if (mult >= 0) {
+    const Eigen::RowVectorXcd c = block(op.J, {mult}, kept) - block(op.J, {mult}, alg) * elim;
+    const Eigen::VectorXcd b = Jr.col(nd), Mib = mass.solve(b);
+    const Eigen::RowVectorXcd cd_ = c.head(nd);
+    const cd cMb = (cd_ * Mib).value();
+    if (!(std::abs(cMb) > 0.0) || std::abs(c[nd]) > 1e-12 * cd_.cwiseAbs().maxCoeff())
+      throw std::runtime_error("wave_spectrum: the multiplier's constraint does not fix it (not index 2)");
+    G = (cd_ * Aop) / cMb;  // −(c M⁻¹ b)⁻¹ c M⁻¹ J = (c A)/(c M⁻¹ b) with A = −M⁻¹ J
+    Aop -= Mib * G;
+    Eigen::HouseholderQR<Eigen::MatrixXcd> qr(cd_.adjoint());
+    Q = (qr.householderQ() * Eigen::MatrixXcd::Identity(nd, nd)).rightCols(nd - 1);
+    Aop = (Q.adjoint() * Aop * Q).eval();
+  }
   if (!Aop.allFinite()) throw std::runtime_error("wave_spectrum: the rates' matrix M is singular at this state");
+  const int nr = static_cast<int>(Aop.rows());
   // Balance by powers of 2 (Parlett–Reinsch): rows and columns lie decades apart (ln Θ against
   // velocities, a plug's stiff rows), and the Schur decomposition's error is relative to the norm.
-  Eigen::VectorXd D = Eigen::VectorXd::Ones(nd);
+  Eigen::VectorXd D = Eigen::VectorXd::Ones(nr);
   for (int sweep = 0; sweep < 20; ++sweep) {
     bool done = true;
-    for (int i = 0; i < nd; ++i) {
+    for (int i = 0; i < nr; ++i) {
       const double c = Aop.col(i).cwiseAbs().sum() - std::abs(Aop(i, i));
       const double r = Aop.row(i).cwiseAbs().sum() - std::abs(Aop(i, i));
       if (c == 0.0 || r == 0.0) continue;
@@ -361,22 +424,28 @@ WaveSpectrum wave_spectrum(const WaveOperator& op, bool want_vector) {
   WaveSpectrum out;
   out.wavenumber = op.wavenumber;
   const Eigen::VectorXcd ev = es.eigenvalues();
-  std::vector<int> order(nd);
-  for (int q = 0; q < nd; ++q) order[q] = q;
+  std::vector<int> order(nr);
+  for (int q = 0; q < nr; ++q) order[q] = q;
   std::sort(order.begin(), order.end(), [&](int a, int b) { return ev[a].real() > ev[b].real(); });
   for (int q : order) {
     out.eigenvalues.push_back(ev[q]);
     out.largest_rate = std::max(out.largest_rate, std::abs(ev[q]));
   }
   for (const cd& l : out.eigenvalues)
-    if (l.real() > kSpectrumRoundOff * nd * out.largest_rate) ++out.unstable;
+    if (l.real() > kSpectrumRoundOff * nr * out.largest_rate) ++out.unstable;
   if (!out.eigenvalues.empty() && op.wavenumber > 0.0) out.leading_phase_speed = -out.eigenvalues.front().imag() / op.wavenumber;
-  if (want_vector && nd > 0) {
-    const Eigen::VectorXcd vd = D.cast<cd>().cwiseProduct(es.eigenvectors().col(order.front()));
+  if (want_vector && nr > 0) {
+    Eigen::VectorXcd vk = D.cast<cd>().cwiseProduct(es.eigenvectors().col(order.front()));
+    if (mult >= 0) {
+      const Eigen::VectorXcd vd = Q * vk;
+      vk.resize(nd + 1);
+      vk.head(nd) = vd;
+      vk[nd] = (G * vd).value();
+    }
     Eigen::VectorXcd v = Eigen::VectorXcd::Zero(ne);
-    for (int q = 0; q < nd; ++q) v[dyn[q]] = vd[q];
-    const Eigen::VectorXcd va = -elim * vd;
-    for (int q = 0; q < na; ++q) v[op.algebraic[q]] = va[q];
+    for (size_t q = 0; q < kept.size(); ++q) v[kept[q]] = vk[q];
+    const Eigen::VectorXcd va = -elim * vk;
+    for (size_t q = 0; q < alg.size(); ++q) v[alg[q]] = va[q];
     out.leading_vector = v / v.cwiseAbs().maxCoeff();
   }
   return out;
@@ -408,7 +477,9 @@ Profiles wave_mode_profiles(const TransientProblem& problem, const WaveOperator&
   }
   double alpha_max = 0.0;
   for (const cd& a : fields[0]) alpha_max = std::max(alpha_max, std::abs(a));
-  surface_share = alpha_max > 0.0 ? std::abs(v[op.index_surface]) / (alpha_max * problem.scene().depth) : INFINITY;
+  surface_share = op.top == WaveTop::lid ? 0.0
+                  : alpha_max > 0.0      ? std::abs(v[op.index_surface]) / (alpha_max * problem.scene().depth)
+                                         : INFINITY;
   Profiles p;
   p.z = g.centres;
   const char* names[5] = {"alpha_s", "u_s", "u_f", "log_theta", "w_s"};
@@ -428,7 +499,7 @@ Profiles wave_mode_profiles(const TransientProblem& problem, const WaveOperator&
 }
 
 WaveDispersion wave_dispersion(const TransientProblem& problem, const Vector& equilibrium,
-                               const std::vector<double>& wavenumbers) {
+                               const std::vector<double>& wavenumbers, const WaveOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   WaveDispersion out;
   double given = 0.0;
@@ -443,7 +514,7 @@ WaveDispersion wave_dispersion(const TransientProblem& problem, const Vector& eq
   auto work = [&] {
     for (int q = next++; q < count; q = next++) {
       try {
-        out.spectra[q] = wave_spectrum(wave_operator(problem, y, wavenumbers[q]));
+        out.spectra[q] = wave_spectrum(wave_operator(problem, y, wavenumbers[q], options));
       } catch (const std::exception& e) {
         errors[q] = e.what();
       }

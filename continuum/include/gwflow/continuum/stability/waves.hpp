@@ -25,6 +25,14 @@
 // stress is what holds them; p_f = 0 on it. Shear stress and Θ flux vanish on the moved surface, so
 // at z = h they are −η times their base gradient (over the top cell). The bed stays as in the
 // depth-only rows (w = 0; its slip and Θ conditions have no x-derivative).
+// Under a lid (WaveTop::lid, the (x, z) box's top: plane2d/problem.hpp) the surface does not move
+// (η = 0): the grains do not cross it (w_s = 0 at h), the mixture's normal flux vanishes there
+// (j(h) = 0, i.e. the discharge's perturbation ∫ δq dz = 0 for k > 0), and the fluid pressure at
+// h is the lid's, an unknown of its own (its Lagrange multiplier) where η's slot was.
+// WaveTerms::plane2d keeps only the x-terms the box has (problem.hpp's list), to check the box
+// against the analysis: it drops τ_xx, the ∂w/∂x parts of τ_xz and of the production, Θ's
+// conduction along x, the non-hydrostatic part of δp_f (δp_f is the lid's at every height) and
+// every x-term of the normal momentum but the drag and inertia of j.
 // Wet scenes only: a dry column's top is the steady problem's lid over a dilute atmosphere of
 // grains, with no free surface of its own in the model (a surface carrying the lid's load made the
 // k = 0 spectrum of Table 1's dry rigid column grow at 1.39 1/s where the lid's decays at −0.11 1/s;
@@ -42,21 +50,33 @@
 
 namespace gwflow {
 
+enum class WaveTop { free_surface, lid };
+enum class WaveTerms { full, plane2d };
+struct WaveOptions {
+  WaveTop top = WaveTop::free_surface;
+  WaveTerms terms = WaveTerms::full;
+};
+
 // The linearised operator at one wavenumber, in the transient column's unknowns followed by the
 // grain volume below the surface, the grains' normal velocity at the surface (substituted: an
-// algebraic slot) and η. Throws std::invalid_argument on a dry scene or a k < 0.
+// algebraic slot) and η (under a lid: the lid's pressure over ρs g h, algebraic). Throws
+// std::invalid_argument on a dry scene or a k < 0.
 struct WaveOperator {
   double wavenumber = 0.0;   // k [1/m]
   Eigen::MatrixXcd J, M;     // (J + λ M) v = 0
   std::vector<int> algebraic;  // unknowns with no rate (the bed's u_w and ln Θ_w; wet: w_s at the surface)
-  int index_top_volume = 0, index_top_velocity = 0, index_surface = 0;
+  int index_top_volume = 0, index_top_velocity = 0, index_surface = 0;  // index_surface: η, or the lid's pressure
+  WaveTop top = WaveTop::free_surface;
+  // An index-2 multiplier (the lid's pressure at k > 0), -1 where there is none: an algebraic
+  // unknown absent from its own row, a constraint on the others (wave_spectrum reduces it).
+  int multiplier = -1;
   // w_s at the surface as a linear form on the unknowns (wet: substituted, its slot is 0 in a mode).
   Eigen::RowVectorXcd top_velocity;
 };
 
 // `equilibrium`: the transient column's equilibrium (StabilityResult::equilibrium, polished).
 WaveOperator wave_operator(const TransientProblem& problem, const Vector& equilibrium, double wavenumber,
-                           double jacobian_step = 1e-7);
+                           const WaveOptions& options = {}, double jacobian_step = 1e-7);
 
 struct WaveSpectrum {
   double wavenumber = 0.0;                          // [1/m]
@@ -85,7 +105,7 @@ struct WaveDispersion {
 // The spectra at `wavenumbers` [1/m] about the transient column's equilibrium (polished as in
 // linear_stability), the wavenumbers shared among the machine's cores.
 WaveDispersion wave_dispersion(const TransientProblem& problem, const Vector& equilibrium,
-                               const std::vector<double>& wavenumbers);
+                               const std::vector<double>& wavenumbers, const WaveOptions& options = {});
 // `count` wavenumbers [1/m], kh log-spaced from 1e-3 up to 1e2 or to a wavelength of
 // kShortestWaveDiameters grain diameters, whichever is longer: a continuum's equations say nothing
 // of waves a few grains long, and the depth grid's cells are near that size.
@@ -94,7 +114,7 @@ std::vector<double> default_wavenumbers(double depth, double grain_diameter, int
 
 // A mode's fields at the cell centres (δαs, δu_s, δu_f, δ ln Θ, δw_s), each scaled to max |·| = 1,
 // real and imaginary parts; `surface_share` = |η| / (max |δαs| h), how far the mode moves the
-// surface against how far it moves the grains.
+// surface against how far it moves the grains (0 under a lid).
 Profiles wave_mode_profiles(const TransientProblem& problem, const WaveOperator& op, const Eigen::VectorXcd& v,
                             double& surface_share);
 

@@ -91,11 +91,13 @@ refused "domain.length" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set 
 refused "domain.perturbation_wavelengths" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.perturbation_wavelengths=13
 refused "packing limit" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.perturbation=0.5 --cells 12
 refused "domain.length" "$gwflow" run "$cases/rigid_bed.toml" --set domain.length=1
-refused "plane shear" "$gwflow" run "$cases/plane_shear.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=3
-refused "transient.changes" "$gwflow" run "$cases/rigid_bed_transient.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=3
+refused "plane shear" "$gwflow" run "$cases/plane_shear.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=5
+refused "transient.changes" "$gwflow" run "$cases/rigid_bed_transient.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=5
 refused "no restart file" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --resume
 cp -r "$tmp/one" "$tmp/other"
 out=$("$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --cells 12 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot --set grains.density=2000 --until 0.075 --resume --out "$tmp/other" 2>&1); rc=$?
 { [ $rc -eq 2 ] && grep -q "grains.density" <<<"$out"; } || { echo "FAIL (rc=$rc): a restart of other parameters resumed: $out"; fail=1; }
-refused "ranks" "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=3 --cells 12
+refused "ranks" "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=7 --cells 12
+refused "domain.downslope_scheme" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=4
+refused "domain.downslope_scheme" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.downslope_scheme='"muscl"'
 exit $fail

@@ -4,6 +4,7 @@
 // Runs under mpirun too (tests/CMakeLists.txt: on 1 and 2 ranks).
 #include <gtest/gtest.h>
 #include <mpi.h>
+#include <fmt/core.h>
 
 #include <chrono>
 #include <cmath>
@@ -62,8 +63,11 @@ std::vector<double> box_residual(const PlaneProblem& p, const std::vector<double
   for (int i = 0; i < nx; ++i) f[i] = p.fields_of(&y[i * n]);
   std::vector<double> F(y.size());
   ok = true;
-  for (int i = 0; i < nx; ++i)
-    ok = ok && p.residual(i, f[(i + nx - 1) % nx], f[i], f[(i + 1) % nx], &y[i * n], &yp[i * n], &F[i * n]);
+  for (int i = 0; i < nx; ++i) {
+    PlaneProblem::Around around;
+    for (int m = -p.x_reach(); m <= p.x_reach(); ++m) around.set(m, f[((i + m) % nx + nx) % nx]);
+    ok = ok && p.residual(i, around, &y[i * n], &yp[i * n], &F[i * n]);
+  }
   return F;
 }
 
@@ -141,14 +145,19 @@ TEST(Plane2D, DownslopeFluxesConserveTheGrains) {
 }
 
 // The coloured Jacobian (integrate.cpp) is the plain one: every unknown of every column perturbed
-// on its own, on boxes of differing columns (4–8 columns × 8 cells, wet: each way of phasing the
-// columns), ∂F/∂y + σ ∂F/∂y' with σ = 1e3 1/s.
+// on its own, on boxes of differing columns (× 8 cells, wet: each way of phasing the columns, for
+// rows that reach one column each way (upwind) and two (van Albada)), ∂F/∂y + σ ∂F/∂y' with
+// σ = 1e3 1/s.
 // Expected: the same one-sided differences, so equal to a few 1e-7 of the largest entry (the
 // increments' truncation and round-off); an entry the colouring dropped or mixed would be O(1).
 TEST(Plane2D, ColouredJacobianIsThePlainOne) {
-  for (int columns : {6, 7, 8, 5, 4}) {  // every third column; runs of 3 and 4 phases; one phase per column
-  SCOPED_TRACE(columns);
-  const Scene s = box("rigid_bed.toml", 8, columns);
+  // Upwind: every third column; runs of 3 and 4 phases; one phase per column. Van Albada: every
+  // fifth; runs of 5 and (1, 2) of 6; one phase per column.
+  const std::pair<const char*, std::vector<int>> boxes[] = {{"upwind", {6, 7, 8, 5, 4}}, {"van_albada", {10, 11, 12, 7, 5}}};
+  for (const auto& [scheme, sizes] : boxes)
+  for (int columns : sizes) {
+  SCOPED_TRACE(std::string(scheme) + " " + std::to_string(columns));
+  const Scene s = box("rigid_bed.toml", 8, columns, {fmt::format("domain.downslope_scheme=\"{}\"", scheme)});
   const PlaneProblem p(s, grid_of(s));
   const TransientProblem& tp = p.column();
   std::vector<double> y, yp;
@@ -190,16 +199,16 @@ TEST(Plane2D, ColouredJacobianIsThePlainOne) {
 }
 
 // A small wave in the box is the box's own linear wave (plane2d/linear_waves.hpp): the rigid
-// Table 1 flow on 12 cells in a box of one wavelength (0.36 m, kh = 0.54) in 12 columns, started
-// from the steady flow plus 1e-4 of the leading eigenvector of the box's linearised rows at
-// k = 2π/L (every unknown's departure ≤ 1e-4 of its scale). Its projection on that mode, a(t),
-// then follows e^{λt}: the run's amplitude and phase against the eigenvalue's after 0.1 s
-// (a(0.1)/a(0) e^{−λt} = 1), and the state keeps the mode's shape. Expected: the departure is
-// BDF2's global error on the perturbation, so it falls with TS's tolerance as tol^(2/3) (measured
-// 1.3e-2 at 1e-9, 7e-4 at 1e-11; the perturbation, 1e-4 of the scales, is what the absolute
-// tolerance must resolve) — at least 10× for 100× — to below 1.5e-3 at 1e-11; the neglected
-// second order is 1e-4. A rate or a speed the box's rows do not have would leave a departure that
-// does not fall (the next mode decays 2× faster, its frequency half the leading one's).
+// Table 1 flow on 12 cells in a box of one wavelength (0.36 m, kh = 0.54) in 12 columns (van
+// Albada's scheme), started from the steady flow plus 1e-4 of the leading eigenvector of the
+// box's linearised rows at k = 2π/L (every unknown's departure ≤ 1e-4 of its scale). Its
+// projection on that mode, a(t), then follows e^{λt}: the run's amplitude and phase against the
+// eigenvalue's after 0.1 s (a(0.1)/a(0) e^{−λt} = 1), and the state keeps the mode's shape.
+// Expected: the departure is BDF2's global error on the perturbation, so it falls with TS's
+// tolerance as tol^(2/3) (measured 1.6e-2 at 1e-9, 8e-4 at 1e-11: the perturbation, 1e-4 of the
+// scales, is what the absolute tolerance must resolve) — at least 10× for 100× — to below 1.5e-3
+// at 1e-11; the neglected second order is 1e-4. A rate or a speed the box's rows do not have
+// would leave a departure that does not fall with the tolerance.
 TEST(Plane2D, ASmallWaveGrowsAtTheBoxsLinearRate) {
   const int cells = 12, columns = 12;
   std::vector<std::string> sets = {"domain.length=0.36"};
@@ -279,9 +288,11 @@ TEST(Plane2D, ASmallWaveGrowsAtTheBoxsLinearRate) {
 // against the column's run by SUNDIALS' IDA at 1e-11 (itself within 4e-8 of its 1e-10 run). The
 // box's difference from it is its integration error: it falls with the tolerance (at least 10×
 // for a tolerance 100× tighter: BDF2's global error goes as the tolerance), and at 1e-8 is below
-// 1e-4 of each unknown's scale. The columns stay identical to round-off.
+// 1e-4 of each unknown's scale. The columns stay identical to round-off. (Three columns, upwind:
+// between identical columns both schemes' face states are the columns' own, and the box's cost
+// grows with the columns a row reaches.)
 TEST(Plane2D, AnXInvariantRunIsTheColumnsRun) {
-  const Scene s = box("rigid_bed.toml", 12, 3);
+  const Scene s = box("rigid_bed.toml", 12, 3, {"domain.downslope_scheme=\"upwind\""});
   const PlaneProblem p(s, grid_of(s));
   TransientProblem tp(s, grid_of(s));
   const double until = 0.02, interval = 0.01;

@@ -2,8 +2,8 @@
 // full model (stability/waves.hpp), derived apart: the box's rows differenced on its grid, the
 // analysis's by hand with the closures' jets. Under the lid and with the x-terms the box has
 // (WaveTop::lid, WaveTerms::plane2d) the box's eigenvalues at one wavenumber must tend to the
-// analysis's as Δx → 0, at first order (the box's downslope upwinding; its centred differences are
-// second order).
+// analysis's as Δx → 0 at its downslope scheme's order: 1 upwind, 2 with van Albada's
+// reconstruction (plane2d/reconstruction.hpp; its centred differences are second order).
 #include <gtest/gtest.h>
 
 #include <fmt/core.h>
@@ -29,11 +29,12 @@ struct Box {
 
 // A Table 1 case on 12 cells (the transient's Ŝ_r) in a box of 6 columns of width dx: the box's
 // linearised rows do not depend on its length, only on Δx.
-Box box(const std::string& file, double dx) {
+Box box(const std::string& file, double dx, const std::string& scheme = "van_albada") {
   Box b;
   b.scene = load_case(std::string(GWFLOW_CASES_DIR) + "/" + file,
                       {"numerics.cells=12", "numerics.strain_rate_regularisation=0.1", "domain.model=\"plane2d\"",
-                       fmt::format("domain.length={:.17g}", 6 * dx), "domain.cells_x=6"});
+                       fmt::format("domain.length={:.17g}", 6 * dx), "domain.cells_x=6",
+                       fmt::format("domain.downslope_scheme=\"{}\"", scheme)});
   const Grid g = Grid::make(b.scene.depth, b.scene.numerics.cells, b.scene.numerics.grid, b.scene.numerics.bed_refinement);
   SteadyProblem sp(b.scene, g);
   Vector x;
@@ -53,22 +54,25 @@ std::complex<double> nearest(const WaveSpectrum& w, std::complex<double> to) {
 }
 
 // Both Table 1 cases at kh = 0.54 (one wavelength of 0.36 m, the rigid case's most unstable with
-// a free surface), Δx = L/48, L/96, L/192: the two least damped eigenvalues of the analysis, each
-// met by the box's nearest. Expected: the error halves with Δx (order 1 within ±0.15: measured
-// 0.93–1.03) and the Richardson value 2λ(Δx/2) − λ(Δx) from the two finest lies within 2e-3 |λ|
-// of the analysis's (measured ≤ 5e-4; what is left is second order). A term the box and the
-// analysis wrote differently would leave an O(1) gap that does not shrink with Δx.
-TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtFirstOrder) {
+// a free surface), Δx = L/48, L/96, L/192, both downslope schemes: the two least damped
+// eigenvalues of the analysis, each met by the box's nearest. Expected: the error falls as Δx^p,
+// p the scheme's order (within ±0.15: measured 0.93–1.03 upwind, 1.93–2.06 van Albada), and the
+// Richardson value (2^p λ(Δx/2) − λ(Δx))/(2^p − 1) from the two finest lies within 2e-3 |λ| of the
+// analysis's (measured ≤ 6e-4). A term the box and the analysis wrote differently would leave an
+// O(1) gap that does not shrink with Δx.
+TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
   const double L = 0.36, k = 2.0 * M_PI / L;
+  for (const char* scheme : {"upwind", "van_albada"})
   for (const char* file : {"rigid_bed.toml", "erodible_bed.toml"}) {
-    SCOPED_TRACE(file);
-    const Box coarse = box(file, L / 48);
+    SCOPED_TRACE(std::string(file) + " " + scheme);
+    const double order = std::string(scheme) == "upwind" ? 1.0 : 2.0, r = std::exp2(order);
+    const Box coarse = box(file, L / 48, scheme);
     const WaveSpectrum a =
         wave_spectrum(wave_operator(coarse.problem->column(), coarse.equilibrium, k, {WaveTop::lid, WaveTerms::plane2d}));
     std::vector<std::complex<double>> lambda[3];
     int q = 0;
     for (int nx : {48, 96, 192}) {
-      const Box b = box(file, L / nx);
+      const Box b = box(file, L / nx, scheme);
       const WaveSpectrum w = wave_spectrum(plane_wave_operator(*b.problem, b.equilibrium, k));
       for (int m = 0; m < 2; ++m) lambda[q].push_back(nearest(w, a.eigenvalues[m]));
       ++q;
@@ -76,12 +80,12 @@ TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtFirstOrder) {
     for (int m = 0; m < 2; ++m) {
       const std::complex<double> exact = a.eigenvalues[m];
       const double e0 = std::abs(lambda[0][m] - exact), e1 = std::abs(lambda[1][m] - exact), e2 = std::abs(lambda[2][m] - exact);
-      const std::complex<double> extrapolated = 2.0 * lambda[2][m] - lambda[1][m];
-      std::printf("%s mode %d: analysis %.6g %+.6gi; box errors %.3g %.3g %.3g (orders %.3f %.3f); Richardson off by %.2e |λ|\n", file, m,
-                  exact.real(), exact.imag(), e0, e1, e2, std::log2(e0 / e1), std::log2(e1 / e2),
+      const std::complex<double> extrapolated = (r * lambda[2][m] - lambda[1][m]) / (r - 1.0);
+      std::printf("%s, %s, mode %d: analysis %.6g %+.6gi; box errors %.3g %.3g %.3g (orders %.3f %.3f); Richardson off by %.2e |λ|\n",
+                  file, scheme, m, exact.real(), exact.imag(), e0, e1, e2, std::log2(e0 / e1), std::log2(e1 / e2),
                   std::abs(extrapolated - exact) / std::abs(exact));
-      EXPECT_NEAR(std::log2(e0 / e1), 1.0, 0.15);
-      EXPECT_NEAR(std::log2(e1 / e2), 1.0, 0.15);
+      EXPECT_NEAR(std::log2(e0 / e1), order, 0.15);
+      EXPECT_NEAR(std::log2(e1 / e2), order, 0.15);
       EXPECT_LT(std::abs(extrapolated - exact), 2e-3 * std::abs(exact));
     }
   }

@@ -87,10 +87,11 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   const fs::path out = request.out_dir.empty() ? fs::path("out") / (scene.name + "_run") : fs::path(request.out_dir);
   std::optional<OutputDir> folder = root ? prepare_output_dir(out) : std::nullopt;
   if (!petsc.all(!root || folder.has_value())) return 2;
-  if (scene.domain.cells_x < petsc.size()) {
+  const int reach = scene.domain.scheme == DownslopeScheme::upwind ? 1 : 2;  // PlaneProblem::x_reach()
+  if (scene.domain.cells_x < reach * petsc.size()) {
     if (root)
-      fmt::print(stderr, "error: {}: 'domain.cells_x' = {} cannot be shared among {} ranks (each takes one column at least)\n",
-                 request.case_path, scene.domain.cells_x, petsc.size());
+      fmt::print(stderr, "error: {}: 'domain.cells_x' = {} cannot be shared among {} ranks (each takes {} column{} at least: "
+                 "the rows reach {} each way)\n", request.case_path, scene.domain.cells_x, petsc.size(), reach, reach > 1 ? "s" : "", reach);
     return 2;
   }
   const Grid grid = Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement);

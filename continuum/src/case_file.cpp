@@ -96,6 +96,8 @@ const std::vector<KeySpec>& case_schema() {
       text_key("domain.initial", false, "rest", {"rest", "steady"}, "plane2d: every column at rest | the steady 1D solution in every column"),
       number_key("domain.perturbation", false, "0", 0, false, 1, true, "plane2d: A, each column's grain inventory × (1 + A sin(2π m x/L)) at the start"),
       integer_key("domain.perturbation_wavelengths", "1", 1, 1e5, "plane2d: m, the perturbation's wavelengths in the box"),
+      text_key("domain.downslope_scheme", false, "van_albada", {"van_albada", "upwind"},
+               "plane2d: the downslope fluxes' face values: van Albada-limited linear reconstruction (second order) | the upwind column's (first order)"),
       text_key("transient.changes", false, "", {}, "gwflow run: parameter changes during the run, \"T: key=value; T2: key=value\" (T in s)"),
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
       KeySpec{"numerics.transient_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every easy start fails: run the transient column from rest and solve from where it settles", ""},
@@ -344,6 +346,10 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
     s.domain.start_from_steady = in.text("domain.initial") == "steady";
     s.domain.perturbation = in.number("domain.perturbation");
     s.domain.perturbation_wavelengths = in.integer("domain.perturbation_wavelengths");
+    s.domain.scheme = in.text("domain.downslope_scheme") == "upwind" ? DownslopeScheme::upwind : DownslopeScheme::van_albada;
+    if (s.domain.scheme == DownslopeScheme::van_albada && s.domain.cells_x < 5)
+      throw CaseError(fmt::format("{}: 'domain.downslope_scheme' = \"van_albada\" reads two columns each way and needs 'domain.cells_x' ≥ 5 "
+                                  "(got {}); \"upwind\" takes 3", source, s.domain.cells_x));
     if (2 * s.domain.perturbation_wavelengths > s.domain.cells_x)
       throw CaseError(fmt::format("{}: 'domain.perturbation_wavelengths' = {} needs at least {} columns ('domain.cells_x' = {})",
                                   source, s.domain.perturbation_wavelengths, 2 * s.domain.perturbation_wavelengths, s.domain.cells_x));
@@ -351,7 +357,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
       throw CaseError(fmt::format("{}: 'domain.model' = \"plane2d\" takes a chute; plane shear is a 1D scene", source));
   } else {
     for (const char* key : {"domain.length", "domain.cells_x", "domain.boundary_x", "domain.initial", "domain.perturbation",
-                            "domain.perturbation_wavelengths"})
+                            "domain.perturbation_wavelengths", "domain.downslope_scheme"})
       if (root.at_path(key))
         throw CaseError(fmt::format("{}: '{}' is a key of domain.model = \"plane2d\" (the 1D column has no x)", source, key));
   }
@@ -380,7 +386,7 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
   const char* fluid_fluctuation[] = {"koch_sangani", "paper_printed", "gidaspow"};
   const char* radial[] = {"carnahan_starling", "torquato", "chialvo_sundaresan"};
   const char* frictional[] = {"paper", "johnson_jackson", "johnson_jackson_schaeffer", "mu_i", "none"};
-  return {
+  std::vector<std::pair<std::string, std::string>> out{
       {"scene.name", s.name},
       {"scene.kind", s.is_plane_shear() ? "plane_shear" : "chute"},
       {"scene.bed", s.bed == BedType::rigid ? "rigid" : "erodible"},
@@ -459,6 +465,18 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
       {"transient.strain_rate_regularisation", g(s.transient.strain_rate_regularisation)},
       {"transient.changes", s.transient.changes},
   };
+  if (s.domain.plane2d)
+    for (auto kv : std::vector<std::pair<std::string, std::string>>{
+             {"domain.model", "plane2d"},
+             {"domain.length", g(s.domain.length)},
+             {"domain.cells_x", std::to_string(s.domain.cells_x)},
+             {"domain.boundary_x", "periodic"},
+             {"domain.initial", s.domain.start_from_steady ? "steady" : "rest"},
+             {"domain.perturbation", g(s.domain.perturbation)},
+             {"domain.perturbation_wavelengths", std::to_string(s.domain.perturbation_wavelengths)},
+             {"domain.downslope_scheme", s.domain.scheme == DownslopeScheme::upwind ? "upwind" : "van_albada"}})
+      out.push_back(std::move(kv));
+  return out;
 }
 
 std::string schema_markdown() { return schema_markdown(case_schema()); }

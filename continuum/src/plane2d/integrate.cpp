@@ -22,7 +22,7 @@ struct Context {
   const PlaneOptions* options = nullptr;
   int rank = 0;
   long residuals = 0, jacobians = 0;
-  std::vector<PlaneProblem::ColumnFields> fields;  // the rank's columns and one ghost each side
+  std::vector<PlaneProblem::ColumnFields> fields;  // the rank's columns and x_reach() ghosts each side
   std::vector<double> outputs;                     // the output times not yet written
   size_t next_output = 0;
   Vec work = nullptr;
@@ -35,7 +35,7 @@ struct Context {
   } colours;
 };
 
-// The rank's columns of y and y' with one ghost column each side, as u[i][d] (i the global
+// The rank's columns of y and y' with x_reach() ghost columns each side, as u[i][d] (i the global
 // column, ghosts included), for as long as it lives; xs, xm: the rank's first column and count.
 struct LocalState {
   DM da;
@@ -71,11 +71,15 @@ PetscErrorCode ifunction(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, Vec F, voi
   PetscScalar **u = local.u, **ud = local.ud, **f;
   DMDAVecGetArrayDOF(c->da, F, &f);
   const PetscInt xs = local.xs, xm = local.xm;
-  c->fields.resize(xm + 2);
-  for (PetscInt i = xs - 1; i <= xs + xm; ++i) c->fields[i - xs + 1] = p.fields_of(u[i]);
+  const int R = p.x_reach();
+  c->fields.resize(xm + 2 * R);
+  for (PetscInt i = xs - R; i < xs + xm + R; ++i) c->fields[i - xs + R] = p.fields_of(u[i]);
   bool ok = true;
-  for (PetscInt i = xs; i < xs + xm && ok; ++i)
-    ok = p.residual(static_cast<int>(i), c->fields[i - xs], c->fields[i - xs + 1], c->fields[i - xs + 2], u[i], ud[i], f[i]);
+  for (PetscInt i = xs; i < xs + xm && ok; ++i) {
+    PlaneProblem::Around around;
+    for (int m = -R; m <= R; ++m) around.set(m, c->fields[i + m - xs + R]);
+    ok = p.residual(static_cast<int>(i), around, u[i], ud[i], f[i]);
+  }
   if (!ok)  // a state the model refuses: NaN makes every rank's norm NaN, so every rank's Newton fails together
     for (PetscInt i = xs; i < xs + xm; ++i)
       for (int d = 0; d < p.dof(); ++d) f[i][d] = NAN;
@@ -85,28 +89,30 @@ PetscErrorCode ifunction(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, Vec F, voi
 }
 
 // J = ∂F/∂y + σ ∂F/∂y' by coloured one-sided differences: one colour perturbs one unknown slot of
-// the cells at one level modulo 2 kReach + 1 in the columns of one phase (a row reaches one column
-// and kReach cells each way: no two unknowns of a colour reach one row), the lid pressures in a
-// colour of their own per phase. Each colour costs one residual of the rank's columns — per phase
-// (2 kReach + 1) × the slots of a cell + 1 colours, whatever the depth grid; PETSc's colouring of
-// the DMDA, which knows only that a column's unknowns couple, needed 3 × a column's unknowns. Every structural entry is
-// set, zeros too, so the pattern (and MUMPS's analysis of it) stays the same.
-// The columns' phases: no two columns of a phase within two of each other round the periodic box
-// (so no row sees two of them). Every third column where Nx is a multiple of 3; else runs of 3
-// and (one or two) runs of 4 phases, 0 1 2 … 0 1 2 3, which keep the distance across every join;
-// a box of 4 or 5 columns takes one phase per column.
-std::vector<int> column_colours(int nx) {
+// the cells at one level modulo 2 kReach + 1 in the columns of one phase (a row reaches R =
+// x_reach() columns and kReach cells each way: no two unknowns of a colour reach one row), the lid
+// pressures in a colour of their own per phase. Each colour costs one residual of the rank's
+// columns — per phase (2 kReach + 1) × the slots of a cell + 1 colours, whatever the depth grid;
+// PETSc's colouring of the DMDA, which knows only that a column's unknowns couple, needed
+// (2R + 1) × a column's unknowns. Every structural entry is set, zeros too, so the pattern (and
+// MUMPS's analysis of it) stays the same.
+// The columns' phases: no two columns of a phase within 2R of each other round the periodic box
+// (so no row sees two of them). Every P-th column (P = 2R + 1) where Nx is a multiple of P; else
+// runs of P and (Nx mod P) runs of P + 1 phases, 0 1 … P−1 … 0 1 … P, which keep the distance
+// across every join; a box too short for them takes one phase per column.
+std::vector<int> column_colours(int nx, int reach) {
+  const int period = 2 * reach + 1;
   std::vector<int> colour(nx);
-  const int fours = nx % 3 == 0 ? 0 : nx % 3 == 1 ? 1 : 2;
-  if (nx < 3 || 4 * fours > nx) {
+  const int longer = nx % period;
+  if (nx < period || (period + 1) * longer > nx) {
     for (int i = 0; i < nx; ++i) colour[i] = i;
     return colour;
   }
   int i = 0;
-  for (int b = 0; b < fours; ++b)
-    for (int k = 0; k < 4; ++k) colour[i++] = k;
+  for (int b = 0; b < longer; ++b)
+    for (int k = 0; k <= period; ++k) colour[i++] = k;
   while (i < nx)
-    for (int k = 0; k < 3; ++k) colour[i++] = k;
+    for (int k = 0; k < period; ++k) colour[i++] = k;
   return colour;
 }
 
@@ -139,16 +145,20 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
   const LocalState local(c->da, U, Udot);  // its arrays are perturbed and restored column by column below
   PetscScalar **u = local.u, **ud = local.ud;
   const PetscInt xs = local.xs, xm = local.xm;
-  auto slot = [&](PetscInt i) { return static_cast<size_t>(i - xs + 1); };  // local + ghost index
-  std::vector<PlaneProblem::ColumnFields> base(xm + 2);
-  for (PetscInt i = xs - 1; i <= xs + xm; ++i) base[slot(i)] = p.fields_of(u[i]);
+  const int R = p.x_reach();
+  auto slot = [&](PetscInt i) { return static_cast<size_t>(i - xs + R); };  // local + ghost index
+  std::vector<PlaneProblem::ColumnFields> base(xm + 2 * R);
+  for (PetscInt i = xs - R; i < xs + xm + R; ++i) base[slot(i)] = p.fields_of(u[i]);
   std::vector<double> F0(static_cast<size_t>(xm) * n), F1(n);
-  std::vector<std::vector<double>> h(xm + 2, std::vector<double>(n));  // each column's increments
-  for (PetscInt i = xs; i < xs + xm; ++i)
-    p.residual(static_cast<int>(i), base[slot(i - 1)], base[slot(i)], base[slot(i + 1)], u[i], ud[i], &F0[(i - xs) * n]);
+  std::vector<std::vector<double>> h(xm + 2 * R, std::vector<double>(n));  // each column's increments
+  for (PetscInt i = xs; i < xs + xm; ++i) {
+    PlaneProblem::Around around;
+    for (int m = -R; m <= R; ++m) around.set(m, base[slot(i + m)]);
+    p.residual(static_cast<int>(i), around, u[i], ud[i], &F0[(i - xs) * n]);
+  }
   const std::vector<double>& scales = c->scales;
   const int reach = PlaneProblem::kReach;
-  std::vector<PlaneProblem::ColumnFields> moved(xm + 2);
+  std::vector<PlaneProblem::ColumnFields> moved(xm + 2 * R);
   std::vector<PetscInt> rows(n);
   std::vector<PetscScalar> values(n);
   MatZeroEntries(B);
@@ -156,7 +166,7 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
   for (int phase = 0; phase < phases; ++phase) {
     auto perturbed = [&](PetscInt i) { return c->column_colours[(i % nx + nx) % nx] == phase; };
     for (const std::vector<int>& group : c->colours.groups) {
-      for (PetscInt i = xs - 1; i <= xs + xm; ++i) {
+      for (PetscInt i = xs - R; i < xs + xm + R; ++i) {
         if (!perturbed(i)) continue;
         for (int r : group) {
           double& step = h[slot(i)][r];
@@ -168,11 +178,16 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
       }
       auto fields = [&](PetscInt i) -> const PlaneProblem::ColumnFields& { return perturbed(i) ? moved[slot(i)] : base[slot(i)]; };
       for (PetscInt ic = xs; ic < xs + xm; ++ic) {
-        // The one perturbed column it sees, if any (columns of a phase are three or more apart).
+        // The one perturbed column it sees, if any (columns of a phase are 2R + 1 or more apart).
         // (The ghost left of column 0 is column −1.)
-        if (!perturbed(ic - 1) && !perturbed(ic) && !perturbed(ic + 1)) continue;
-        const PetscInt ip = perturbed(ic - 1) ? ic - 1 : perturbed(ic) ? ic : ic + 1;
-        p.residual(static_cast<int>(ic), fields(ic - 1), fields(ic), fields(ic + 1), u[ic], ud[ic], F1.data());
+        PetscInt ip = -1 - nx;
+        PlaneProblem::Around around;
+        for (int m = -R; m <= R; ++m) {
+          if (perturbed(ic + m)) ip = ic + m;
+          around.set(m, fields(ic + m));
+        }
+        if (ip == -1 - nx) continue;
+        p.residual(static_cast<int>(ic), around, u[ic], ud[ic], F1.data());
         const double* f0 = &F0[(ic - xs) * n];
         const PetscInt column_base = ((ip % nx + nx) % nx) * n;
         for (int r : group) {
@@ -187,7 +202,7 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
           MatSetValues(B, count, rows.data(), 1, &col, values.data(), INSERT_VALUES);
         }
       }
-      for (PetscInt i = xs - 1; i <= xs + xm; ++i) {
+      for (PetscInt i = xs - R; i < xs + xm + R; ++i) {
         if (!perturbed(i)) continue;
         for (int r : group) {
           u[i][r] -= h[slot(i)][r];
@@ -205,15 +220,16 @@ PetscErrorCode ijacobian(TS /*ts*/, PetscReal /*t*/, Vec U, Vec Udot, PetscReal 
 void set_up(Context& c, const PlaneProblem& problem) {
   c.problem = &problem;
   MPI_Comm_rank(PETSC_COMM_WORLD, &c.rank);
-  check(DMDACreate1d(PETSC_COMM_WORLD, DM_BOUNDARY_PERIODIC, problem.columns(), problem.dof(), 1, nullptr, &c.da), "DMDACreate1d");
+  check(DMDACreate1d(PETSC_COMM_WORLD, DM_BOUNDARY_PERIODIC, problem.columns(), problem.dof(), problem.x_reach(), nullptr, &c.da),
+        "DMDACreate1d");
   check(DMSetFromOptions(c.da), "DMSetFromOptions");
   check(DMSetUp(c.da), "DMSetUp");
   c.scales = problem.scales();
   c.colours = colouring(problem);
-  c.column_colours = column_colours(problem.columns());
+  c.column_colours = column_colours(problem.columns(), problem.x_reach());
 }
 
-// The Jacobian's matrix: each row reaches three columns' unknowns at 2 kReach + 1 levels, their
+// The Jacobian's matrix: each row reaches 2R + 1 columns' unknowns at 2 kReach + 1 levels, their
 // volumes below the lid and two lid pressures (an upper bound per row, for the preallocation).
 Mat jacobian_matrix(const Context& c) {
   const PlaneProblem& p = *c.problem;
@@ -221,7 +237,8 @@ Mat jacobian_matrix(const Context& c) {
   PetscInt xs, xm;
   DMDAGetCorners(c.da, &xs, nullptr, nullptr, &xm, nullptr, nullptr);
   const int per_level = p.column().vars_per_cell() + p.auxiliary_per_cell();
-  const PetscInt reach = std::min<PetscInt>(3 * ((2 * PlaneProblem::kReach + 1) * per_level + 2), 3 * dof);
+  const PetscInt span = 2 * p.x_reach() + 1;
+  const PetscInt reach = std::min<PetscInt>(span * ((2 * PlaneProblem::kReach + 1) * per_level + 2), span * dof);
   Mat J;
   check(MatCreateAIJ(PETSC_COMM_WORLD, xm * dof, xm * dof, nx * dof, nx * dof, std::min(reach, xm * dof), nullptr,
                      reach, nullptr, &J), "MatCreateAIJ");
@@ -305,8 +322,9 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   c.options = &options;
   PlaneReport report;
   MPI_Comm_size(PETSC_COMM_WORLD, &report.ranks);
-  if (nx < report.ranks)
-    throw std::invalid_argument(fmt::format("{} columns cannot be shared among {} ranks: each needs one at least", nx, report.ranks));
+  if (nx < report.ranks * problem.x_reach())
+    throw std::invalid_argument(fmt::format("{} columns cannot be shared among {} ranks: each needs {} at least (PETSc's ghost "
+                                            "columns: the rows reach {} each way)", nx, report.ranks, problem.x_reach(), problem.x_reach()));
   if (options.output_at_start) c.outputs.push_back(options.start_time);
   for (long k = static_cast<long>(std::floor(options.start_time / options.output_interval)) + 1;; ++k) {
     const double t = k * options.output_interval;

@@ -22,8 +22,11 @@ WaveOperator plane_wave_operator(const PlaneProblem& p, const Vector& column_sta
   const std::vector<double> base(box.begin(), box.begin() + n);
   const std::vector<double> zero_rate(n, 0.0), sc = p.scales();
   const PlaneProblem::ColumnFields f0 = p.fields_of(base.data());
+  const int R = p.x_reach();
+  PlaneProblem::Around around0;
+  for (int m = -R; m <= R; ++m) around0.set(m, f0);
   std::vector<double> F(n), Fp(n), Fm(n);
-  if (!p.residual(1, f0, f0, f0, base.data(), zero_rate.data(), F.data()))
+  if (!p.residual(1, around0, base.data(), zero_rate.data(), F.data()))
     throw std::invalid_argument("plane_wave_operator: the state is not admissible");
 
   using cd = std::complex<double>;
@@ -35,8 +38,8 @@ WaveOperator plane_wave_operator(const PlaneProblem& p, const Vector& column_sta
   op.index_top_velocity = p.column().index_ws(p.column().grid().cells() - 1);  // no slot of its own: the lid's w_s is 0
   op.J = Eigen::MatrixXcd::Zero(n, n);
   op.M = Eigen::MatrixXcd::Zero(n, n);
-  // J_m by central differences: column 1 + m perturbed (m = −1, 0, 1), the others at the base.
-  for (int m = -1; m <= 1; ++m) {
+  // J_m by central differences: column 1 + m perturbed (|m| ≤ R), the others at the base.
+  for (int m = -R; m <= R; ++m) {
     const cd phase = std::exp(cd(0.0, k * m * p.dx()));
     for (int q = 0; q < n; ++q) {
       const double e = step * sc[q];
@@ -44,9 +47,9 @@ WaveOperator plane_wave_operator(const PlaneProblem& p, const Vector& column_sta
         std::vector<double> y = base;
         y[q] += sign * e;
         const PlaneProblem::ColumnFields f = p.fields_of(y.data());
-        const bool ok = m == -1 ? p.residual(1, f, f0, f0, base.data(), zero_rate.data(), out.data())
-                        : m == 0 ? p.residual(1, f0, f, f0, y.data(), zero_rate.data(), out.data())
-                                 : p.residual(1, f0, f0, f, base.data(), zero_rate.data(), out.data());
+        PlaneProblem::Around around = around0;
+        around.set(m, f);
+        const bool ok = p.residual(1, around, m == 0 ? y.data() : base.data(), zero_rate.data(), out.data());
         if (!ok) throw std::invalid_argument("plane_wave_operator: the state sits on the edge of admissible states");
       };
       rows(1.0, Fp);
@@ -58,7 +61,7 @@ WaveOperator plane_wave_operator(const PlaneProblem& p, const Vector& column_sta
   for (int q = 0; q < n; ++q) {
     std::vector<double> yp = zero_rate;
     yp[q] = 1.0;
-    p.residual(1, f0, f0, f0, base.data(), yp.data(), Fp.data());
+    p.residual(1, around0, base.data(), yp.data(), Fp.data());
     for (int r = 0; r < n; ++r) op.M(r, q) = Fp[r] - F[r];
   }
   // At k = 0 the lid's pressure acts on nothing (its gradient's phases cancel) and its row, the

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gwflow/continuum/plane2d/reconstruction.hpp"
 #include "gwflow/continuum/transient/smooth_upwind.hpp"
 
 namespace gwflow {
@@ -16,9 +17,9 @@ PlaneProblem::PlaneProblem(const Scene& scene, Grid grid)
       cells_(column_.grid().cells()),
       auxiliary_(column_.terms().fluid_phase ? 3 : 1),
       dx_(scene.domain.length / scene.domain.cells_x) {
-  if (!(columns_ >= 3) || !(dx_ > 0.0))
-    throw std::invalid_argument(fmt::format("the (x, z) model needs domain.cells_x ≥ 3 and domain.length > 0 (got {} and {} m)",
-                                            columns_, scene.domain.length));
+  if (!(columns_ >= 2 * x_reach() + 1) || !(dx_ > 0.0))
+    throw std::invalid_argument(fmt::format("the (x, z) model needs domain.cells_x ≥ {} and domain.length > 0 (got {} and {} m)",
+                                            2 * x_reach() + 1, columns_, scene.domain.length));
 }
 
 PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
@@ -47,7 +48,7 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
 }
 
 namespace {
-// The downslope fluxes through the face between columns a (upslope) and b at one level.
+// The downslope fluxes through the face between columns m and m + 1 of `c` at one level.
 struct DownslopeFace {
   double solid = 0.0;             // Q_s = v α̂s [m/s]
   double solid_momentum = 0.0;    // Q_s û_s
@@ -55,27 +56,49 @@ struct DownslopeFace {
   double mixture = 0.0;           // the mean of the columns' q
   double fluid_momentum = 0.0;    // (q̂ − Q_s) û_f
 };
-DownslopeFace downslope_face(const PlaneProblem::ColumnFields& a, const PlaneProblem::ColumnFields& b, int k, bool wet,
-                             double sign_width) {
+// The face's two states of one field (reconstruction.hpp): q(column, level) of the columns
+// m − 1 … m + 2; ε its limiter threshold.
+struct FaceStates {
+  double left, right;
+};
+template <class Field>
+FaceStates face_states(const PlaneProblem::Around& c, int m, bool second_order, Field q, double epsilon) {
+  const double a = q(c.at(m)), b = q(c.at(m + 1));
+  if (!second_order) return {a, b};
+  return {reconstruction::face_state(q(c.at(m - 1)), a, b, epsilon), reconstruction::face_state(q(c.at(m + 2)), b, a, epsilon)};
+}
+
+DownslopeFace downslope_face(const PlaneProblem::Around& c, int m, int k, bool wet, double sign_width, bool second_order,
+                             double velocity_scale) {
+  using Fields = PlaneProblem::ColumnFields;
+  const Fields &a = c.at(m), &b = c.at(m + 1);
   const CellState<double>&ca = a.cells[k], &cb = b.cells[k];
+  const double eps = reconstruction::kLimiterThreshold;
   DownslopeFace face;
   const double v = 0.5 * (ca.us + cb.us);
   const double t = smooth_upwind::weight(v, sign_width);
-  face.solid = v * smooth_upwind::solid_fraction(t, a.alpha[k], b.alpha[k], v);
-  face.solid_momentum = face.solid * smooth_upwind::face_value(t, ca.us, cb.us);
-  face.fluctuation = face.solid * smooth_upwind::face_value(t, ca.theta, cb.theta);
+  const FaceStates alpha = face_states(c, m, second_order, [k](const Fields& f) { return f.alpha[k]; }, eps);
+  const FaceStates us = face_states(c, m, second_order, [k](const Fields& f) { return f.cells[k].us; }, eps * velocity_scale);
+  const FaceStates theta = face_states(c, m, second_order, [k](const Fields& f) { return f.cells[k].theta; },
+                                       eps * 0.5 * (ca.theta + cb.theta));
+  face.solid = v * smooth_upwind::solid_fraction(t, alpha.left, alpha.right, v);
+  face.solid_momentum = face.solid * smooth_upwind::face_value(t, us.left, us.right);
+  face.fluctuation = face.solid * smooth_upwind::face_value(t, theta.left, theta.right);
   if (wet) {
     face.mixture = 0.5 * (a.mixture[k] + b.mixture[k]);
     const double tf = smooth_upwind::weight(0.5 * (ca.uf + cb.uf), sign_width);
-    face.fluid_momentum = (face.mixture - face.solid) * smooth_upwind::face_value(tf, ca.uf, cb.uf);
+    const FaceStates uf = face_states(c, m, second_order, [k](const Fields& f) { return f.cells[k].uf; }, eps * velocity_scale);
+    face.fluid_momentum = (face.mixture - face.solid) * smooth_upwind::face_value(tf, uf.left, uf.right);
   }
   return face;
 }
 }  // namespace
 
-bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields& here, const ColumnFields& right,
-                            const double* y, const double* yp, double* F) const {
-  if (!left.admissible || !here.admissible || !right.admissible) return false;
+bool PlaneProblem::residual(int i, const Around& around, const double* y, const double* yp, double* F) const {
+  const int reach = x_reach();
+  for (int m = -reach; m <= reach; ++m)
+    if (!around.at(m).admissible) return false;
+  const ColumnFields &left = around.at(-1), &here = around.at(0), &right = around.at(1);
   const TransientProblem& col = column_;
   const Scene& s = scene();
   const Grid& g = col.grid();
@@ -94,8 +117,8 @@ bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields&
   j.assign(N + 1, 0.0);
   j_rate.assign(N + 1, 0.0);
   for (int k = 0; k < N; ++k) {
-    up[k] = downslope_face(left, here, k, wet, width);
-    down[k] = downslope_face(here, right, k, wet, width);
+    up[k] = downslope_face(around, -1, k, wet, width, reach > 1, u_scale);
+    down[k] = downslope_face(around, 0, k, wet, width, reach > 1, u_scale);
     if (wet) {
       j[k + 1] = y[index_mixture_flux(k)];
       j_rate[k + 1] = yp[index_mixture_flux(k)];
@@ -127,8 +150,14 @@ bool PlaneProblem::residual(int i, const ColumnFields& left, const ColumnFields&
   for (int k = 0; k < N; ++k) {
     const CellState<double>& c = here.cells[k];
     const double dz = g.widths[k];
+    // −∂p_s/∂x, centred; with closures.granular_pressure_gradient = alpha_only only its part
+    // (∂p_s/∂αs)|_Θ ∂αs/∂x, as in the column's normal rows: the collisional pressure's change with Θ
+    // (p_c ∝ Θ at fixed αs) taken out.
+    double pressure_change = right.cells[k].pressure - left.cells[k].pressure;
+    if (s.closures.pressure_gradient == PressureGradientModel::alpha_only)
+      pressure_change -= (c.pressure - c.p_f) / c.theta * (right.cells[k].theta - left.cells[k].theta);
     F[col.index_us(k)] += (rho_s * (down[k].solid_momentum - up[k].solid_momentum) / dx_ + c.alpha * lid_gradient +
-                           (right.cells[k].pressure - left.cells[k].pressure) / (2.0 * dx_)) / x_scale;
+                           pressure_change / (2.0 * dx_)) / x_scale;
     if (wet) {
       // The fluid's normal flux j − αs w_s: the column carries −αs w_s, here the part j adds.
       auto carried = [&](int f) {
@@ -203,12 +232,15 @@ void PlaneProblem::fill_sums(std::vector<double>& state) const {
   }
   for (int i = 0; i < columns_; ++i) f[i] = fields_of(state.data() + static_cast<size_t>(n) * i);
   const double width = scene().numerics.sign_velocity;
+  const int reach = x_reach();
   for (int i = 0; i < columns_; ++i) {
-    const ColumnFields &left = f[(i + columns_ - 1) % columns_], &here = f[i], &right = f[(i + 1) % columns_];
+    Around around;
+    for (int m = -reach; m <= reach; ++m) around.set(m, f[((i + m) % columns_ + columns_) % columns_]);
     double* y = state.data() + static_cast<size_t>(n) * i;
     double solid = 0.0, mixture = 0.0;
     for (int k = 0; k < cells_; ++k) {
-      const DownslopeFace up = downslope_face(left, here, k, wet, width), down = downslope_face(here, right, k, wet, width);
+      const DownslopeFace up = downslope_face(around, -1, k, wet, width, reach > 1, scene().velocity_scale()),
+                          down = downslope_face(around, 0, k, wet, width, reach > 1, scene().velocity_scale());
       const double dz = column_.grid().widths[k];
       solid += dz * (down.solid - up.solid) / dx_;
       y[index_solid_sum(k)] = solid;

@@ -133,6 +133,11 @@ struct TransientSettings {
 };
 
 // `gwflow run` on the (x, z) model (continuum/plane2d/; [domain] in a case file, docs/plane2d.md).
+// The (x, z) model's face values of the downslope advective fluxes (plane2d/reconstruction.hpp):
+// each column's own value (first order), or a van Albada-limited linear reconstruction from the
+// columns either side (second order where the fields are smooth).
+enum class DownslopeScheme { upwind, van_albada };
+
 struct DomainSettings {
   bool plane2d = false;              // false: the 1D depth column
   double length = 0.0;               // L, the periodic box's length along the slope [m]
@@ -140,6 +145,7 @@ struct DomainSettings {
   bool start_from_steady = false;    // the steady 1D solution in every column, else the column at rest
   double perturbation = 0.0;         // A: each column's grain inventory × (1 + A sin(2π m x/L))
   int perturbation_wavelengths = 1;  // m
+  DownslopeScheme scheme = DownslopeScheme::van_albada;
 };
 
 // Weights that the continuation moves from 0 (easy scene) to 1 (the scene as given).

@@ -1,11 +1,11 @@
 #pragma once
 // The (x, z) box's own linear waves (docs/plane2d.md, "Linear waves"): its rows (problem.hpp)
 // linearised about an x-invariant equilibrium and Fourier-transformed along x on its grid.
-// The box's rows reach one column each way, so about a state that is the same in every column the
-// linearised rows of column i are Σ_m J_m δy_i+m with three blocks J_−1, J_0, J_+1 independent of
-// i; a mode δy_i = v e^{i k x_i} then obeys (Σ_m J_m e^{i k m Δx} + λ M) v = 0, M = ∂F/∂y' (a
+// The box's rows reach R = x_reach() columns each way, so about a state that is the same in every
+// column the linearised rows of column i are Σ_m J_m δy_i+m, |m| ≤ R, with blocks J_m independent
+// of i; a mode δy_i = v e^{i k x_i} then obeys (Σ_m J_m e^{i k m Δx} + λ M) v = 0, M = ∂F/∂y' (a
 // column's own rates only). Its eigenvalues are the growth rates a small perturbation of
-// wavenumber k has in the box, Δx's upwinding and centred differences included: as Δx → 0 they
+// wavenumber k has in the box, its downslope scheme's error included: as Δx → 0 they
 // tend to the wave analysis's under the lid with the box's terms (stability/waves.hpp,
 // WaveTop::lid, WaveTerms::plane2d), and a run of the box follows them while the perturbation is
 // small.

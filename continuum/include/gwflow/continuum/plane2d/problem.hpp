@@ -12,13 +12,15 @@
 // then V_N,i, the grain volume below the lid (fixed at α0 h in the column; here it changes as
 // grains move along x), and p_i+½ / (ρs g h), the lid's pressure at the column's right face over
 // its scale (an unknown of order 1: the Jacobian's differences step it by √ε).
-// Every row then reaches two cells up and down its column and one column along x, but for the lid
-// pressure, which acts on all of its two columns: the Jacobian's colouring (plane2d/integrate.cpp)
-// follows from that.
+// Every row then reaches two cells up and down its column and x_reach() columns along x (1 with
+// the upwind downslope scheme, 2 with van Albada's reconstruction: reconstruction.hpp), but for the
+// lid pressure, which acts on all of its two columns' rows: the Jacobian's colouring
+// (plane2d/integrate.cpp) follows from that.
 //
 // What x adds, on the finite volumes Δx × Δz_k (faces between columns at the same level k):
 //   - grains' continuity (Eq. 2): the downslope volume flux Q_s = v α̂s, v = ½(u_s,i + u_s,i+1),
-//     α̂s the column's smooth upwind solid fraction (smooth_upwind.hpp); V at face f gains
+//     α̂s the column's smooth upwind solid fraction (smooth_upwind.hpp) of the face's two states
+//     (domain.downslope_scheme: reconstruction.hpp), as the advected u_s, u_f and Θ; V at face f gains
 //     Σ_{k<f} Δz_k (Q_s,i+½,k − Q_s,i−½,k)/Δx, and V_N,i the whole column's;
 //   - the mixture's continuity (Eqs. 1 + 2): the mixture flux at a face is the mean of the two
 //     columns' q = αs u_s + αf u_f, so j, the mixture's normal volume flux, is
@@ -64,6 +66,9 @@ class PlaneProblem {
   // reaches every row of its two columns. Rows reach kReach cells each way.
   int level_of(int unknown) const;
   static constexpr int kReach = 2;
+  // Columns a row reaches along x each way: 1 (upwind), 2 (van Albada).
+  int x_reach() const { return scene().domain.scheme == DownslopeScheme::upwind ? 1 : 2; }
+  static constexpr int kMaxXReach = 2;
 
   // What a column gives its neighbours' rows (fields_of), from its unknowns y.
   struct ColumnFields {
@@ -75,11 +80,17 @@ class PlaneProblem {
     bool admissible = true;
   };
   ColumnFields fields_of(const double* y) const;
+  // The fields of a column and its neighbours: at(m) is column i + m, |m| ≤ x_reach() (the slots
+  // beyond it are not read).
+  struct Around {
+    const ColumnFields* column[2 * kMaxXReach + 1] = {};
+    const ColumnFields& at(int m) const { return *column[m + kMaxXReach]; }
+    void set(int m, const ColumnFields& f) { column[m + kMaxXReach] = &f; }
+  };
 
   // The rows of column `i` (0 ≤ i < Nx), given its neighbours' fields and its own unknowns; false
   // where a state is not admissible (the integrator then takes a smaller step).
-  bool residual(int i, const ColumnFields& left, const ColumnFields& here, const ColumnFields& right,
-                const double* y, const double* yp, double* F) const;
+  bool residual(int i, const Around& around, const double* y, const double* yp, double* F) const;
 
   // 1 for a differential unknown, 0 for an algebraic one (the bed's, the lid pressure).
   std::vector<double> differential() const;

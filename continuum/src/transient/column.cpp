@@ -158,16 +158,9 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
   // what damps the compaction of a dense column (with μs^c alone a dry column rings — its normal
   // waves have no other damping at Θ ~ 0 — and IDA crawls through them).
   for (int i = 0; i < N; ++i) {
-    const int lo = i > 0 ? i - 1 : i, hi = i + 1 < N ? i + 1 : i;
-    const double shear = hi > lo ? (c[hi].us - c[lo].us) / (grid_.centres[hi] - grid_.centres[lo]) : 0.0;
-    const double rate = std::sqrt(shear * shear + 2.0 * divergence[i] * divergence[i]);
-    const double mu_f = s.homotopy.yield_weight *
-                        closures::frictional_viscosity(s.closures.frictional_stress, c[i].p_f, rate, divergence[i],
-                                                       s.friction, s.numerics.strain_rate_regularisation, &c[i].alpha);
-    sigma_zz[i] = 4.0 / 3.0 * (c[i].mu_c + mu_f) * divergence[i];
-    // OpenFOAM's kinetic theory adds Lun's bulk viscosity λ = (4/3) αs² ds R (1+e) √Θ/√π (times ρs)
-    // to the normal stress (divDevRhoReff) and to the production of Θ (tau && gradU).
-    if (terms_.bulk_viscosity) sigma_zz[i] += bulk_viscosity(c[i]) * divergence[i];
+    const NormalViscosity mu = normal_viscosity(c, ws, i);
+    sigma_zz[i] = 4.0 / 3.0 * mu.total * divergence[i];
+    if (terms_.bulk_viscosity) sigma_zz[i] += mu.bulk * divergence[i];
   }
   // Face quantities: the grains' volume flux (a smooth upwind αs, so a cell that empties stops
   // losing grains), and the advected u_s, u_f, Θ (smooth upwind too).
@@ -721,6 +714,26 @@ void check_transient_change(const Scene& now, const Scene& next, const Parameter
         "transient change at t = {:g} s ({}): {} cannot change during a run (the depth, α0, the fluid and the "
         "cells make the column: its grains, its unknowns, its grid); start another run instead",
         change.time, change.set, fmt::join(keys, ", ")));
+}
+
+// Eq. 15's viscosities of one cell (column.hpp). OpenFOAM's kinetic theory adds Lun's bulk
+// viscosity λ = (4/3) αs² ds R (1+e) √Θ/√π (times ρs) to the normal stress (divDevRhoReff) and to
+// the production of Θ (tau && gradU).
+TransientProblem::NormalViscosity TransientProblem::normal_viscosity(const std::vector<CellState<double>>& c,
+                                                                     const std::vector<double>& ws, int i) const {
+  const Scene& s = scene_;
+  const int N = cells_;
+  const int lo = i > 0 ? i - 1 : i, hi = i + 1 < N ? i + 1 : i;
+  const double shear = hi > lo ? (c[hi].us - c[lo].us) / (grid_.centres[hi] - grid_.centres[lo]) : 0.0;
+  const double divergence = (ws[i + 1] - ws[i]) / grid_.widths[i];
+  const double rate = std::sqrt(shear * shear + 2.0 * divergence * divergence);
+  NormalViscosity mu;
+  mu.collisional = c[i].mu_c;
+  mu.total = c[i].mu_c + s.homotopy.yield_weight * closures::frictional_viscosity(s.closures.frictional_stress, c[i].p_f, rate,
+                                                                                  divergence, s.friction,
+                                                                                  s.numerics.strain_rate_regularisation, &c[i].alpha);
+  if (terms_.bulk_viscosity) mu.bulk = lun_bulk_viscosity(c[i], s.grains.density, s.grains.diameter, s.closures.radial_distribution);
+  return mu;
 }
 
 }  // namespace gwflow

@@ -104,6 +104,14 @@ class TransientProblem {
   std::vector<CellState<double>> cell_states(const double* y, double top_volume = NAN) const;
   Profiles profiles(const double* y) const;  // the steady profiles.csv fields, plus w_s at the centres
 
+  // The grains' viscosities in the normal stresses of cell i (Eq. 15): μs = μs^c + Eq. 18's μs^f at
+  // the cell's strain rate Ŝ = √((∂u_s/∂z)² + 2 (∂w_s/∂z)²), μs^c alone (what produces Θ), and
+  // Lun's bulk viscosity (0 where the scene has none). `ws`: w_s at the faces 0…N; `c`: the cells.
+  struct NormalViscosity {
+    double total = 0.0, collisional = 0.0, bulk = 0.0;
+  };
+  NormalViscosity normal_viscosity(const std::vector<CellState<double>>& c, const std::vector<double>& ws, int i) const;
+
  private:
   Scene scene_;
   Grid grid_;

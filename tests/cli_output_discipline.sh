@@ -72,9 +72,16 @@ out=$("$gwflow" cg "$tmp/run" --out "$tmp/cg" --no-plot 2>&1); rc=$?
 # SIGINT or SIGTERM ends gwflow run after its current step: exit 128 + the signal, every history
 # row complete, the summary saying so; the next run's signal replaces the set whole.
 for sig in INT TERM; do
+  touch "$tmp/started"
   "$gwflow" run "$cases/rigid_bed_transient.toml" --until 1e9 --out "$tmp/signal" --no-plot > "$tmp/signal.log" 2>&1 &
   pid=$!
-  sleep 2
+  # The signal once the run has written a restart at an output time past its start (so its history
+  # has rows to keep), however slow a busy machine makes the set-up: at most 60 s.
+  for _ in $(seq 120); do
+    [ "$tmp/signal/restart.h5" -nt "$tmp/started" ] && break
+    sleep 0.5
+  done
+  sleep 1
   kill -$sig $pid
   wait $pid; rc=$?
   want=$([ $sig = INT ] && echo 130 || echo 143)

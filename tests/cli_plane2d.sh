@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# gwflow run on the (x, z) model as a user runs it: a small wet box (the rigid Table 1 case, 6
-# columns × 12 cells, from the steady flow with its inventory perturbed) on 1 rank and on 2 (and,
+# gwflow run on the (x, z) model as a user runs it: a small wet box (the rigid Table 1 case, 8
+# columns × 12 cells (4 ranks × the 2 columns a row reaches), from the steady flow with its inventory perturbed) on 1 rank and on 2 (and,
 # labelled long, on 4 oversubscribed) under mpirun writes every output; the grains' and the fluid's volumes are conserved to round-off
 # (relative 1e-13: a sum of ~1e2 terms of 1e-16 each); the runs agree to 1e-7 relative (the
 # same method; the ranks only change the order of the sums); a killed run resumes; bad input is
-# refused with status 2, the key named and no output. A box of 7 columns (not a multiple of 3:
-# the colouring's runs of 4) runs on 2 ranks.
+# refused with status 2, the key named and no output. A box of 11 columns (not a multiple of 5:
+# the colouring's runs of 6) runs on 2 ranks.
 set -eu
 gwflow=$1; cases=$2; mpiexec=$3  # [four]: also on 4 ranks
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-small=(--cells 12 --until 0.05 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot)
+small=(--cells 12 --until 0.05 --set domain.cells_x=8 --set transient.output_interval=0.025 --no-plot)
 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/one"
 "$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --out "$tmp/two"
 # 4 ranks oversubscribe 2 cores: 1.4 s alone, but ~50 s beside one other busy process (Open MPI's
@@ -20,8 +20,8 @@ if [ "${4:-}" = four ]; then
 else
   cp -r "$tmp/two" "$tmp/four"
 fi
-"$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --set domain.cells_x=7 --out "$tmp/seven" > /dev/null
-for run in one two four seven; do
+"$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --set domain.cells_x=11 --out "$tmp/eleven" > /dev/null
+for run in one two four eleven; do
   for f in history.csv fields.h5 fields.xmf snapshot.csv summary.json; do
     [ -s "$tmp/$run/$f" ] || { echo "FAIL: $run has no $f"; exit 1; }
   done
@@ -95,7 +95,7 @@ refused "plane shear" "$gwflow" run "$cases/plane_shear.toml" --set domain.model
 refused "transient.changes" "$gwflow" run "$cases/rigid_bed_transient.toml" --set domain.model='"plane2d"' --set domain.length=1 --set domain.cells_x=5
 refused "no restart file" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" "${small[@]}" --resume
 cp -r "$tmp/one" "$tmp/other"
-out=$("$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --cells 12 --set domain.cells_x=6 --set transient.output_interval=0.025 --no-plot --set grains.density=2000 --until 0.075 --resume --out "$tmp/other" 2>&1); rc=$?
+out=$("$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --cells 12 --set domain.cells_x=8 --set transient.output_interval=0.025 --no-plot --set grains.density=2000 --until 0.075 --resume --out "$tmp/other" 2>&1); rc=$?
 { [ $rc -eq 2 ] && grep -q "grains.density" <<<"$out"; } || { echo "FAIL (rc=$rc): a restart of other parameters resumed: $out"; fail=1; }
 refused "ranks" "$mpiexec" --oversubscribe --allow-run-as-root -n 4 "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=7 --cells 12
 refused "domain.downslope_scheme" "$gwflow" run "$cases/plane2d/rigid_bed_box.toml" --set domain.cells_x=4

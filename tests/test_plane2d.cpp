@@ -205,10 +205,12 @@ TEST(Plane2D, ColouredJacobianIsThePlainOne) {
 // projection on that mode, a(t), then follows e^{λt}: the run's amplitude and phase against the
 // eigenvalue's after 0.1 s (a(0.1)/a(0) e^{−λt} = 1), and the state keeps the mode's shape.
 // Expected: the departure is BDF2's global error on the perturbation, so it falls with TS's
-// tolerance as tol^(2/3) (measured 1.6e-2 at 1e-9, 8e-4 at 1e-11: the perturbation, 1e-4 of the
-// scales, is what the absolute tolerance must resolve) — at least 10× for 100× — to below 1.5e-3
-// at 1e-11; the neglected second order is 1e-4. A rate or a speed the box's rows do not have
-// would leave a departure that does not fall with the tolerance.
+// tolerance as tol^(2/3) (measured 3.6e-3/7.4e-3 in amplitude/phase at 1e-9, 8.4e-4/1.6e-3 at
+// 1e-10: the perturbation, 1e-4 of the scales, is what the absolute tolerance must resolve) — at
+// least 3.5× for 10× (tol^(2/3): 4.6×) — to below 2.5e-3 at 1e-10; the neglected second order is
+// 1e-4. (At 1e-11 the first step's error test sits below Newton's floor: the frictional viscosity's
+// ∂τ_xx/∂x rows cancel to ~1e-10 of their scale, so the step is refused at every size.) A rate or a
+// speed the box's rows do not have would leave a departure that does not fall with the tolerance.
 TEST(Plane2D, ASmallWaveGrowsAtTheBoxsLinearRate) {
   const int cells = 12, columns = 12;
   std::vector<std::string> sets = {"domain.length=0.36"};
@@ -263,7 +265,7 @@ TEST(Plane2D, ASmallWaveGrowsAtTheBoxsLinearRate) {
   const std::complex<double> a0 = project(state, off0);
   EXPECT_LT(off0, 1e-9);
   double departure[2];
-  const double tolerances[2] = {1e-9, 1e-11};
+  const double tolerances[2] = {1e-9, 1e-10};
   for (int t = 0; t < 2; ++t) {
     std::vector<double> y = state;
     PlaneOptions po;
@@ -279,8 +281,8 @@ TEST(Plane2D, ASmallWaveGrowsAtTheBoxsLinearRate) {
                 tolerances[t], lambda.real(), lambda.imag(), ratio.real() - 1.0, ratio.imag(), off, r.steps);
     EXPECT_LT(off, 1e-3);
   }
-  EXPECT_GE(departure[0] / departure[1], 10.0);
-  EXPECT_LT(departure[1], 1.5e-3);
+  EXPECT_GE(departure[0] / departure[1], 3.5);
+  EXPECT_LT(departure[1], 2.5e-3);
 }
 
 // An x-invariant start stays x-invariant and is the column's run: the rigid Table 1 case from rest

@@ -1,7 +1,7 @@
 // The (x, z) box's own linear waves (plane2d/linear_waves.hpp) against the wave analysis of the
 // full model (stability/waves.hpp), derived apart: the box's rows differenced on its grid, the
 // analysis's by hand with the closures' jets. Under the lid and with the x-terms the box has
-// (WaveTop::lid, WaveTerms::plane2d) the box's eigenvalues at one wavenumber must tend to the
+// (WaveTop::lid, WaveTerms::plane2d()) the box's eigenvalues at one wavenumber must tend to the
 // analysis's as Δx → 0 at its downslope scheme's order: 1 upwind, 2 with van Albada's
 // reconstruction (plane2d/reconstruction.hpp; its centred differences are second order).
 #include <gtest/gtest.h>
@@ -56,10 +56,11 @@ std::complex<double> nearest(const WaveSpectrum& w, std::complex<double> to) {
 // Both Table 1 cases at kh = 0.54 (one wavelength of 0.36 m, the rigid case's most unstable with
 // a free surface), Δx = L/48, L/96, L/192, both downslope schemes: the two least damped
 // eigenvalues of the analysis, each met by the box's nearest. Expected: the error falls as Δx^p,
-// p the scheme's order (within ±0.15: measured 0.93–1.03 upwind, 1.93–2.06 van Albada), and the
-// Richardson value (2^p λ(Δx/2) − λ(Δx))/(2^p − 1) from the two finest lies within 2e-3 |λ| of the
-// analysis's (measured ≤ 6e-4). A term the box and the analysis wrote differently would leave an
-// O(1) gap that does not shrink with Δx.
+// p the scheme's order (within ±0.15: measured 0.85–1.01 upwind — the erodible case's least
+// damped mode has a small first-order error, so its coarsest pair is not yet asymptotic — and
+// 1.95–2.04 van Albada), and the Richardson value (2^p λ(Δx/2) − λ(Δx))/(2^p − 1) from the two
+// finest lies within 2e-3 |λ| of the analysis's (measured ≤ 6e-4). A term the box and the
+// analysis wrote differently would leave an O(1) gap that does not shrink with Δx.
 TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
   const double L = 0.36, k = 2.0 * M_PI / L;
   for (const char* scheme : {"upwind", "van_albada"})
@@ -68,7 +69,7 @@ TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
     const double order = std::string(scheme) == "upwind" ? 1.0 : 2.0, r = std::exp2(order);
     const Box coarse = box(file, L / 48, scheme);
     const WaveSpectrum a =
-        wave_spectrum(wave_operator(coarse.problem->column(), coarse.equilibrium, k, {WaveTop::lid, WaveTerms::plane2d}));
+        wave_spectrum(wave_operator(coarse.problem->column(), coarse.equilibrium, k, {WaveTop::lid, WaveTerms::plane2d()}));
     std::vector<std::complex<double>> lambda[3];
     int q = 0;
     for (int nx : {48, 96, 192}) {
@@ -97,7 +98,7 @@ TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
 TEST(PlaneWaves, AtZeroWavenumberTheLidChangesNothing) {
   const Box b = box("rigid_bed.toml", 0.36 / 48);
   const WaveSpectrum free = wave_spectrum(wave_operator(b.problem->column(), b.equilibrium, 0.0));
-  const WaveSpectrum lid = wave_spectrum(wave_operator(b.problem->column(), b.equilibrium, 0.0, {WaveTop::lid, WaveTerms::full}));
+  const WaveSpectrum lid = wave_spectrum(wave_operator(b.problem->column(), b.equilibrium, 0.0, {WaveTop::lid, WaveTerms::full()}));
   ASSERT_EQ(lid.eigenvalues.size() + 1, free.eigenvalues.size());  // η's neutral mode is gone
   for (const auto& l : lid.eigenvalues) EXPECT_LT(std::abs(nearest(free, l) - l), 1e-8 * free.largest_rate);
 }

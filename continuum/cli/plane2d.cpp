@@ -10,11 +10,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <optional>
 
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/plane2d/integrate.hpp"
+#include "gwflow/continuum/plane2d/linear_waves.hpp"
+#include "gwflow/continuum/stability/depth_modes.hpp"
+#include "gwflow/continuum/stability/waves.hpp"
 #include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/io/field_series.hpp"
 #include "gwflow/io/interrupt.hpp"
@@ -52,10 +56,10 @@ std::vector<std::vector<double>> fields_of(const PlaneProblem& p, const std::vec
   return out;
 }
 // A history row as numbers (restart.h5's `history`, one row per output time) and back.
-constexpr int kHistoryColumns = 10;
+constexpr int kHistoryColumns = 12;
 std::vector<double> history_numbers(const PlaneHistory& h) {
   return {h.time, h.solid_volume, h.fluid_volume, h.solid_discharge, h.fluid_discharge, h.kinetic_energy,
-          h.fluctuation_energy, h.inventory_min, h.inventory_max, h.max_normal_velocity};
+          h.fluctuation_energy, h.inventory_min, h.inventory_max, h.max_normal_velocity, h.mode_amplitude, h.mode_phase};
 }
 PlaneHistory history_row(const double* v) {
   PlaneHistory h;
@@ -69,12 +73,78 @@ PlaneHistory history_row(const double* v) {
   h.inventory_min = v[7];
   h.inventory_max = v[8];
   h.max_normal_velocity = v[9];
+  h.mode_amplitude = v[10];
+  h.mode_phase = v[11];
   return h;
 }
 void print_history(fmt::ostream& f, const PlaneHistory& h) {
-  f.print("{:.9g},{:.17g},{:.17g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time, h.solid_volume, h.fluid_volume,
-          h.solid_discharge, h.fluid_discharge, h.kinetic_energy, h.fluctuation_energy, h.inventory_min, h.inventory_max,
-          h.max_normal_velocity);
+  f.print("{:.9g},{:.17g},{:.17g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", h.time, h.solid_volume,
+          h.fluid_volume, h.solid_discharge, h.fluid_discharge, h.kinetic_energy, h.fluctuation_energy, h.inventory_min,
+          h.inventory_max, h.max_normal_velocity, h.mode_amplitude, h.mode_phase);
+}
+
+// The perturbation's mode as the run gave it: the least-squares slopes of ln |a| and of its
+// (unwrapped) phase over the outputs of the run's second half, a the inventory's Fourier
+// coefficient at k (PlaneHistory::mode_amplitude): a growth rate [1/s] and a phase speed
+// −(dφ/dt)/k [m/s]; NaN with fewer than three outputs there or no mode to follow.
+struct MeasuredMode {
+  double growth_rate = NAN, phase_speed = NAN, from = NAN, to = NAN;
+};
+MeasuredMode measured_mode(const std::vector<PlaneHistory>& rows, double wavenumber) {
+  MeasuredMode m;
+  if (rows.size() < 3) return m;
+  const double half = 0.5 * (rows.front().time + rows.back().time);
+  std::vector<double> t, ln_a, phase;
+  double unwrap = 0.0;
+  for (size_t q = 0; q < rows.size(); ++q) {
+    if (q > 0) {
+      const double d = rows[q].mode_phase - rows[q - 1].mode_phase;
+      unwrap -= 2.0 * M_PI * std::round(d / (2.0 * M_PI));
+    }
+    if (rows[q].time < half || !(rows[q].mode_amplitude > 0.0)) continue;
+    t.push_back(rows[q].time);
+    ln_a.push_back(std::log(rows[q].mode_amplitude));
+    phase.push_back(rows[q].mode_phase + unwrap);
+  }
+  if (t.size() < 3) return m;
+  auto slope = [&](const std::vector<double>& v) {
+    const double n = static_cast<double>(t.size());
+    double st = 0, sv = 0, stt = 0, stv = 0;
+    for (size_t q = 0; q < t.size(); ++q) {
+      st += t[q];
+      sv += v[q];
+      stt += t[q] * t[q];
+      stv += t[q] * v[q];
+    }
+    return (n * stv - st * sv) / (n * stt - st * st);
+  };
+  m.growth_rate = slope(ln_a);
+  m.phase_speed = -slope(phase) / wavenumber;
+  m.from = t.front();
+  m.to = t.back();
+  return m;
+}
+
+// What linear theory says of the perturbation's wave about the steady flow the run started from:
+// the box's own least damped mode at k (plane2d/linear_waves.hpp), its limit as Δx → 0 (the wave
+// analysis under the lid with the box's terms) and, for comparison, the full model's under the
+// water's free surface (stability/waves.hpp). Rank 0 calls it after the run.
+nlohmann::json predicted_mode(const PlaneProblem& problem, const Vector& steady_column, double wavenumber) {
+  nlohmann::json j;
+  try {
+    double given = 0.0, residual = 0.0;
+    const Vector eq = polished_equilibrium(problem.column(), steady_column, given, residual);
+    auto entry = [&](const WaveSpectrum& w) {
+      const std::complex<double> l = w.eigenvalues.front();
+      return nlohmann::json{{"growth_rate_1_s", l.real()}, {"phase_speed_m_s", -l.imag() / wavenumber}};
+    };
+    j["box"] = entry(wave_spectrum(plane_wave_operator(problem, eq, wavenumber)));
+    j["box_limit"] = entry(wave_spectrum(wave_operator(problem.column(), eq, wavenumber, {WaveTop::lid, WaveTerms::plane2d()})));
+    j["free_surface_full_model"] = entry(wave_spectrum(wave_operator(problem.column(), eq, wavenumber)));
+  } catch (const std::exception& e) {
+    j["error"] = e.what();
+  }
+  return j;
 }
 
 }  // namespace
@@ -99,6 +169,7 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   const TransientProblem& column = problem.column();
   const double until = std::isnan(request.until) ? scene.transient.until : request.until;
   std::vector<double> state;
+  std::optional<Vector> steady_column;  // the steady flow the run started from, if it did
   FieldSeries series;
   std::vector<PlaneHistory> rows;
   double start_time = 0.0;
@@ -128,6 +199,7 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
         return 1;
       }
       start = column.from_steady(sp, x);
+      steady_column = start;
     }
     state = problem.initial_state(start);
   } catch (const std::invalid_argument& e) {
@@ -145,7 +217,7 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   if (root) {
     history.emplace(fmt::output_file(folder->stage("history.csv")));
     history->print("time,solid_volume,fluid_volume,solid_discharge,fluid_discharge,kinetic_energy,fluctuation_energy,"
-                   "inventory_min,inventory_max,max_normal_velocity\n");
+                   "inventory_min,inventory_max,max_normal_velocity,mode_amplitude,mode_phase\n");
     for (const PlaneHistory& h : rows) print_history(*history, h);  // a resumed run's rows so far
   }
   std::optional<ProgressBar> bar;
@@ -228,6 +300,15 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   j["fluid_volume_relative_change"] = (last.fluid_volume - first.fluid_volume) / first.fluid_volume;
   j["inventory_amplitude_m"] = {0.5 * (first.inventory_max - first.inventory_min), 0.5 * (last.inventory_max - last.inventory_min)};
   j["solid_discharge_m2_s"] = last.solid_discharge;
+  const double wavenumber = 2.0 * M_PI * scene.domain.perturbation_wavelengths / scene.domain.length;
+  const MeasuredMode mode = measured_mode(rows, wavenumber);
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j["perturbation_mode"] = {{"wavenumber_1_m", wavenumber},
+                            {"measured", {{"growth_rate_1_s", number(mode.growth_rate)},
+                                          {"phase_speed_m_s", number(mode.phase_speed)},
+                                          {"over_s", {number(mode.from), number(mode.to)}}}}};
+  if (steady_column && column.terms().fluid_phase)
+    j["perturbation_mode"]["linear_theory"] = predicted_mode(problem, *steady_column, wavenumber);
   j["message"] = rep.message;
   j["resumed_from_s"] = request.resume ? nlohmann::json(start_time) : nlohmann::json(nullptr);
   j["interrupted"] = signal ? nlohmann::json(InterruptGuard::name(signal)) : nlohmann::json(false);
@@ -247,6 +328,18 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
              "solid discharge {:.4e} m²/s\n", first.solid_volume, last.solid_volume,
              j["solid_volume_relative_change"].get<double>(), 0.5 * (first.inventory_max - first.inventory_min),
              0.5 * (last.inventory_max - last.inventory_min), last.solid_discharge);
+  if (std::isfinite(mode.growth_rate)) {
+    std::string theory;
+    const nlohmann::json& lt = j["perturbation_mode"].value("linear_theory", nlohmann::json::object());
+    if (lt.contains("box"))
+      theory = fmt::format("; linear theory about the steady flow: the box's {:.4g} 1/s and {:.4g} m/s, as Δx → 0 {:.4g} 1/s, "
+                           "the full model under a free surface {:.4g} 1/s",
+                           lt["box"]["growth_rate_1_s"].get<double>(), lt["box"]["phase_speed_m_s"].get<double>(),
+                           lt["box_limit"]["growth_rate_1_s"].get<double>(),
+                           lt["free_surface_full_model"]["growth_rate_1_s"].get<double>());
+    fmt::print("  perturbation's mode (k = {:.4g} 1/m), t = {:.3g} … {:.3g} s: growth rate {:.4g} 1/s, phase speed {:.4g} m/s{}\n",
+               wavenumber, mode.from, mode.to, mode.growth_rate, mode.phase_speed, theory);
+  }
   fmt::print("  wrote {}/{{history.csv,fields.h5,fields.xmf,snapshot.csv,summary.json{}}} and restart.h5 (--resume goes on from it)\n",
              out.string(), request.plot ? ",snapshot.png" : "");
   if (!rep.completed) {

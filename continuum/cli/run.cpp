@@ -45,6 +45,14 @@ struct RunArgs {
   bool plot = true;
   int modes = 6;
   int waves = 16;  // wavenumbers of the full model's downslope waves (0: none)
+  std::string wave_top = "free_surface", wave_terms = "full";  // the waves' top and x-terms (waves.hpp)
+  WaveOptions wave_options() const {
+    return {wave_top == "lid" ? WaveTop::lid : WaveTop::free_surface, wave_terms == "plane2d" ? WaveTerms::plane2d() : WaveTerms::full()};
+  }
+  std::string wave_model() const {
+    return fmt::format("{}, {}", wave_terms == "plane2d" ? "the (x, z) box's x-terms" : "full model",
+                       wave_top == "lid" ? "under a lid" : "free surface");
+  }
 };
 
 // The case with --set and --cells (the shared prologue), and the transient's regularisation of the
@@ -112,8 +120,9 @@ void write_depth_modes(const StabilityResult& r, const TransientProblem& problem
 // The full model's downslope waves: waves.csv (per wavenumber, the leading eigenvalue and the count
 // of growing modes), waves_mode.csv (the leading mode where the growth is largest) and the summary.
 nlohmann::json write_waves(const WaveDispersion& wd, const TransientProblem& problem, const fs::path& out,
-                           std::string& line) {
+                           const RunArgs& args, std::string& line) {
   const Scene& scene = problem.scene();
+  const std::string model = args.wave_model();
   {
     auto f = fmt::output_file((out / "waves.csv").string());
     f.print("wavenumber_1_m,kh,wavelength_m,growth_rate_1_s,angular_frequency_1_s,phase_speed_m_s,unstable_modes\n");
@@ -124,7 +133,9 @@ nlohmann::json write_waves(const WaveDispersion& wd, const TransientProblem& pro
     }
   }
   nlohmann::json j;
-  j["model"] = "the full model linearised at wavenumber k, with a free surface (wave_stability.hpp)";
+  j["model"] = model + ", linearised at wavenumber k (stability/waves.hpp)";
+  j["top"] = args.wave_top;
+  j["terms"] = args.wave_terms;
   j["verdict"] = to_string(wd.verdict());
   j["wavenumbers"] = wd.spectra.size();
   j["kh_range"] = {wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth};
@@ -139,7 +150,7 @@ nlohmann::json write_waves(const WaveDispersion& wd, const TransientProblem& pro
       kh_hi = w.wavenumber * scene.depth;
     }
   // The leading mode where the growth is largest, recomputed with its eigenvector.
-  const WaveOperator op = wave_operator(problem, wd.equilibrium, wd.most_unstable_wavenumber);
+  const WaveOperator op = wave_operator(problem, wd.equilibrium, wd.most_unstable_wavenumber, args.wave_options());
   const WaveSpectrum lead = wave_spectrum(op, true);
   double share = NAN;
   wave_mode_profiles(problem, op, lead.leading_vector, share).write_csv((out / "waves_mode.csv").string());
@@ -151,15 +162,15 @@ nlohmann::json write_waves(const WaveDispersion& wd, const TransientProblem& pro
   const double kh_best = wd.most_unstable_wavenumber * scene.depth;
   if (wd.unstable_wavenumbers > 0) {
     j["unstable_kh"] = {kh_lo, kh_hi};
-    line = fmt::format("  downslope waves (full model, k h = {:g} … {:g}, {} wavenumbers): unstable at {} of them, "
+    line = fmt::format("  downslope waves ({}, k h = {:g} … {:g}, {} wavenumbers): unstable at {} of them, "
                        "k h {:.3g} … {:.3g}; growth up to {:.4g} 1/s at k h = {:.3g} (wavelength {:.3g} m, phase speed {:.4g} m/s)\n",
-                       wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth,
+                       model, wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth,
                        wd.spectra.size(), wd.unstable_wavenumbers, kh_lo, kh_hi, wd.max_growth_rate, kh_best,
                        2.0 * M_PI / wd.most_unstable_wavenumber, lead.leading_phase_speed);
   } else {
-    line = fmt::format("  downslope waves (full model, k h = {:g} … {:g}, {} wavenumbers): stable; the least damped at k h = {:.3g}, "
+    line = fmt::format("  downslope waves ({}, k h = {:g} … {:g}, {} wavenumbers): stable; the least damped at k h = {:.3g}, "
                        "Re λ = {:.4g} 1/s\n",
-                       wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth,
+                       model, wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth,
                        wd.spectra.size(), kh_best, wd.max_growth_rate);
   }
   return j;
@@ -498,8 +509,9 @@ int run_stability(const RunArgs& args) {
     waves_line = "  downslope waves (full model): not computed for a dry scene (its top is the lid over a dilute atmosphere, no free surface)\n";
   } else if (!args.long_waves_only && args.waves > 0) {
     try {
-      const WaveDispersion wd = wave_dispersion(problem, y, default_wavenumbers(scene.depth, scene.grains.diameter, args.waves));
-      j["waves"] = write_waves(wd, problem, out, waves_line);
+      const WaveDispersion wd = wave_dispersion(problem, y, default_wavenumbers(scene.depth, scene.grains.diameter, args.waves),
+                                                args.wave_options());
+      j["waves"] = write_waves(wd, problem, out, args, waves_line);
     } catch (const std::exception& e) {
       waves_error = e.what();
       j["waves"] = {{"error", waves_error}};
@@ -586,6 +598,14 @@ void add_stability_command(CLI::App& app) {
                   "downslope waves in the full model at this many wavenumbers, k h log-spaced from 1e-3 to 1e2 or to a "
                   "wavelength of 10 grain diameters, whichever is longer (0: none)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--top", args->wave_top,
+                  "the full model's waves: under the water's free surface, or under a lid (the (x, z) box's top: "
+                  "docs/plane2d.md) [free_surface]")
+      ->check(CLI::IsMember({"free_surface", "lid"}));
+  cmd->add_option("--terms", args->wave_terms,
+                  "the full model's waves: all of its x-terms, or only those the (x, z) box has (its linear waves' limit "
+                  "as Δx → 0) [full]")
+      ->check(CLI::IsMember({"full", "plane2d"}));
   cmd->add_flag("--family-differences", args->family_differences,
                 "long waves: the steady family's derivatives by solved neighbours at ±0.1 % (the check), not by its "
                 "tangent at the flow");

@@ -11,6 +11,10 @@
 
 namespace gwflow {
 namespace {
+// Rejections of one step, its nonlinear failures included, before the run gives up: each cuts the
+// step at least fourfold, so 50 span far more than any step's range (and TSAdapt's floor of
+// 1e-14 s, at which PETSc would otherwise retry without end).
+constexpr int kMaxRejectionsPerStep = 50;
 
 void check(PetscErrorCode code, const char* what) {
   if (code) throw std::runtime_error(fmt::format("PETSc: {} failed (error {})", what, static_cast<int>(code)));
@@ -378,7 +382,8 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   TSSetMaxSteps(ts, options.max_steps);
   TSSetExactFinalTime(ts, TS_EXACTFINALTIME_MATCHSTEP);
   TSSetMaxSNESFailures(ts, -1);
-  TSSetMaxStepRejections(ts, -1);
+  TSSetMaxStepRejections(ts, kMaxRejectionsPerStep);
+  TSSetErrorIfStepFails(ts, PETSC_FALSE);  // the report says why it stopped
   TSSetTolerances(ts, 0.0, atol, 0.0, rtol);
   TSAdapt adapt;
   TSGetAdapt(ts, &adapt);
@@ -410,8 +415,9 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   const PetscErrorCode solved = TSSolve(ts, U);
   TSConvergedReason reason;
   TSGetConvergedReason(ts, &reason);
-  PetscReal t_end;
+  PetscReal t_end, last_step;
   TSGetTime(ts, &t_end);
+  TSGetTimeStep(ts, &last_step);
   PetscInt steps, rejected, nonlinear, linear, failures;
   TSGetStepNumber(ts, &steps);
   TSGetStepRejections(ts, &rejected);
@@ -432,6 +438,9 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   report.completed = solved == 0 && !c.stopped && (reason == TS_CONVERGED_TIME || reason == TS_CONVERGED_ITS);
   if (solved) report.message = fmt::format("PETSc's TSSolve failed at t = {:.6g} s (error {})", t_end, static_cast<int>(solved));
   else if (c.stopped) report.message = fmt::format("stopped at t = {:.6g} s", t_end);
+  else if (reason == TS_DIVERGED_STEP_REJECTED)
+    report.message = fmt::format("the integration stopped at t = {:.6g} s: one step was rejected {} times (the time step fell to {:.3g} s)",
+                                 t_end, kMaxRejectionsPerStep, last_step);
   else if (!report.completed) report.message = fmt::format("the integration stopped at t = {:.6g} s: {}", t_end, TSConvergedReasons[reason]);
   state = gather(c.da, U, true, c.rank);
   if (c.work) VecDestroy(&c.work);

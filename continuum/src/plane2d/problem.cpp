@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 
 #include "gwflow/continuum/plane2d/reconstruction.hpp"
@@ -43,6 +44,22 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
     if (!std::isfinite(f.cells[k].pressure) || !std::isfinite(f.cells[k].theta)) f.admissible = false;
   }
   if (wet) f.discharge = y[index_discharge_sum(N - 1)];
+  // The normal velocities at the faces 0…N (0 at the bed and, under the lid, at the top; the
+  // fluid's from the mixture's flux j = αs w_s + αf w_f), and the normal stresses' viscosities.
+  std::vector<double> ws(N + 1, 0.0), wf(N + 1, 0.0);
+  for (int k = 1; k < N; ++k) ws[k] = y[col.index_ws(k)];
+  for (int k = 1; k <= N && wet; ++k) {
+    const double a = k < N ? 0.5 * (f.alpha[k - 1] + f.alpha[k]) : f.alpha[N - 1];
+    wf[k] = (y[index_mixture_flux(k - 1)] - a * ws[k]) / (1.0 - a);
+  }
+  f.viscosity.resize(N);
+  f.solid_divergence.resize(N);
+  f.fluid_divergence.assign(N, 0.0);
+  for (int k = 0; k < N; ++k) {
+    f.viscosity[k] = col.normal_viscosity(f.cells, ws, k);
+    f.solid_divergence[k] = (ws[k + 1] - ws[k]) / g.widths[k];
+    if (wet) f.fluid_divergence[k] = (wf[k + 1] - wf[k]) / g.widths[k];
+  }
   f.lid_pressure = y[index_lid_pressure()] * lid_pressure_scale();
   return f;
 }
@@ -147,6 +164,20 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
   for (int f = 1; f < N; ++f) F[col.index_volume(f)] += y[index_solid_sum(f - 1)] / u_scale;
   F[index_top_volume()] = (yp[index_top_volume()] + y[index_solid_sum(N - 1)]) / u_scale;
   const double lid_gradient = (here.lid_pressure - left.lid_pressure) / dx_;
+  // τ_xx at the face between columns m and m + 1 at level k (Eq. 15), the viscosities and ∂w/∂z
+  // the two columns' means.
+  const double mu_water = wet ? s.fluid_properties.viscosity : 0.0;
+  auto solid_normal_stress = [&](int m, int k) {
+    const ColumnFields &a = around.at(m), &b = around.at(m + 1);
+    const double mu = 0.5 * (a.viscosity[k].total + b.viscosity[k].total), bulk = 0.5 * (a.viscosity[k].bulk + b.viscosity[k].bulk);
+    const double D = (b.cells[k].us - a.cells[k].us) / dx_, E = 0.5 * (a.solid_divergence[k] + b.solid_divergence[k]);
+    return mu * (4.0 / 3.0 * D - 2.0 / 3.0 * E) + bulk * (D + E);
+  };
+  auto fluid_normal_stress = [&](int m, int k) {
+    const ColumnFields &a = around.at(m), &b = around.at(m + 1);
+    const double D = (b.cells[k].uf - a.cells[k].uf) / dx_, E = 0.5 * (a.fluid_divergence[k] + b.fluid_divergence[k]);
+    return 0.5 * (a.cells[k].alpha_f + b.cells[k].alpha_f) * mu_water * (4.0 / 3.0 * D - 2.0 / 3.0 * E);
+  };
   for (int k = 0; k < N; ++k) {
     const CellState<double>& c = here.cells[k];
     const double dz = g.widths[k];
@@ -157,7 +188,8 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     if (s.closures.pressure_gradient == PressureGradientModel::alpha_only)
       pressure_change -= (c.pressure - c.p_f) / c.theta * (right.cells[k].theta - left.cells[k].theta);
     F[col.index_us(k)] += (rho_s * (down[k].solid_momentum - up[k].solid_momentum) / dx_ + c.alpha * lid_gradient +
-                           pressure_change / (2.0 * dx_)) / x_scale;
+                           pressure_change / (2.0 * dx_) - (solid_normal_stress(0, k) - solid_normal_stress(-1, k)) / dx_) /
+                          x_scale;
     if (wet) {
       // The fluid's normal flux j − αs w_s: the column carries −αs w_s, here the part j adds.
       auto carried = [&](int f) {
@@ -166,11 +198,24 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
         return j[f] * smooth_upwind::face_value(smooth_upwind::weight(j[f], width), below, above);
       };
       F[col.index_uf(k)] += (rho_f * (down[k].fluid_momentum - up[k].fluid_momentum) / dx_ +
-                             rho_f * (carried(k + 1) - carried(k)) / dz + c.alpha_f * lid_gradient) / x_scale;
+                             rho_f * (carried(k + 1) - carried(k)) / dz + c.alpha_f * lid_gradient -
+                             (fluid_normal_stress(0, k) - fluid_normal_stress(-1, k)) / dx_) / x_scale;
     }
-    F[col.index_log_theta(k)] += (1.5 * rho_s * (down[k].fluctuation - up[k].fluctuation) / dx_ +
-                                  (c.pressure - c.p_f) * (right.cells[k].us - left.cells[k].us) / (2.0 * dx_)) / theta_scale;
+    // The production of the normal stresses' x-parts, τ_xx ∂u_s/∂x + the ∂u_s/∂x part of τ_zz
+    // times ∂w_s/∂z, with the collisional viscosity as the column's normal production.
+    const double D = (right.cells[k].us - left.cells[k].us) / (2.0 * dx_), E = here.solid_divergence[k];
+    const TransientProblem::NormalViscosity& mu = here.viscosity[k];
+    const double production = mu.collisional * (4.0 / 3.0) * (D * D - D * E) + mu.bulk * (D * D + 2.0 * D * E);
+    F[col.index_log_theta(k)] += (1.5 * rho_s * (down[k].fluctuation - up[k].fluctuation) / dx_ + (c.pressure - c.p_f) * D -
+                                  production) / theta_scale;
   }
+  // The ∂u_s/∂x part of the grains' τ_zz, (λ − 2/3 μs) ∂u_s/∂x, differenced across each inner face
+  // in the normal rows.
+  auto normal_part = [&](int k) {
+    const TransientProblem::NormalViscosity& mu = here.viscosity[k];
+    return (mu.bulk - 2.0 / 3.0 * mu.total) * (right.cells[k].us - left.cells[k].us) / (2.0 * dx_);
+  };
+  for (int f = 1; f < N; ++f) F[col.index_ws(f)] -= (normal_part(f) - normal_part(f - 1)) / g.face_spacing[f] / x_scale;
   // The lid: the columns' discharges equal (the first column's row fixes the pressure's level).
   F[index_lid_pressure()] = (!wet || i == 0) ? y[index_lid_pressure()]
                                              : (right.discharge - here.discharge) / (u_scale * s.depth);
@@ -305,6 +350,7 @@ PlaneHistory plane_history(const PlaneProblem& problem, double t, const std::vec
   h.time = t;
   h.inventory_min = INFINITY;
   h.inventory_max = -INFINITY;
+  std::complex<double> mode = 0.0;
   for (int i = 0; i < problem.columns(); ++i) {
     const double* y = state.data() + static_cast<size_t>(n) * i;
     const std::vector<double> a = col.solid_fractions(y, y[problem.index_top_volume()]);
@@ -322,7 +368,11 @@ PlaneHistory plane_history(const PlaneProblem& problem, double t, const std::vec
     }
     h.inventory_min = std::min(h.inventory_min, y[problem.index_top_volume()]);
     h.inventory_max = std::max(h.inventory_max, y[problem.index_top_volume()]);
+    const double phase = -2.0 * M_PI * s.domain.perturbation_wavelengths * problem.x_centre(i) / s.domain.length;
+    mode += (2.0 / problem.columns()) * y[problem.index_top_volume()] * std::complex<double>(std::cos(phase), std::sin(phase));
   }
+  h.mode_amplitude = std::abs(mode);
+  h.mode_phase = std::arg(mode);
   h.solid_discharge /= s.domain.length;
   h.fluid_discharge /= s.domain.length;
   return h;

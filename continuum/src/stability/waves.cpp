@@ -55,7 +55,8 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
   const double x_scale = rho_s * grav, theta_scale = rho_s * grav * std::sqrt(grav * d);
   const double cos_t = std::cos(s.slope);
   const double total = s.mean_solid_fraction * h;
-  const bool lid = options.top == WaveTop::lid, full = options.terms == WaveTerms::full;
+  const bool lid = options.top == WaveTop::lid;
+  const WaveTerms& terms_x = options.terms;
   if (!(k >= 0.0) || !std::isfinite(k)) throw std::invalid_argument(fmt::format("wave_operator: the wavenumber must be ≥ 0 and finite, not {}", k));
 
   if (!wet)
@@ -186,7 +187,7 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
   for (int f = 1; f < N; ++f) {
     tau_s[f] = face_delta(f, face[f].flux.solid_stress);
     tau_f[f] = face_delta(f, face[f].flux.fluid_stress);
-    if (full) {  // the ∂w/∂x parts
+    if (terms_x.shear_stress_x) {  // the ∂w/∂x parts
       tau_s[f] += ik * face[f].flux.solid_stress.v[8] * W(f);
       tau_f[f] += ik * (face[f].b * mu_water) * X[f];
     }
@@ -199,8 +200,8 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
   // lid, where it is the lid's pressure); the box's terms keep the surface's value at every height.
   std::vector<Form> P0(N + 1, zero), P1(N + 1, zero);
   P0[N] = (lid ? rho_s * grav * h : rho_f * grav * cos_t) * unit(iE);
-  for (int f = N; f >= 1 && !full; --f) P0[f - 1] = P0[N];
-  for (int f = N; f >= 1 && full; --f) {
+  for (int f = N; f >= 1 && !terms_x.nonhydrostatic; --f) P0[f - 1] = P0[N];
+  for (int f = N; f >= 1 && terms_x.nonhydrostatic; --f) {
     const bool top = f == N;
     const double delta = top ? 0.5 * dz_top : g.face_spacing[f];
     const double a = top ? cell[N - 1].a : face[f].a, b = 1.0 - a;
@@ -235,9 +236,11 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
                          ? Form((b.c.pressure.v[0] * b.slope) * A(i))
                          : cell_delta(i, b.c.pressure);
     Form xs = rho_s * ik * (2.0 * b.a * us * U(i) + us * us * b.slope * A(i)) + ik * dps;
-    if (full) {  // ∂τ_xx/∂x and the ∂w/∂x part of τ_xz
+    if (terms_x.normal_stress_x) {  // ∂τ_xx/∂x
       xs -= -(4.0 / 3.0) * k2 * b.mu * U(i) - (2.0 / 3.0) * ik * b.mu * dWdz;
       if (b.bulk > 0.0) xs -= ik * b.bulk * (ik * U(i) + dWdz);
+    }
+    if (terms_x.shear_stress_x) {  // the ∂w/∂x part of τ_xz
       if (i + 1 < N) xs -= ik * face[i + 1].flux.solid_stress.v[8] * W(i + 1) / dz;
       if (i > 0) xs += ik * face[i].flux.solid_stress.v[8] * W(i) / dz;
     }
@@ -250,8 +253,9 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     Form xf = rho_f * ik * (2.0 * bf * uf * V(i) - uf * uf * b.slope * A(i));
     const double uf_up = i + 1 < N ? face[i + 1].uf : uf, uf_lo = i > 0 ? face[i].uf : 0.0;
     xf += rho_f * (j[i + 1] * uf_up - j[i] * uf_lo) / dz;  // the normal flux beyond αf w_f = −αs w_s
-    if (full) {
+    if (terms_x.normal_stress_x)
       xf -= -(4.0 / 3.0) * k2 * bf * mu_water * V(i) - (2.0 / 3.0) * ik * bf * mu_water * (X[i + 1] - X[i]) / dz;
+    if (terms_x.shear_stress_x) {
       if (i + 1 < N) xf -= ik * face[i + 1].b * mu_water * X[i + 1] / dz;
       if (i > 0) xf += ik * face[i].b * mu_water * X[i] / dz;
     }
@@ -263,8 +267,8 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     const double collisional_pressure = b.c.pressure.a - b.c.p_f.a;
     Form th = 1.5 * rho_s * ik * (b.a * us * theta * T(i) + b.a * theta * U(i) + us * theta * b.slope * A(i)) +
               collisional_pressure * ik * U(i);
-    if (full) {  // conduction along x, the ∂w/∂x part of the production
-      th -= -k2 * b.c.kappa.a * theta * T(i);
+    if (terms_x.conduction_x) th -= -k2 * b.c.kappa.a * theta * T(i);
+    if (terms_x.shear_stress_x) {  // the ∂w/∂x part of the production
       if (i > 0) th -= 0.5 * g.face_spacing[i] * face[i].flux.production.v[8] * ik * W(i) / dz;
       if (i + 1 < N) th -= 0.5 * g.face_spacing[i + 1] * face[i + 1].flux.production.v[8] * ik * W(i + 1) / dz;
     }
@@ -279,13 +283,14 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     // The fluid's part of the eliminated pair: its drag (and below, its inertia) on the flux j
     // beyond αf w_f = −αs w_s.
     Form zr = -(face[f].K / b) * j[f] / b;
-    if (full) {
-      // Advection, ∂τ_zx/∂x, the ∂u_s/∂x part of τ_zz (Eq. 15, and Lun's bulk viscosity)
-      // differenced across the face, and the fluid's advection and ∂τ_f,zx/∂x.
-      zr += rho_s * a * ik * face[f].us * W(f) - ik * tau_s[f];
+    // Advection of both phases' w along x.
+    if (terms_x.normal_advection) zr += rho_s * a * ik * face[f].us * W(f) - a * rho_f * ik * face[f].uf * X[f];
+    // ∂τ_zx/∂x (the grains' and the fluid's).
+    if (terms_x.shear_stress_x) zr += -ik * tau_s[f] + (a / b) * ik * tau_f[f];
+    if (terms_x.normal_stress_x) {
+      // The ∂u_s/∂x part of τ_zz (Eq. 15, and Lun's bulk viscosity), differenced across the face.
       auto normal_part = [&](int i) -> Form { return (-(2.0 / 3.0) * cell[i].mu + cell[i].bulk) * ik * U(i); };
       zr -= (normal_part(f) - normal_part(f - 1)) / delta;
-      zr += -a * rho_f * ik * face[f].uf * X[f] + (a / b) * ik * tau_f[f];
     }
     M.row(problem.index_ws(f)) += -a * rho_f * j[f] / b / x_scale;
     J.row(problem.index_ws(f)) += zr / x_scale;

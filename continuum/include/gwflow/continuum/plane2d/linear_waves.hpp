@@ -7,7 +7,7 @@
 // column's own rates only). Its eigenvalues are the growth rates a small perturbation of
 // wavenumber k has in the box, its downslope scheme's error included: as Δx → 0 they
 // tend to the wave analysis's under the lid with the box's terms (stability/waves.hpp,
-// WaveTop::lid, WaveTerms::plane2d), and a run of the box follows them while the perturbation is
+// WaveTop::lid, WaveTerms::plane2d()), and a run of the box follows them while the perturbation is
 // small.
 #include <vector>
 

@@ -31,12 +31,15 @@
 //     and the row it leaves out follows from the others), and each column's phases feel
 //     −α (p_i+½ − p_i−½)/Δx. The hydrostatic part of p_f has no x-gradient under a flat lid;
 //   - x-momentum (Eqs. 3, 4): advection ∂(ρ α u u)/∂x (the same smooth upwind), the lid's pressure
-//     gradient, and the granular pressure gradient −∂p_s/∂x (centred);
-//   - fluctuation energy (Eq. 12): advection (3/2) ρs ∂(αs u_s Θ)/∂x and the compression work
-//     p_s^c ∂u_s/∂x.
+//     gradient, the granular pressure gradient −∂p_s/∂x (centred), and the normal viscous stresses'
+//     ∂τ_xx/∂x (Eq. 15: τ_xx = μs (4/3 ∂u/∂x − 2/3 ∂w/∂z) + λ ∇·u for the grains, αf μw (…) for the
+//     fluid, at the faces between columns from the columns' means), with the ∂u_s/∂x part of the
+//     grains' τ_zz in the normal rows;
+//   - fluctuation energy (Eq. 12): advection (3/2) ρs ∂(αs u_s Θ)/∂x, the compression work
+//     p_s^c ∂u_s/∂x, and the production of the normal stresses' x-parts.
 // Left out for now (docs/plane2d.md says what each would change): the non-hydrostatic part of the
-// fluid pressure's x-gradient, the stresses' x-derivatives (τ_xx, the ∂w/∂x parts of τ_xz and of the
-// production), the conduction of Θ along x, and a free water surface.
+// fluid pressure's x-gradient, the ∂w/∂x parts of τ_xz and of the production, the conduction of Θ
+// along x, and a free water surface.
 #include <vector>
 
 #include "gwflow/continuum/model/local_physics.hpp"
@@ -75,6 +78,8 @@ class PlaneProblem {
     std::vector<double> alpha;               // raw αs per cell (the fluxes see it)
     std::vector<CellState<double>> cells;    // the closures' states (floored αs)
     std::vector<double> mixture;             // q = αs u_s + αf u_f per cell
+    std::vector<TransientProblem::NormalViscosity> viscosity;  // Eq. 15's per cell
+    std::vector<double> solid_divergence, fluid_divergence;    // ∂w_s/∂z, ∂w_f/∂z per cell [1/s]
     double discharge = 0.0;                  // D at the lid: Q = Σ q Δz [m²/s]
     double lid_pressure = 0.0;               // p at the column's right face [Pa]
     bool admissible = true;
@@ -124,6 +129,10 @@ struct PlaneHistory {
   double fluctuation_energy = 0.0;  // Σ (3/2) ρs αs Θ Δz Δx [J/m]
   double inventory_min = 0.0, inventory_max = 0.0;  // min and max over x of the column's grain volume V_N [m]
   double max_normal_velocity = 0.0;  // max |w_s| [m/s]
+  // The inventory's Fourier coefficient at the perturbation's wavenumber k = 2π m/L
+  // (domain.perturbation_wavelengths): (2/Nx) Σ V_N,i e^{−i k x_i}, its modulus [m] and phase [rad].
+  // A linear wave e^{i k x + λ t} has |·| ∝ e^{Re λ t} and a phase that turns at Im λ.
+  double mode_amplitude = 0.0, mode_phase = 0.0;
 };
 // `state`: all columns' unknowns, column after column.
 PlaneHistory plane_history(const PlaneProblem& problem, double t, const std::vector<double>& state);

@@ -29,7 +29,7 @@
 // (η = 0): the grains do not cross it (w_s = 0 at h), the mixture's normal flux vanishes there
 // (j(h) = 0, i.e. the discharge's perturbation ∫ δq dz = 0 for k > 0), and the fluid pressure at
 // h is the lid's, an unknown of its own (its Lagrange multiplier) where η's slot was.
-// WaveTerms::plane2d keeps only the x-terms the box has (problem.hpp's list), to check the box
+// WaveTerms::plane2d() keeps only the x-terms the box has (problem.hpp's list), to check the box
 // against the analysis: it drops τ_xx, the ∂w/∂x parts of τ_xz and of the production, Θ's
 // conduction along x, the non-hydrostatic part of δp_f (δp_f is the lid's at every height) and
 // every x-term of the normal momentum but the drag and inertia of j.
@@ -51,10 +51,21 @@
 namespace gwflow {
 
 enum class WaveTop { free_surface, lid };
-enum class WaveTerms { full, plane2d };
+// The x-terms the analysis keeps, by group (all of them: the full model).
+struct WaveTerms {
+  bool normal_stress_x = true;   // ∂τ_xx/∂x in the x-momenta, the ∂u/∂x part of τ_zz in the normal one
+  bool shear_stress_x = true;    // the ∂w/∂x part of τ_xz and of the production, ∂τ_zx/∂x in the normal momentum
+  bool conduction_x = true;      // Θ's conduction along x
+  bool normal_advection = true;  // u ∂w/∂x in the normal momentum (both phases)
+  bool nonhydrostatic = true;    // the non-hydrostatic part of δp_f (its x-gradient)
+  static WaveTerms full() { return {}; }
+  // The (x, z) box's (plane2d/problem.hpp).
+  static WaveTerms plane2d() { return {true, false, false, false, false}; }
+  bool all() const { return normal_stress_x && shear_stress_x && conduction_x && normal_advection && nonhydrostatic; }
+};
 struct WaveOptions {
   WaveTop top = WaveTop::free_surface;
-  WaveTerms terms = WaveTerms::full;
+  WaveTerms terms = WaveTerms::full();
 };
 
 // The linearised operator at one wavenumber, in the transient column's unknowns followed by the

@@ -54,12 +54,13 @@ std::complex<double> nearest(const WaveSpectrum& w, std::complex<double> to) {
 }
 
 // Both Table 1 cases at kh = 0.54 (one wavelength of 0.36 m, the rigid case's most unstable with
-// a free surface), Δx = L/48, L/96, L/192, both downslope schemes: the two least damped
-// eigenvalues of the analysis, each met by the box's nearest. Expected: the error falls as Δx^p,
-// p the scheme's order (within ±0.15: measured 0.85–1.01 upwind — the erodible case's least
-// damped mode has a small first-order error, so its coarsest pair is not yet asymptotic — and
-// 1.95–2.04 van Albada), and the Richardson value (2^p λ(Δx/2) − λ(Δx))/(2^p − 1) from the two
-// finest lies within 2e-3 |λ| of the analysis's (measured ≤ 6e-4). A term the box and the
+// a free surface), Δx = L/48 … L/384, both downslope schemes: the two least damped eigenvalues of
+// the analysis, each met by the box's nearest. Expected: the error falls as Δx^p, p the scheme's
+// order, over the two finest pairs (within ±0.15), and the Richardson value
+// (2^p λ(Δx/2) − λ(Δx))/(2^p − 1) from the two finest lies within 2e-3 |λ| of the analysis's.
+// The coarsest pair is printed, not tested: the erodible case's least damped mode has a small
+// first-order error under the upwind scheme (0.12 1/s at L/48, against ~1 for the others), so
+// its second-order part still shows there (order 0.71 from L/48 to L/96). A term the box and the
 // analysis wrote differently would leave an O(1) gap that does not shrink with Δx.
 TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
   const double L = 0.36, k = 2.0 * M_PI / L;
@@ -70,9 +71,9 @@ TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
     const Box coarse = box(file, L / 48, scheme);
     const WaveSpectrum a =
         wave_spectrum(wave_operator(coarse.problem->column(), coarse.equilibrium, k, {WaveTop::lid, WaveTerms::plane2d()}));
-    std::vector<std::complex<double>> lambda[3];
+    std::vector<std::complex<double>> lambda[4];
     int q = 0;
-    for (int nx : {48, 96, 192}) {
+    for (int nx : {48, 96, 192, 384}) {
       const Box b = box(file, L / nx, scheme);
       const WaveSpectrum w = wave_spectrum(plane_wave_operator(*b.problem, b.equilibrium, k));
       for (int m = 0; m < 2; ++m) lambda[q].push_back(nearest(w, a.eigenvalues[m]));
@@ -80,13 +81,15 @@ TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
     }
     for (int m = 0; m < 2; ++m) {
       const std::complex<double> exact = a.eigenvalues[m];
-      const double e0 = std::abs(lambda[0][m] - exact), e1 = std::abs(lambda[1][m] - exact), e2 = std::abs(lambda[2][m] - exact);
-      const std::complex<double> extrapolated = (r * lambda[2][m] - lambda[1][m]) / (r - 1.0);
-      std::printf("%s, %s, mode %d: analysis %.6g %+.6gi; box errors %.3g %.3g %.3g (orders %.3f %.3f); Richardson off by %.2e |λ|\n",
-                  file, scheme, m, exact.real(), exact.imag(), e0, e1, e2, std::log2(e0 / e1), std::log2(e1 / e2),
-                  std::abs(extrapolated - exact) / std::abs(exact));
-      EXPECT_NEAR(std::log2(e0 / e1), order, 0.15);
-      EXPECT_NEAR(std::log2(e1 / e2), order, 0.15);
+      double e[4];
+      for (int l = 0; l < 4; ++l) e[l] = std::abs(lambda[l][m] - exact);
+      const std::complex<double> extrapolated = (r * lambda[3][m] - lambda[2][m]) / (r - 1.0);
+      std::printf("%s, %s, mode %d: analysis %.6g %+.6gi; box errors %.3g %.3g %.3g %.3g (orders %.3f %.3f %.3f); "
+                  "Richardson off by %.2e |λ|\n",
+                  file, scheme, m, exact.real(), exact.imag(), e[0], e[1], e[2], e[3], std::log2(e[0] / e[1]),
+                  std::log2(e[1] / e[2]), std::log2(e[2] / e[3]), std::abs(extrapolated - exact) / std::abs(exact));
+      EXPECT_NEAR(std::log2(e[1] / e[2]), order, 0.15);
+      EXPECT_NEAR(std::log2(e[2] / e[3]), order, 0.15);
       EXPECT_LT(std::abs(extrapolated - exact), 2e-3 * std::abs(exact));
     }
   }

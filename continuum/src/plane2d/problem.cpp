@@ -52,6 +52,8 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
     const double a = k < N ? 0.5 * (f.alpha[k - 1] + f.alpha[k]) : f.alpha[N - 1];
     wf[k] = (y[index_mixture_flux(k - 1)] - a * ws[k]) / (1.0 - a);
   }
+  f.solid_normal_velocity = ws;
+  f.fluid_normal_velocity = wf;
   f.viscosity.resize(N);
   f.solid_divergence.resize(N);
   f.fluid_divergence.assign(N, 0.0);
@@ -173,6 +175,11 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     const double D = (b.cells[k].us - a.cells[k].us) / dx_, E = 0.5 * (a.solid_divergence[k] + b.solid_divergence[k]);
     return mu * (4.0 / 3.0 * D - 2.0 / 3.0 * E) + bulk * (D + E);
   };
+  // Θ's conduction flux κ ∂Θ/∂x at the face between columns m and m + 1 (Eq. 13's κ, their mean).
+  auto conduction = [&](int m, int k) {
+    const CellState<double>&a = around.at(m).cells[k], &b = around.at(m + 1).cells[k];
+    return 0.5 * (a.kappa + b.kappa) * (b.theta - a.theta) / dx_;
+  };
   auto fluid_normal_stress = [&](int m, int k) {
     const ColumnFields &a = around.at(m), &b = around.at(m + 1);
     const double D = (b.cells[k].uf - a.cells[k].uf) / dx_, E = 0.5 * (a.fluid_divergence[k] + b.fluid_divergence[k]);
@@ -207,7 +214,7 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     const TransientProblem::NormalViscosity& mu = here.viscosity[k];
     const double production = mu.collisional * (4.0 / 3.0) * (D * D - D * E) + mu.bulk * (D * D + 2.0 * D * E);
     F[col.index_log_theta(k)] += (1.5 * rho_s * (down[k].fluctuation - up[k].fluctuation) / dx_ + (c.pressure - c.p_f) * D -
-                                  production) / theta_scale;
+                                  production - (conduction(0, k) - conduction(-1, k)) / dx_) / theta_scale;
   }
   // The ∂u_s/∂x part of the grains' τ_zz, (λ − 2/3 μs) ∂u_s/∂x, differenced across each inner face
   // in the normal rows.
@@ -215,7 +222,19 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     const TransientProblem::NormalViscosity& mu = here.viscosity[k];
     return (mu.bulk - 2.0 / 3.0 * mu.total) * (right.cells[k].us - left.cells[k].us) / (2.0 * dx_);
   };
-  for (int f = 1; f < N; ++f) F[col.index_ws(f)] -= (normal_part(f) - normal_part(f - 1)) / g.face_spacing[f] / x_scale;
+  // The advection u ∂w/∂x of both phases at each inner face (centred), the fluid's times αs/αf as
+  // the column eliminates the fluid's pressure.
+  for (int f = 1; f < N; ++f) {
+    const CellState<double>&lo = here.cells[f - 1], &hi = here.cells[f];
+    const double a = 0.5 * (lo.alpha + hi.alpha);
+    const double dws = (right.solid_normal_velocity[f] - left.solid_normal_velocity[f]) / (2.0 * dx_);
+    double advection = rho_s * a * 0.5 * (lo.us + hi.us) * dws;
+    if (wet) {
+      const double dwf = (right.fluid_normal_velocity[f] - left.fluid_normal_velocity[f]) / (2.0 * dx_);
+      advection -= a * rho_f * 0.5 * (lo.uf + hi.uf) * dwf;
+    }
+    F[col.index_ws(f)] += (advection - (normal_part(f) - normal_part(f - 1)) / g.face_spacing[f]) / x_scale;
+  }
   // The lid: the columns' discharges equal (the first column's row fixes the pressure's level).
   F[index_lid_pressure()] = (!wet || i == 0) ? y[index_lid_pressure()]
                                              : (right.discharge - here.discharge) / (u_scale * s.depth);

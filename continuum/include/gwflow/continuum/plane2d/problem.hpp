@@ -33,13 +33,15 @@
 //   - x-momentum (Eqs. 3, 4): advection ∂(ρ α u u)/∂x (the same smooth upwind), the lid's pressure
 //     gradient, the granular pressure gradient −∂p_s/∂x (centred), and the normal viscous stresses'
 //     ∂τ_xx/∂x (Eq. 15: τ_xx = μs (4/3 ∂u/∂x − 2/3 ∂w/∂z) + λ ∇·u for the grains, αf μw (…) for the
-//     fluid, at the faces between columns from the columns' means), with the ∂u_s/∂x part of the
-//     grains' τ_zz in the normal rows;
+//     fluid, at the faces between columns from the columns' means);
+//   - normal momentum (the column's, the fluid pressure eliminated): the ∂u_s/∂x part of the
+//     grains' τ_zz, and the advection u ∂w/∂x of both phases (centred);
 //   - fluctuation energy (Eq. 12): advection (3/2) ρs ∂(αs u_s Θ)/∂x, the compression work
-//     p_s^c ∂u_s/∂x, and the production of the normal stresses' x-parts.
+//     p_s^c ∂u_s/∂x, the production of the normal stresses' x-parts, and the conduction
+//     ∂(κ ∂Θ/∂x)/∂x (Eq. 13's κ, the columns' mean at each face).
 // Left out for now (docs/plane2d.md says what each would change): the non-hydrostatic part of the
-// fluid pressure's x-gradient, the ∂w/∂x parts of τ_xz and of the production, the conduction of Θ
-// along x, and a free water surface.
+// fluid pressure's x-gradient, the ∂w/∂x parts of τ_xz and of the production, and a free water
+// surface.
 #include <vector>
 
 #include "gwflow/continuum/model/local_physics.hpp"
@@ -80,6 +82,7 @@ class PlaneProblem {
     std::vector<double> mixture;             // q = αs u_s + αf u_f per cell
     std::vector<TransientProblem::NormalViscosity> viscosity;  // Eq. 15's per cell
     std::vector<double> solid_divergence, fluid_divergence;    // ∂w_s/∂z, ∂w_f/∂z per cell [1/s]
+    std::vector<double> solid_normal_velocity, fluid_normal_velocity;  // w_s, w_f at the faces 0…N
     double discharge = 0.0;                  // D at the lid: Q = Σ q Δz [m²/s]
     double lid_pressure = 0.0;               // p at the column's right face [Pa]
     bool admissible = true;

@@ -60,7 +60,7 @@ std::complex<double> nearest(const WaveSpectrum& w, std::complex<double> to) {
 // (2^p λ(Δx/2) − λ(Δx))/(2^p − 1) from the two finest lies within 2e-3 |λ| of the analysis's.
 // The coarsest pair is printed, not tested: the erodible case's least damped mode has a small
 // first-order error under the upwind scheme (0.12 1/s at L/48, against ~1 for the others), so
-// its second-order part still shows there (order 0.71 from L/48 to L/96). A term the box and the
+// its second-order part still shows there (order 1.15 from L/48 to L/96, then 1.07 and 1.03). A term the box and the
 // analysis wrote differently would leave an O(1) gap that does not shrink with Δx.
 TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
   const double L = 0.36, k = 2.0 * M_PI / L;

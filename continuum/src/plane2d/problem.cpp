@@ -150,6 +150,17 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     top.mixture_flux = j.data();
     top.mixture_flux_rate = j_rate.data();
   }
+  // ∂w/∂x at the column's inner faces (centred), which the column's face shear rates take: the
+  // ∂w/∂x parts of τ_xz and of the shear production (Eqs. 8, 12, 15).
+  thread_local std::vector<double> dws_dx, dwf_dx;
+  dws_dx.assign(N + 1, 0.0);
+  dwf_dx.assign(N + 1, 0.0);
+  for (int f = 1; f < N; ++f) {
+    dws_dx[f] = (right.solid_normal_velocity[f] - left.solid_normal_velocity[f]) / (2.0 * dx_);
+    if (wet) dwf_dx[f] = (right.fluid_normal_velocity[f] - left.fluid_normal_velocity[f]) / (2.0 * dx_);
+  }
+  top.solid_shear_x = dws_dx.data();
+  if (wet) top.fluid_shear_x = dwf_dx.data();
   if (!col.residual(y, yp, F, top)) return false;
 
   // The sums' recursions, cell by cell up the column (the sums below the bed are 0).
@@ -222,18 +233,32 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     const TransientProblem::NormalViscosity& mu = here.viscosity[k];
     return (mu.bulk - 2.0 / 3.0 * mu.total) * (right.cells[k].us - left.cells[k].us) / (2.0 * dx_);
   };
-  // The advection u ∂w/∂x of both phases at each inner face (centred), the fluid's times αs/αf as
-  // the column eliminates the fluid's pressure.
+  // τ_zx at the corner between columns m and m + 1 on inner face f (Eqs. 8, 15): the face flux of
+  // the four cells' means at γ̇ = ∂u/∂z (the two columns' mean) + ∂w/∂x (across the corner).
+  auto corner_stress = [&](int m, int f) {
+    const ColumnFields &A = around.at(m), &B = around.at(m + 1);
+    const CellState<double>&a0 = A.cells[f - 1], &a1 = A.cells[f], &b0 = B.cells[f - 1], &b1 = B.cells[f];
+    auto mean = [&](double CellState<double>::*q) { return 0.25 * (a0.*q + a1.*q + b0.*q + b1.*q); };
+    const double delta = g.face_spacing[f];
+    const double shear = 0.5 * (a1.us - a0.us + b1.us - b0.us) / delta +
+                         (B.solid_normal_velocity[f] - A.solid_normal_velocity[f]) / dx_;
+    const double fluid_shear = wet ? 0.5 * (a1.uf - a0.uf + b1.uf - b0.uf) / delta +
+                                         (B.fluid_normal_velocity[f] - A.fluid_normal_velocity[f]) / dx_
+                                   : 0.0;
+    return face_flux(s, shear, mean(&CellState<double>::mu_c), mean(&CellState<double>::p_f),
+                     mean(&CellState<double>::alpha_f), fluid_shear, 0.0, 0.0);
+  };
+  // At each inner face: the advection u ∂w/∂x of both phases (centred) and ∂τ_zx/∂x, the fluid's
+  // parts times αs/αf as the column eliminates the fluid's pressure.
   for (int f = 1; f < N; ++f) {
     const CellState<double>&lo = here.cells[f - 1], &hi = here.cells[f];
     const double a = 0.5 * (lo.alpha + hi.alpha);
-    const double dws = (right.solid_normal_velocity[f] - left.solid_normal_velocity[f]) / (2.0 * dx_);
-    double advection = rho_s * a * 0.5 * (lo.us + hi.us) * dws;
-    if (wet) {
-      const double dwf = (right.fluid_normal_velocity[f] - left.fluid_normal_velocity[f]) / (2.0 * dx_);
-      advection -= a * rho_f * 0.5 * (lo.uf + hi.uf) * dwf;
-    }
-    F[col.index_ws(f)] += (advection - (normal_part(f) - normal_part(f - 1)) / g.face_spacing[f]) / x_scale;
+    const FaceFlux<double> up_corner = corner_stress(-1, f), down_corner = corner_stress(0, f);
+    double momentum = rho_s * a * 0.5 * (lo.us + hi.us) * dws_dx[f] - (down_corner.solid_stress - up_corner.solid_stress) / dx_;
+    if (wet)
+      momentum += -a * rho_f * 0.5 * (lo.uf + hi.uf) * dwf_dx[f] +
+                  a / (1.0 - a) * (down_corner.fluid_stress - up_corner.fluid_stress) / dx_;
+    F[col.index_ws(f)] += (momentum - (normal_part(f) - normal_part(f - 1)) / g.face_spacing[f]) / x_scale;
   }
   // The lid: the columns' discharges equal (the first column's row fixes the pressure's level).
   F[index_lid_pressure()] = (!wet || i == 0) ? y[index_lid_pressure()]

@@ -48,7 +48,7 @@ void SteadyProblem::set_grid(Grid grid) {
 
 template <class T>
 void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>* b, const CellState<T>& c,
-                               const CellState<T>* a, T* out) const {
+                               const CellState<T>* a, T* out, const double* shear_x) const {
   using std::exp;
   using std::log;
   using std::sinh;
@@ -68,9 +68,13 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   T production_dz(0.0), shear_squared_dz(0.0);
   if (has_prev) {
     const double delta = grid_.face_spacing[i];
-    const T shear = (c.us - b->us) / delta;
+    T shear = (c.us - b->us) / delta, fluid_shear = (c.uf - b->uf) / delta;
+    if (shear_x) {
+      shear += shear_x[0];
+      fluid_shear += shear_x[1];
+    }
     lower = face_flux(s, shear, T(0.5 * (c.mu_c + b->mu_c)), T(0.5 * (c.p_f + b->p_f)),
-                      T(0.5 * (c.alpha_f + b->alpha_f)), T((c.uf - b->uf) / delta), T(0.5 * (c.kappa + b->kappa)),
+                      T(0.5 * (c.alpha_f + b->alpha_f)), fluid_shear, T(0.5 * (c.kappa + b->kappa)),
                       T((c.theta - b->theta) / delta));
     production_dz += 0.5 * delta * lower.production;
     if (needs_shear) shear_squared_dz += 0.5 * delta * shear * shear;
@@ -101,9 +105,13 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   }
   if (has_next) {
     const double delta = grid_.face_spacing[i + 1];
-    const T shear = (a->us - c.us) / delta;
+    T shear = (a->us - c.us) / delta, fluid_shear = (a->uf - c.uf) / delta;
+    if (shear_x) {
+      shear += shear_x[2];
+      fluid_shear += shear_x[3];
+    }
     upper = face_flux(s, shear, T(0.5 * (c.mu_c + a->mu_c)), T(0.5 * (c.p_f + a->p_f)),
-                      T(0.5 * (c.alpha_f + a->alpha_f)), T((a->uf - c.uf) / delta), T(0.5 * (c.kappa + a->kappa)),
+                      T(0.5 * (c.alpha_f + a->alpha_f)), fluid_shear, T(0.5 * (c.kappa + a->kappa)),
                       T((a->theta - c.theta) / delta));
     production_dz += 0.5 * delta * upper.production;
     if (needs_shear) shear_squared_dz += 0.5 * delta * shear * shear;
@@ -178,8 +186,9 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
 }
 
 void SteadyProblem::cell_rows(int i, const BlockVars<double>& v, const CellState<double>* below,
-                              const CellState<double>& cell, const CellState<double>* above, double out[7]) const {
-  cell_block(i, v, below, cell, above, out);
+                              const CellState<double>& cell, const CellState<double>* above, double out[7],
+                              const double* shear_x) const {
+  cell_block(i, v, below, cell, above, out, shear_x);
 }
 
 int SteadyProblem::index_cell_wall_slip(int i) const {

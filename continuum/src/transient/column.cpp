@@ -191,7 +191,17 @@ bool TransientProblem::residual(const double* y, const double* yp, double* F, co
     const BlockVars<double> v{std::log(P_below[i]), std::log(P_above[i]), y[index_log_theta(i)],
                               y[upper_wall ? index_upper_wall_slip() : index_wall_slip()],
                               y[upper_wall ? index_upper_wall_log_theta() : index_wall_log_theta()]};
-    steady_.cell_rows(i, v, i > 0 ? &c[i - 1] : nullptr, c[i], i + 1 < N ? &c[i + 1] : nullptr, out);
+    double shear_x[4] = {0.0, 0.0, 0.0, 0.0};
+    if (top.solid_shear_x) {  // inner faces only: w vanishes along the bed and the lid
+      if (i > 0) shear_x[0] = top.solid_shear_x[i];
+      if (i + 1 < N) shear_x[2] = top.solid_shear_x[i + 1];
+    }
+    if (top.fluid_shear_x) {
+      if (i > 0) shear_x[1] = top.fluid_shear_x[i];
+      if (i + 1 < N) shear_x[3] = top.fluid_shear_x[i + 1];
+    }
+    steady_.cell_rows(i, v, i > 0 ? &c[i - 1] : nullptr, c[i], i + 1 < N ? &c[i + 1] : nullptr, out,
+                      top.solid_shear_x || top.fluid_shear_x ? shear_x : nullptr);
     const double dz = grid_.widths[i];
     // Advected face values upwind, as αs's: a face mean lets a cell with Θ ≪ its neighbour's
     // export more fluctuation energy than it holds, and ln Θ ran to −600 in the shear band under a

@@ -33,15 +33,16 @@
 //   - x-momentum (Eqs. 3, 4): advection ∂(ρ α u u)/∂x (the same smooth upwind), the lid's pressure
 //     gradient, the granular pressure gradient −∂p_s/∂x (centred), and the normal viscous stresses'
 //     ∂τ_xx/∂x (Eq. 15: τ_xx = μs (4/3 ∂u/∂x − 2/3 ∂w/∂z) + λ ∇·u for the grains, αf μw (…) for the
-//     fluid, at the faces between columns from the columns' means);
+//     fluid, at the faces between columns from the columns' means); the shear stresses at the
+//     column's faces take γ̇ = ∂u/∂z + ∂w/∂x (∂w/∂x centred), as does the shear production;
 //   - normal momentum (the column's, the fluid pressure eliminated): the ∂u_s/∂x part of the
-//     grains' τ_zz, and the advection u ∂w/∂x of both phases (centred);
+//     grains' τ_zz, the advection u ∂w/∂x of both phases (centred), and ∂τ_zx/∂x from τ_zx at
+//     the corners between columns (the four cells' means, γ̇ = ∂u/∂z + ∂w/∂x across the corner);
 //   - fluctuation energy (Eq. 12): advection (3/2) ρs ∂(αs u_s Θ)/∂x, the compression work
 //     p_s^c ∂u_s/∂x, the production of the normal stresses' x-parts, and the conduction
 //     ∂(κ ∂Θ/∂x)/∂x (Eq. 13's κ, the columns' mean at each face).
 // Left out for now (docs/plane2d.md says what each would change): the non-hydrostatic part of the
-// fluid pressure's x-gradient, the ∂w/∂x parts of τ_xz and of the production, and a free water
-// surface.
+// fluid pressure's x-gradient, and a free water surface.
 #include <vector>
 
 #include "gwflow/continuum/model/local_physics.hpp"

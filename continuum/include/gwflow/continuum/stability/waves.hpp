@@ -60,7 +60,7 @@ struct WaveTerms {
   bool nonhydrostatic = true;    // the non-hydrostatic part of δp_f (its x-gradient)
   static WaveTerms full() { return {}; }
   // The (x, z) box's (plane2d/problem.hpp).
-  static WaveTerms plane2d() { return {true, false, true, true, false}; }
+  static WaveTerms plane2d() { return {true, true, true, true, false}; }
   bool all() const { return normal_stress_x && shear_stress_x && conduction_x && normal_advection && nonhydrostatic; }
 };
 struct WaveOptions {

@@ -99,8 +99,12 @@ class SteadyProblem : public NonlinearProblem {
   // transient solver adds its storage and advection to these rows, so that its equilibria are
   // this problem's solutions to round-off. out[6] is no row: the cell's collisional sink of Θ
   // times its width [W/m²], as its Θ row takes it (the budgets sum it).
+  // `shear_x` (null: none): what the (x, z) model adds to the shear rates of the cell's lower and
+  // upper faces, ∂w/∂x of the grains and of the fluid ({lower solid, lower fluid, upper solid,
+  // upper fluid} [1/s]): the faces' stresses and the shear production then take
+  // γ̇ = ∂u/∂z + ∂w/∂x (Eqs. 8, 12, 15).
   void cell_rows(int i, const BlockVars<double>& v, const CellState<double>* below, const CellState<double>& cell,
-                 const CellState<double>* above, double out[7]) const;
+                 const CellState<double>* above, double out[7], const double* shear_x = nullptr) const;
 
   // The state of every cell (for output and diagnostics).
   std::vector<CellState<double>> cell_states(const Vector& x) const;
@@ -108,7 +112,7 @@ class SteadyProblem : public NonlinearProblem {
  private:
   template <class T>
   void cell_block(int i, const BlockVars<T>& v, const CellState<T>* below, const CellState<T>& cell,
-                  const CellState<T>* above, T* out) const;
+                  const CellState<T>* above, T* out, const double* shear_x = nullptr) const;
   Vector plane_shear_guess() const;
   template <bool Wet>
   void jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) const;

@@ -70,11 +70,15 @@ class TransientProblem {
   // velocity there (0 under the lid; the grains leave the top cell with the top cell's αs).
   // The (x, z) model (plane2d/) also gives the mixture's normal volume flux j = αs w_s + αf w_f at
   // the faces 0…N and its rate (nullptr: 0, the column's impermeable bed and lid), which moves the
-  // fluid at w_f = (j − αs w_s)/αf: the normal rows gain − K j/αf² − ρf (αs/αf) ∂j/∂t.
+  // fluid at w_f = (j − αs w_s)/αf: the normal rows gain − K j/αf² − ρf (αs/αf) ∂j/∂t. And it
+  // gives ∂w_s/∂x and ∂w_f/∂x at the faces 0…N (nullptr: 0), which the faces' shear rates take
+  // (SteadyProblem::cell_rows).
   struct TopFace {
     double volume = NAN, volume_rate = 0.0, velocity = 0.0;
     const double* mixture_flux = nullptr;
     const double* mixture_flux_rate = nullptr;
+    const double* solid_shear_x = nullptr;
+    const double* fluid_shear_x = nullptr;
   };
   bool residual(const double* y, const double* yp, double* F, const TopFace& top) const;
   // The αs the closures and the storage see (a C¹ floor at a residual fraction 1e-6, as OpenFOAM's

@@ -83,7 +83,6 @@ refused run "must be a finite time > 0 s" "$cases/rigid_bed_transient.toml" --un
 refused run "numerics.cells" "$cases/rigid_bed_transient.toml" --cells 0 --no-plot
 refused stability "--modes" "$cases/erodible_bed.toml" --modes -1 --no-plot
 refused stability "--top" "$cases/erodible_bed.toml" --top roof --no-plot
-refused stability "--terms" "$cases/erodible_bed.toml" --terms some --no-plot
 # Sentinels are not values: --cells 0 is refused as numerics.cells is, not taken for the case's
 # own; --samples 0 or −3 is refused, not taken for the spec's.
 check "numerics.cells" "$cases/erodible_bed.toml" --cells 0

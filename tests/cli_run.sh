@@ -119,11 +119,11 @@ PY
 "$gwflow" stability "$cases/rigid_bed.toml" --cells 40 --out "$tmp/sd" --no-plot --set scene.fluid=none --set scene.channel_width=inf > "$tmp/sd.log"
 grep -q "not computed for a dry scene" "$tmp/sd.log" || { echo "FAIL: dry waves"; cat "$tmp/sd.log"; exit 1; }
 [ ! -e "$tmp/sd/waves.csv" ] || { echo "FAIL: waves.csv for a dry scene"; exit 1; }
-# The waves under a lid with the (x, z) box's terms (docs/plane2d.md): said in stability.json, and
-# a lid's mode moves no surface.
-"$gwflow" stability "$cases/rigid_bed.toml" --cells 40 --waves 4 --top lid --terms plane2d --out "$tmp/sl" --no-plot > "$tmp/sl.log"
-grep -q "the (x, z) box's x-terms, under a lid" "$tmp/sl.log" || { echo "FAIL: lid waves not said"; cat "$tmp/sl.log"; exit 1; }
-/usr/bin/python3 -c 'import json,sys; w = json.load(open(sys.argv[1]))["waves"]; assert w["top"] == "lid" and w["terms"] == "plane2d" and w["wavenumbers"] == 4 and w["mode"]["surface_share"] == 0, w' "$tmp/sl/stability.json"
+# The waves under a lid, the (x, z) box's top (docs/plane2d.md): said in stability.json, and a
+# lid's mode moves no surface.
+"$gwflow" stability "$cases/rigid_bed.toml" --cells 40 --waves 4 --top lid --out "$tmp/sl" --no-plot > "$tmp/sl.log"
+grep -q "full model, under a lid" "$tmp/sl.log" || { echo "FAIL: lid waves not said"; cat "$tmp/sl.log"; exit 1; }
+/usr/bin/python3 -c 'import json,sys; w = json.load(open(sys.argv[1]))["waves"]; assert w["top"] == "lid" and w["wavenumbers"] == 4 and w["mode"]["surface_share"] == 0, w' "$tmp/sl/stability.json"
 # --long-waves-only into the same folder: the same long waves, and no stale depth spectrum left.
 "$gwflow" stability "$cases/rigid_bed.toml" --cells 50 --out "$tmp/sr" --no-plot --long-waves-only
 [ ! -e "$tmp/sr/spectrum.csv" ] && [ ! -e "$tmp/sr/modes.csv" ] || { echo "FAIL: a stale depth spectrum"; exit 1; }

@@ -1,7 +1,7 @@
 // The (x, z) box's own linear waves (plane2d/linear_waves.hpp) against the wave analysis of the
 // full model (stability/waves.hpp), derived apart: the box's rows differenced on its grid, the
-// analysis's by hand with the closures' jets. Under the lid and with the x-terms the box has
-// (WaveTop::lid, WaveTerms::plane2d()) the box's eigenvalues at one wavenumber must tend to the
+// analysis's by hand with the closures' jets. Under the lid (WaveTop::lid; the box has every
+// x-term of the analysis) the box's eigenvalues at one wavenumber must tend to the
 // analysis's as Δx → 0 at its downslope scheme's order: 1 upwind, 2 with van Albada's
 // reconstruction (plane2d/reconstruction.hpp; its centred differences are second order).
 #include <gtest/gtest.h>
@@ -70,7 +70,7 @@ TEST(PlaneWaves, BoxRatesTendToTheLidAnalysisAtTheSchemesOrder) {
     const double order = std::string(scheme) == "upwind" ? 1.0 : 2.0, r = std::exp2(order);
     const Box coarse = box(file, L / 48, scheme);
     const WaveSpectrum a =
-        wave_spectrum(wave_operator(coarse.problem->column(), coarse.equilibrium, k, {WaveTop::lid, WaveTerms::plane2d()}));
+        wave_spectrum(wave_operator(coarse.problem->column(), coarse.equilibrium, k, {WaveTop::lid, WaveTerms::full()}));
     std::vector<std::complex<double>> lambda[4];
     int q = 0;
     for (int nx : {48, 96, 192, 384}) {

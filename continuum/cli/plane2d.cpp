@@ -127,7 +127,7 @@ MeasuredMode measured_mode(const std::vector<PlaneHistory>& rows, double wavenum
 
 // What linear theory says of the perturbation's wave about the steady flow the run started from:
 // the box's own least damped mode at k (plane2d/linear_waves.hpp), its limit as Δx → 0 (the wave
-// analysis under the lid with the box's terms) and, for comparison, the full model's under the
+// analysis under the lid) and, for comparison, the full model's under the
 // water's free surface (stability/waves.hpp). Rank 0 calls it after the run.
 nlohmann::json predicted_mode(const PlaneProblem& problem, const Vector& steady_column, double wavenumber) {
   nlohmann::json j;
@@ -139,7 +139,7 @@ nlohmann::json predicted_mode(const PlaneProblem& problem, const Vector& steady_
       return nlohmann::json{{"growth_rate_1_s", l.real()}, {"phase_speed_m_s", -l.imag() / wavenumber}};
     };
     j["box"] = entry(wave_spectrum(plane_wave_operator(problem, eq, wavenumber)));
-    j["box_limit"] = entry(wave_spectrum(wave_operator(problem.column(), eq, wavenumber, {WaveTop::lid, WaveTerms::plane2d()})));
+    j["box_limit"] = entry(wave_spectrum(wave_operator(problem.column(), eq, wavenumber, {WaveTop::lid, WaveTerms::full()})));
     j["free_surface_full_model"] = entry(wave_spectrum(wave_operator(problem.column(), eq, wavenumber)));
   } catch (const std::exception& e) {
     j["error"] = e.what();

@@ -45,14 +45,9 @@ struct RunArgs {
   bool plot = true;
   int modes = 6;
   int waves = 16;  // wavenumbers of the full model's downslope waves (0: none)
-  std::string wave_top = "free_surface", wave_terms = "full";  // the waves' top and x-terms (waves.hpp)
-  WaveOptions wave_options() const {
-    return {wave_top == "lid" ? WaveTop::lid : WaveTop::free_surface, wave_terms == "plane2d" ? WaveTerms::plane2d() : WaveTerms::full()};
-  }
-  std::string wave_model() const {
-    return fmt::format("{}, {}", wave_terms == "plane2d" ? "the (x, z) box's x-terms" : "full model",
-                       wave_top == "lid" ? "under a lid" : "free surface");
-  }
+  std::string wave_top = "free_surface";  // the waves' top (waves.hpp)
+  WaveOptions wave_options() const { return {wave_top == "lid" ? WaveTop::lid : WaveTop::free_surface, WaveTerms::full()}; }
+  std::string wave_model() const { return wave_top == "lid" ? "full model, under a lid" : "full model, free surface"; }
 };
 
 // The case with --set and --cells (the shared prologue), and the transient's regularisation of the
@@ -135,7 +130,6 @@ nlohmann::json write_waves(const WaveDispersion& wd, const TransientProblem& pro
   nlohmann::json j;
   j["model"] = model + ", linearised at wavenumber k (stability/waves.hpp)";
   j["top"] = args.wave_top;
-  j["terms"] = args.wave_terms;
   j["verdict"] = to_string(wd.verdict());
   j["wavenumbers"] = wd.spectra.size();
   j["kh_range"] = {wd.spectra.front().wavenumber * scene.depth, wd.spectra.back().wavenumber * scene.depth};
@@ -602,10 +596,6 @@ void add_stability_command(CLI::App& app) {
                   "the full model's waves: under the water's free surface, or under a lid (the (x, z) box's top: "
                   "docs/plane2d.md) [free_surface]")
       ->check(CLI::IsMember({"free_surface", "lid"}));
-  cmd->add_option("--terms", args->wave_terms,
-                  "the full model's waves: all of its x-terms, or only those the (x, z) box has (its linear waves' limit "
-                  "as Δx → 0) [full]")
-      ->check(CLI::IsMember({"full", "plane2d"}));
   cmd->add_flag("--family-differences", args->family_differences,
                 "long waves: the steady family's derivatives by solved neighbours at ±0.1 % (the check), not by its "
                 "tangent at the flow");

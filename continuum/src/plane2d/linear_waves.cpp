@@ -1,5 +1,6 @@
 #include "gwflow/continuum/plane2d/linear_waves.hpp"
 
+#include <Eigen/LU>
 #include <fmt/core.h>
 
 #include <cmath>
@@ -63,6 +64,33 @@ WaveOperator plane_wave_operator(const PlaneProblem& p, const Vector& column_sta
     yp[q] = 1.0;
     p.residual(1, around0, base.data(), yp.data(), Fp.data());
     for (int r = 0; r < n; ++r) op.M(r, q) = Fp[r] - F[r];
+  }
+  // The non-hydrostatic pressures P (wet) have no rate, but their rows carry the fluid's normal
+  // inertia (the rates of j, w_s and the volumes). They are substituted, P = −J_PP⁻¹ (J_P + λ M_P) v,
+  // which keeps the pencil linear in λ (no row has P's rate); their slots then decouple (J = 1,
+  // M = 0), so a leading vector's P entries are 0.
+  if (p.auxiliary_per_cell() > 1) {
+    const int N = p.column().grid().cells();
+    std::vector<int> P(N);
+    for (int c = 0; c < N; ++c) P[c] = p.index_nonhydrostatic_pressure(c);
+    Eigen::MatrixXcd Jpp(N, N), Jp(N, n), Mp(N, n), Jxp(n, N);
+    for (int a = 0; a < N; ++a) {
+      for (int b = 0; b < N; ++b) Jpp(a, b) = op.J(P[a], P[b]);
+      Jp.row(a) = op.J.row(P[a]);
+      Mp.row(a) = op.M.row(P[a]);
+      Jxp.col(a) = op.J.col(P[a]);
+    }
+    for (int a = 0; a < N; ++a) Jp.col(P[a]).setZero();
+    for (int a = 0; a < N; ++a) Jxp.row(P[a]).setZero();
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(Jpp);
+    op.J -= Jxp * lu.solve(Jp);
+    op.M -= Jxp * lu.solve(Mp);
+    for (int a = 0; a < N; ++a) {
+      op.J.col(P[a]).setZero();
+      op.J.row(P[a]).setZero();
+      op.M.row(P[a]).setZero();
+      op.J(P[a], P[a]) = 1.0;
+    }
   }
   // At k = 0 the lid's pressure acts on nothing (its gradient's phases cancel) and its row, the
   // discharges' difference, vanishes: the row fixes its level, as column 0's does in the box.

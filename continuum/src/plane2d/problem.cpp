@@ -16,7 +16,7 @@ PlaneProblem::PlaneProblem(const Scene& scene, Grid grid)
     : column_(scene, std::move(grid)),
       columns_(scene.domain.cells_x),
       cells_(column_.grid().cells()),
-      auxiliary_(column_.terms().fluid_phase ? 3 : 1),
+      auxiliary_(column_.terms().fluid_phase ? 4 : 1),
       dx_(scene.domain.length / scene.domain.cells_x) {
   if (!(columns_ >= 2 * x_reach() + 1) || !(dx_ > 0.0))
     throw std::invalid_argument(fmt::format("the (x, z) model needs domain.cells_x ≥ {} and domain.length > 0 (got {} and {} m)",
@@ -52,6 +52,8 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
     const double a = k < N ? 0.5 * (f.alpha[k - 1] + f.alpha[k]) : f.alpha[N - 1];
     wf[k] = (y[index_mixture_flux(k - 1)] - a * ws[k]) / (1.0 - a);
   }
+  f.nonhydrostatic_pressure.assign(N, 0.0);
+  for (int k = 0; k < N && wet; ++k) f.nonhydrostatic_pressure[k] = y[index_nonhydrostatic_pressure(k)] * lid_pressure_scale();
   f.solid_normal_velocity = ws;
   f.fluid_normal_velocity = wf;
   f.viscosity.resize(N);
@@ -205,7 +207,10 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     double pressure_change = right.cells[k].pressure - left.cells[k].pressure;
     if (s.closures.pressure_gradient == PressureGradientModel::alpha_only)
       pressure_change -= (c.pressure - c.p_f) / c.theta * (right.cells[k].theta - left.cells[k].theta);
-    F[col.index_us(k)] += (rho_s * (down[k].solid_momentum - up[k].solid_momentum) / dx_ + c.alpha * lid_gradient +
+    const double nonhydrostatic_gradient =
+        wet ? (right.nonhydrostatic_pressure[k] - left.nonhydrostatic_pressure[k]) / (2.0 * dx_) : 0.0;
+    F[col.index_us(k)] += (rho_s * (down[k].solid_momentum - up[k].solid_momentum) / dx_ +
+                           c.alpha * (lid_gradient + nonhydrostatic_gradient) +
                            pressure_change / (2.0 * dx_) - (solid_normal_stress(0, k) - solid_normal_stress(-1, k)) / dx_) /
                           x_scale;
     if (wet) {
@@ -216,7 +221,7 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
         return j[f] * smooth_upwind::face_value(smooth_upwind::weight(j[f], width), below, above);
       };
       F[col.index_uf(k)] += (rho_f * (down[k].fluid_momentum - up[k].fluid_momentum) / dx_ +
-                             rho_f * (carried(k + 1) - carried(k)) / dz + c.alpha_f * lid_gradient -
+                             rho_f * (carried(k + 1) - carried(k)) / dz + c.alpha_f * (lid_gradient + nonhydrostatic_gradient) -
                              (fluid_normal_stress(0, k) - fluid_normal_stress(-1, k)) / dx_) / x_scale;
     }
     // The production of the normal stresses' x-parts, τ_xx ∂u_s/∂x + the ∂u_s/∂x part of τ_zz
@@ -259,6 +264,35 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
       momentum += -a * rho_f * 0.5 * (lo.uf + hi.uf) * dwf_dx[f] +
                   a / (1.0 - a) * (down_corner.fluid_stress - up_corner.fluid_stress) / dx_;
     F[col.index_ws(f)] += (momentum - (normal_part(f) - normal_part(f - 1)) / g.face_spacing[f]) / x_scale;
+  }
+  // The non-hydrostatic pressure, down from the lid: P_k = P_k+1 − δ (∂p/∂z) at the face above
+  // (the top cell's half cell below the lid, where w_s = 0 and the fluid's shear stress vanishes).
+  if (wet) {
+    const double p_scale = lid_pressure_scale();
+    // The raw αs's rate per cell from the volumes' rates (the bed's is 0, the top's V_N's).
+    auto alpha_rate = [&](int k) {
+      const double lo = k > 0 ? yp[col.index_volume(k)] : 0.0, hi = k + 1 < N ? yp[col.index_volume(k + 1)] : yp[index_top_volume()];
+      return (hi - lo) / g.widths[k];
+    };
+    for (int f = N; f >= 1; --f) {
+      const bool top_face = f == N;
+      const CellState<double>& lo = here.cells[f - 1];
+      const CellState<double>& hi = top_face ? lo : here.cells[f];
+      const double delta = top_face ? 0.5 * g.widths[N - 1] : g.face_spacing[f];
+      const double a = 0.5 * (lo.alpha + hi.alpha), b = 1.0 - a;
+      const double uf = 0.5 * (lo.uf + hi.uf), K = 0.5 * (lo.drag_K + hi.drag_K);
+      // w_f = (j − ᾱ w_s)/(1 − ᾱ), ᾱ the raw face αs (the top cell's at the lid), and its rate.
+      const double raw = top_face ? here.alpha[N - 1] : 0.5 * (here.alpha[f - 1] + here.alpha[f]);
+      const double raw_rate = top_face ? alpha_rate(N - 1) : 0.5 * (alpha_rate(f - 1) + alpha_rate(f));
+      const double ws = top_face ? 0.0 : y[col.index_ws(f)], ws_rate = top_face ? 0.0 : yp[col.index_ws(f)];
+      const double wf = here.fluid_normal_velocity[f];
+      const double wf_rate = (j_rate[f] - raw_rate * ws - raw * ws_rate + wf * raw_rate) / (1.0 - raw);
+      const double dwf_dx_f = (right.fluid_normal_velocity[f] - left.fluid_normal_velocity[f]) / (2.0 * dx_);
+      double dpdz = -rho_f * (wf_rate + uf * dwf_dx_f) + K / b * (ws - wf);
+      if (!top_face) dpdz += (corner_stress(0, f).fluid_stress - corner_stress(-1, f).fluid_stress) / dx_ / b;
+      const double above = top_face ? 0.0 : y[index_nonhydrostatic_pressure(f)];
+      F[index_nonhydrostatic_pressure(f - 1)] = y[index_nonhydrostatic_pressure(f - 1)] - above + delta * dpdz / p_scale;
+    }
   }
   // The lid: the columns' discharges equal (the first column's row fixes the pressure's level).
   F[index_lid_pressure()] = (!wet || i == 0) ? y[index_lid_pressure()]

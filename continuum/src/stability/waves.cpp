@@ -197,7 +197,7 @@ WaveOperator wave_operator(const TransientProblem& problem, const Vector& y, dou
     tau_f[N] = -fluid_stress_gradient_top * unit(iE);
   }
   // δp_f at the cells, in two parts: P = P0 + λ P1, integrated down from the moved surface (or the
-  // lid, where it is the lid's pressure); the box's terms keep the surface's value at every height.
+  // lid, where it is the lid's pressure); without the non-hydrostatic part it keeps the surface's value at every height.
   std::vector<Form> P0(N + 1, zero), P1(N + 1, zero);
   P0[N] = (lid ? rho_s * grav * h : rho_f * grav * cos_t) * unit(iE);
   for (int f = N; f >= 1 && !terms_x.nonhydrostatic; --f) P0[f - 1] = P0[N];

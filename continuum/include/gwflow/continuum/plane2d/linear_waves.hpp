@@ -6,8 +6,7 @@
 // of i; a mode δy_i = v e^{i k x_i} then obeys (Σ_m J_m e^{i k m Δx} + λ M) v = 0, M = ∂F/∂y' (a
 // column's own rates only). Its eigenvalues are the growth rates a small perturbation of
 // wavenumber k has in the box, its downslope scheme's error included: as Δx → 0 they
-// tend to the wave analysis's under the lid with the box's terms (stability/waves.hpp,
-// WaveTop::lid, WaveTerms::plane2d()), and a run of the box follows them while the perturbation is
+// tend to the wave analysis's under the lid (stability/waves.hpp, WaveTop::lid), and a run of the box follows them while the perturbation is
 // small.
 #include <vector>
 

@@ -8,7 +8,10 @@
 // bed's u_w and ln Θ_w); per cell k, the sums over the cells below its upper face that make the
 // downslope terms local in z (algebraic, each with its one-cell recursion as its row):
 //   S_k+1 = Σ_{k'≤k} Δz ∂Q_s/∂x (what the grains' downslope flux takes from below the face),
-//   and, wet, j_k+1 (the mixture's normal volume flux at the face) and D_k+1 = Σ_{k'≤k} q Δz;
+//   and, wet, j_k+1 (the mixture's normal volume flux at the face), D_k+1 = Σ_{k'≤k} q Δz, and
+//   P_k, the fluid pressure's non-hydrostatic part at the cell, summed down from the lid:
+//   P_k = P_k+1 − δ_k+1 (∂p/∂z)_k+1 with the fluid's normal momentum (Eq. 3's z part, per unit
+//   fluid volume) ∂p/∂z = −ρf (∂w_f/∂t + u_f ∂w_f/∂x) + K (w_s − w_f)/αf + (∂τ_zx,f/∂x)/αf;
 // then V_N,i, the grain volume below the lid (fixed at α0 h in the column; here it changes as
 // grains move along x), and p_i+½ / (ρs g h), the lid's pressure at the column's right face over
 // its scale (an unknown of order 1: the Jacobian's differences step it by √ε).
@@ -41,8 +44,8 @@
 //   - fluctuation energy (Eq. 12): advection (3/2) ρs ∂(αs u_s Θ)/∂x, the compression work
 //     p_s^c ∂u_s/∂x, the production of the normal stresses' x-parts, and the conduction
 //     ∂(κ ∂Θ/∂x)/∂x (Eq. 13's κ, the columns' mean at each face).
-// Left out for now (docs/plane2d.md says what each would change): the non-hydrostatic part of the
-// fluid pressure's x-gradient, and a free water surface.
+//   - both x-momenta feel −α ∂P/∂x (centred) besides the lid's pressure gradient.
+// Left out for now (docs/plane2d.md says what it would change): a free water surface.
 #include <vector>
 
 #include "gwflow/continuum/model/local_physics.hpp"
@@ -61,10 +64,12 @@ class PlaneProblem {
   double x_centre(int i) const { return (i + 0.5) * dx_; }
   // Unknowns per column.
   int dof() const { return column_.size() + auxiliary_ * cells_ + 2; }
-  int auxiliary_per_cell() const { return auxiliary_; }  // 3 wet (S, j, D), 1 dry (S)
+  int auxiliary_per_cell() const { return auxiliary_; }  // 4 wet (S, j, D, P), 1 dry (S)
   int index_solid_sum(int k) const { return column_.size() + auxiliary_ * k; }       // S at cell k's upper face
   int index_mixture_flux(int k) const { return column_.size() + auxiliary_ * k + 1; } // j there (wet)
   int index_discharge_sum(int k) const { return column_.size() + auxiliary_ * k + 2; } // D there (wet)
+  // P at cell k (wet): the fluid pressure's non-hydrostatic part there, over lid_pressure_scale().
+  int index_nonhydrostatic_pressure(int k) const { return column_.size() + auxiliary_ * k + 3; }
   int index_top_volume() const { return column_.size() + auxiliary_ * cells_; }
   int index_lid_pressure() const { return index_top_volume() + 1; }
   double lid_pressure_scale() const { return scene().grains.density * scene().acceleration_scale() * scene().depth; }
@@ -84,6 +89,7 @@ class PlaneProblem {
     std::vector<TransientProblem::NormalViscosity> viscosity;  // Eq. 15's per cell
     std::vector<double> solid_divergence, fluid_divergence;    // ∂w_s/∂z, ∂w_f/∂z per cell [1/s]
     std::vector<double> solid_normal_velocity, fluid_normal_velocity;  // w_s, w_f at the faces 0…N
+    std::vector<double> nonhydrostatic_pressure;                       // P per cell [Pa] (wet)
     double discharge = 0.0;                  // D at the lid: Q = Σ q Δz [m²/s]
     double lid_pressure = 0.0;               // p at the column's right face [Pa]
     bool admissible = true;

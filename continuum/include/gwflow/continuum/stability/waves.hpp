@@ -29,10 +29,9 @@
 // (η = 0): the grains do not cross it (w_s = 0 at h), the mixture's normal flux vanishes there
 // (j(h) = 0, i.e. the discharge's perturbation ∫ δq dz = 0 for k > 0), and the fluid pressure at
 // h is the lid's, an unknown of its own (its Lagrange multiplier) where η's slot was.
-// WaveTerms::plane2d() keeps only the x-terms the box has (problem.hpp's list), to check the box
-// against the analysis: it drops τ_xx, the ∂w/∂x parts of τ_xz and of the production, Θ's
-// conduction along x, the non-hydrostatic part of δp_f (δp_f is the lid's at every height) and
-// every x-term of the normal momentum but the drag and inertia of j.
+// The box has every x-term of the analysis, so the lid's analysis is the Δx → 0 limit of the box's
+// own linear waves (plane2d/linear_waves.hpp). WaveTerms drops groups of x-terms, to see what each
+// does to the waves (without the non-hydrostatic part δp_f is the surface's at every height).
 // Wet scenes only: a dry column's top is the steady problem's lid over a dilute atmosphere of
 // grains, with no free surface of its own in the model (a surface carrying the lid's load made the
 // k = 0 spectrum of Table 1's dry rigid column grow at 1.39 1/s where the lid's decays at −0.11 1/s;
@@ -51,7 +50,8 @@
 namespace gwflow {
 
 enum class WaveTop { free_surface, lid };
-// The x-terms the analysis keeps, by group (all of them: the full model).
+// The x-terms the analysis keeps, by group (all of them: the full model; fewer to see what each
+// group does to the waves, as docs/plane2d.md's "Linear waves of the box" reports).
 struct WaveTerms {
   bool normal_stress_x = true;   // ∂τ_xx/∂x in the x-momenta, the ∂u/∂x part of τ_zz in the normal one
   bool shear_stress_x = true;    // the ∂w/∂x part of τ_xz and of the production, ∂τ_zx/∂x in the normal momentum
@@ -59,8 +59,6 @@ struct WaveTerms {
   bool normal_advection = true;  // u ∂w/∂x in the normal momentum (both phases)
   bool nonhydrostatic = true;    // the non-hydrostatic part of δp_f (its x-gradient)
   static WaveTerms full() { return {}; }
-  // The (x, z) box's (plane2d/problem.hpp).
-  static WaveTerms plane2d() { return {true, true, true, true, false}; }
   bool all() const { return normal_stress_x && shear_stress_x && conduction_x && normal_advection && nonhydrostatic; }
 };
 struct WaveOptions {

@@ -253,16 +253,23 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
     return face_flux(s, shear, mean(&CellState<double>::mu_c), mean(&CellState<double>::p_f),
                      mean(&CellState<double>::alpha_f), fluid_shear, 0.0, 0.0);
   };
+  // ∂τ_zx/∂x at each inner face, of the grains and of the fluid.
+  thread_local std::vector<double> dtau_s_dx, dtau_f_dx;
+  dtau_s_dx.assign(N + 1, 0.0);
+  dtau_f_dx.assign(N + 1, 0.0);
+  for (int f = 1; f < N; ++f) {
+    const FaceFlux<double> up_corner = corner_stress(-1, f), down_corner = corner_stress(0, f);
+    dtau_s_dx[f] = (down_corner.solid_stress - up_corner.solid_stress) / dx_;
+    dtau_f_dx[f] = (down_corner.fluid_stress - up_corner.fluid_stress) / dx_;
+  }
   // At each inner face: the advection u ∂w/∂x of both phases (centred) and ∂τ_zx/∂x, the fluid's
   // parts times αs/αf as the column eliminates the fluid's pressure.
   for (int f = 1; f < N; ++f) {
     const CellState<double>&lo = here.cells[f - 1], &hi = here.cells[f];
     const double a = 0.5 * (lo.alpha + hi.alpha);
-    const FaceFlux<double> up_corner = corner_stress(-1, f), down_corner = corner_stress(0, f);
-    double momentum = rho_s * a * 0.5 * (lo.us + hi.us) * dws_dx[f] - (down_corner.solid_stress - up_corner.solid_stress) / dx_;
+    double momentum = rho_s * a * 0.5 * (lo.us + hi.us) * dws_dx[f] - dtau_s_dx[f];
     if (wet)
-      momentum += -a * rho_f * 0.5 * (lo.uf + hi.uf) * dwf_dx[f] +
-                  a / (1.0 - a) * (down_corner.fluid_stress - up_corner.fluid_stress) / dx_;
+      momentum += -a * rho_f * 0.5 * (lo.uf + hi.uf) * dwf_dx[f] + a / (1.0 - a) * dtau_f_dx[f];
     F[col.index_ws(f)] += (momentum - (normal_part(f) - normal_part(f - 1)) / g.face_spacing[f]) / x_scale;
   }
   // The non-hydrostatic pressure, down from the lid: P_k = P_k+1 − δ (∂p/∂z) at the face above
@@ -289,7 +296,7 @@ bool PlaneProblem::residual(int i, const Around& around, const double* y, const 
       const double wf_rate = (j_rate[f] - raw_rate * ws - raw * ws_rate + wf * raw_rate) / (1.0 - raw);
       const double dwf_dx_f = (right.fluid_normal_velocity[f] - left.fluid_normal_velocity[f]) / (2.0 * dx_);
       double dpdz = -rho_f * (wf_rate + uf * dwf_dx_f) + K / b * (ws - wf);
-      if (!top_face) dpdz += (corner_stress(0, f).fluid_stress - corner_stress(-1, f).fluid_stress) / dx_ / b;
+      dpdz += dtau_f_dx[f] / b;  // 0 at the lid
       const double above = top_face ? 0.0 : y[index_nonhydrostatic_pressure(f)];
       F[index_nonhydrostatic_pressure(f - 1)] = y[index_nonhydrostatic_pressure(f - 1)] - above + delta * dpdz / p_scale;
     }

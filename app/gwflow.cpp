@@ -12,6 +12,7 @@
 #include "../dem/cli/dem.hpp"
 #include "../calibrate/cli/closures.hpp"
 #include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/plane2d/integrate.hpp"
 #include "gwflow/dem/dem_case.hpp"
 #include "gwflow/io/output_dir.hpp"
 
@@ -44,10 +45,10 @@ std::string version_text() {
         break;
       }
   }
-  return fmt::format("gwflow {}\n  built with SUNDIALS {}, Ceres {}, Eigen {}.{}.{}, CLI11 {}\n  LIGGGHTS: linked as a library "
-                     "(Debian's libliggghts)\n  OpenFOAM: {}",
+  return fmt::format("gwflow {}\n  built with SUNDIALS {}, Ceres {}, Eigen {}.{}.{}, CLI11 {}, {} (the (x, z) model)\n  "
+                     "LIGGGHTS: linked as a library (Debian's libliggghts)\n  OpenFOAM: {}",
                      GWFLOW_VERSION, SUNDIALS_VERSION, CERES_VERSION_STRING, EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION,
-                     EIGEN_MINOR_VERSION, CLI11_VERSION, openfoam);
+                     EIGEN_MINOR_VERSION, CLI11_VERSION, gwflow::petsc_version(), openfoam);
 }
 
 // Levenshtein distance, for the closest subcommand to one mistyped.

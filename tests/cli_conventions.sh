@@ -6,7 +6,7 @@ set -u
 gwflow=$1
 fail=0
 out=$("$gwflow" --version 2>&1); rc=$?
-[ $rc -eq 0 ] && grep -q "^gwflow [0-9]" <<<"$out" && grep -q "SUNDIALS" <<<"$out" || { echo "FAIL: --version (rc=$rc) -> $out"; fail=1; }
+[ $rc -eq 0 ] && grep -q "^gwflow [0-9]" <<<"$out" && grep -q "SUNDIALS" <<<"$out" && grep -q "PETSc [0-9]" <<<"$out" || { echo "FAIL: --version (rc=$rc) -> $out"; fail=1; }
 out=$("$gwflow" sovle case.toml 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "did you mean 'solve'" <<<"$out" || { echo "FAIL: a mistyped subcommand (rc=$rc) -> $out"; fail=1; }
 out=$("$gwflow" frobnicate 2>&1); rc=$?

@@ -304,6 +304,10 @@ PetscErrorCode monitor(TS ts, PetscInt /*step*/, PetscReal t, Vec U, void* ctx) 
 
 }  // namespace
 
+std::string petsc_version() {
+  return fmt::format("PETSc {}.{}.{}", PETSC_VERSION_MAJOR, PETSC_VERSION_MINOR, PETSC_VERSION_SUBMINOR);
+}
+
 PetscSession::PetscSession() {
   check(PetscInitializeNoArguments(), "PetscInitialize");
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank_);

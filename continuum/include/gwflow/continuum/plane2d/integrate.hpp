@@ -16,6 +16,9 @@
 
 namespace gwflow {
 
+// The PETSc gwflow is built with, e.g. "PETSc 3.18.5" (gwflow --version).
+std::string petsc_version();
+
 // PETSc (and MPI) from construction to destruction; one per process.
 class PetscSession {
  public:

@@ -409,11 +409,12 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   KSPGetPC(ksp, &pc);
   PCSetType(pc, PCLU);
   PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
-  // METIS's nested dissection for MUMPS (ICNTL(7) = 5) orders an (x, z) grid with less fill-in
-  // than MUMPS's default; PETSC_OPTIONS may still choose another.
+  // MUMPS's ordering: approximate minimum degree with quasi-dense row detection (QAMD, ICNTL(7)
+  // = 6), which sets the lid pressures' long rows apart and factors the box's band with the least
+  // work of MUMPS's orderings (docs/plane2d.md, "The method"); PETSC_OPTIONS may still choose another.
   PetscBool ordering_given = PETSC_FALSE;
   PetscOptionsHasName(nullptr, nullptr, "-mat_mumps_icntl_7", &ordering_given);
-  if (!ordering_given) PetscOptionsSetValue(nullptr, "-mat_mumps_icntl_7", "5");
+  if (!ordering_given) PetscOptionsSetValue(nullptr, "-mat_mumps_icntl_7", "6");
   check(TSSetFromOptions(ts), "TSSetFromOptions");  // PETSC_OPTIONS may tune the method
 
   const PetscErrorCode solved = TSSolve(ts, U);

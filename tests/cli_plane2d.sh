@@ -27,7 +27,7 @@ for run in one two four eleven; do
   done
 done
 /usr/bin/python3 - "$tmp" <<'PY'
-import csv, json, sys
+import csv, json, math, sys
 tmp = sys.argv[1]
 def history(run):
     return list(csv.DictReader(open(f"{tmp}/{run}/history.csv")))
@@ -47,7 +47,12 @@ s1, s2 = (json.load(open(f"{tmp}/{run}/summary.json")) for run in ("one", "two")
 assert s1["completed"] and s2["completed"] and s1["ranks"] == 1 and s2["ranks"] == 2
 assert abs(s1["solid_volume_relative_change"]) <= 1e-13
 xmf = open(f"{tmp}/one/fields.xmf").read()
-assert xmf.count("<Time Value=") == 3 and "fields.h5:/alpha_s" in xmf
+assert xmf.count("<Time Value=") == 3 and "fields.h5:/alpha_s" in xmf and "fields.h5:/p_f_excess" in xmf
+# The fluid's excess pressure: finite everywhere, and not uniform (the perturbed box's lid
+# pressure varies along x to keep the discharges equal).
+snap = list(csv.DictReader(open(f"{tmp}/one/snapshot.csv")))
+p = [float(r["p_f_excess"]) for r in snap]
+assert all(math.isfinite(v) for v in p) and max(p) > min(p), (min(p), max(p))
 print(f"plane2d: the ranks' runs agree to {worst:.2e}; volumes kept to {abs(s1['solid_volume_relative_change']):.1e}")
 PY
 # Restart and resume: a run killed (SIGKILL) once its second restart is written goes on with

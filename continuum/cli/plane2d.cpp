@@ -30,9 +30,11 @@ namespace gwflow::cli {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr const char* kFieldNames[] = {"alpha_s", "u_s", "u_f", "theta", "p_s", "w_s"};
+constexpr const char* kFieldNames[] = {"alpha_s", "u_s", "u_f", "theta", "p_s", "w_s", "p_f_excess"};
 
-// The cell-centred fields of every column (kFieldNames, Nz × Nx, x fastest).
+// The cell-centred fields of every column (kFieldNames, Nz × Nx, x fastest). p_f_excess [Pa] is
+// the fluid pressure less its hydrostatic part: the lid's pressure (the mean of the column's two
+// faces', relative to the first face's, which fixes its level) plus the non-hydrostatic P.
 std::vector<std::vector<double>> fields_of(const PlaneProblem& p, const std::vector<double>& state) {
   const TransientProblem& col = p.column();
   const int N = col.grid().cells(), nx = p.columns(), n = p.dof();
@@ -42,8 +44,11 @@ std::vector<std::vector<double>> fields_of(const PlaneProblem& p, const std::vec
     const double* y = state.data() + static_cast<size_t>(n) * i;
     const auto c = col.cell_states(y, y[p.index_top_volume()]);
     const auto a = col.solid_fractions(y, y[p.index_top_volume()]);
+    const double* left = state.data() + static_cast<size_t>(n) * ((i + nx - 1) % nx);
+    const double lid = 0.5 * (y[p.index_lid_pressure()] + left[p.index_lid_pressure()]) * p.lid_pressure_scale();
     for (int k = 0; k < N; ++k) {
       const size_t at = static_cast<size_t>(k) * nx + i;
+      out[6][at] = wet ? lid + y[p.index_nonhydrostatic_pressure(k)] * p.lid_pressure_scale() : NAN;
       const double w_lo = k > 0 ? y[col.index_ws(k)] : 0.0, w_hi = k + 1 < N ? y[col.index_ws(k + 1)] : 0.0;
       out[0][at] = a[k];
       out[1][at] = c[k].us;

@@ -162,7 +162,7 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   const fs::path out = request.out_dir.empty() ? fs::path("out") / (scene.name + "_run") : fs::path(request.out_dir);
   std::optional<OutputDir> folder = root ? prepare_output_dir(out) : std::nullopt;
   if (!petsc.all(!root || folder.has_value())) return 2;
-  const int reach = scene.domain.scheme == DownslopeScheme::upwind ? 1 : 2;  // PlaneProblem::x_reach()
+  const int reach = PlaneProblem::x_reach(scene.domain);
   if (scene.domain.cells_x < reach * petsc.size()) {
     if (root)
       fmt::print(stderr, "error: {}: 'domain.cells_x' = {} cannot be shared among {} ranks (each takes {} column{} at least: "

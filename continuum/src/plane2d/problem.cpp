@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <stdexcept>
+#include <utility>
 
 #include "gwflow/continuum/plane2d/reconstruction.hpp"
 #include "gwflow/continuum/transient/smooth_upwind.hpp"
@@ -54,8 +55,6 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
   }
   f.nonhydrostatic_pressure.assign(N, 0.0);
   for (int k = 0; k < N && wet; ++k) f.nonhydrostatic_pressure[k] = y[index_nonhydrostatic_pressure(k)] * lid_pressure_scale();
-  f.solid_normal_velocity = ws;
-  f.fluid_normal_velocity = wf;
   f.viscosity.resize(N);
   f.solid_divergence.resize(N);
   f.fluid_divergence.assign(N, 0.0);
@@ -64,6 +63,8 @@ PlaneProblem::ColumnFields PlaneProblem::fields_of(const double* y) const {
     f.solid_divergence[k] = (ws[k + 1] - ws[k]) / g.widths[k];
     if (wet) f.fluid_divergence[k] = (wf[k + 1] - wf[k]) / g.widths[k];
   }
+  f.solid_normal_velocity = std::move(ws);
+  f.fluid_normal_velocity = std::move(wf);
   f.lid_pressure = y[index_lid_pressure()] * lid_pressure_scale();
   return f;
 }

@@ -78,7 +78,8 @@ class PlaneProblem {
   int level_of(int unknown) const;
   static constexpr int kReach = 2;
   // Columns a row reaches along x each way: 1 (upwind), 2 (van Albada).
-  int x_reach() const { return scene().domain.scheme == DownslopeScheme::upwind ? 1 : 2; }
+  static int x_reach(const DomainSettings& d) { return d.scheme == DownslopeScheme::upwind ? 1 : 2; }
+  int x_reach() const { return x_reach(scene().domain); }
   static constexpr int kMaxXReach = 2;
 
   // What a column gives its neighbours' rows (fields_of), from its unknowns y.

@@ -59,7 +59,6 @@ struct WaveTerms {
   bool normal_advection = true;  // u ∂w/∂x in the normal momentum (both phases)
   bool nonhydrostatic = true;    // the non-hydrostatic part of δp_f (its x-gradient)
   static WaveTerms full() { return {}; }
-  bool all() const { return normal_stress_x && shear_stress_x && conduction_x && normal_advection && nonhydrostatic; }
 };
 struct WaveOptions {
   WaveTop top = WaveTop::free_surface;

@@ -1,12 +1,15 @@
-// Speed of the steady solver: each Table 1 case at N = 100 … 800 from a cold start (uniform α0,
-// linear velocity) and from a warm start (the solution at a slope 0.1° lower), and the cost of
+// Speed of the steady solver: each Table 1 case at N = 100 … 1600 from a cold start (uniform α0,
+// linear velocity) and at N = 100 … 800 from a warm start (the solution at a slope 0.1° lower), and the cost of
 // one Jacobian for a wet scene against the same scene dry (the fluid unknowns, drag and Γ are not
 // assembled); the same comparison for the transient column: one residual, and a run from rest
-// (0.5 s simulated, tolerance 1e-6). Run: build/bench/bench_steady [--benchmark_filter=...]
+// (0.5 s simulated, tolerance 1e-6); one Newton iteration of each Table 1 case at N = 200 by its
+// parts (residual, Jacobian, sparse LU, triangular solves) at its steady state.
+// Run: build/bench/bench_steady [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
 
 #include "gwflow/continuum/case_file.hpp"
+#include "gwflow/continuum/numerics/sparse_lu.hpp"
 #include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/continuum/transient/column.hpp"
 
@@ -66,6 +69,37 @@ void BM_Jacobian(benchmark::State& st) {
   for (auto _ : st) {
     p.jacobian(x, r, J);
     benchmark::DoNotOptimize(J.valuePtr());
+  }
+  st.counters["unknowns"] = p.size();
+}
+
+// One Newton iteration's parts at the steady state of case range(0), N = 200: 0 residual,
+// 1 Jacobian (with the residual, as Newton takes them), 2 the sparse LU as Newton's iterations
+// redo it (SparseLU: the pattern analysed once), 3 the same with the analysis (a new pattern),
+// 4 the triangular solves.
+void BM_NewtonParts(benchmark::State& st) {
+  SteadyProblem p = problem_of(scene(static_cast<int>(st.range(0)), 200));
+  Vector x, r;
+  if (!solve_steady(p, x).converged) st.SkipWithError("no steady state");
+  SparseMatrix J;
+  p.jacobian(x, r, J);
+  SparseLU lu;
+  lu.factorize(J);
+  Vector dx;
+  const int part = static_cast<int>(st.range(1));
+  for (auto _ : st) {
+    switch (part) {
+      case 0: p.residual(x, r); benchmark::DoNotOptimize(r.data()); break;
+      case 1: p.jacobian(x, r, J); benchmark::DoNotOptimize(J.valuePtr()); break;
+      case 2: lu.factorize(J); benchmark::DoNotOptimize(&lu); break;
+      case 3: {
+        SparseLU fresh;
+        fresh.factorize(J);
+        benchmark::DoNotOptimize(&fresh);
+        break;
+      }
+      default: dx = lu.solve(r); benchmark::DoNotOptimize(dx.data()); break;
+    }
   }
   st.counters["unknowns"] = p.size();
 }
@@ -149,8 +183,9 @@ void BM_TransientRun(benchmark::State& st) {
 }
 }  // namespace
 
-BENCHMARK(BM_ColdStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ColdStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800, 1600}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_WarmStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_NewtonParts)->ArgsProduct({{0, 1}, {0, 1, 2, 3, 4}})->ArgNames({"case", "part"})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Jacobian)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WarmStartDilute)->Arg(0)->Arg(1)->ArgName("skip")->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_JacobianDilute)->Arg(1)->Arg(0)->ArgName("frictional")->Unit(benchmark::kMicrosecond);

@@ -7,6 +7,8 @@ add_library(gwflow_continuum
   src/model/homogeneous_shear.cpp
   src/numerics/grid.cpp
   src/numerics/nonlinear.cpp
+  src/numerics/sparse_lu.cpp
+  src/numerics/sparse_assembly.cpp
   src/steady/problem.cpp
   src/steady/diagnostics.cpp
   src/steady/profiles.cpp

@@ -1,6 +1,7 @@
 #include "gwflow/continuum/numerics/nonlinear.hpp"
+#include "gwflow/continuum/numerics/sparse_assembly.hpp"
+#include "gwflow/continuum/numerics/sparse_lu.hpp"
 
-#include <Eigen/KLUSupport>
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -15,29 +16,6 @@ namespace {
 double max_abs(const Vector& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
 bool all_finite(const Vector& v) { return v.allFinite(); }
-
-// Sparse LU by SuiteSparse's KLU (through Eigen), which suits the narrow-banded Jacobians of
-// depth columns far better than a supernodal LU. The symbolic analysis is kept between
-// factorizations: the pattern of a problem does not change.
-class LinearSolver {
- public:
-  bool factorize(const SparseMatrix& A) {
-    if (!analyzed_ || A.nonZeros() != nonzeros_ || A.rows() != rows_) {
-      lu_.analyzePattern(A);
-      analyzed_ = true;
-      nonzeros_ = A.nonZeros();
-      rows_ = A.rows();
-    }
-    lu_.factorize(A);
-    return lu_.info() == Eigen::Success;
-  }
-  Vector solve(const Vector& b) { return lu_.solve(b); }
-
- private:
-  Eigen::KLU<SparseMatrix> lu_;
-  bool analyzed_ = false;
-  Eigen::Index nonzeros_ = -1, rows_ = -1;
-};
 
 SparseMatrix add_to_diagonal(const SparseMatrix& J, const Vector& mass, double shift) {
   SparseMatrix A = J;
@@ -54,7 +32,7 @@ NewtonReport newton_solve(const NonlinearProblem& problem, Vector& x, const Newt
   const int n = problem.size();
   Vector r(n), r_trial(n), x_trial(n);
   SparseMatrix J;
-  LinearSolver linear;
+  SparseLU linear;
   problem.residual(x, r);
   if (!all_finite(r)) {
     report.message = "the residual of the initial state is not finite";
@@ -155,20 +133,21 @@ Vector parameter_derivative(ParameterFamily& fam, const Vector& x, double lambda
   return (rp - rm) / (2.0 * h);
 }
 
-// [J r_λ; w tₓᵀ t_λ]: the bordered matrix of the pseudo-arclength corrector.
-SparseMatrix bordered(const SparseMatrix& J, const Vector& r_lambda, const Vector& tx, double tl, double w) {
+// [J r_λ; w tₓᵀ t_λ]: the bordered matrix of the pseudo-arclength corrector, assembled by
+// `assembler` (whose pattern repeats from one corrector iteration to the next).
+SparseMatrix bordered(const SparseMatrix& J, const Vector& r_lambda, const Vector& tx, double tl, double w,
+                      SparseAssembler& assembler) {
   const int n = static_cast<int>(J.rows());
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(J.nonZeros() + 2 * n + 1);
+  assembler.clear();
   for (int k = 0; k < J.outerSize(); ++k)
-    for (SparseMatrix::InnerIterator it(J, k); it; ++it) trip.emplace_back(it.row(), it.col(), it.value());
+    for (SparseMatrix::InnerIterator it(J, k); it; ++it) assembler.add(static_cast<int>(it.row()), k, it.value());
   for (int i = 0; i < n; ++i) {
-    trip.emplace_back(i, n, r_lambda[i]);
-    trip.emplace_back(n, i, w * tx[i]);
+    assembler.add(i, n, r_lambda[i]);
+    assembler.add(n, i, w * tx[i]);
   }
-  trip.emplace_back(n, n, tl);
-  SparseMatrix A(n + 1, n + 1);
-  A.setFromTriplets(trip.begin(), trip.end());
+  assembler.add(n, n, tl);
+  SparseMatrix A;
+  assembler.assemble(n + 1, A);
   return A;
 }
 
@@ -193,7 +172,8 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   const double span = std::abs(to - from);
   const double w = 1.0 / n;  // weight of the state in the arclength: its RMS change counts like λ
   const double fd = 1e-7 * std::max(1.0, span);
-  LinearSolver linear;
+  SparseLU linear;
+  SparseAssembler bordered_entries;
   SparseMatrix J;
   Vector r(n);
 
@@ -221,7 +201,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
   auto locate = [&](const Vector& rl, double at_lambda) {
     if (!options.locate_singular_points) return;
     jacobian_sign = determinant_sign(J);
-    bordered_sign = determinant_sign(bordered(J, rl, tx, tl, w));
+    bordered_sign = determinant_sign(bordered(J, rl, tx, tl, w, bordered_entries));
     const bool branch = bordered_sign * last_bordered_sign < 0, fold = jacobian_sign * last_jacobian_sign < 0;
     if (branch || fold)
       report.singular_points.push_back({branch ? "branch point" : "fold", last_signed_lambda, at_lambda, report.steps});
@@ -230,7 +210,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
     if (bordered_sign != 0 && jacobian_sign != 0) last_signed_lambda = at_lambda;
   };
   locate(rl0, lambda);
-  LinearSolver bordered_solver;
+  SparseLU bordered_solver;
   double ds = options.initial_step * span;
   if (on_point) on_point({lambda, x, 0, jacobian_sign, bordered_sign});
   double last_dl = direction;
@@ -263,7 +243,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
         break;
       }
       const Vector rl = parameter_derivative(family, xc, lc, fd);
-      const SparseMatrix A = bordered(J, rl, tx, tl, w);
+      const SparseMatrix A = bordered(J, rl, tx, tl, w, bordered_entries);
       if (!bordered_solver.factorize(A)) {
         why_rejected = "the bordered Jacobian is singular";
         break;

@@ -269,27 +269,30 @@ ceres::Jet<double, M> lift(const ceres::Jet<double, C>& v, const int* slots) {
   return out;
 }
 
+// In place, so that a block's three neighbours are written where they are kept, not built anew.
 template <int M, int C>
-CellState<ceres::Jet<double, M>> lift(const CellState<ceres::Jet<double, C>>& c, const int* slots) {
-  CellState<ceres::Jet<double, M>> o;
-  auto L = [slots](const ceres::Jet<double, C>& v) { return lift<M, C>(v, slots); };
-  o.log_pressure = L(c.log_pressure);
-  o.pressure = L(c.pressure);
-  o.theta = L(c.theta);
-  o.restitution = L(c.restitution);
-  o.eta = L(c.eta);
-  o.alpha = L(c.alpha);
-  o.alpha_f = L(c.alpha_f);
-  o.mu_c = L(c.mu_c);
-  o.kappa = L(c.kappa);
-  o.p_f = L(c.p_f);
-  o.us = L(c.us);
-  o.uf = L(c.uf);
-  o.slip = L(c.slip);
-  o.drag_K = L(c.drag_K);
-  o.dissipation = L(c.dissipation);
-  o.gamma = L(c.gamma);
-  return o;
+void lift(const CellState<ceres::Jet<double, C>>& c, const int* slots, CellState<ceres::Jet<double, M>>& o) {
+  auto L = [slots](const ceres::Jet<double, C>& v, ceres::Jet<double, M>& out) {
+    out.a = v.a;
+    out.v.setZero();
+    for (int k = 0; k < C; ++k) out.v[slots[k]] = v.v[k];
+  };
+  L(c.log_pressure, o.log_pressure);
+  L(c.pressure, o.pressure);
+  L(c.theta, o.theta);
+  L(c.restitution, o.restitution);
+  L(c.eta, o.eta);
+  L(c.alpha, o.alpha);
+  L(c.alpha_f, o.alpha_f);
+  L(c.mu_c, o.mu_c);
+  L(c.kappa, o.kappa);
+  L(c.p_f, o.p_f);
+  L(c.us, o.us);
+  L(c.uf, o.uf);
+  L(c.slip, o.slip);
+  L(c.drag_K, o.drag_K);
+  L(c.dissipation, o.dissipation);
+  L(c.gamma, o.gamma);
 }
 }  // namespace
 
@@ -320,14 +323,15 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
     if constexpr (Wet) slots[k][3] = Lay::uf(k);
     slots[k][C - 1] = Lay::log_theta(k);
   }
-  std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(static_cast<size_t>(cells_) * nv_ * M + 16);
+  SparseAssembler& entries = assembler_;
+  entries.clear();
   int cols[M];
+  std::fill(cols, cols + M, -1);
   BlockJet out[7];
   auto put = [&](int row, const BlockJet& v) {
     r[row] = v.a;
     for (int m = 0; m < M; ++m)
-      if (cols[m] >= 0) trip.emplace_back(row, cols[m], v.v[m]);
+      if (cols[m] >= 0) entries.add(row, cols[m], v.v[m]);
   };
   CellState<BlockJet> prev, here, next;
   for (int i = 0; i < cells_; ++i) {
@@ -349,9 +353,9 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
                                 BlockJet(x[index_log_theta(i)], Lay::log_theta(1)),
                                 BlockJet(x[index_cell_wall_slip(i)], Lay::wall_slip),
                                 BlockJet(x[index_cell_wall_log_theta(i)], Lay::wall_log_theta)};
-    here = lift<M, C>(states[i], slots[1]);
-    if (i > 0) prev = lift<M, C>(states[i - 1], slots[0]);
-    if (i + 1 < cells_) next = lift<M, C>(states[i + 1], slots[2]);
+    lift(states[i], slots[1], here);
+    if (i > 0) lift(states[i - 1], slots[0], prev);
+    if (i + 1 < cells_) lift(states[i + 1], slots[2], next);
     cell_block(i, v, i > 0 ? &prev : nullptr, here, i + 1 < cells_ ? &next : nullptr, out);
     put(i * nv_, out[0]);
     put(index_us(i), out[1]);
@@ -365,7 +369,7 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
   const int row = cells_ * nv_;
   if (closing_row() == ClosingRow::upper_pressure) {
     r[row] = x[index_log_pressure(cells_)] - std::log(scene_.shear.normal_stress);
-    trip.emplace_back(row, index_log_pressure(cells_), 1.0);
+    entries.add(row, index_log_pressure(cells_), 1.0);
   } else if (closing_row() == ClosingRow::inventory) {
     // A dense row: every cell's αs (of its two face pressures and its Θ).
     const double inventory = scene_.mean_solid_fraction * scene_.depth;
@@ -373,20 +377,19 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
     for (int i = 0; i < cells_; ++i) {
       const double w = grid_.widths[i] / inventory;
       mass += states[i].alpha.a * grid_.widths[i];
-      trip.emplace_back(row, index_log_pressure(i), w * states[i].alpha.v[0]);
-      trip.emplace_back(row, index_log_pressure(i + 1), w * states[i].alpha.v[1]);
-      trip.emplace_back(row, index_log_theta(i), w * states[i].alpha.v[C - 1]);
+      entries.add(row, index_log_pressure(i), w * states[i].alpha.v[0]);
+      entries.add(row, index_log_pressure(i + 1), w * states[i].alpha.v[1]);
+      entries.add(row, index_log_theta(i), w * states[i].alpha.v[C - 1]);
     }
     r[row] = mass / inventory - 1.0;
   } else {
     const double load = scene_.normal_buoyant_weight() * scene_.mean_solid_fraction * scene_.depth;
     const double p0 = std::exp(x[index_log_pressure(0)]), pN = std::exp(x[index_log_pressure(cells_)]);
     r[row] = (p0 - pN) / load - 1.0;
-    trip.emplace_back(row, index_log_pressure(0), p0 / load);
-    trip.emplace_back(row, index_log_pressure(cells_), -pN / load);
+    entries.add(row, index_log_pressure(0), p0 / load);
+    entries.add(row, index_log_pressure(cells_), -pN / load);
   }
-  J.resize(n_, n_);
-  J.setFromTriplets(trip.begin(), trip.end());
+  entries.assemble(n_, J);
 }
 
 Vector SteadyProblem::pseudo_time_mass() const {

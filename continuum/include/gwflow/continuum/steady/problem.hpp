@@ -24,6 +24,7 @@
 #include "gwflow/continuum/numerics/grid.hpp"
 #include "gwflow/continuum/model/local_physics.hpp"
 #include "gwflow/continuum/numerics/nonlinear.hpp"
+#include "gwflow/continuum/numerics/sparse_assembly.hpp"
 #include "gwflow/continuum/model/scene.hpp"
 
 namespace gwflow {
@@ -125,6 +126,9 @@ class SteadyProblem : public NonlinearProblem {
   int cells_, nv_, n_;
   std::vector<std::array<double, 4>> sources_;
   std::array<double, 2> wall_sources_{0.0, 0.0};
+  // The Jacobian's entries and their pattern, kept from one call to the next (jacobian() is
+  // therefore not to be called on one problem from two threads at once).
+  mutable SparseAssembler assembler_;
 };
 
 }  // namespace gwflow

@@ -108,6 +108,35 @@ TEST(Continuation, AStagnatedEndIsAcceptedOnlyOnRequestAndBelowTheRootOfTheToler
   EXPECT_NE(above.message.find("final Newton at the target failed"), std::string::npos) << above.message;
 }
 
+// Newton alone on the same stepped line: from x = 0.5 its steps jump across the step and |r|
+// stays at 2δ = 2e-7. Without a stagnation level (the default) it runs out of iterations there;
+// with 1e-5 (the warm start's, √tolerance) it ends as converged at the first step that cannot
+// lower |r|; a floor above the level (δ = 1e-4) is refused even with it.
+TEST(Newton, AStagnatedStateIsAcceptedOnlyBelowTheStagnationLevel) {
+  auto run = [](double jump, double level) {
+    SteppedLine p;
+    p.jump = jump;
+    Vector x = Vector::Constant(1, 0.5);
+    NewtonOptions o;
+    o.initial_pseudo_time = 0.0;
+    o.max_iterations = 30;
+    o.stagnation_level = level;
+    const NewtonReport r = newton_solve(p, x, o);
+    return std::make_pair(r, x[0]);
+  };
+  const auto [strict, x_strict] = run(1e-7, 0.0);
+  EXPECT_FALSE(strict.converged) << strict.message;
+  EXPECT_EQ(strict.iterations, 29);
+  const auto [stagnated, x_stagnated] = run(1e-7, 1e-5);
+  EXPECT_TRUE(stagnated.converged) << stagnated.message;
+  EXPECT_NE(stagnated.message.find("stagnated"), std::string::npos) << stagnated.message;
+  EXPECT_LT(stagnated.iterations, 5);
+  EXPECT_LE(stagnated.residual_norm, 2e-7 * (1 + 1e-9));
+  EXPECT_LT(std::abs(x_stagnated), 3e-7);  // at the step, within the floor
+  const auto [above, x_above] = run(1e-4, 1e-5);
+  EXPECT_FALSE(above.converged) << above.message;
+}
+
 // The same parabola λ = x (1 − x) (its fold at λ = 1/4, analytically) from λ = 0.12 on its lower
 // limb toward 1, with the family's members declared to exist only above λ = 0.06 (the depth start
 // stops a depth leg at half its first depth): the path passes the fold, comes back down the upper
@@ -305,11 +334,11 @@ TEST(SteadyErodible, ALegEndingAtTheSceneTakesTheSolversFinalAcceptance) {
   EXPECT_LT(rep.residual_norm, std::sqrt(p->scene().numerics.tolerance));
   EXPECT_LT(budget_residual(*p, x), kBudgetTolerance);
   EXPECT_GT(summarize(*p, x).surface_solid_velocity, 10.0);  // the plug slides (measured 10.76 m/s)
-  // Its long-wave neighbours stagnate alike (3e-8): continued to, they take the same rule.
+  // Its long-wave neighbours stagnate alike (3e-8): Newton from the flow takes the same rule.
   LongWaveOptions neighbours;
   neighbours.derivatives = FamilyDerivatives::differences;
   const LongWaveResult lw = long_wave_stability(*p, x, neighbours);
-  EXPECT_GE(lw.continued_solves, 1);
+  EXPECT_EQ(lw.continued_solves, 0);
   EXPECT_TRUE(std::isfinite(lw.max_growth_rate));
   // The default route: the grid sequence, to the same flow.
   const auto q = stress_sweep_scene("case_32");

@@ -217,13 +217,13 @@ TEST(LongWave, AStationaryFamilyPassesTheRetryByItsSecondDifference) {
   EXPECT_TRUE(lw.hyperbolic);
 }
 
-// Stress-sweep case 607 (dry rigid, 34.4°, Fr ≈ 22; found by the transient start): Newton from
-// the flow misses its ±0.1 % neighbours, and the cold path fails on them. They must be found by
-// continuation from the flow, on
-// its branch: the kinematic speed must match dq_s/dS from two independent cold solves at ±0.5 % of
-// the depth (as in DryFlowLongWavesTravelAtTheKinematicSpeed), 35.24 m/s, to the larger
-// difference's truncation.
-TEST(LongWave, NeighboursTheWarmStartMissesAreContinuedToOnTheBranch) {
+// Stress-sweep case 607 (dry rigid, 34.4°, Fr ≈ 22; found by the transient start): the cold path
+// fails on its ±0.1 % neighbours, and Newton from the flow reaches them only stagnated, below
+// √tolerance (its plug's rows at their floor), which the warm start accepts as the continuation
+// from the flow would (accept_stagnated_end). They must be on the flow's branch: the kinematic
+// speed must match dq_s/dS from two independent cold solves at ±0.5 % of the depth (as in
+// DryFlowLongWavesTravelAtTheKinematicSpeed), 35.24 m/s, to the larger difference's truncation.
+TEST(LongWave, StagnatedNeighboursOfAFastDryFlowStayOnItsBranch) {
   const std::vector<std::string> sets{"scene.fluid=none", "scene.slope_deg=34.3754", "scene.depth=0.0486525",
                                       "grains.diameter=0.000729838", "grains.density=1432.11",
                                       "scene.mean_solid_fraction=0.603941", "grains.restitution_dry=0.504463",
@@ -233,7 +233,7 @@ TEST(LongWave, NeighboursTheWarmStartMissesAreContinuedToOnTheBranch) {
   const LongWaveResult lw = long_wave_stability(b.problem, b.x, differences());
   EXPECT_DOUBLE_EQ(lw.relative_step, 1e-3);
   EXPECT_EQ(lw.steady_solves, 4);
-  EXPECT_GE(lw.continued_solves, 1);
+  EXPECT_EQ(lw.continued_solves, 0);  // the warm start took every neighbour
   double q[2];
   for (int side = 0; side < 2; ++side) {
     Scene s = b.scene;

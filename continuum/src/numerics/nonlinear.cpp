@@ -85,15 +85,28 @@ NewtonReport newton_solve(const NonlinearProblem& problem, Vector& x, const Newt
       if (transient ? m <= 3.0 * merit : m <= (1.0 - 1e-4 * t) * merit) {
         accepted = true;
         // Switched evolution relaxation: the pseudo time grows as the residual falls.
+        // Below the stagnation level the pseudo time is dropped: plain Newton converges there
+        // quadratically, where a pseudo time still growing by 10× a step takes iterations to.
         if (std::isfinite(pseudo_time)) {
           pseudo_time *= std::clamp(1.5 * merit / m, 0.2, 10.0);
-          if (pseudo_time > 1e8) pseudo_time = INFINITY;
+          if (pseudo_time > 1e8 || r_trial.cwiseAbs().maxCoeff() < options.stagnation_level) pseudo_time = INFINITY;
         }
         x.swap(x_trial);
         r.swap(r_trial);
         merit = m;
         break;
       }
+    }
+    // A plain Newton step whose full length does not lower |r| (the line search had to shorten
+    // or refuse it) from below the stagnation level: |r| has met a floor Newton cannot get under
+    // (a frictional plug's round-off), and the state is accepted there.
+    if (!transient && t < 1.0 && max_abs(r) < options.stagnation_level) {
+      report.converged = true;
+      report.residual_norm = max_abs(r);
+      report.iterations = it + 1;
+      report.message = fmt::format("converged (stagnated at a scaled residual of {:.3g})", report.residual_norm);
+      if (options.verbose) fmt::print(stderr, "newton {:3d}: |r|_max {:.3e}: stagnated\n", it, report.residual_norm);
+      return report;
     }
     if (options.verbose)
     {

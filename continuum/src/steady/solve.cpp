@@ -51,6 +51,10 @@ bool warm_start(SteadyProblem& problem, const Scene& target, Vector& x, const So
   NewtonOptions warm = newton;
   warm.initial_pseudo_time = 1e4;  // a little pseudo time damps the first steps of a large change
   warm.max_iterations = 40;
+  // A state that stagnates below √tolerance is accepted where it stagnates: that is the solver's
+  // final acceptance (accepted_steady_state), which a frictional plug's rows meet at their
+  // round-off above the tolerance itself.
+  warm.stagnation_level = std::sqrt(target.numerics.tolerance);
   auto dilute = [&]() {
     for (const auto& c : problem.cell_states(trial))
       if (!(c.alpha < target.friction.alpha_min - 0.01)) return false;

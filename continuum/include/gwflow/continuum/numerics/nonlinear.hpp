@@ -31,6 +31,11 @@ struct NewtonOptions {
   double tolerance = 1e-10;        // on max |scaled residual|
   int max_iterations = 200;
   double initial_pseudo_time = 1e-1;  // pseudo-transient continuation: first Δτ (0: plain Newton)
+  // Off (0) by default. Below this max |scaled residual| the pseudo time is dropped (plain Newton
+  // converges there quadratically), and a plain Newton step that cannot lower |r| ends the solve
+  // as converged: the level at which a caller accepts a state whose rows stagnate at a floor
+  // (solve_steady's √tolerance), reached without iterating on at that floor.
+  double stagnation_level = 0.0;
   bool verbose = false;
 };
 

@@ -1,9 +1,10 @@
 // Speed of the steady solver: each Table 1 case at N = 100 … 1600 from a cold start (uniform α0,
-// linear velocity) and at N = 100 … 800 from a warm start (the solution at a slope 0.1° lower), and the cost of
-// one Jacobian for a wet scene against the same scene dry (the fluid unknowns, drag and Γ are not
-// assembled); the same comparison for the transient column: one residual, and a run from rest
-// (0.5 s simulated, tolerance 1e-6); one Newton iteration of each Table 1 case at N = 200 by its
-// parts (residual, Jacobian, sparse LU, triangular solves) at its steady state.
+// linear velocity) and at N = 100 … 800 from a warm start (the solution at a slope 0.1° lower);
+// one Newton iteration of each Table 1 case at N = 200 by its parts (residual, Jacobian, sparse
+// LU, triangular solves) at its steady state; what leaving out each term a scene can do without
+// saves in one Jacobian and one residual; a dilute warm start with and without its frictional
+// closure; the transient column wet and dry: one residual, and a run from rest (0.5 s simulated,
+// tolerance 1e-6).
 // Run: build/bench/bench_steady [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
@@ -60,19 +61,6 @@ void BM_WarmStart(benchmark::State& st) {
   st.counters["newton_iterations"] = iterations;
 }
 
-void BM_Jacobian(benchmark::State& st) {
-  const bool dry = st.range(0) == 1;
-  const Scene s = scene(1, 200, dry ? std::vector<std::string>{"scene.fluid=none"} : std::vector<std::string>{});
-  SteadyProblem p = problem_of(s);
-  Vector x = p.initial_guess(), r;
-  SparseMatrix J;
-  for (auto _ : st) {
-    p.jacobian(x, r, J);
-    benchmark::DoNotOptimize(J.valuePtr());
-  }
-  st.counters["unknowns"] = p.size();
-}
-
 // One Newton iteration's parts at the steady state of case range(0), N = 200: 0 residual,
 // 1 Jacobian (with the residual, as Newton takes them), 2 the sparse LU as Newton's iterations
 // redo it (SparseLU: the pattern analysed once), 3 the same with the analysis (a new pattern),
@@ -105,13 +93,45 @@ void BM_NewtonParts(benchmark::State& st) {
 }
 
 // A dilute scene (rigid case, wet, α0 = 0.1 at 30.1°, e_d = 0.95: αs ≤ 0.37 < α_min = 0.5 at every
-// depth) from a warm start 0.1° lower (30°: the cold path fails at 29.9° — the sweep's main failure class), with and without the solver's choice to leave the
-// frictional closure (Eqs. 18–19) out; and one Jacobian with it in and out.
+// depth) from a warm start 0.1° lower (30°: the cold path fails at 29.9° — the sweep's main
+// failure class), with and without the solver's choice to leave the frictional closure
+// (Eqs. 18–19) out.
 Scene dilute(int cells, double slope_deg, bool frictional = true) {
   std::vector<std::string> sets = {"scene.mean_solid_fraction=0.1", "grains.restitution_dry=0.95",
                                    fmt::format("scene.slope_deg={}", slope_deg)};
   if (!frictional) sets.push_back("closures.frictional_stress=none");
   return scene(1, cells, sets);
+}
+
+// What skipping a term saves: one Jacobian (range(1) = 0) or one residual (1) of the rigid case at
+// N = 200 with the full scene's terms, and with each term the scene can leave out left out (its
+// Terms): 0 full, 1 dry (no fluid row, drag, buoyancy, Γ; e = e_d), 2 no sidewall (W = ∞),
+// 3 e = e_d (no Stokes-number restitution) — at the full scene's steady state (the dry scene at its
+// own first guess: its state has no fluid unknowns); then the frictional closure (Eqs. 18–19) where
+// the solver leaves it out, a dilute scene (dilute() below) at its steady state: 4 with it, 5 without.
+void BM_TermSkipping(benchmark::State& st) {
+  const char* left_out[] = {nullptr, "scene.fluid=none", "scene.channel_width=inf", "closures.restitution=constant"};
+  const int which = static_cast<int>(st.range(0));
+  const bool dilute_scene = which >= 4;
+  SteadyProblem full = problem_of(dilute_scene ? dilute(200, 30.0) : scene(1, 200));
+  Vector x, r;
+  solve_steady(full, x);
+  SteadyProblem p = problem_of(dilute_scene            ? dilute(200, 30.0, which == 4)
+                               : left_out[which] ? scene(1, 200, {left_out[which]})
+                                                 : scene(1, 200));
+  if (p.size() != full.size()) x = p.initial_guess();
+  SparseMatrix J;
+  const bool jacobian = st.range(1) == 0;
+  for (auto _ : st) {
+    if (jacobian) {
+      p.jacobian(x, r, J);
+      benchmark::DoNotOptimize(J.valuePtr());
+    } else {
+      p.residual(x, r);
+      benchmark::DoNotOptimize(r.data());
+    }
+  }
+  st.counters["unknowns"] = p.size();
 }
 
 void BM_WarmStartDilute(benchmark::State& st) {
@@ -132,18 +152,6 @@ void BM_WarmStartDilute(benchmark::State& st) {
     skipped = r.frictional_skipped;
   }
   st.counters["frictional_skipped"] = skipped;
-}
-
-void BM_JacobianDilute(benchmark::State& st) {
-  SteadyProblem p = problem_of(dilute(200, 30.0));
-  Vector x, r;
-  solve_steady(p, x);
-  if (st.range(0) == 0) p.set_scene(dilute(200, 30.0, false));
-  SparseMatrix J;
-  for (auto _ : st) {
-    p.jacobian(x, r, J);
-    benchmark::DoNotOptimize(J.valuePtr());
-  }
 }
 
 // The transient column of the rigid case at N = 200, wet or dry (W = ∞ both, so the only
@@ -186,9 +194,8 @@ void BM_TransientRun(benchmark::State& st) {
 BENCHMARK(BM_ColdStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800, 1600}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_WarmStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_NewtonParts)->ArgsProduct({{0, 1}, {0, 1, 2, 3, 4}})->ArgNames({"case", "part"})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Jacobian)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TermSkipping)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->ArgNames({"left_out", "residual"})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WarmStartDilute)->Arg(0)->Arg(1)->ArgName("skip")->Unit(benchmark::kMillisecond)->Iterations(5);
-BENCHMARK(BM_JacobianDilute)->Arg(1)->Arg(0)->ArgName("frictional")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientResidual)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientRun)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_MAIN();

@@ -2,7 +2,8 @@
 // discrete conservation (inventory, normal balance, momentum of each phase and of the mixture,
 // Θ energy), grid convergence with the observed order, independence from the regularisation
 // widths, the profile features of the paper's Fig. 2 as docs/model.md reads them, dry columns,
-// warm starts, and the summary's profile diagnostics.
+// warm starts, the summary's profile diagnostics, and the Jacobian against differences of the
+// residual.
 #include <fmt/core.h>
 #include <gtest/gtest.h>
 
@@ -261,6 +262,58 @@ TEST(SteadyWarmStart, NeighbouringSolutionConvergesInAFewIterations) {
   // Measured: 9 Newton iterations for a 0.1° change; a cold start takes ~210 over 31 continuation
   // steps.
   EXPECT_LE(b.report.newton_iterations, 12);
+}
+
+// The Jacobian (forward-mode AD; each interior face's flux differentiated once and shared by
+// its two cells, or over each block where the rows need the neighbours: extended kinetic theory's
+// γ̇², alpha_only's Θ on faces) against central differences of the residual, column by column,
+// at a state off any solution (the first guess with every unknown nudged). Independent of the
+// AD: the residual alone. The difference's own error is O(h²) until round-off / h takes over: an
+// exact Jacobian leaves a gap that falls 100× from h = 1e-6 to 1e-7 of the unknown (measured
+// 1.7e-5 → 1.7e-7 of a column's largest entry on the erodible case), a wrong entry one that does not.
+TEST(SteadyJacobian, MatchesDifferencesOfTheResidualOnEveryPath) {
+  const std::vector<std::pair<const char*, std::vector<std::string>>> scenes{
+      {"erodible_bed.toml", {}},
+      {"rigid_bed.toml", {}},
+      {"rigid_bed.toml", {"scene.fluid=none"}},
+      {"rigid_bed.toml", {"closures.dissipation=jenkins_extended"}},
+      {"erodible_bed.toml", {"closures.granular_pressure_gradient=alpha_only"}},
+  };
+  for (const auto& [file, sets] : scenes) {
+    std::vector<std::string> with = sets;
+    with.push_back("numerics.cells=40");
+    const Scene s = load_case(std::string(GWFLOW_CASES_DIR) + "/" + file, with);
+    const SteadyProblem p(s, Grid::make(s.depth, s.numerics.cells, s.numerics.grid, s.numerics.bed_refinement));
+    Vector x = p.initial_guess(), r, rp, rm;
+    for (Eigen::Index k = 0; k < x.size(); ++k) x[k] += 1e-2 * std::sin(1.0 + 3.0 * k) * (1.0 + std::abs(x[k]));
+    SparseMatrix J;
+    p.jacobian(x, r, J);
+    p.residual(x, rp);
+    // The same residual both ways, to round-off (the jets' αs is the inversion's last Newton
+    // correction, the residual's the inversion itself).
+    EXPECT_LT((r - rp).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + rp.cwiseAbs().maxCoeff())) << file;
+    const Eigen::MatrixXd dense = Eigen::MatrixXd(J);
+    auto worst_at = [&](double relative_step) {
+      double worst = 0.0;
+      for (Eigen::Index j = 0; j < x.size(); ++j) {
+        const double h = relative_step * (1.0 + std::abs(x[j]));
+        Vector xp = x, xm = x;
+        xp[j] += h;
+        xm[j] -= h;
+        p.residual(xp, rp);
+        p.residual(xm, rm);
+        const Vector fd = (rp - rm) / (2.0 * h);
+        const double scale = std::max(dense.col(j).cwiseAbs().maxCoeff(), fd.cwiseAbs().maxCoeff());
+        if (scale > 0.0) worst = std::max(worst, (dense.col(j) - fd).cwiseAbs().maxCoeff() / scale);
+      }
+      return worst;
+    };
+    const double coarse = worst_at(1e-6), worst = worst_at(1e-7);
+    std::printf("%s %s: worst column difference %.2e (h = 1e-6), %.2e (h = 1e-7) of its largest entry\n", file,
+                sets.empty() ? "" : sets.front().c_str(), coarse, worst);
+    EXPECT_GT(coarse / worst, 30.0) << file << " " << (sets.empty() ? "" : sets.front());  // O(h²): 100
+    EXPECT_LT(worst, 1e-6) << file << " " << (sets.empty() ? "" : sets.front());
+  }
 }
 
 TEST(SteadyDry, RigidBedDryColumnConverges) {

@@ -47,8 +47,23 @@ void SteadyProblem::set_grid(Grid grid) {
 }
 
 template <class T>
+FaceFlux<T> SteadyProblem::interior_face(int face, const CellState<T>& below, const CellState<T>& above,
+                                         const double* shear_x, T& shear) const {
+  const double delta = grid_.face_spacing[face];
+  shear = (above.us - below.us) / delta;
+  T fluid_shear = (above.uf - below.uf) / delta;
+  if (shear_x) {
+    shear += shear_x[0];
+    fluid_shear += shear_x[1];
+  }
+  return face_flux(scene_, shear, T(0.5 * (below.mu_c + above.mu_c)), T(0.5 * (below.p_f + above.p_f)),
+                   T(0.5 * (below.alpha_f + above.alpha_f)), fluid_shear, T(0.5 * (below.kappa + above.kappa)),
+                   T((above.theta - below.theta) / delta));
+}
+
+template <class T>
 void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>* b, const CellState<T>& c,
-                               const CellState<T>* a, T* out, const double* shear_x) const {
+                               const CellState<T>* a, T* out, const double* shear_x, const FaceFlux<T>* faces) const {
   using std::exp;
   using std::log;
   using std::sinh;
@@ -68,14 +83,8 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   T production_dz(0.0), shear_squared_dz(0.0);
   if (has_prev) {
     const double delta = grid_.face_spacing[i];
-    T shear = (c.us - b->us) / delta, fluid_shear = (c.uf - b->uf) / delta;
-    if (shear_x) {
-      shear += shear_x[0];
-      fluid_shear += shear_x[1];
-    }
-    lower = face_flux(s, shear, T(0.5 * (c.mu_c + b->mu_c)), T(0.5 * (c.p_f + b->p_f)),
-                      T(0.5 * (c.alpha_f + b->alpha_f)), fluid_shear, T(0.5 * (c.kappa + b->kappa)),
-                      T((c.theta - b->theta) / delta));
+    T shear;
+    lower = faces ? faces[0] : interior_face(i, *b, c, shear_x, shear);
     production_dz += 0.5 * delta * lower.production;
     if (needs_shear) shear_squared_dz += 0.5 * delta * shear * shear;
   } else {
@@ -105,14 +114,8 @@ void SteadyProblem::cell_block(int i, const BlockVars<T>& v, const CellState<T>*
   }
   if (has_next) {
     const double delta = grid_.face_spacing[i + 1];
-    T shear = (a->us - c.us) / delta, fluid_shear = (a->uf - c.uf) / delta;
-    if (shear_x) {
-      shear += shear_x[2];
-      fluid_shear += shear_x[3];
-    }
-    upper = face_flux(s, shear, T(0.5 * (c.mu_c + a->mu_c)), T(0.5 * (c.p_f + a->p_f)),
-                      T(0.5 * (c.alpha_f + a->alpha_f)), fluid_shear, T(0.5 * (c.kappa + a->kappa)),
-                      T((a->theta - c.theta) / delta));
+    T shear;
+    upper = faces ? faces[1] : interior_face(i + 1, c, *a, shear_x ? shear_x + 2 : nullptr, shear);
     production_dz += 0.5 * delta * upper.production;
     if (needs_shear) shear_squared_dz += 0.5 * delta * shear * shear;
   }  // a chute's top face (the water surface): no shear for either phase, no flux of Θ
@@ -260,6 +263,17 @@ struct Layout {
   static constexpr int wall_log_theta = Wet ? 14 : 11;
 };
 
+// The unknowns an interior face's flux depends on, numbered locally: ln P on faces j−1…j+1, u_s,
+// (u_f,) ln Θ of the cells below and above it — 9 in a wet scene, 7 in a dry one.
+template <bool Wet>
+struct FaceLayout {
+  static constexpr int kLocal = Wet ? 9 : 7;
+  static constexpr int q(int k) { return k; }
+  static constexpr int us(int k) { return 3 + k; }
+  static constexpr int uf(int k) { return 5 + k; }
+  static constexpr int log_theta(int k) { return (Wet ? 7 : 5) + k; }
+};
+
 // A cell's state is differentiated once, with jets over its own unknowns, then its derivatives
 // are placed in the local numbering of each of the three blocks that use it.
 template <int M, int C>
@@ -294,7 +308,27 @@ void lift(const CellState<ceres::Jet<double, C>>& c, const int* slots, CellState
   L(c.dissipation, o.dissipation);
   L(c.gamma, o.gamma);
 }
+// A face's flux, differentiated over the face's unknowns, in the numbering of a cell's block.
+template <int M, int F>
+FaceFlux<ceres::Jet<double, M>> lift(const FaceFlux<ceres::Jet<double, F>>& f, const int* slots) {
+  FaceFlux<ceres::Jet<double, M>> o;
+  auto L = [slots](const ceres::Jet<double, F>& v, ceres::Jet<double, M>& out) {
+    out.a = v.a;
+    out.v.setZero();
+    for (int k = 0; k < F; ++k) out.v[slots[k]] = v.v[k];
+  };
+  L(f.solid_stress, o.solid_stress);
+  L(f.fluid_stress, o.fluid_stress);
+  L(f.conduction, o.conduction);
+  L(f.production, o.production);
+  return o;
+}
 }  // namespace
+
+bool SteadyProblem::rows_need_neighbours() const {
+  return scene_.closures.dissipation == closures::DissipationModel::jenkins_extended ||
+         scene_.closures.pressure_gradient == PressureGradientModel::alpha_only;
+}
 
 void SteadyProblem::jacobian(const Vector& x, Vector& r, SparseMatrix& J) const {
   if (terms_.fluid_phase) jacobian_impl<true>(x, r, J);
@@ -307,6 +341,9 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
   constexpr int M = Lay::kLocal, C = Lay::kCell;
   using BlockJet = ceres::Jet<double, M>;
   using CellJet = ceres::Jet<double, C>;
+  using FaceLay = FaceLayout<Wet>;
+  constexpr int F = FaceLay::kLocal;
+  using FaceJet = ceres::Jet<double, F>;
   r.resize(n_);
   std::vector<CellState<CellJet>> states(cells_);
   for (int i = 0; i < cells_; ++i) {
@@ -323,6 +360,40 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
     if constexpr (Wet) slots[k][3] = Lay::uf(k);
     slots[k][C - 1] = Lay::log_theta(k);
   }
+  // Each interior face's flux once, over the face's own unknowns, where the rows need no more of
+  // the neighbours (rows_need_neighbours): the two cells that share it take it, lifted into their
+  // blocks, instead of each computing it over all of its block's unknowns.
+  const bool shared_faces = !rows_need_neighbours();
+  std::vector<FaceFlux<FaceJet>> faces;
+  int face_slots[2][C], lower_face_slots[F], upper_face_slots[F];
+  if (shared_faces) {
+    for (int side = 0; side < 2; ++side) {  // the cell below the face (0), above it (1)
+      face_slots[side][0] = FaceLay::q(side);
+      face_slots[side][1] = FaceLay::q(side + 1);
+      face_slots[side][2] = FaceLay::us(side);
+      if constexpr (Wet) face_slots[side][3] = FaceLay::uf(side);
+      face_slots[side][C - 1] = FaceLay::log_theta(side);
+    }
+    // A cell's lower face has its block's faces 0…2 and cells 0, 1; its upper face 1…3 and 1, 2.
+    for (int upper = 0; upper < 2; ++upper) {
+      int* to = upper ? upper_face_slots : lower_face_slots;
+      for (int k = 0; k < 3; ++k) to[FaceLay::q(k)] = Lay::q(k + upper);
+      for (int k = 0; k < 2; ++k) {
+        to[FaceLay::us(k)] = Lay::us(k + upper);
+        if constexpr (Wet) to[FaceLay::uf(k)] = Lay::uf(k + upper);
+        to[FaceLay::log_theta(k)] = Lay::log_theta(k + upper);
+      }
+    }
+    faces.resize(cells_ + 1);
+    CellState<FaceJet> below, above;
+    FaceJet shear;
+    for (int j = 1; j < cells_; ++j) {
+      lift(states[j - 1], face_slots[0], below);
+      lift(states[j], face_slots[1], above);
+      faces[j] = interior_face(j, below, above, nullptr, shear);
+    }
+  }
+  FaceFlux<BlockJet> given[2];
   SparseAssembler& entries = assembler_;
   entries.clear();
   int cols[M];
@@ -354,9 +425,15 @@ void SteadyProblem::jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) c
                                 BlockJet(x[index_cell_wall_slip(i)], Lay::wall_slip),
                                 BlockJet(x[index_cell_wall_log_theta(i)], Lay::wall_log_theta)};
     lift(states[i], slots[1], here);
-    if (i > 0) lift(states[i - 1], slots[0], prev);
-    if (i + 1 < cells_) lift(states[i + 1], slots[2], next);
-    cell_block(i, v, i > 0 ? &prev : nullptr, here, i + 1 < cells_ ? &next : nullptr, out);
+    if (shared_faces) {
+      if (i > 0) given[0] = lift<M, F>(faces[i], lower_face_slots);
+      if (i + 1 < cells_) given[1] = lift<M, F>(faces[i + 1], upper_face_slots);
+      cell_block<BlockJet>(i, v, nullptr, here, nullptr, out, nullptr, given);
+    } else {
+      if (i > 0) lift(states[i - 1], slots[0], prev);
+      if (i + 1 < cells_) lift(states[i + 1], slots[2], next);
+      cell_block(i, v, i > 0 ? &prev : nullptr, here, i + 1 < cells_ ? &next : nullptr, out);
+    }
     put(i * nv_, out[0]);
     put(index_us(i), out[1]);
     if (terms_.fluid_phase) put(index_uf(i), out[2]);

@@ -111,9 +111,20 @@ class SteadyProblem : public NonlinearProblem {
   std::vector<CellState<double>> cell_states(const Vector& x) const;
 
  private:
+  // `faces` (null: computed here from the neighbours): the cell's lower and upper interior faces'
+  // fluxes, computed once for the two cells that share each (the Jacobian's), where the rows need
+  // nothing else of the neighbours (no γ̇² for the dissipation, no Θ on faces for alpha_only).
   template <class T>
   void cell_block(int i, const BlockVars<T>& v, const CellState<T>* below, const CellState<T>& cell,
-                  const CellState<T>* above, T* out, const double* shear_x = nullptr) const;
+                  const CellState<T>* above, T* out, const double* shear_x = nullptr,
+                  const FaceFlux<T>* faces = nullptr) const;
+  // The flux through interior face `face`, between the cells below and above it, and its shear rate
+  // (∂u_s/∂z, plus ∂w/∂x from shear_x's {solid, fluid} where given).
+  template <class T>
+  FaceFlux<T> interior_face(int face, const CellState<T>& below, const CellState<T>& above, const double* shear_x,
+                            T& shear) const;
+  // Whether the rows of a cell need the neighbours for more than the interior faces' fluxes.
+  bool rows_need_neighbours() const;
   Vector plane_shear_guess() const;
   template <bool Wet>
   void jacobian_impl(const Vector& x, Vector& r, SparseMatrix& J) const;

@@ -63,8 +63,7 @@ void BM_WarmStart(benchmark::State& st) {
 
 // One Newton iteration's parts at the steady state of case range(0), N = 200: 0 residual,
 // 1 Jacobian (with the residual, as Newton takes them), 2 the sparse LU as Newton's iterations
-// redo it (SparseLU: the pattern analysed once), 3 the same with the analysis (a new pattern),
-// 4 the triangular solves.
+// redo it (SparseLU: the pattern's analysis kept), 3 the triangular solves.
 void BM_NewtonParts(benchmark::State& st) {
   SteadyProblem p = problem_of(scene(static_cast<int>(st.range(0)), 200));
   Vector x, r;
@@ -80,12 +79,6 @@ void BM_NewtonParts(benchmark::State& st) {
       case 0: p.residual(x, r); benchmark::DoNotOptimize(r.data()); break;
       case 1: p.jacobian(x, r, J); benchmark::DoNotOptimize(J.valuePtr()); break;
       case 2: lu.factorize(J); benchmark::DoNotOptimize(&lu); break;
-      case 3: {
-        SparseLU fresh;
-        fresh.factorize(J);
-        benchmark::DoNotOptimize(&fresh);
-        break;
-      }
       default: dx = lu.solve(r); benchmark::DoNotOptimize(dx.data()); break;
     }
   }
@@ -193,7 +186,7 @@ void BM_TransientRun(benchmark::State& st) {
 
 BENCHMARK(BM_ColdStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800, 1600}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_WarmStart)->ArgsProduct({{0, 1}, {100, 200, 400, 800}})->ArgNames({"case", "N"})->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_NewtonParts)->ArgsProduct({{0, 1}, {0, 1, 2, 3, 4}})->ArgNames({"case", "part"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NewtonParts)->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->ArgNames({"case", "part"})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TermSkipping)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}})->ArgNames({"left_out", "residual"})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WarmStartDilute)->Arg(0)->Arg(1)->ArgName("skip")->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_TransientResidual)->Arg(0)->Arg(1)->ArgName("dry")->Unit(benchmark::kMicrosecond);

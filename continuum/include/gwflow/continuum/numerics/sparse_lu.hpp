@@ -2,8 +2,11 @@
 // The sparse LU that Newton's method and the continuation's corrector factorize their Jacobians
 // with: SuiteSparse's KLU, which suits the narrow-banded Jacobians of depth columns (a band with a
 // closing row and the bed's unknowns at the border) far better than a supernodal LU. The symbolic
-// analysis is kept while the pattern stays the same (compared entry by entry, not only by size),
-// and each factorization searches its pivots afresh: refactorizing in the last pivot order
+// analysis (ordering and block structure, about three factorizations' cost) depends on the
+// pattern alone, and the last few patterns' analyses are kept per thread (up to 2e6 nonzeros
+// each; compared entry by entry, not only by size), so that the next solve of a pattern already
+// met — the next Newton solve of a cold path, a warm start — does not redo it. Each factorization
+// searches its pivots afresh: refactorizing in the last pivot order
 // (klu_refactor) halves its cost but moves the steps' round-off enough to send multi-stable
 // scenes to another of their steady states.
 #include <Eigen/Sparse>

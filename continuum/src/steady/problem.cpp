@@ -275,15 +275,8 @@ struct FaceLayout {
 };
 
 // A cell's state is differentiated once, with jets over its own unknowns, then its derivatives
-// are placed in the local numbering of each of the three blocks that use it.
-template <int M, int C>
-ceres::Jet<double, M> lift(const ceres::Jet<double, C>& v, const int* slots) {
-  ceres::Jet<double, M> out(v.a);
-  for (int k = 0; k < C; ++k) out.v[slots[k]] = v.v[k];
-  return out;
-}
-
-// In place, so that a block's three neighbours are written where they are kept, not built anew.
+// are placed in the local numbering of each block and face that uses it; in place, so that the
+// states are written where they are kept, not built anew.
 template <int M, int C>
 void lift(const CellState<ceres::Jet<double, C>>& c, const int* slots, CellState<ceres::Jet<double, M>>& o) {
   auto L = [slots](const ceres::Jet<double, C>& v, ceres::Jet<double, M>& out) {

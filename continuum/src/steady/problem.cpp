@@ -278,42 +278,40 @@ struct FaceLayout {
 // are placed in the local numbering of each block and face that uses it; in place, so that the
 // states are written where they are kept, not built anew.
 template <int M, int C>
-void lift(const CellState<ceres::Jet<double, C>>& c, const int* slots, CellState<ceres::Jet<double, M>>& o) {
-  auto L = [slots](const ceres::Jet<double, C>& v, ceres::Jet<double, M>& out) {
-    out.a = v.a;
-    out.v.setZero();
-    for (int k = 0; k < C; ++k) out.v[slots[k]] = v.v[k];
-  };
-  L(c.log_pressure, o.log_pressure);
-  L(c.pressure, o.pressure);
-  L(c.theta, o.theta);
-  L(c.restitution, o.restitution);
-  L(c.eta, o.eta);
-  L(c.alpha, o.alpha);
-  L(c.alpha_f, o.alpha_f);
-  L(c.mu_c, o.mu_c);
-  L(c.kappa, o.kappa);
-  L(c.p_f, o.p_f);
-  L(c.us, o.us);
-  L(c.uf, o.uf);
-  L(c.slip, o.slip);
-  L(c.drag_K, o.drag_K);
-  L(c.dissipation, o.dissipation);
-  L(c.gamma, o.gamma);
+void place(const ceres::Jet<double, C>& v, const int* slots, ceres::Jet<double, M>& out) {
+  out.a = v.a;
+  out.v.setZero();
+  for (int k = 0; k < C; ++k) out.v[slots[k]] = v.v[k];
 }
+
+template <int M, int C>
+void lift(const CellState<ceres::Jet<double, C>>& c, const int* slots, CellState<ceres::Jet<double, M>>& o) {
+  place(c.log_pressure, slots, o.log_pressure);
+  place(c.pressure, slots, o.pressure);
+  place(c.theta, slots, o.theta);
+  place(c.restitution, slots, o.restitution);
+  place(c.eta, slots, o.eta);
+  place(c.alpha, slots, o.alpha);
+  place(c.alpha_f, slots, o.alpha_f);
+  place(c.mu_c, slots, o.mu_c);
+  place(c.kappa, slots, o.kappa);
+  place(c.p_f, slots, o.p_f);
+  place(c.us, slots, o.us);
+  place(c.uf, slots, o.uf);
+  place(c.slip, slots, o.slip);
+  place(c.drag_K, slots, o.drag_K);
+  place(c.dissipation, slots, o.dissipation);
+  place(c.gamma, slots, o.gamma);
+}
+
 // A face's flux, differentiated over the face's unknowns, in the numbering of a cell's block.
 template <int M, int F>
 FaceFlux<ceres::Jet<double, M>> lift(const FaceFlux<ceres::Jet<double, F>>& f, const int* slots) {
   FaceFlux<ceres::Jet<double, M>> o;
-  auto L = [slots](const ceres::Jet<double, F>& v, ceres::Jet<double, M>& out) {
-    out.a = v.a;
-    out.v.setZero();
-    for (int k = 0; k < F; ++k) out.v[slots[k]] = v.v[k];
-  };
-  L(f.solid_stress, o.solid_stress);
-  L(f.fluid_stress, o.fluid_stress);
-  L(f.conduction, o.conduction);
-  L(f.production, o.production);
+  place(f.solid_stress, slots, o.solid_stress);
+  place(f.fluid_stress, slots, o.fluid_stress);
+  place(f.conduction, slots, o.conduction);
+  place(f.production, slots, o.production);
   return o;
 }
 }  // namespace

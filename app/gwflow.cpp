@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   FLAGS_minloglevel = google::GLOG_ERROR;
   CLI::App app{"gwflow — saturated granular–water flows down inclines"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", version_text());
+  app.set_version_flag("--version", std::function<std::string()>(version_text));  // built only when asked: it loads PETSc
   gwflow::cli::add_solve_command(app);
   {  // every case-file key of a schema, its range, default and meaning (docs/user-guide.md's tables)
     auto* keys = app.add_subcommand("keys", "print every case-file key, its range, default and meaning");

@@ -27,6 +27,7 @@ add_executable(gwflow_plane2d_tests test_plane2d.cpp)
 target_compile_definitions(gwflow_plane2d_tests PRIVATE GWFLOW_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
 find_package(MPI REQUIRED COMPONENTS C CXX)
 target_link_libraries(gwflow_plane2d_tests PRIVATE gwflow_continuum GTest::gtest MPI::MPI_C MPI::MPI_CXX gwflow_warnings)
+add_dependencies(gwflow_plane2d_tests gwflow_plane2d_petsc)
 add_test(NAME plane2d.one_rank COMMAND $<TARGET_FILE:gwflow_plane2d_tests>)
 add_test(NAME plane2d.two_ranks COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root -n 2 $<TARGET_FILE:gwflow_plane2d_tests>)
 # gwflow run on a plane2d case, on 1 and 2 ranks, and its bad input.

@@ -1,4 +1,4 @@
-#include "gwflow/continuum/plane2d/integrate.hpp"
+#include "plane2d/backend.hpp"
 
 #include <fmt/core.h>
 #include <petscdmda.h>
@@ -336,19 +336,23 @@ PetscErrorCode monitor(TS ts, PetscInt /*step*/, PetscReal t, Vec U, void* ctx) 
 
 }  // namespace
 
+// The module's half of integrate.hpp (backend.hpp), in a namespace of its own: gwflow_continuum,
+// which the module also links, has the forwarding half under the public names.
+namespace plane2d_petsc {
+
 std::string petsc_version() {
   return fmt::format("PETSc {}.{}.{}", PETSC_VERSION_MAJOR, PETSC_VERSION_MINOR, PETSC_VERSION_SUBMINOR);
 }
 
-PetscSession::PetscSession() {
+void initialize(int* rank, int* size) {
   check(PetscInitializeNoArguments(), "PetscInitialize");
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank_);
-  MPI_Comm_size(PETSC_COMM_WORLD, &size_);
+  MPI_Comm_rank(PETSC_COMM_WORLD, rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, size);
 }
 
-PetscSession::~PetscSession() { PetscFinalize(); }
+void finalize() { PetscFinalize(); }
 
-bool PetscSession::all(bool flag) const {
+bool all(bool flag) {
   int mine = flag ? 1 : 0, every = 1;
   MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD);
   return every == 1;
@@ -533,4 +537,12 @@ Eigen::MatrixXd plane_jacobian(const PlaneProblem& problem, const std::vector<do
   return Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(all.data(), n, n);
 }
 
+}  // namespace plane2d_petsc
 }  // namespace gwflow
+
+extern "C" const gwflow::Plane2dBackend* gwflow_plane2d_backend() {
+  namespace b = gwflow::plane2d_petsc;
+  static const gwflow::Plane2dBackend backend{b::petsc_version, b::initialize, b::finalize,
+                                              b::all,           b::integrate_plane, b::plane_jacobian};
+  return &backend;
+}

@@ -120,7 +120,7 @@ std::uint64_t bytes_of(const std::vector<std::string>& files) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   long long records = 10'000'000, text_records = 1'000'000;
   int repeats = 3, per_frame = 5000;
   std::string dir = (fs::temp_directory_path() / "gwflow_cg_bench").string(), csv_path = "docs/data/cg_throughput.csv";
@@ -177,6 +177,7 @@ int main(int argc, char** argv) {
   const std::vector<Dataset> sets{{"binary particles", {bin}, {}, kColumns},
                                   {"text particles+contacts", {ptxt}, {ctxt}, {}}};
   for (const auto& d : sets) {
+    if ((d.contacts.empty() ? records : text_records) < per_frame) continue;  // no frame written
     std::vector<std::string> all = d.particles;
     all.insert(all.end(), d.contacts.begin(), d.contacts.end());
     const std::uint64_t bytes = bytes_of(all);
@@ -231,4 +232,13 @@ int main(int argc, char** argv) {
   }
   fmt::print("wrote {}\n", csv_path);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // e.g. a --csv path that cannot be written
+    fmt::print(stderr, "cg_throughput: {}\n", e.what());
+    return 2;
+  }
 }

@@ -2,6 +2,7 @@
 # scene and the terms it needs (model/), grids and nonlinear methods (numerics/), the steady 1D
 # problem and its solver (steady/), the transient column (transient/), linear stability
 # (stability/), case-file parsing, the stress sweep and the OpenFOAM twin.
+find_package(LAPACK REQUIRED)  # dggev: the depth-only spectrum's QZ (stability/qz.hpp)
 add_library(gwflow_continuum
   src/model/local_physics.cpp
   src/model/homogeneous_shear.cpp
@@ -27,6 +28,7 @@ add_library(gwflow_continuum
   src/plane2d/backend_loader.cpp
   src/plane2d/linear_waves.cpp
   src/stability/depth_modes.cpp
+  src/stability/qz.cpp
   src/stability/waves.cpp
   src/stability/long_wave.cpp
   src/case_file.cpp
@@ -38,7 +40,7 @@ target_include_directories(gwflow_continuum PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/
 target_include_directories(gwflow_continuum SYSTEM PRIVATE /usr/include/suitesparse)  # KLU (libsuitesparse-dev)
 target_link_libraries(gwflow_continuum
   PUBLIC gwflow_io Eigen3::Eigen Ceres::ceres fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE ${CMAKE_DL_LIBS}
+  PRIVATE ${CMAKE_DL_LIBS} ${LAPACK_LIBRARIES}
   PRIVATE SUNDIALS::ida_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsolband_shared SUNDIALS::sunmatrixband_shared tomlplusplus::tomlplusplus klu amd colamd btf suitesparseconfig
   PRIVATE gwflow_warnings)
 

@@ -262,13 +262,14 @@ TEST(DepthStability, PlugModesGrowAsTheRegularisationSharpensAndTheFlowsDoNot) {
   EXPECT_NEAR(flow.sharper_growth_rate, flow.max_growth_rate, 1e-3 * flow.max_growth_rate);
 }
 
-// The stress sweep's case_135 (rigid, wet): the plain QZ's spectrum led with 2.22 ± 5.71i 1/s at both difference
-// steps; the balanced one leads with 118.5 ± 626i 1/s at both, a pair the plain spectrum does not
-// have. Both pairs satisfy the pencil (componentwise backward errors, measured: 4.4e-9 balanced,
-// 2.9e-7 plain, each refined), so the plain QZ lost an eigenvalue, not found a wrong one. The QZ's
-// own eigenvector of the 118.5 pair does not satisfy it (4.2e-3, measured); two steps of inverse
-// iteration (linear_stability) make it.
-TEST(DepthStability, BalancedPencilHasTheModeThePlainQzLost) {
+// The stress sweep's case_135 (rigid, wet): with Eigen's QZ the plain pencil's spectrum led with
+// 2.22 ± 5.71i 1/s at both difference steps, and the balanced one with 118.5 ± 626i 1/s at both, a
+// pair the plain spectrum did not have: Eigen's unbalanced QZ lost an eigenvalue (both pairs
+// satisfied the pencil: backward errors 4.4e-9 balanced, 2.9e-7 plain, each refined). LAPACK's QZ
+// (dggev, stability/qz.hpp), which the spectrum now takes, finds the pair on the plain pencil too:
+// both must lead with it, to 1e-6 of it, and satisfy the pencil. The QZ's own eigenvector of the
+// 118.5 pair need not satisfy it; two steps of inverse iteration (linear_stability) make it.
+TEST(DepthStability, BalancedAndPlainPencilsLeadWithTheModeEigensQzLost) {
   const SweepEquilibrium e = sweep_equilibrium("case_135");
   const TransientProblem& tp = *e.transient;
   const Vector& y = e.y;
@@ -278,7 +279,8 @@ TEST(DepthStability, BalancedPencilHasTheModeThePlainQzLost) {
   EXPECT_GT(lead.real(), 100.0);
   double nearest = INFINITY;
   for (const auto& l : plain.eigenvalues) nearest = std::min(nearest, std::min(std::abs(l - lead), std::abs(l - std::conj(lead))));
-  EXPECT_GT(nearest, 0.01 * std::abs(lead));
+  EXPECT_LT(nearest, 1e-6 * std::abs(lead));
+  EXPECT_NEAR(plain.modes.at(0).rate.real(), lead.real(), 1e-6 * std::abs(lead));
   const double error = pencil_backward_error(tp, balanced), plain_error = pencil_backward_error(tp, plain);
   EXPECT_LT(error, 1e-6);
   EXPECT_LT(plain_error, 1e-4);

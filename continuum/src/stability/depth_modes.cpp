@@ -1,5 +1,6 @@
 #include "gwflow/continuum/stability/depth_modes.hpp"
 #include "gwflow/continuum/numerics/nonlinear.hpp"
+#include "stability/qz.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -85,14 +86,13 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
   // rigid dry columns whose balanced pencil leads with a rate within ±1e-6 1/s of zero at every
   // difference step).
   Eigen::VectorXd col_scale = Eigen::VectorXd::Ones(n), row_scale = Eigen::VectorXd::Ones(n);
-  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges;
-  ges.setMaxIterations(4000);
+  GeneralizedEigen ges;  // LAPACK's QZ (stability/qz.hpp)
   double bscale = 0.0;  // of the pencil solved: the finite eigenvalues' β are above 1e-10 of it
   auto solve_plain = [&] {
     col_scale.setOnes();
     row_scale.setOnes();
     bscale = B.cwiseAbs().maxCoeff();
-    ges.compute(A, -B, n_modes > 0);  // eigenvectors only where modes are asked for (they cost about half)
+    ges = generalized_eigen(A, -B, n_modes > 0);  // eigenvectors only where modes are asked for
     out.balanced = false;
   };
   if (balance) {
@@ -112,15 +112,15 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     const Eigen::MatrixXd As = row_scale.asDiagonal() * A * col_scale.asDiagonal();
     const Eigen::MatrixXd Bs = row_scale.asDiagonal() * B * col_scale.asDiagonal();
     bscale = Bs.cwiseAbs().maxCoeff();
-    ges.compute(As, -Bs, n_modes > 0);
+    ges = generalized_eigen(As, -Bs, n_modes > 0);
     out.balanced = true;
-    if (ges.info() != Eigen::Success) solve_plain();  // the other way round from before; not met on the sweep
+    if (!ges.converged) solve_plain();  // the other way round from before; not met on the sweep
   } else {
     solve_plain();
   }
-  if (ges.info() != Eigen::Success) throw std::runtime_error("linear_stability: the QZ iteration did not converge");
-  const auto alphas = ges.alphas();
-  const auto betas = ges.betas();
+  if (!ges.converged) throw std::runtime_error("linear_stability: the QZ iteration did not converge");
+  const auto& alphas = ges.alphas;
+  const auto& betas = ges.betas;
   std::vector<int> finite;
   for (int k = 0; k < n; ++k)
     if (std::abs(betas[k]) > 1e-10 * bscale) finite.push_back(k);
@@ -140,7 +140,7 @@ StabilityResult linear_stability(const TransientProblem& problem, const Vector& 
     if (lambda(k).real() > kSpectrumRoundOff * n * largest) ++out.unstable;
   }
   if (n_modes <= 0) return out;
-  const Eigen::MatrixXcd V = ges.eigenvectors();
+  const Eigen::MatrixXcd& V = ges.eigenvectors;
   const Grid& g = problem.grid();
   const int N = g.cells();
   const Eigen::MatrixXcd As = (row_scale.asDiagonal() * A * col_scale.asDiagonal()).cast<std::complex<double>>();

@@ -217,8 +217,8 @@ TEST(LongWave, AStationaryFamilyPassesTheRetryByItsSecondDifference) {
   EXPECT_TRUE(lw.hyperbolic);
 }
 
-// Stress-sweep case 607 (dry rigid, 34.4°, Fr ≈ 22; found by the transient start): the cold path
-// fails on its ±0.1 % neighbours, and Newton from the flow reaches them only stagnated, below
+// A fast dry flow on a rigid bed (34.4°, Fr ≈ 22, with a frictional plug; the inputs below): the
+// cold path fails on its ±0.1 % neighbours, and Newton from the flow reaches them only stagnated, below
 // √tolerance (its plug's rows at their floor), which the warm start accepts as the continuation
 // from the flow would (accept_stagnated_end). They must be on the flow's branch: the kinematic
 // speed must match dq_s/dS from two independent cold solves at ±0.5 % of the depth (as in

@@ -10,7 +10,7 @@ include(GoogleTest)
 set(GWFLOW_TEST_LIBRARIES gwflow_continuum gwflow_calibrate gwflow_coarsegrain gwflow_dem gwflow_io GTest::gtest_main gwflow_warnings)
 add_executable(gwflow_tests
   test_closures.cpp test_case_file.cpp test_steady_problem.cpp test_grid.cpp test_continuation.cpp
-  test_cold_path.cpp test_depth_stability.cpp test_profiles.cpp test_manufactured.cpp test_calibration.cpp
+  test_cold_path.cpp test_depth_stability.cpp test_profiles.cpp test_progress.cpp test_manufactured.cpp test_calibration.cpp
   test_coarsegrain.cpp test_dem.cpp test_closure_check.cpp test_transient.cpp test_long_wave.cpp
   test_wave_stability.cpp test_foam.cpp test_openfoam_preset.cpp test_closure_alternatives.cpp
   test_plane_shear.cpp test_plane2d_waves.cpp)

@@ -668,7 +668,7 @@ TEST(DumpReading, ValuesTheFuzzerFoundAreRefusedOrSkipped) {
   const auto r = cg::coarse_grain(options_for({(dir.path / "odd.txt").string()}));
   EXPECT_EQ(r.frames_used, 2);
   ASSERT_EQ(r.problems.size(), 3u);
-  EXPECT_NE(r.problems[0].find("not a whole number"), std::string::npos) << r.problems[0];
+  EXPECT_NE(r.problems[0].find("is beyond 2^53"), std::string::npos) << r.problems[0];
   EXPECT_NE(r.problems[1].find("not a whole number"), std::string::npos) << r.problems[1];
   EXPECT_NE(r.problems[2].find("not positive"), std::string::npos) << r.problems[2];
   // A grain far above the box is weighed nowhere, not at an overflowed cell index.

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "gwflow/calibrate/calibration.hpp"
+#include "gwflow/io/progress.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/io/output_dir.hpp"
 
@@ -158,6 +159,8 @@ int run_calibrate(CalibrateArgs a) {
   if (!folder) return 2;
   CalibrationResult r;
   try {
+    std::optional<StatusLine> status;  // -v prints Ceres' own lines instead
+    if (!a.verbose) status.emplace("calibrate");
     r = calibrate(text, a.case_path, a.sets, params, runs, options);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());

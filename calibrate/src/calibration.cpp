@@ -13,6 +13,7 @@
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/steady/solve.hpp"
 #include "gwflow/continuum/steady/profiles.hpp"
+#include "gwflow/io/heartbeat.hpp"
 
 namespace gwflow {
 namespace {
@@ -355,6 +356,7 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
       for (size_t k = 0; k < parameters.size(); ++k) q.push_back(internal_of(parameters[k], values[k]));
       ranked.emplace_back(cost_at(q), q);
       result.start_costs.push_back(ranked.back().first);
+      heartbeat({"start", static_cast<int>(ranked.size()) - 1, "cost", ranked.back().first});
     }
     std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
       return std::isfinite(a.first) && (!std::isfinite(b.first) || a.first < b.first);
@@ -385,6 +387,14 @@ CalibrationResult calibrate(const std::string& case_text, const std::string& cas
   so.minimizer_progress_to_stdout = options.verbose;
   so.function_tolerance = 1e-10;
   so.parameter_tolerance = 1e-10;
+  // The fit's iterations on the heartbeat (a front end's progress line).
+  struct Beats : ceres::IterationCallback {
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+      heartbeat({"fit", it.iteration, "cost", it.cost});
+      return ceres::SOLVER_CONTINUE;
+    }
+  } beats;
+  so.callbacks.push_back(&beats);
   // One fit from each start; the lowest final cost is kept.
   ceres::Solver::Summary summary;
   bool have = false;

@@ -53,10 +53,15 @@ int clamped_floor(double u, int lo, int hi) {
 }
 
 // A particle's id or type as the whole number the dump means; DumpError where it is not one
-// (a cast of 4e303 to an integer is undefined, and 2.5 is no id).
+// (2.5 is no id) or lies beyond 2^53, where a dump's values (doubles, as LIGGGHTS' binary dumps
+// write them) no longer hold every whole number and a cast of 4e303 to an integer is undefined.
+// LIGGGHTS' ids are 32-bit unless it is built with 64-bit tags, so real dumps stay far below it.
 std::int64_t whole_number(double v, const char* what, std::int64_t timestep) {
   constexpr double kExact = 9007199254740992.0;  // 2^53: every integer below it is a double
-  if (!(std::abs(v) < kExact) || v != std::floor(v))
+  if (!(std::abs(v) < kExact))
+    throw DumpError(fmt::format("frame at timestep {}: a {} of {} is beyond 2^53 = 9.007e15, the largest "
+                                "whole number a dump's value holds exactly", timestep, what, v));
+  if (v != std::floor(v))
     throw DumpError(fmt::format("frame at timestep {}: a {} of {} is not a whole number", timestep, what, v));
   return static_cast<std::int64_t>(v);
 }

@@ -204,7 +204,10 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
     if (scene.domain.start_from_steady) {  // every rank solves the same steady problem
       SteadyProblem sp(scene, grid);
       Vector x;
+      std::optional<StatusLine> status;
+      if (root) status.emplace("steady start");
       const SolveReport r = solve_steady(sp, x);
+      status.reset();
       if (!r.converged || r.front_following_start) {
         if (root)
           fmt::print(stderr, "error: domain.initial = \"steady\": {}\n",

@@ -78,7 +78,10 @@ bool steady_state(const Scene& scene, TransientProblem& tp, Vector& y, std::stri
   Vector x;
   SolveOptions options;
   options.verbose = verbose;  // Newton's and the continuation's progress, as gwflow solve -v
+  std::optional<StatusLine> status;
+  if (!verbose) status.emplace("steady solve");
   const SolveReport r = solve_steady(sp, x, options);
+  status.reset();
   if (!r.converged) {
     message = r.message;
     return false;

@@ -23,6 +23,7 @@
 #include "gwflow/continuum/steady/report_json.hpp"
 #include "gwflow/io/output_dir.hpp"
 #include "gwflow/io/plot.hpp"
+#include "gwflow/io/progress.hpp"
 #include "gwflow/io/profiles.hpp"
 
 namespace gwflow::cli {
@@ -97,7 +98,12 @@ int solve_into(const SolveArgs& args, const CaseDocument& doc, const Scene& scen
   Vector x;
   SolveOptions options;
   options.verbose = args.verbose;
+  // The solve, the continuation and the grid check each say where they are (-v says more); each
+  // line ends before anything is printed.
+  std::optional<StatusLine> status;
+  if (!args.verbose) status.emplace(scene.name);
   SolveReport rep = solve_steady(problem, x, options);
+  status.reset();
   nlohmann::json singular_points;  // along --continue's branch
   if (rep.converged && !cont_key.empty()) folder.write("branch.csv", [&](const std::string& branch_path) {
     // Pseudo-arclength continuation in the key, writing the branch.
@@ -118,6 +124,7 @@ int solve_into(const SolveArgs& args, const CaseDocument& doc, const Scene& scen
     copt.final_tolerance = scene.numerics.tolerance;
     copt.locate_singular_points = true;
     const auto start = std::chrono::steady_clock::now();
+    if (!args.verbose) status.emplace(scene.name + ": --continue");
     const ContinuationReport c = arclength_continuation(family, x, cont_from, cont_to, copt, [&](const BranchPoint& b) {
       problem.set_scene(fam_scene(b.parameter));
       const SteadySummary s = summarize(problem, b.state);
@@ -126,6 +133,7 @@ int solve_into(const SolveArgs& args, const CaseDocument& doc, const Scene& scen
                    s.flowing_layer_thickness, s.solid_discharge, b.corrector_iterations, b.jacobian_sign,
                    b.bordered_sign);
     });
+    status.reset();
     problem.set_scene(fam_scene(cont_to));
     rep.newton_iterations += c.total_corrector_iterations;
     rep.continuation_steps += c.steps;
@@ -148,7 +156,9 @@ int solve_into(const SolveArgs& args, const CaseDocument& doc, const Scene& scen
   if (!singular_points.is_null()) summary["continuation_singular_points"] = singular_points;
   if (rep.converged && args.grid_check) {
     // The same branch's state on twice the cells: the grid's error estimate for this flow.
+    if (!args.verbose) status.emplace(scene.name + ": grid check");
     const GridCheck g = check_on_grid(problem, x, 2 * problem.grid().cells(), args.verbose);
+    status.reset();
     nlohmann::json gj;
     gj["cells"] = g.cells;
     gj["converged"] = g.converged;

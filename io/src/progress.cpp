@@ -53,4 +53,49 @@ void ProgressBar::finish() {
   active_ = false;
 }
 
+StatusLine::StatusLine(std::string label)
+    : StatusLine(std::move(label), stderr, ProgressBar::enabled(),
+                 ProgressBar::enabled() ? Timing{1.0, 0.2} : Timing{10.0, 30.0}) {}
+
+StatusLine::StatusLine(std::string label, std::FILE* out, bool terminal, Timing timing)
+    : label_(std::move(label)), out_(out), terminal_(terminal), timing_(timing), start_(std::chrono::steady_clock::now()),
+      last_(start_) {
+  if (!silenced) listening_.emplace([this](const Beat& b) { on_beat(b); });
+}
+
+StatusLine::~StatusLine() {
+  listening_.reset();
+  if (drawn_ && terminal_) fmt::print(out_, "\n");
+}
+
+void StatusLine::on_beat(const Beat& beat) {
+  auto it = std::find_if(stages_.begin(), stages_.end(), [&](const Stage& s) { return s.stage == beat.stage; });
+  if (it == stages_.end()) it = stages_.insert(stages_.end(), Stage{beat.stage, beat.measure, 0, 0.0, false});
+  it->count = beat.count;
+  it->measure = beat.measure;
+  it->value = beat.value;
+  it->fresh = true;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (elapsed < timing_.first_s || (drawn_ && std::chrono::duration<double>(now - last_).count() < timing_.every_s))
+    return;
+  last_ = now;
+  drawn_ = true;
+  std::string line = label_ + ":";
+  const char* sep = " ";
+  for (Stage& s : stages_) {
+    if (!s.fresh) continue;
+    line += fmt::format("{}{} {} ({} {:.3g})", sep, s.stage, s.count, s.measure, s.value);
+    sep = " · ";
+    s.fresh = false;
+  }
+  line += fmt::format(", {:.0f} s elapsed", elapsed);
+  if (terminal_) {
+    fmt::print(out_, "\r{:<100}", line);
+    std::fflush(out_);
+  } else {
+    fmt::print(out_, "{}\n", line);
+  }
+}
+
 }  // namespace gwflow

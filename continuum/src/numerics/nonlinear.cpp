@@ -1,6 +1,7 @@
 #include "gwflow/continuum/numerics/nonlinear.hpp"
 #include "gwflow/continuum/numerics/sparse_assembly.hpp"
 #include "gwflow/continuum/numerics/sparse_lu.hpp"
+#include "gwflow/io/heartbeat.hpp"
 
 #include <fmt/core.h>
 
@@ -44,6 +45,7 @@ NewtonReport newton_solve(const NonlinearProblem& problem, Vector& x, const Newt
   for (int it = 0; it < options.max_iterations; ++it) {
     report.residual_norm = max_abs(r);
     report.iterations = it;
+    heartbeat({"Newton", it, "|r|", report.residual_norm});
     if (report.residual_norm < options.tolerance) {
       report.converged = true;
       report.message = "converged";
@@ -340,6 +342,7 @@ ContinuationReport arclength_continuation(ParameterFamily family, Vector& x, dou
       return report;
     }
     if (on_point) on_point({lambda, x, iters, jacobian_sign, bordered_sign});
+    heartbeat({"continuation", report.steps, "λ", lambda});
     if (options.verbose) fmt::print(stderr, "arclength: λ={:.6g} ({} corrector iterations, ds {:.3g})\n", lambda, iters, ds);
     if (std::abs(lambda - to) <= 1e-12 * std::max(1.0, span) || (lambda - to) * direction > 0) break;
     if (iters <= 3) ds = std::min(ds * 2.0, options.max_step * span);

@@ -108,6 +108,13 @@ head -20 "$ref" > "$tmp/cut.csv"
 out=$("$gwflow" compare "$tmp/cut.csv" "$ref" --out "$tmp/cmp" --no-plot 2>&1)
 grep -q "41 of B's 60 depths lie outside A's z range" <<<"$out" || { echo "FAIL (a file cut short compared without a word): $out"; fail=1; }
 rm -rf "$tmp/cmp"
+# The reference cut short (A whole): A's depths beyond it are said, too.
+out=$("$gwflow" compare "$ref" "$tmp/cut.csv" --out "$tmp/cmp" --no-plot 2>&1)
+grep -q "41 of A's 60 depths lie beyond B's z range" <<<"$out" || { echo "FAIL (a reference cut short compared without a word): $out"; fail=1; }
+rm -rf "$tmp/cmp"
+# A file cut inside a row (no end of line): its last number may have lost digits and still parse.
+head -c 1000 "$ref" > "$tmp/cutrow.csv"
+refused compare "cutrow.csv:.*: the last row has no end of line" "$tmp/cutrow.csv" "$ref" --no-plot
 
 # Plane shear: a chute's keys refused by name, and the paths that do not take it.
 check "scene.slope_deg" "$cases/plane_shear.toml" --set scene.slope_deg=5

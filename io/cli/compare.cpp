@@ -92,6 +92,16 @@ int run_compare(const CompareArgs& args) {
   if (!rows.empty() && rows.front().outside > 0)
     fmt::print(stderr, "warning: {} of B's {} depths lie outside A's z range ({:.4g} to {:.4g} m): compared on the {} inside it only\n",
                rows.front().outside, b.z.size(), a.z.front(), a.z.back(), b.z.size() - rows.front().outside);
+  // And the other way: B covering only part of A (a reference cut short) leaves A's depths beyond
+  // it unjudged. Beyond B's range by more than B's end spacing: two grids of one column, their
+  // cell centres offset, are not a short B.
+  if (b.z.size() >= 2) {
+    const double lo = b.z.front() - (b.z[1] - b.z[0]), hi = b.z.back() + (b.z.back() - b.z[b.z.size() - 2]);
+    const auto beyond = std::count_if(a.z.begin(), a.z.end(), [&](double z) { return z < lo || z > hi; });
+    if (beyond > 0)
+      fmt::print(stderr, "warning: {} of A's {} depths lie beyond B's z range ({:.4g} to {:.4g} m): A is not judged there\n",
+                 beyond, a.z.size(), b.z.front(), b.z.back());
+  }
   if (!not_compared.empty()) fmt::print("not compared (not in both files, or no values): {}\n", fmt::join(not_compared, ", "));
   nlohmann::json j;
   j["a"] = args.a;

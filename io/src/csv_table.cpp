@@ -55,6 +55,12 @@ CsvTable read_csv_table(const std::string& path) {
   t.header = split(line);
   for (int row = 2; std::getline(in, line); ++row) {
     if (line.empty() || line == "\r") continue;
+    // Every whole row ends with a newline (every writer of these files ends it so): a last one
+    // without is a file cut mid-row, whose last number may have lost digits and still parse.
+    if (in.eof())
+      throw std::runtime_error(fmt::format("{}:{}: the last row has no end of line: the file looks cut in the middle "
+                                           "of that row (if the row is whole, end it with a newline)",
+                                           path, row));
     auto cells = split(line);
     if (cells.size() != t.header.size())
       throw std::runtime_error(fmt::format("{}:{}: {} fields, header has {}", path, row, cells.size(), t.header.size()));

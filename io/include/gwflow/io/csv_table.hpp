@@ -1,7 +1,7 @@
 #pragma once
 // A comma-separated table as text: the header's names and each row's fields, every row as long
-// as the header (a ragged row is an error naming the file and line). Empty lines are skipped and a
-// CRLF file reads as LF. What a field means — a number, text, empty — is the caller's to decide:
+// as the header and ended by a newline (a ragged row, or a last row cut before its end of line, is
+// an error naming the file and line). Empty lines are skipped and a CRLF file reads as LF. What a field means — a number, text, empty — is the caller's to decide:
 // Profiles::read_csv wants every field a number or empty; `gwflow shear --points` wants numbers only
 // in the columns it reads.
 #include <string>
@@ -24,7 +24,8 @@ struct CsvTable {
 // The text as a number where all of it is one (strtod's syntax), else false.
 bool parse_number(const std::string& text, double& value);
 
-// Throws std::runtime_error ("PATH: cannot open", "PATH: empty file", "PATH:LINE: n fields, header has m").
+// Throws std::runtime_error ("PATH: cannot open", "PATH: empty file", "PATH:LINE: n fields, header has m",
+// "PATH:LINE: the last row has no end of line …").
 CsvTable read_csv_table(const std::string& path);
 
 }  // namespace gwflow

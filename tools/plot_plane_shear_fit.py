@@ -3,6 +3,7 @@
 αs, u_s, Θ and the normal stress across the gap, the DEM's coarse-grained profiles ± 1 SE beside each set's
 predicted_1.csv (cases/pipeline/plane_shear_fit.sh). usage: plot_plane_shear_fit.py OUT SET [SET ...]"""
 import csv
+import json
 import os
 import sys
 
@@ -41,8 +42,9 @@ def main():
         axis.grid(alpha=0.3)
     ax[0].set_ylabel("height above the lower wall z [mm]")
     ax[-1].legend(fontsize=8)
-    fig.suptitle("Held-out plane-shear cell (nominal αs 0.5; e = 0.9, μ = 0.5) against each set fitted on 0.3, 0.4 and 0.6",
-                 fontsize=10)
+    contact = json.load(open(os.path.join(out, "dem_0.5", "run.json")))["contact"]
+    fig.suptitle(f"Held-out plane-shear cell (nominal αs 0.5; e = {contact['restitution']:g}, μ = {contact['friction']:g}) "
+                 "against each set fitted on 0.3, 0.4 and 0.6", fontsize=10)
     save(fig, os.path.join(out, "plane_shear_fit.png"))
 
 

@@ -4,9 +4,10 @@
 # accelerating, jammed, failed, invalid), NaN or crash, and the share of the flows that are not
 # static or accelerating that converge. The cold path's column from rest gets 160,000 IDA steps and
 # the front-following start is off, as the regression sweep runs them (tests/cli_sweep.sh). The
-# diverging radial distributions take α_c = 0.66, above the sample's largest α0 (0.65).
-# Writes OUT/<set>/sweep.csv and OUT/closure_sets.md. CLOSURE_SETS="a b" reruns only those sets
-# (the others' sweep.csv in OUT are kept for the table).
+# diverging radial distributions take α_c = 0.66, above the sample's largest α0 (0.65); the
+# dilatancy's K = 1 and α_c = 0.6 are where the ranking's fit starts (cases/pipeline/rank_closures.sh).
+# Writes OUT/<set>/sweep.csv and OUT/closure_sets.md. CLOSURE_SETS="a b" runs only those sets (the
+# others' sweep.csv in OUT, where there are any, are kept for the table).
 #   cases/sweeps/closure_sets.sh [OUT] [SAMPLES]     (default out/closure_sets, 100; about 6 min a set on 2 cores)
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
@@ -24,12 +25,14 @@ sets=(
   "frictional_restitution|closures.frictional_restitution=chialvo_sundaresan grains.contact_friction=0.5"
   "johnson_jackson_schaeffer|closures.frictional_stress=johnson_jackson_schaeffer"
   "mu_i|closures.frictional_stress=mu_i"
+  "mu_i_dilatancy|closures.frictional_stress=mu_i closures.dilatancy=pailha_pouliquen friction.dilatancy_coefficient=1 friction.dilatancy_packing=0.6"
+  "legendre_restitution|closures.restitution=legendre"
 )
 names=()
 for entry in "${sets[@]}"; do
   IFS='|' read -r name keys <<<"$entry"
   names+=("$name")
-  if [ -n "${CLOSURE_SETS:-}" ] && [[ " $CLOSURE_SETS " != *" $name "* ]] && [ -s "$out/$name/sweep.csv" ]; then continue; fi
+  if [ -n "${CLOSURE_SETS:-}" ] && [[ " $CLOSURE_SETS " != *" $name "* ]]; then continue; fi
   args=(); for kv in $keys; do args+=(--set "$kv"); done
   start=$(date +%s)
   "${run[@]}" "$here/stress.toml" --samples "$samples" --transient-samples 0 --column-steps 160000 --front-following-legs 0 \

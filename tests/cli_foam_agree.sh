@@ -6,7 +6,8 @@
 # 10–12× from 16 to 62 cells, (62/16)² = 15 (measured on the rigid case) — plus OpenFOAM's
 # unfinished transient, bounded by its steady criterion (max |Δu_s| over a 0.5 s chunk < 1e-3
 # max |u_s|). Measured: 16 cells 2.2e-3 / 0.61 % / 1.7 %; 62 cells 1.8e-4 / 0.065 % / 0.17 %.
-#   quick (default suite, ~40 s): the rigid case on 16 cells (Δt = 5e-4 s, stable there).
+#   quick (default suite, ~50 s): the rigid case on 16 cells (Δt = 5e-4 s, stable there), and a
+#         small (x, z) box's twin (below).
 #   long  (ctest -L long): both Table 1 cases on 62 cells, and the rigid one with JohnsonJacksonSchaeffer
 #         friction. The erodible run is stopped at 20 s
 #         whether or not it meets the criterion: it keeps a ~2 % oscillation of max u_s (docs/validation.md),
@@ -48,6 +49,42 @@ if [ "$mode" = long ]; then
   agree rigid_schaeffer rigid_bed.toml 62 steady --until 60
   twin=()
 else
+  # The (x, z) box's twin: the dense column's collapse on a coarse box (12 × 8 cells, the column
+  # three columns long), 0.1 s, twoPhaseEulerFoam against gwflow run with the same closures. Both
+  # move the same grains (OpenFOAM's volume kept to 1e-6), and their fronts' run-outs past the
+  # column agree within 5 % (measured 1.1 %: 3.63 against 3.67 cm; both first- to second-order
+  # schemes on 2.5 cm columns) and their bed pressures' peaks at x = 2 cm within 25 % (measured 16 %:
+  # 201 against 237 Pa; the probe lies between column centres 2.5 cm apart).
+  box=(--set closures.preset=openfoam --set domain.cells_x=12 --set numerics.cells=8 --set domain.column_length=0.075 --until 0.1)
+  "$gwflow" foam "$cases/plane2d/collapse_dense.toml" "${box[@]}" --time-step 4e-4 --out "$tmp/box.foam" > "$tmp/box.foam.log" 2>&1 ||
+    { cat "$tmp/box.foam.log"; echo "FAIL: the box's twin"; exit 1; }
+  "$gwflow" keys --check foam "$tmp/box.foam/foam.json" > /dev/null || { "$gwflow" keys --check foam "$tmp/box.foam/foam.json"; exit 1; }
+  "$gwflow" run "$cases/plane2d/collapse_dense.toml" "${box[@]}" --no-plot --out "$tmp/box.gw" > /dev/null
+  /usr/bin/python3 - "$tmp/box.foam" "$tmp/box.gw" <<'PY'
+import csv, sys
+from collections import defaultdict
+def read(d):
+    h = list(csv.DictReader(open(f"{d}/history.csv")))
+    by = defaultdict(list)
+    for r in csv.DictReader(open(f"{d}/bed.csv")):
+        by[float(r["time"])].append((float(r["x"]), float(r["bed_excess_pressure"])))
+    peak = -1e300
+    for c in by.values():
+        c.sort()
+        for (xa, pa), (xb, pb) in zip(c, c[1:]):
+            if xa <= 0.02 <= xb:
+                peak = max(peak, pa + (pb - pa) * (0.02 - xa) / (xb - xa) - c[-1][1])
+    return h, peak
+(foam, p_foam), (gw, p_gw) = read(sys.argv[1]), read(sys.argv[2])
+volumes = [float(r["solid_volume"]) for r in foam]
+assert max(volumes) - min(volumes) <= 1e-6 * volumes[0], volumes
+assert abs(float(foam[-1]["time"]) - 0.1) < 1e-9 and abs(float(gw[-1]["time"]) - 0.1) < 1e-9, (foam[-1], gw[-1])
+run_foam, run_gw = float(foam[-1]["front_position"]) - 0.075, float(gw[-1]["front_position"]) - 0.075
+print(f"box twin: run-out {100 * run_foam:.3f} (OpenFOAM) against {100 * run_gw:.3f} cm (gwflow); bed pressure peak at 2 cm "
+      f"{p_foam:.0f} against {p_gw:.0f} Pa")
+assert abs(run_foam - run_gw) <= 0.05 * run_gw, (run_foam, run_gw)
+assert abs(p_foam - p_gw) <= 0.25 * p_gw, (p_foam, p_gw)
+PY
   agree rigid16 rigid_bed.toml 16 steady --time-step 5e-4 --until 10 -v
   # -v: each chunk's last time step from twoPhaseEulerFoam's own log.
   grep -q "twoPhaseEulerFoam: Time = " "$tmp/rigid16.foam.log" && grep -q "twoPhaseEulerFoam: ExecutionTime" "$tmp/rigid16.foam.log" ||

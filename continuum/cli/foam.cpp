@@ -1,7 +1,8 @@
 // Thin front end of the OpenFOAM twin (issue 7): writes the case (foam_case.hpp), runs blockMesh
 // and twoPhaseEulerFoam in chunks — resetting the p_rgh jump from the current αs between them —
 // until the solid velocity stops changing, logs each chunk, and writes the last time's fields in
-// the steady profiles.csv format. OpenFOAM's environment is set here (WM_PROJECT_DIR), not by the
+// the steady profiles.csv format. An (x, z) box's twin (a collapse between walls) runs to the
+// case's end and is read back as the box's history.csv and bed.csv. OpenFOAM's environment is set here (WM_PROJECT_DIR), not by the
 // user.
 #include "foam.hpp"
 #include "../../io/cli/common_options.hpp"
@@ -10,6 +11,7 @@
 #include <fmt/os.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -28,6 +30,8 @@
 #include "case_input.hpp"
 #include "gwflow/continuum/case_file.hpp"
 #include "gwflow/continuum/foam_case.hpp"
+#include "gwflow/continuum/plane2d/front.hpp"
+#include "gwflow/continuum/plane2d/problem.hpp"
 #include "gwflow/io/output_dir.hpp"
 
 namespace gwflow::cli {
@@ -38,6 +42,7 @@ struct FoamArgs {
   std::string case_path, out_dir;
   std::vector<std::string> sets;
   FoamOptions options;
+  bool cells_given = false, until_given = false;  // --cells, --until on the command line
   bool write_only = false;
   bool verbose = false;  // -v: each chunk's last time step from twoPhaseEulerFoam's own log
   double average = 0.0;  // [s]
@@ -107,6 +112,116 @@ void set_end_time(const fs::path& control, double end) {
   std::ofstream(control) << text;
 }
 
+// The time folders of a run, in time order (0 first).
+std::vector<std::pair<double, fs::path>> time_folders(const fs::path& dir) {
+  std::vector<std::pair<double, fs::path>> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_directory()) continue;
+    const std::string n = e.path().filename().string();
+    char* end = nullptr;
+    const double t = std::strtod(n.c_str(), &end);
+    if (end && *end == '\0' && !n.empty()) out.emplace_back(t, e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The twin of an (x, z) box (a collapse between walls): written from the box's own initial state,
+// run in chunks of five output intervals to the case's end (a line each), read back at every
+// written time as the box's history.csv (front, grain volume) and bed.csv (each column's inventory
+// and bed excess pore pressure), which tools/plot_collapse.py and the comparison read as gwflow
+// run's.
+int run_foam_box(const FoamArgs& a, const Scene& scene, OutputDir& folder, const fs::path& out) {
+  const fs::path dir = out / "case";
+  FoamOptions o = a.options;
+  if (!a.until_given) o.until = scene.transient.until;
+  o.write_interval = scene.transient.output_interval;
+  std::vector<double> alpha;
+  try {
+    if (a.cells_given)
+      throw CaseError("gwflow foam: an (x, z) box's twin is meshed as the box (domain.cells_x × numerics.cells): "
+                      "set numerics.cells, not --cells");
+    const Grid grid = Grid::make(scene.depth, scene.numerics.cells, scene.numerics.grid, scene.numerics.bed_refinement);
+    const PlaneProblem problem(scene, grid);
+    const TransientProblem& column = problem.column();
+    const std::vector<double> y = problem.initial_state(column.state_at_rest(column.rest_temperature()));
+    const int nx = problem.columns(), nz = grid.cells(), n = problem.dof();
+    alpha.assign(static_cast<std::size_t>(nx) * nz, 0.0);
+    for (int i = 0; i < nx; ++i) {
+      const double* yi = y.data() + static_cast<std::size_t>(n) * i;
+      const std::vector<double> a_i = column.solid_fractions(yi, yi[problem.index_top_volume()]);
+      for (int k = 0; k < nz; ++k) alpha[static_cast<std::size_t>(k) * nx + i] = a_i[k];
+    }
+    write_foam_box_case(scene, alpha, dir.string(), o);
+  } catch (const std::exception& e) {
+    fs::remove_all(dir);
+    fmt::print(stderr, "error: {}: {}\n", a.case_path, e.what());
+    return 2;
+  }
+  folder.keep();
+  fmt::print("{}: wrote the OpenFOAM case {} ({} × {} cells, Δt = {:g} s)\n", scene.name, dir.string(), scene.domain.cells_x,
+             scene.numerics.cells, o.time_step);
+  if (a.write_only) return 0;
+  if (!fs::exists("/usr/bin/twoPhaseEulerFoam")) {
+    fmt::print(stderr, "error: twoPhaseEulerFoam not found: install Debian's openfoam package (./setup.sh does)\n");
+    return 1;
+  }
+  if (!run_foam(dir, "blockMesh", "log.blockMesh")) {
+    fmt::print(stderr, "error: blockMesh failed: see {}\n", (dir / "log.blockMesh").string());
+    return 1;
+  }
+  const std::vector<std::string> outputs = {"history.csv", "bed.csv", "foam.json"};
+  const double threshold = 0.01 * scene.domain.column_height * scene.domain.column_solid_fraction;
+  const double dx = scene.domain.length / scene.domain.cells_x;
+  const auto wall0 = std::chrono::steady_clock::now();
+  double t = 0.0;
+  const double chunk = 5.0 * o.write_interval;
+  for (int c = 0; t < o.until - 1e-12; ++c) {
+    const double end = std::min(o.until, t + chunk);
+    set_end_time(dir / "system/controlDict", end);
+    if (!run_foam(dir, "twoPhaseEulerFoam", fmt::format("log.twoPhaseEulerFoam.{}", c))) {
+      fmt::print(stderr, "error: twoPhaseEulerFoam failed in the chunk ending at {:g} s: see {}\n", end,
+                 (dir / fmt::format("log.twoPhaseEulerFoam.{}", c)).string());
+      folder.commit(outputs);  // an earlier run's results do not stand beside this run's case
+      return 1;
+    }
+    if (a.verbose) print_log_summary(dir / fmt::format("log.twoPhaseEulerFoam.{}", c));
+    const std::string last = latest_time(dir);
+    t = std::strtod(last.c_str(), nullptr);
+    const FoamBoxFrame f = read_foam_box(scene, (dir / last).string());
+    fmt::print("  t = {:g} s: front at {:.2f} cm ({:.0f} s wall)\n", t, 100.0 * collapse_front(f.inventory, dx, scene.domain.length, threshold),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+    std::fflush(stdout);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::string history = "time,front_position,solid_volume\n", bed = "time,x,inventory,bed_excess_pressure\n";
+  for (const auto& [time, path] : time_folders(dir)) {
+    if (time == 0.0) continue;  // the start: written by gwflow, not by the run
+    const FoamBoxFrame f = read_foam_box(scene, path.string());
+    double volume = 0.0;
+    for (int i = 0; i < scene.domain.cells_x; ++i) {
+      volume += f.inventory[i] * dx;
+      bed += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", time, (i + 0.5) * dx, f.inventory[i], f.bed_excess_pressure[i]);
+    }
+    history += fmt::format("{:.9g},{:.9g},{:.9g}\n", time, collapse_front(f.inventory, dx, scene.domain.length, threshold), volume);
+  }
+  write_text(folder, "history.csv", history);
+  write_text(folder, "bed.csv", bed);
+  nlohmann::json j;
+  j["case"] = scene.name;
+  j["end_time_s"] = t;
+  j["cells"] = scene.numerics.cells;
+  j["cells_x"] = scene.domain.cells_x;
+  j["time_step_s"] = o.time_step;
+  j["output_interval_s"] = o.write_interval;
+  j["wall_time_s"] = wall;
+  j["front_definition"] = "where the grain inventory falls through 1 % of the column's, downslope (as gwflow run's)";
+  write_text(folder, "foam.json", j.dump(2) + "\n");
+  folder.commit(outputs);
+  fmt::print("{}: t = {:g} s, {:.0f} s wall; wrote {}/{{history.csv,bed.csv,foam.json}}\n", scene.name, t, wall, out.string());
+  return 0;
+}
+
 int run_foam_case(const FoamArgs& a) {
   const std::optional<CaseDocument> doc = cli::read_case_or_refuse(a.case_path, a.sets);
   if (!doc) return 2;
@@ -117,6 +232,7 @@ int run_foam_case(const FoamArgs& a) {
   std::optional<OutputDir> folder = prepare_output_dir(out);
   if (!folder) return 2;
   fs::remove_all(dir);
+  if (scene.domain.plane2d) return run_foam_box(a, scene, *folder, out);
   try {
     write_foam_case(scene, dir.string(), o);
   } catch (const std::exception& e) {
@@ -239,8 +355,12 @@ void add_foam_command(CLI::App& app) {
   cmd->add_option("case", args->case_path, "case file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out_dir, "output folder (default out/<case>_foam)");
   cmd->add_option("--set", args->sets, "override a case key: dotted.key=value");
-  cmd->add_option("--cells", args->options.cells, "cells over the depth (default 62)")->check(CLI::Range(4, 1000000));  // numerics.cells' range, as solve's
-  cmd->add_option("--until", args->options.until, "stop at this time at the latest [s] (default 60)")->check(CLI::PositiveNumber);
+  cmd->add_option("--cells", args->options.cells, "cells over the depth (default 62; an (x, z) box is meshed as the box)")
+      ->check(CLI::Range(4, 1000000))  // numerics.cells' range, as solve's
+      ->each([args](const std::string&) { args->cells_given = true; });
+  cmd->add_option("--until", args->options.until, "stop at this time at the latest [s] (default 60; an (x, z) box: the case's transient.until)")
+      ->check(CLI::PositiveNumber)
+      ->each([args](const std::string&) { args->until_given = true; });
   cmd->add_option("--chunk", args->options.chunk, "simulated time between resets of the p_rgh jump [s] (default 0.5)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--time-step", args->options.time_step, "fixed time step [s] (default 2e-4)")->check(CLI::PositiveNumber);

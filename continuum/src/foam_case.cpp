@@ -22,12 +22,19 @@ void write(const fs::path& path, const std::string& cls, const std::string& body
           cls, path.filename().string(), body);
 }
 
-// A field with the column's five patches: bed, lid, the cyclic pair, the empty sides.
+// The two end patches along x: the column's cyclic pair, or the box's walls.
+struct Ends {
+  const char* first;
+  const char* second;
+};
+constexpr Ends kCyclicEnds{"inlet", "outlet"}, kWallEnds{"left", "right"};
+
+// A field with five patches: bed, lid, the two ends (`first`, `second`: their entries), the empty sides.
 std::string field(const std::string& dims, const std::string& internal, const std::string& bottom, const std::string& top,
-                  const std::string& inlet = "{ type cyclic; }", const std::string& outlet = "{ type cyclic; }") {
-  return fmt::format("dimensions {};\ninternalField {};\nboundaryField\n{{\n    bottom {}\n    top {}\n    inlet {}\n"
-                     "    outlet {}\n    sides {{ type empty; }}\n}}\n",
-                     dims, internal, bottom, top, inlet, outlet);
+                  Ends ends, const std::string& first, const std::string& second) {
+  return fmt::format("dimensions {};\ninternalField {};\nboundaryField\n{{\n    bottom {}\n    top {}\n    {} {}\n"
+                     "    {} {}\n    sides {{ type empty; }}\n}}\n",
+                     dims, internal, bottom, top, ends.first, first, ends.second, second);
 }
 
 std::string thermo(double rho, double mu) {
@@ -50,9 +57,10 @@ std::vector<double> pressure_jump(const Scene& s, const std::vector<double>& sol
   return J;
 }
 
-std::string jump_list(const std::vector<double>& jump) {
-  std::string list = fmt::format("nonuniform List<scalar> {}\n(\n", jump.size());
-  for (double j : jump) list += fmt::format("{:.12g}\n", j);
+// A nonuniform scalar list, as OpenFOAM reads one (a field's cells, a jump's faces).
+std::string scalar_list(const std::vector<double>& values) {
+  std::string list = fmt::format("nonuniform List<scalar> {}\n(\n", values.size());
+  for (double v : values) list += fmt::format("{:.12g}\n", v);
   return list + ")";
 }
 
@@ -70,36 +78,16 @@ void update_pressure_jump(const std::string& path, const std::vector<double>& ju
   const auto open = text.find('(', key);
   const auto stop = (open != std::string::npos && open < semicolon) ? text.find(';', text.find(')', open)) : semicolon;
   if (stop == std::string::npos) throw std::runtime_error(fmt::format("{}: unterminated jump entry", path));
-  text.replace(key, stop - key, "jump " + jump_list(jump));
+  text.replace(key, stop - key, "jump " + scalar_list(jump));
   std::ofstream(path) << text;
 }
 
-void write_foam_case(const Scene& s, const std::string& dir_name, const FoamOptions& o) {
-  if (s.is_plane_shear())
-    throw CaseError("gwflow foam: the OpenFOAM twin is a chute's column (gravity along the slope, a bed below); "
-                    "'scene.kind' = \"plane_shear\" has no twin yet");
-  if (!s.has_fluid())
-    throw CaseError("gwflow foam: a dry scene has no OpenFOAM twin yet (twoPhaseEulerFoam needs a second phase)");
-  if (o.cells < 4) throw CaseError("gwflow foam: --cells must be ≥ 4");
-  const fs::path dir(dir_name);
-  for (const char* sub : {"system", "constant", "0"}) fs::create_directories(dir / sub);
-  const double L = kColumnWidth, h = s.depth, a0 = s.mean_solid_fraction;
-  const double rho_s = s.grains.density, d = s.grains.diameter;
+namespace {
 
-  write(dir / "system/blockMeshDict", "dictionary",
-        fmt::format("convertToMeters 1;\nvertices ( (0 0 0) ({0} 0 0) ({0} {0} 0) (0 {0} 0) (0 0 {1}) ({0} 0 {1}) ({0} {0} {1}) (0 {0} {1}) );\n"
-                    "blocks ( hex (0 1 2 3 4 5 6 7) (1 1 {2}) simpleGrading (1 1 1) );\n"
-                    "boundary\n(\n    bottom {{ type wall; faces ((0 3 2 1)); }}\n    top {{ type wall; faces ((4 5 6 7)); }}\n"
-                    "    inlet {{ type cyclic; neighbourPatch outlet; faces ((0 4 7 3)); }}\n"
-                    "    outlet {{ type cyclic; neighbourPatch inlet; faces ((1 2 6 5)); }}\n"
-                    "    sides {{ type empty; faces ((0 1 5 4) (3 7 6 2)); }}\n);\n",
-                    L, h, o.cells));
-  write(dir / "system/controlDict", "dictionary",
-        fmt::format("application twoPhaseEulerFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\nendTime {:.9g};\n"
-                    "deltaT {:.9g};\nwriteControl runTime;\nwriteInterval {:.9g};\npurgeWrite 2;\nwriteFormat ascii;\n"
-                    "writePrecision 10;\nwriteCompression off;\ntimeFormat general;\ntimePrecision 8;\n"
-                    "runTimeModifiable off;\nadjustTimeStep no;\n",
-                    o.chunk, o.time_step, o.chunk));
+// What the column and the box share: the schemes and solvers, gravity, both phases' properties and
+// every closure (the kinetic theory, the frictional stress, the drag).
+void write_models(const Scene& s, const fs::path& dir) {
+  const double rho_s = s.grains.density, d = s.grains.diameter;
   // Schemes and solvers as in the twoPhaseEulerFoam fluidisedBed tutorial, except p_rgh: GAMG
   // diverges on the one-cell cyclic, PCG does not.
   write(dir / "system/fvSchemes", "dictionary",
@@ -155,35 +143,114 @@ void write_foam_case(const Scene& s, const std::string& dir_name, const FoamOpti
                     "lift ();\nphaseTransfer ();\nwallLubrication ();\nturbulentDispersion ();\npMin 1000;\n",
                     d, s.friction.alpha_max, closures::kOpenFoamDragResidualAlpha));
 
+}
+
+void write_control(const fs::path& dir, double end, double time_step, double write_interval, int purge) {
+  write(dir / "system/controlDict", "dictionary",
+        fmt::format("application twoPhaseEulerFoam;\nstartFrom latestTime;\nstartTime 0;\nstopAt endTime;\nendTime {:.9g};\n"
+                    "deltaT {:.9g};\nwriteControl runTime;\nwriteInterval {:.9g};\npurgeWrite {};\nwriteFormat ascii;\n"
+                    "writePrecision 10;\nwriteCompression off;\ntimeFormat general;\ntimePrecision 8;\n"
+                    "runTimeModifiable off;\nadjustTimeStep no;\n",
+                    end, time_step, write_interval, purge));
+}
+
+// The initial fields: αs (`alpha`: "uniform …" or a nonuniform list), at rest, and each field's
+// conditions at the bed (as the case's bed), the lid (slip) and the two ends (`ends`: the column's
+// cyclic pair, whose p_rgh carries `p_rgh_ends`, or the box's free-slip, adiabatic walls).
+void write_fields(const Scene& s, const fs::path& dir, const std::string& alpha, const std::string& water, Ends ends,
+                  const std::pair<std::string, std::string>& p_rgh_ends) {
+  const bool walls = std::string(ends.first) == kWallEnds.first;
   const std::string zg = "{ type zeroGradient; }", calc = "{ type calculated; value $internalField; }";
+  const std::string cyclic = "{ type cyclic; }";
+  const std::string end_zg = walls ? zg : cyclic, end_calc = walls ? calc : cyclic, end_slip = walls ? "{ type slip; }" : cyclic;
+  auto f = [&](const std::string& dims, const std::string& internal, const std::string& bottom, const std::string& top,
+               const std::string& end) { return field(dims, internal, bottom, top, ends, end, end); };
   const bool rigid = s.bed == BedType::rigid;
+  const double d = s.grains.diameter;
   const fs::path z = dir / "0";
-  write(z / "alpha.particles", "volScalarField", field("[0 0 0 0 0 0 0]", fmt::format("uniform {:.9g}", a0), zg, zg));
-  write(z / "alpha.water", "volScalarField", field("[0 0 0 0 0 0 0]", fmt::format("uniform {:.9g}", 1.0 - a0), zg, zg));
-  for (const char* t : {"T.particles", "T.water"}) write(z / t, "volScalarField", field("[0 0 0 1 0 0 0]", "uniform 300", zg, zg));
+  write(z / "alpha.particles", "volScalarField", f("[0 0 0 0 0 0 0]", alpha, zg, zg, end_zg));
+  write(z / "alpha.water", "volScalarField", f("[0 0 0 0 0 0 0]", water, zg, zg, end_zg));
+  for (const char* t : {"T.particles", "T.water"}) write(z / t, "volScalarField", f("[0 0 0 1 0 0 0]", "uniform 300", zg, zg, end_zg));
   const double theta0 = 1e-4 * s.gravity * d;
   write(z / "Theta.particles", "volScalarField",
-        field("[0 2 -2 0 0 0 0]", fmt::format("uniform {:.9g}", theta0),
-              rigid ? fmt::format("{{ type JohnsonJacksonParticleTheta; specularityCoefficient {:.9g}; restitutionCoefficient {:.9g}; value uniform {:.9g}; }}",
-                                  s.wall.specularity, s.wall.restitution, theta0)
-                    : zg,
-              zg));
+        f("[0 2 -2 0 0 0 0]", fmt::format("uniform {:.9g}", theta0),
+          rigid ? fmt::format("{{ type JohnsonJacksonParticleTheta; specularityCoefficient {:.9g}; restitutionCoefficient {:.9g}; value uniform {:.9g}; }}",
+                              s.wall.specularity, s.wall.restitution, theta0)
+                : zg,
+          zg, end_zg));
   write(z / "U.particles", "volVectorField",
-        field("[0 1 -1 0 0 0 0]", "uniform (0 0 0)",
-              rigid ? fmt::format("{{ type JohnsonJacksonParticleSlip; specularityCoefficient {:.9g}; value uniform (0 0 0); }}", s.wall.specularity)
-                    : "{ type noSlip; }",
-              "{ type slip; }"));
-  write(z / "U.water", "volVectorField", field("[0 1 -1 0 0 0 0]", "uniform (0 0 0)", "{ type noSlip; }", "{ type slip; }"));
-  write(z / "p", "volScalarField", field("[1 -1 -2 0 0 0 0]", "uniform 1e5", calc, calc));
-  for (const char* n : {"nut.particles", "nut.water"}) write(z / n, "volScalarField", field("[0 2 -1 0 0 0 0]", "uniform 0", calc, calc));
+        f("[0 1 -1 0 0 0 0]", "uniform (0 0 0)",
+          rigid ? fmt::format("{{ type JohnsonJacksonParticleSlip; specularityCoefficient {:.9g}; value uniform (0 0 0); }}", s.wall.specularity)
+                : "{ type noSlip; }",
+          "{ type slip; }", end_slip));
+  write(z / "U.water", "volVectorField", f("[0 1 -1 0 0 0 0]", "uniform (0 0 0)", "{ type noSlip; }", "{ type slip; }", end_slip));
+  write(z / "p", "volScalarField", f("[1 -1 -2 0 0 0 0]", "uniform 1e5", calc, calc, end_calc));
+  for (const char* n : {"nut.particles", "nut.water"}) write(z / n, "volScalarField", f("[0 2 -1 0 0 0 0]", "uniform 0", calc, calc, end_calc));
   for (const char* n : {"alphat.particles", "alphat.water"})
-    write(z / n, "volScalarField", field("[1 -1 -1 0 0 0 0]", "uniform 0", calc, calc));
+    write(z / n, "volScalarField", f("[1 -1 -1 0 0 0 0]", "uniform 0", calc, calc, end_calc));
   write(z / "p_rgh", "volScalarField",
         field("[1 -1 -2 0 0 0 0]", "uniform 1e5", "{ type fixedFluxPressure; value $internalField; }",
-              "{ type fixedFluxPressure; value $internalField; }",
-              fmt::format("{{ type fixedJump; patchType cyclic; jump {}; value $internalField; }}",
-                          jump_list(pressure_jump(s, std::vector<double>(o.cells, a0)))),
-              "{ type fixedJump; patchType cyclic; value $internalField; }"));
+              "{ type fixedFluxPressure; value $internalField; }", ends, p_rgh_ends.first, p_rgh_ends.second));
+}
+
+}  // namespace
+
+void write_foam_case(const Scene& s, const std::string& dir_name, const FoamOptions& o) {
+  if (s.is_plane_shear())
+    throw CaseError("gwflow foam: the OpenFOAM twin is a chute's column (gravity along the slope, a bed below); "
+                    "'scene.kind' = \"plane_shear\" has no twin yet");
+  if (!s.has_fluid())
+    throw CaseError("gwflow foam: a dry scene has no OpenFOAM twin yet (twoPhaseEulerFoam needs a second phase)");
+  if (o.cells < 4) throw CaseError("gwflow foam: --cells must be ≥ 4");
+  const fs::path dir(dir_name);
+  for (const char* sub : {"system", "constant", "0"}) fs::create_directories(dir / sub);
+  const double L = kColumnWidth, h = s.depth, a0 = s.mean_solid_fraction;
+  write(dir / "system/blockMeshDict", "dictionary",
+        fmt::format("convertToMeters 1;\nvertices ( (0 0 0) ({0} 0 0) ({0} {0} 0) (0 {0} 0) (0 0 {1}) ({0} 0 {1}) ({0} {0} {1}) (0 {0} {1}) );\n"
+                    "blocks ( hex (0 1 2 3 4 5 6 7) (1 1 {2}) simpleGrading (1 1 1) );\n"
+                    "boundary\n(\n    bottom {{ type wall; faces ((0 3 2 1)); }}\n    top {{ type wall; faces ((4 5 6 7)); }}\n"
+                    "    inlet {{ type cyclic; neighbourPatch outlet; faces ((0 4 7 3)); }}\n"
+                    "    outlet {{ type cyclic; neighbourPatch inlet; faces ((1 2 6 5)); }}\n"
+                    "    sides {{ type empty; faces ((0 1 5 4) (3 7 6 2)); }}\n);\n",
+                    L, h, o.cells));
+  write_control(dir, o.chunk, o.time_step, o.chunk, 2);
+  write_models(s, dir);
+  write_fields(s, dir, fmt::format("uniform {:.9g}", a0), fmt::format("uniform {:.9g}", 1.0 - a0), kCyclicEnds,
+               {fmt::format("{{ type fixedJump; patchType cyclic; jump {}; value $internalField; }}",
+                            scalar_list(pressure_jump(s, std::vector<double>(o.cells, a0)))),
+                "{ type fixedJump; patchType cyclic; value $internalField; }"});
+}
+
+void write_foam_box_case(const Scene& s, const std::vector<double>& solid_fraction, const std::string& dir_name,
+                         const FoamOptions& o) {
+  const DomainSettings& box = s.domain;
+  if (!box.plane2d) throw CaseError("gwflow foam: the box's twin needs an (x, z) case ([domain] model = \"plane2d\")");
+  if (!box.walls)
+    throw CaseError("gwflow foam: the twin of a periodic box is not built (its p_rgh needs the jump the column carries, "
+                    "in every column): 'domain.boundary_x' = \"walls\" has one");
+  if (box.free_surface) throw CaseError("gwflow foam: the box's twin has the lid; 'domain.top' = \"free_surface\" has no twin yet");
+  if (!s.has_fluid()) throw CaseError("gwflow foam: a dry scene has no OpenFOAM twin yet (twoPhaseEulerFoam needs a second phase)");
+  if (s.numerics.grid != GridKind::uniform)
+    throw CaseError("gwflow foam: the box's twin is meshed uniformly: 'numerics.grid' = \"uniform\"");
+  const int nx = box.cells_x, nz = s.numerics.cells;
+  if (solid_fraction.size() != static_cast<std::size_t>(nx) * nz)
+    throw std::invalid_argument("write_foam_box_case: one αs per cell of the box, x fastest");
+  const fs::path dir(dir_name);
+  for (const char* sub : {"system", "constant", "0"}) fs::create_directories(dir / sub);
+  const double L = box.length, h = s.depth, W = kColumnWidth;
+  write(dir / "system/blockMeshDict", "dictionary",
+        fmt::format("convertToMeters 1;\nvertices ( (0 0 0) ({0} 0 0) ({0} {1} 0) (0 {1} 0) (0 0 {2}) ({0} 0 {2}) ({0} {1} {2}) (0 {1} {2}) );\n"
+                    "blocks ( hex (0 1 2 3 4 5 6 7) ({3} 1 {4}) simpleGrading (1 1 1) );\n"
+                    "boundary\n(\n    bottom {{ type wall; faces ((0 3 2 1)); }}\n    top {{ type wall; faces ((4 5 6 7)); }}\n"
+                    "    left {{ type wall; faces ((0 4 7 3)); }}\n    right {{ type wall; faces ((1 2 6 5)); }}\n"
+                    "    sides {{ type empty; faces ((0 1 5 4) (3 7 6 2)); }}\n);\n",
+                    L, W, h, nx, nz));
+  write_control(dir, o.until, o.time_step, o.write_interval, 0);
+  write_models(s, dir);
+  std::vector<double> water(solid_fraction.size());
+  for (std::size_t k = 0; k < water.size(); ++k) water[k] = 1.0 - solid_fraction[k];
+  const std::string wall = "{ type fixedFluxPressure; value $internalField; }";
+  write_fields(s, dir, scalar_list(solid_fraction), scalar_list(water), kWallEnds, {wall, wall});
 }
 
 std::vector<std::vector<double>> read_foam_field(const std::string& path) {
@@ -231,6 +298,27 @@ Profiles foam_profiles(const Scene& s, const std::string& time_dir, int cells) {
   p.add("u_f", w);
   p.add("theta", th);
   return p;
+}
+
+FoamBoxFrame read_foam_box(const Scene& s, const std::string& time_dir) {
+  const fs::path t(time_dir);
+  const auto alpha = read_foam_field((t / "alpha.particles").string());
+  const auto p = read_foam_field((t / "p").string());
+  const int nx = s.domain.cells_x, nz = s.numerics.cells;
+  if (alpha.size() != static_cast<std::size_t>(nx) * nz || p.size() != alpha.size())
+    throw std::runtime_error(fmt::format("{}: not the fields of this case's {} × {} box", time_dir, nx, nz));
+  const double dz = s.depth / nz, dx = s.domain.length / nx;
+  const double gx = s.gravity * std::sin(s.slope), gz = -s.gravity * std::cos(s.slope), rho_f = s.fluid_properties.density;
+  FoamBoxFrame f;
+  f.inventory.assign(nx, 0.0);
+  for (int k = 0; k < nz; ++k)
+    for (int i = 0; i < nx; ++i) f.inventory[i] += alpha[static_cast<std::size_t>(k) * nx + i].at(0) * dz;
+  // The bed cells' p less the water's hydrostatic ρf g·r (OpenFOAM's p is absolute: its constant
+  // goes with the far wall's value).
+  for (int i = 0; i < nx; ++i) f.bed_excess_pressure.push_back(p[i].at(0) - rho_f * (gx * (i + 0.5) * dx + gz * 0.5 * dz));
+  const double far = f.bed_excess_pressure.back();
+  for (double& v : f.bed_excess_pressure) v -= far;
+  return f;
 }
 
 }  // namespace gwflow

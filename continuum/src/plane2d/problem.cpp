@@ -1,4 +1,5 @@
 #include "gwflow/continuum/plane2d/problem.hpp"
+#include "gwflow/continuum/plane2d/front.hpp"
 
 #include <fmt/core.h>
 
@@ -564,16 +565,9 @@ PlaneHistory plane_history(const PlaneProblem& problem, double t, const std::vec
     mode += (2.0 / problem.columns()) * y[problem.index_top_volume()] * std::complex<double>(std::cos(phase), std::sin(phase));
   }
   if (s.domain.start_from_column) {
-    const double threshold = 0.01 * s.domain.column_height * s.domain.column_solid_fraction;
-    double previous = 0.0;
-    for (int i = 0; i < problem.columns(); ++i) {
-      const double inventory = state[static_cast<size_t>(n) * i + problem.index_top_volume()];
-      if (inventory >= threshold)
-        h.front_position = i + 1 < problem.columns() ? problem.x_centre(i) : s.domain.length;
-      else if (i > 0 && previous >= threshold)
-        h.front_position = problem.x_centre(i - 1) + dx * (previous - threshold) / (previous - inventory);
-      previous = inventory;
-    }
+    std::vector<double> inventory(problem.columns());
+    for (int i = 0; i < problem.columns(); ++i) inventory[i] = state[static_cast<size_t>(n) * i + problem.index_top_volume()];
+    h.front_position = collapse_front(inventory, dx, s.domain.length, 0.01 * s.domain.column_height * s.domain.column_solid_fraction);
   }
   h.mode_amplitude = std::abs(mode);
   h.mode_phase = std::arg(mode);

@@ -30,6 +30,7 @@ struct FoamOptions {
   double chunk = 0.5;           // [s] between resets of the p_rgh jump
   double until = 60.0;          // [s] at most
   double steady_tolerance = 1e-3;  // stop once max |Δu_s| over a chunk < this × max |u_s|
+  double write_interval = 0.02;  // [s] the box's fields are written every … (its run goes in one piece to `until`)
 };
 
 // Writes the case under `dir` (system/, constant/, 0/). Throws CaseError for a scene the twin
@@ -47,5 +48,22 @@ void update_pressure_jump(const std::string& path, const std::vector<double>& ju
 // The fields of time directory `time_dir` as the steady profiles.csv columns (alpha_s, u_s, u_f,
 // theta, p_s — p_s is left out: OpenFOAM does not write it).
 Profiles foam_profiles(const Scene& scene, const std::string& time_dir, int cells);
+
+// The twin of an (x, z) box (docs/plane2d.md, "OpenFOAM's twin of the collapse"): a closed tank of
+// the box's Nx × N uniform cells — free-slip, adiabatic walls at both ends, the bed below as the
+// column's, the slip lid above — started from `solid_fraction` (the box's own initial αs, one per
+// cell, x fastest: PlaneProblem::initial_state's) at rest, run in one piece to options.until with
+// its fields written every options.write_interval. Throws CaseError for a box the twin cannot be:
+// periodic, under a free surface, dry, or on a graded grid.
+void write_foam_box_case(const Scene& scene, const std::vector<double>& solid_fraction, const std::string& dir,
+                         const FoamOptions& options);
+
+// One written time of the box's twin, as the box's bed.csv has it: each column's grain inventory
+// Σ αs Δz [m] and the bed cell's fluid pressure less its hydrostatic part, relative to the last
+// column's (the far wall's) [Pa].
+struct FoamBoxFrame {
+  std::vector<double> inventory, bed_excess_pressure;
+};
+FoamBoxFrame read_foam_box(const Scene& scene, const std::string& time_dir);
 
 }  // namespace gwflow

@@ -12,8 +12,10 @@ from collections import defaultdict
 from figure_style import plt, save  # noqa: E402  (tools/figure_style.py: the one look)
 
 
-def main():
-    history, bed, png, title, length = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5])
+def read_collapse(history, bed, probe_x=(0.02, 0.03)):
+    """history.csv's times and fronts, and bed.csv's excess pore pressure at each probe_x against
+    time (relative to the last column's, linearly between column centres): (times, fronts,
+    probe_times, {x: values})."""
     rows = list(csv.DictReader(open(history)))
     times = [float(r["time"]) for r in rows]
     fronts = [float(r["front_position"]) for r in rows]
@@ -21,7 +23,7 @@ def main():
     for r in csv.DictReader(open(bed)):
         by_time[float(r["time"])].append((float(r["x"]), float(r["bed_excess_pressure"])))
     probe_times = sorted(by_time)
-    probes = {0.02: [], 0.03: []}
+    probes = {x: [] for x in probe_x}
     for t in probe_times:
         columns = sorted(by_time[t])
         far = columns[-1][1]
@@ -32,6 +34,12 @@ def main():
                     value = pa + (pb - pa) * (xp - xa) / (xb - xa) - far
                     break
             probes[xp].append(value)
+    return times, fronts, probe_times, probes
+
+
+def main():
+    history, bed, png, title, length = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5])
+    times, fronts, probe_times, probes = read_collapse(history, bed)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     ax[0].plot(times, [100 * f for f in fronts], marker=".")
     ax[0].axhline(100 * length, color="0.6", lw=0.8, ls="--", label="the column's length at the start")

@@ -112,6 +112,19 @@ void set_end_time(const fs::path& control, double end) {
   std::ofstream(control) << text;
 }
 
+// OpenFOAM found and the case meshed (blockMesh); false, with the error said, otherwise.
+bool mesh_case(const fs::path& dir) {
+  if (!fs::exists("/usr/bin/twoPhaseEulerFoam")) {
+    fmt::print(stderr, "error: twoPhaseEulerFoam not found: install Debian's openfoam package (./setup.sh does)\n");
+    return false;
+  }
+  if (!run_foam(dir, "blockMesh", "log.blockMesh")) {
+    fmt::print(stderr, "error: blockMesh failed: see {}\n", (dir / "log.blockMesh").string());
+    return false;
+  }
+  return true;
+}
+
 // The time folders of a run, in time order (0 first).
 std::vector<std::pair<double, fs::path>> time_folders(const fs::path& dir) {
   std::vector<std::pair<double, fs::path>> out;
@@ -162,14 +175,7 @@ int run_foam_box(const FoamArgs& a, const Scene& scene, OutputDir& folder, const
   fmt::print("{}: wrote the OpenFOAM case {} ({} × {} cells, Δt = {:g} s)\n", scene.name, dir.string(), scene.domain.cells_x,
              scene.numerics.cells, o.time_step);
   if (a.write_only) return 0;
-  if (!fs::exists("/usr/bin/twoPhaseEulerFoam")) {
-    fmt::print(stderr, "error: twoPhaseEulerFoam not found: install Debian's openfoam package (./setup.sh does)\n");
-    return 1;
-  }
-  if (!run_foam(dir, "blockMesh", "log.blockMesh")) {
-    fmt::print(stderr, "error: blockMesh failed: see {}\n", (dir / "log.blockMesh").string());
-    return 1;
-  }
+  if (!mesh_case(dir)) return 1;
   const std::vector<std::string> outputs = {"history.csv", "bed.csv", "foam.json"};
   const double threshold = 0.01 * scene.domain.column_height * scene.domain.column_solid_fraction;
   const double dx = scene.domain.length / scene.domain.cells_x;
@@ -243,14 +249,7 @@ int run_foam_case(const FoamArgs& a) {
   folder->keep();  // the OpenFOAM case and its logs are in it
   fmt::print("{}: wrote the OpenFOAM case {} ({} cells, Δt = {:g} s)\n", scene.name, dir.string(), o.cells, o.time_step);
   if (a.write_only) return 0;
-  if (!fs::exists("/usr/bin/twoPhaseEulerFoam")) {
-    fmt::print(stderr, "error: twoPhaseEulerFoam not found: install Debian's openfoam package (./setup.sh does)\n");
-    return 1;
-  }
-  if (!run_foam(dir, "blockMesh", "log.blockMesh")) {
-    fmt::print(stderr, "error: blockMesh failed: see {}\n", (dir / "log.blockMesh").string());
-    return 1;
-  }
+  if (!mesh_case(dir)) return 1;
   const auto wall0 = std::chrono::steady_clock::now();
   // steady.csv, profiles.csv and foam.json are staged and committed together; a run that fails
   // part-way commits its steady.csv so far (what it did before failing) and removes an earlier

@@ -2,8 +2,8 @@
 // and twoPhaseEulerFoam in chunks — resetting the p_rgh jump from the current αs between them —
 // until the solid velocity stops changing, logs each chunk, and writes the last time's fields in
 // the steady profiles.csv format. An (x, z) box's twin (a collapse between walls) runs to the
-// case's end and is read back as the box's history.csv and bed.csv. OpenFOAM's environment is set here (WM_PROJECT_DIR), not by the
-// user.
+// case's end and is read back as the box's history.csv and bed.csv. OpenFOAM's environment is set
+// here (WM_PROJECT_DIR), not by the user.
 #include "foam.hpp"
 #include "../../io/cli/common_options.hpp"
 
@@ -89,18 +89,24 @@ bool run_foam(const fs::path& dir, const std::string& utility, const std::string
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-// The latest time folder (a number other than 0), or "" if none.
-std::string latest_time(const fs::path& dir) {
-  double best = 0.0;
-  std::string name;
+// The time folders of a run, in time order (0 first).
+std::vector<std::pair<double, fs::path>> time_folders(const fs::path& dir) {
+  std::vector<std::pair<double, fs::path>> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (!e.is_directory()) continue;
     const std::string n = e.path().filename().string();
     char* end = nullptr;
     const double t = std::strtod(n.c_str(), &end);
-    if (end && *end == '\0' && t > best) best = t, name = n;
+    if (end && *end == '\0' && !n.empty()) out.emplace_back(t, e.path());
   }
-  return name;
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The latest time folder (a number other than 0), or "" if none.
+std::string latest_time(const fs::path& dir) {
+  const auto folders = time_folders(dir);
+  return folders.empty() || !(folders.back().first > 0.0) ? "" : folders.back().second.filename().string();
 }
 
 void set_end_time(const fs::path& control, double end) {
@@ -123,20 +129,6 @@ bool mesh_case(const fs::path& dir) {
     return false;
   }
   return true;
-}
-
-// The time folders of a run, in time order (0 first).
-std::vector<std::pair<double, fs::path>> time_folders(const fs::path& dir) {
-  std::vector<std::pair<double, fs::path>> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (!e.is_directory()) continue;
-    const std::string n = e.path().filename().string();
-    char* end = nullptr;
-    const double t = std::strtod(n.c_str(), &end);
-    if (end && *end == '\0' && !n.empty()) out.emplace_back(t, e.path());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
 }
 
 // The twin of an (x, z) box (a collapse between walls): written from the box's own initial state,
@@ -309,12 +301,9 @@ int run_foam_case(const FoamArgs& a) {
     const char* names[] = {"alpha_s", "u_s", "u_f", "theta"};
     std::vector<std::vector<double>> sum;
     for (const char* n : names) sum.push_back(profiles.get(n));
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const std::string n = e.path().filename().string();
-      char* end = nullptr;
-      const double tk = std::strtod(n.c_str(), &end);
-      if (!e.is_directory() || !end || *end != '\0' || n == last || !(tk > 0) || tk < t - a.average - 1e-9) continue;
-      const Profiles pk = foam_profiles(scene, e.path().string(), o.cells);
+    for (const auto& [tk, path] : time_folders(dir)) {
+      if (path.filename() == last || !(tk > 0) || tk < t - a.average - 1e-9) continue;
+      const Profiles pk = foam_profiles(scene, path.string(), o.cells);
       for (size_t f = 0; f < sum.size(); ++f)
         for (size_t i = 0; i < sum[f].size(); ++i) sum[f][i] += pk.get(names[f])[i];
       ++averaged;

@@ -246,6 +246,7 @@ int run_plane2d(CaseDocument& doc, const PlaneRunRequest& request) {
   opt.output_interval = scene.transient.output_interval;
   opt.tolerance = scene.transient.tolerance;
   opt.linear_solver = scene.domain.linear_solver;
+  opt.step_controller = scene.domain.step_controller;
   opt.verbose = request.verbose;
   // At every output time the restart (the state, and the series and history so far) is rewritten
   // whole and renamed over the last one: a run killed at any moment leaves a complete restart.

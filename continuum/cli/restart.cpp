@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 std::string restart_parameters(const Scene& scene) {
   nlohmann::json j;
   for (const auto& [k, v] : resolved_parameters(scene))
-    if (k != "transient.until" && k != "domain.linear_solver") j[k] = v;  // how far, and by which solver, may change
+    if (k != "transient.until" && k != "domain.linear_solver" && k != "domain.step_controller")
+      j[k] = v;  // how far, and by which solver and step control, may change
   j["domain.model"] = scene.domain.plane2d ? "plane2d" : "column";
   if (scene.domain.plane2d) {
     j["domain.cells_x"] = scene.domain.cells_x;

@@ -110,6 +110,9 @@ const std::vector<KeySpec>& case_schema() {
       text_key("domain.linear_solver", false, "krylov", {"krylov", "direct"},
                "plane2d: each Newton step's linear solve: GMRES on the Jacobian's exact action, preconditioned by ILU(0) of the kept Jacobian, "
                "a block per rank | MUMPS's LU of the kept Jacobian (docs/plane2d.md, \"The method\")"),
+      text_key("domain.step_controller", false, "basic", {"basic", "h211pi"},
+               "plane2d: how TS picks its next step: from the last step's error | from the last two steps' (Söderlind's H211PI filter: "
+               "fewer rejected steps; docs/plane2d.md, \"The method\")"),
       text_key("transient.changes", false, "", {}, "gwflow run: parameter changes during the run, \"T: key=value; T2: key=value\" (T in s)"),
       KeySpec{"numerics.grid_sequencing", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "cold starts on N ≥ 100: solve on N/2^k ≥ 50 cells first, then refine by warm starts", ""},
       KeySpec{"numerics.transient_start", KeySpec::boolean, false, "true", 0, 0, false, false, {}, "when every easy start fails: run the transient column from rest and solve from where it settles", ""},
@@ -414,6 +417,7 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
     s.domain.perturbation_wavelengths = in.integer("domain.perturbation_wavelengths");
     s.domain.scheme = in.text("domain.downslope_scheme") == "upwind" ? DownslopeScheme::upwind : DownslopeScheme::van_albada;
     s.domain.linear_solver = in.text("domain.linear_solver") == "direct" ? PlaneLinearSolver::direct : PlaneLinearSolver::krylov;
+    s.domain.step_controller = in.text("domain.step_controller") == "h211pi" ? PlaneStepController::h211pi : PlaneStepController::basic;
     if (s.domain.scheme == DownslopeScheme::van_albada && s.domain.cells_x < 5)
       throw CaseError(fmt::format("{}: 'domain.downslope_scheme' = \"van_albada\" reads two columns each way and needs 'domain.cells_x' ≥ 5 "
                                   "(got {}); \"upwind\" takes 3", source, s.domain.cells_x));
@@ -425,7 +429,8 @@ Scene scene_from_table(const toml::table& root, const std::string& source) {
   } else {
     for (const char* key : {"domain.length", "domain.cells_x", "domain.boundary_x", "domain.top", "domain.initial", "domain.perturbation",
                             "domain.column_length", "domain.column_height", "domain.column_solid_fraction",
-                            "domain.perturbation_wavelengths", "domain.downslope_scheme", "domain.linear_solver"})
+                            "domain.perturbation_wavelengths", "domain.downslope_scheme", "domain.linear_solver",
+                            "domain.step_controller"})
       if (root.at_path(key))
         throw CaseError(fmt::format("{}: '{}' is a key of domain.model = \"plane2d\" (the 1D column has no x)", source, key));
   }
@@ -546,7 +551,8 @@ std::vector<std::pair<std::string, std::string>> resolved_parameters(const Scene
              {"domain.perturbation", g(s.domain.perturbation)},
              {"domain.perturbation_wavelengths", std::to_string(s.domain.perturbation_wavelengths)},
              {"domain.downslope_scheme", s.domain.scheme == DownslopeScheme::upwind ? "upwind" : "van_albada"},
-             {"domain.linear_solver", s.domain.linear_solver == PlaneLinearSolver::direct ? "direct" : "krylov"}})
+             {"domain.linear_solver", s.domain.linear_solver == PlaneLinearSolver::direct ? "direct" : "krylov"},
+             {"domain.step_controller", s.domain.step_controller == PlaneStepController::h211pi ? "h211pi" : "basic"}})
       out.push_back(std::move(kv));
   if (s.domain.plane2d && s.domain.start_from_column)
     for (auto kv : std::vector<std::pair<std::string, std::string>>{{"domain.column_length", g(s.domain.column_length)},

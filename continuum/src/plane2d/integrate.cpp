@@ -463,7 +463,15 @@ PlaneReport integrate_plane(const PlaneProblem& problem, std::vector<double>& st
   TSSetTolerances(ts, 0.0, atol, 0.0, rtol);
   TSAdapt adapt;
   TSGetAdapt(ts, &adapt);
-  TSAdaptSetType(adapt, TSADAPTBASIC);
+  if (options.step_controller == PlaneStepController::h211pi) {
+    // The step from the last two steps' errors, not the last one's alone (TSADAPTDSP's H211PI
+    // filter): a smooth step sequence where the basic controller's grow-then-reject cycle rejects
+    // up to a third of the steps (docs/plane2d.md, "The method").
+    TSAdaptSetType(adapt, TSADAPTDSP);
+    TSAdaptDSPSetFilter(adapt, "H211PI");
+  } else {
+    TSAdaptSetType(adapt, TSADAPTBASIC);
+  }
   TSAdaptSetStepLimits(adapt, 1e-14, options.until);
   TSMonitorSet(ts, monitor, &c, nullptr);
   SNES snes;

@@ -142,6 +142,9 @@ enum class DownslopeScheme { upwind, van_albada };
 // exact action (matrix-free), preconditioned by ILU(0) of the kept coloured Jacobian, one block per
 // rank; or MUMPS's LU of the kept Jacobian.
 enum class PlaneLinearSolver { krylov, direct };
+// How TS picks the next step from the error estimates: its basic controller (the last step's
+// error) or Söderlind's H211PI digital filter (the last two steps' errors: a smoother sequence).
+enum class PlaneStepController { basic, h211pi };
 
 struct DomainSettings {
   bool plane2d = false;              // false: the 1D depth column
@@ -152,6 +155,7 @@ struct DomainSettings {
   int perturbation_wavelengths = 1;  // m
   DownslopeScheme scheme = DownslopeScheme::van_albada;
   PlaneLinearSolver linear_solver = PlaneLinearSolver::krylov;
+  PlaneStepController step_controller = PlaneStepController::basic;
   bool walls = false;                // domain.boundary_x = "walls": a closed box, else periodic
   // domain.top = "free_surface": the water's surface moves (a linear free surface at the lid's
   // height, docs/plane2d.md "The free surface"), else the fixed lid.

@@ -46,6 +46,7 @@ struct PlaneOptions {
   long max_steps = 1000000;
   bool verbose = false;          // PETSc's TS step and SNES convergence monitors (rank 0's output)
   PlaneLinearSolver linear_solver = PlaneLinearSolver::krylov;
+  PlaneStepController step_controller = PlaneStepController::basic;
   // At the start (output_at_start) and at every multiple of output_interval after it, and at
   // `until`, on rank 0 only, with every column's unknowns in column order.
   std::function<void(double t, const std::vector<double>& state)> on_output;

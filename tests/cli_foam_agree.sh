@@ -60,21 +60,13 @@ else
     { cat "$tmp/box.foam.log"; echo "FAIL: the box's twin"; exit 1; }
   "$gwflow" keys --check foam "$tmp/box.foam/foam.json" > /dev/null || { "$gwflow" keys --check foam "$tmp/box.foam/foam.json"; exit 1; }
   "$gwflow" run "$cases/plane2d/collapse_dense.toml" "${box[@]}" --no-plot --out "$tmp/box.gw" > /dev/null
-  /usr/bin/python3 - "$tmp/box.foam" "$tmp/box.gw" <<'PY'
+  /usr/bin/python3 - "$tmp/box.foam" "$tmp/box.gw" "$cases/../tools" <<'PY'
 import csv, sys
-from collections import defaultdict
+sys.path.insert(0, sys.argv[3])
+from collapse_data import read_collapse  # the probes as tools/plot_collapse.py draws them
 def read(d):
-    h = list(csv.DictReader(open(f"{d}/history.csv")))
-    by = defaultdict(list)
-    for r in csv.DictReader(open(f"{d}/bed.csv")):
-        by[float(r["time"])].append((float(r["x"]), float(r["bed_excess_pressure"])))
-    peak = -1e300
-    for c in by.values():
-        c.sort()
-        for (xa, pa), (xb, pb) in zip(c, c[1:]):
-            if xa <= 0.02 <= xb:
-                peak = max(peak, pa + (pb - pa) * (0.02 - xa) / (xb - xa) - c[-1][1])
-    return h, peak
+    _, _, _, probes = read_collapse(f"{d}/history.csv", f"{d}/bed.csv")
+    return list(csv.DictReader(open(f"{d}/history.csv"))), max(v for v in probes[0.02] if v == v)
 (foam, p_foam), (gw, p_gw) = read(sys.argv[1]), read(sys.argv[2])
 volumes = [float(r["solid_volume"]) for r in foam]
 assert max(volumes) - min(volumes) <= 1e-6 * volumes[0], volumes

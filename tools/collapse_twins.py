@@ -9,7 +9,7 @@ import os
 import sys
 
 from figure_style import plt, save  # tools/figure_style.py: the one look
-from plot_collapse import read_collapse
+from collapse_data import read_collapse
 
 
 def at(times, values, t):

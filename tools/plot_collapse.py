@@ -5,36 +5,10 @@ column's) and the bed's excess pore pressure at x = 2 and 3 cm against time (bed
 pressure is the bed's p_f_excess relative to the last column's (the far wall's, where the fluid is
 nearly at rest), linearly between column centres.
 usage: plot_collapse.py history.csv bed.csv collapse.png title column_length"""
-import csv
 import sys
-from collections import defaultdict
 
+from collapse_data import read_collapse  # noqa: E402  (history.csv and bed.csv, as gwflow run and gwflow foam write them)
 from figure_style import plt, save  # noqa: E402  (tools/figure_style.py: the one look)
-
-
-def read_collapse(history, bed, probe_x=(0.02, 0.03)):
-    """history.csv's times and fronts, and bed.csv's excess pore pressure at each probe_x against
-    time (relative to the last column's, linearly between column centres): (times, fronts,
-    probe_times, {x: values})."""
-    rows = list(csv.DictReader(open(history)))
-    times = [float(r["time"]) for r in rows]
-    fronts = [float(r["front_position"]) for r in rows]
-    by_time = defaultdict(list)
-    for r in csv.DictReader(open(bed)):
-        by_time[float(r["time"])].append((float(r["x"]), float(r["bed_excess_pressure"])))
-    probe_times = sorted(by_time)
-    probes = {x: [] for x in probe_x}
-    for t in probe_times:
-        columns = sorted(by_time[t])
-        far = columns[-1][1]
-        for xp in probes:
-            value = float("nan")
-            for (xa, pa), (xb, pb) in zip(columns, columns[1:]):
-                if xa <= xp <= xb:
-                    value = pa + (pb - pa) * (xp - xa) / (xb - xa) - far
-                    break
-            probes[xp].append(value)
-    return times, fronts, probe_times, probes
 
 
 def main():

@@ -26,8 +26,9 @@ void write(const fs::path& path, const std::string& cls, const std::string& body
 struct Ends {
   const char* first;
   const char* second;
+  bool walls;  // the box's free-slip, adiabatic walls, else the cyclic pair
 };
-constexpr Ends kCyclicEnds{"inlet", "outlet"}, kWallEnds{"left", "right"};
+constexpr Ends kCyclicEnds{"inlet", "outlet", false}, kWallEnds{"left", "right", true};
 
 // A field with five patches: bed, lid, the two ends (`first`, `second`: their entries), the empty sides.
 std::string field(const std::string& dims, const std::string& internal, const std::string& bottom, const std::string& top,
@@ -159,7 +160,7 @@ void write_control(const fs::path& dir, double end, double time_step, double wri
 // cyclic pair, whose p_rgh carries `p_rgh_ends`, or the box's free-slip, adiabatic walls).
 void write_fields(const Scene& s, const fs::path& dir, const std::string& alpha, const std::string& water, Ends ends,
                   const std::pair<std::string, std::string>& p_rgh_ends) {
-  const bool walls = std::string(ends.first) == kWallEnds.first;
+  const bool walls = ends.walls;
   const std::string zg = "{ type zeroGradient; }", calc = "{ type calculated; value $internalField; }";
   const std::string cyclic = "{ type cyclic; }";
   const std::string end_zg = walls ? zg : cyclic, end_calc = walls ? calc : cyclic, end_slip = walls ? "{ type slip; }" : cyclic;
